@@ -1,0 +1,81 @@
+# Shared conventions of the herding workspace (the role ament_cmake plays in ROS 2).
+#
+#   herding_package()                      C++17, RelWithDebInfo by default, strict warnings
+#   herding_export(TARGETS t... [DEPENDENCIES "Pkg [args]"...])
+#                                          install targets + headers, write <pkg>Config.cmake
+#   herding_add_gtest(name SOURCES s... [LIBRARIES l...] [DOMAIN_ID n] [TIMEOUT s] [ENV k=v...])
+#   herding_add_benchmark(name SOURCES s... [LIBRARIES l...])
+include_guard(GLOBAL)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+macro(herding_package)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Warnings apply to our own code only; generated and third-party code opts out per target.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
+                      $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
+  include(CTest)
+endmacro()
+
+function(herding_export)
+  cmake_parse_arguments(ARG "" "" "TARGETS;DEPENDENCIES" ${ARGN})
+  install(TARGETS ${ARG_TARGETS} EXPORT ${PROJECT_NAME}Targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/include)
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+  set(_dest ${CMAKE_INSTALL_DATADIR}/${PROJECT_NAME}/cmake)
+  install(EXPORT ${PROJECT_NAME}Targets NAMESPACE ${PROJECT_NAME}:: DESTINATION ${_dest})
+  set(_deps "include(CMakeFindDependencyMacro)\n")
+  foreach(_dep IN LISTS ARG_DEPENDENCIES)
+    string(APPEND _deps "find_dependency(${_dep})\n")
+  endforeach()
+  file(WRITE ${PROJECT_BINARY_DIR}/${PROJECT_NAME}Config.cmake
+       "${_deps}include(\"\${CMAKE_CURRENT_LIST_DIR}/${PROJECT_NAME}Targets.cmake\")\n")
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/${PROJECT_NAME}ConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/${PROJECT_NAME}Config.cmake
+                ${PROJECT_BINARY_DIR}/${PROJECT_NAME}ConfigVersion.cmake
+          DESTINATION ${_dest})
+endfunction()
+
+# One ctest entry per executable (not per case): cases of one executable share its DDS domain
+# and must not run concurrently. The gtest XML is what `colcon test-result` counts.
+function(herding_add_gtest name)
+  cmake_parse_arguments(ARG "" "DOMAIN_ID;TIMEOUT" "SOURCES;LIBRARIES;ENV" ${ARGN})
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
+  find_package(GTest REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  add_test(NAME ${name} COMMAND ${name}
+           --gtest_output=xml:${PROJECT_BINARY_DIR}/test_results/${PROJECT_NAME}/${name}.gtest.xml)
+  set(_env ${ARG_ENV})
+  if(DEFINED ARG_DOMAIN_ID)
+    list(APPEND _env "ROS_DOMAIN_ID=${ARG_DOMAIN_ID}")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${_env}")
+endfunction()
+
+# Benchmarks are built with the package but never run by ctest: figures are measured by hand
+# (see docs/performance.md), not asserted.
+function(herding_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} benchmark::benchmark)
+  install(TARGETS ${name} RUNTIME DESTINATION lib/${PROJECT_NAME})
+endfunction()
