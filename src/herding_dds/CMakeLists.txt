@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.16)
+project(herding_dds VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(CycloneDDS REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(herding_dds SHARED
+  src/error.cpp src/domain_config.cpp src/participant.cpp src/qos.cpp src/listeners.cpp
+  src/waitset.cpp src/shutdown.cpp)
+target_include_directories(herding_dds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)
+add_library(herding_dds::herding_dds ALIAS herding_dds)
+
+add_executable(herding_dds_config apps/herding_dds_config.cpp)
+target_link_libraries(herding_dds_config PRIVATE herding_dds)
+install(TARGETS herding_dds_config RUNTIME DESTINATION lib/${PROJECT_NAME})
+
+herding_export(TARGETS herding_dds DEPENDENCIES "CycloneDDS" "Threads")
+
+if(BUILD_TESTING)
+  idlc_generate(TARGET herding_dds_test_types FILES test/idl/TestSample.idl
+                DEFAULT_EXTENSIBILITY final)
+  add_library(herding_dds_test_support STATIC test/test_sample_support.cpp)
+  target_link_libraries(herding_dds_test_support PUBLIC herding_dds herding_dds_test_types)
+  target_include_directories(herding_dds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  add_executable(dds_test_peer test/dds_test_peer.cpp)
+  target_link_libraries(dds_test_peer PRIVATE herding_dds_test_support)
+  set(_peer "HERDING_DDS_TEST_PEER=$<TARGET_FILE:dds_test_peer>")
+  herding_add_gtest(test_domain_config SOURCES test/test_domain_config.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 3)
+  herding_add_gtest(test_reader_writer SOURCES test/test_reader_writer.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 4 ENV ${_peer})
+  herding_add_gtest(test_liveliness SOURCES test/test_liveliness.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 5 ENV ${_peer})
+  herding_add_gtest(test_waitset SOURCES test/test_waitset.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 6)
+endif()

@@ -1,0 +1,23 @@
+// Prints the Cyclone DDS configuration herding programs use, so the same one can be given to
+// Cyclone's own tools (ddsperf, cyclonedds-ros tools): CYCLONEDDS_URI="$(herding_dds_config)".
+#include <cstdio>
+#include <cstring>
+
+#include "herding_dds/domain_config.hpp"
+
+int main(int argc, char** argv) {
+  if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::printf(
+        "usage: herding_dds_config\n"
+        "Prints the built-in loopback-only Cyclone DDS configuration (XML) that every herding\n"
+        "executable uses when CYCLONEDDS_URI is unset. Use it for Cyclone's own tools:\n"
+        "  CYCLONEDDS_URI=\"$(herding_dds_config)\" ddsperf ping\n");
+    return 0;
+  }
+  if (argc > 1) {
+    std::fprintf(stderr, "herding_dds_config: unexpected argument '%s' (try --help)\n", argv[1]);
+    return 2;
+  }
+  std::printf("%s\n", herding_dds::localhost_config_xml().c_str());
+  return 0;
+}

@@ -1,0 +1,27 @@
+#pragma once
+#include <dds/dds.h>
+
+#include <memory>
+#include <optional>
+
+#include "herding_dds/entity.hpp"
+
+namespace herding_dds {
+
+// A domain participant. Unless CYCLONEDDS_URI is set, the domain is first created with the
+// built-in localhost configuration (dds_create_domain), so no default multicast ever happens.
+class Participant {
+ public:
+  // `domain_id` defaults to ROS_DOMAIN_ID (see domain_config.hpp).
+  explicit Participant(std::optional<dds_domainid_t> domain_id = std::nullopt);
+
+  dds_entity_t handle() const { return participant_.handle(); }
+  dds_domainid_t domain_id() const { return domain_id_; }
+
+ private:
+  std::shared_ptr<Entity> domain_;  // shared by every participant of this process and domain
+  Entity participant_;
+  dds_domainid_t domain_id_;
+};
+
+}  // namespace herding_dds

@@ -1,0 +1,37 @@
+#pragma once
+#include <dds/dds.h>
+
+#include <memory>
+
+namespace herding_dds {
+
+// The workspace's named QoS profiles.
+enum class QosProfile {
+  kState,     // WorldState, Clock: reliable, keep last 4, volatile
+  kCommands,  // VelocityCommand: reliable, keep last 1 per robot, volatile
+  kSignals,   // ImmuneSignal: reliable, keep last 1 per (dog, level), volatile
+  kLatched,   // ArenaInfo: reliable, transient-local, keep last 1 (late joiners get it)
+  kEvents,    // EpisodeEvent: reliable, keep last 256, volatile
+};
+
+struct QosOptions {
+  // Automatic liveliness lease: a writer whose process dies is reported as not alive after
+  // this long. Negative: Cyclone's default (infinite).
+  double liveliness_lease_s = -1.0;
+  // Requested/offered deadline between samples of an instance. Negative: none.
+  double deadline_s = -1.0;
+  // Overrides the profile's history depth when positive.
+  int depth = 0;
+};
+
+// An owned dds_qos_t.
+class Qos {
+ public:
+  Qos(QosProfile profile, const QosOptions& options = {});
+  const dds_qos_t* get() const { return qos_.get(); }
+
+ private:
+  std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)> qos_;
+};
+
+}  // namespace herding_dds

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>herding_dds</name>
+  <version>0.1.0</version>
+  <description>A thin C++17 layer over the Cyclone DDS C API: RAII entities, typed readers and writers, waitsets, QoS profiles, status callbacks, and the built-in loopback-only configuration.</description>
+  <maintainer email="dev@herding.local">herding developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>herding_cmake</buildtool_depend>
+  <depend>cyclonedds-dev</depend>
+  <build_depend>cyclonedds-tools</build_depend>
+  <test_depend>libgtest-dev</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

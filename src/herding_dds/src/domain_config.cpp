@@ -1,0 +1,43 @@
+#include "herding_dds/domain_config.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace herding_dds {
+
+std::string localhost_config_xml() {
+  // Unicast discovery among the participant indices of 127.0.0.1; with AllowMulticast false
+  // Cyclone needs both the peer and automatic indices to find anyone.
+  return "<CycloneDDS><Domain Id=\"any\">"
+         "<General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+         "<AllowMulticast>false</AllowMulticast></General>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+         "<MaxAutoParticipantIndex>" +
+         std::to_string(kMaxAutoParticipantIndex) +
+         "</MaxAutoParticipantIndex>"
+         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+         "</Domain></CycloneDDS>";
+}
+
+dds_domainid_t domain_id_from_environment() {
+  const char* text = std::getenv("ROS_DOMAIN_ID");
+  if (text == nullptr || *text == '\0') return 0;
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || value < 0 || value > kMaxDomainId) {
+    throw std::invalid_argument("ROS_DOMAIN_ID='" + std::string(text) +
+                                "': expected an integer in [0, " +
+                                std::to_string(kMaxDomainId) + "]");
+  }
+  return static_cast<dds_domainid_t>(value);
+}
+
+bool user_config_present() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri != nullptr && *uri != '\0';
+}
+
+}  // namespace herding_dds

@@ -1,0 +1,49 @@
+#include "herding_dds/participant.hpp"
+
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "herding_dds/domain_config.hpp"
+#include "herding_dds/error.hpp"
+
+namespace herding_dds {
+namespace {
+
+// One domain entity per id and process, alive while any participant of ours uses it.
+std::shared_ptr<Entity> acquire_domain(dds_domainid_t id) {
+  static std::mutex mutex;
+  static std::map<dds_domainid_t, std::weak_ptr<Entity>> domains;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto existing = domains[id].lock()) return existing;
+  const std::string xml = localhost_config_xml();
+  const dds_entity_t domain = dds_create_domain(id, xml.c_str());
+  if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
+    return nullptr;  // created by someone else in this process (e.g. Cyclone's own default)
+  }
+  check(domain, ("dds_create_domain(" + std::to_string(id) + ", built-in localhost config)").c_str());
+  auto owned = std::make_shared<Entity>(domain);
+  domains[id] = owned;
+  return owned;
+}
+
+}  // namespace
+
+Participant::Participant(std::optional<dds_domainid_t> domain_id)
+    : domain_id_(domain_id ? *domain_id : domain_id_from_environment()) {
+  if (!user_config_present()) domain_ = acquire_domain(domain_id_);
+  const dds_entity_t p = dds_create_participant(domain_id_, nullptr, nullptr);
+  if (p < 0) {
+    std::string what = "dds_create_participant(domain " + std::to_string(domain_id_) + ")";
+    if (user_config_present()) {
+      what += " with CYCLONEDDS_URI='" + std::string(std::getenv("CYCLONEDDS_URI")) +
+              "' (Cyclone rejected that configuration; unset CYCLONEDDS_URI to use the "
+              "built-in localhost one)";
+    }
+    throw DdsError(what, p);
+  }
+  participant_ = Entity(p);
+}
+
+}  // namespace herding_dds

@@ -1,0 +1,37 @@
+#include "herding_dds/qos.hpp"
+
+#include <stdexcept>
+
+namespace herding_dds {
+
+Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(), dds_delete_qos) {
+  if (!qos_) throw std::runtime_error("dds_create_qos failed: out of memory");
+  dds_qos_t* q = qos_.get();
+  int depth = 1;
+  dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+  switch (profile) {
+    case QosProfile::kState: depth = 4; break;
+    case QosProfile::kCommands: depth = 1; break;
+    case QosProfile::kSignals: depth = 1; break;
+    case QosProfile::kLatched:
+      depth = 1;
+      durability = DDS_DURABILITY_TRANSIENT_LOCAL;
+      break;
+    case QosProfile::kEvents: depth = 256; break;
+  }
+  if (options.depth > 0) depth = options.depth;
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q, durability);
+  // Reliable keep-last: a slow reader loses old samples, never blocks the writer for long.
+  dds_qset_resource_limits(q, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  if (options.liveliness_lease_s >= 0) {
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC,
+                        static_cast<dds_duration_t>(options.liveliness_lease_s * 1e9));
+  }
+  if (options.deadline_s >= 0) {
+    dds_qset_deadline(q, static_cast<dds_duration_t>(options.deadline_s * 1e9));
+  }
+}
+
+}  // namespace herding_dds

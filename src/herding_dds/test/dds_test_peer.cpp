@@ -1,0 +1,72 @@
+// Child process for herding_dds' tests.
+//   dds_test_peer latched TOPIC TEXT     write one latched sample, then idle until killed
+//   dds_test_peer alive TOPIC LEASE_S    write one sample with that liveliness lease, idle
+//   dds_test_peer echo IN OUT COUNT      return COUNT samples from IN on OUT, then exit
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+#include "herding_dds/writer.hpp"
+#include "test_sample_support.hpp"
+
+using Sample = herding_dds_test_Sample;
+
+static void idle(double seconds) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: dds_test_peer latched|alive|echo ARGS...\n");
+    return 2;
+  }
+  try {
+    herding_dds::Participant participant;
+    const std::string mode = argv[1];
+    if (mode == "latched" || mode == "alive") {
+      herding_dds::QosOptions options;
+      if (mode == "alive") options.liveliness_lease_s = std::atof(argv[3]);
+      herding_dds::Writer<Sample> writer(
+          participant, argv[2],
+          mode == "latched" ? herding_dds::QosProfile::kLatched : herding_dds::QosProfile::kState,
+          options);
+      Sample s{};
+      s.id = 7;
+      s.seq = 1;
+      s.text = const_cast<char*>(mode == "latched" ? argv[3] : "alive");
+      if (mode == "alive") writer.wait_for_readers(1, 20.0);
+      writer.write(s);
+      std::printf("ready\n");
+      std::fflush(stdout);
+      idle(30.0);  // the test kills us long before
+      return 0;
+    }
+    if (mode == "echo" && argc >= 5) {
+      herding_dds::Reader<Sample> in(participant, argv[2], herding_dds::QosProfile::kCommands);
+      herding_dds::Writer<Sample> out(participant, argv[3], herding_dds::QosProfile::kCommands);
+      herding_dds::WaitSet waitset(participant);
+      waitset.attach_reader(in.handle(), 1);
+      long remaining = std::atol(argv[4]);
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (remaining > 0 && std::chrono::steady_clock::now() < give_up) {
+        waitset.wait(1.0);
+        in.take_valid([&](const Sample& s) {
+          out.write(s);
+          --remaining;
+        });
+      }
+      idle(0.5);  // let the last reply reach the reader before the writer goes away
+      return remaining == 0 ? 0 : 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_test_peer: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "dds_test_peer: unknown mode %s\n", argv[1]);
+  return 2;
+}

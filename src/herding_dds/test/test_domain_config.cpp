@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "herding_dds/domain_config.hpp"
+#include "herding_dds/error.hpp"
+#include "herding_dds/participant.hpp"
+#include "herding_dds/reader.hpp"
+#include "herding_dds/writer.hpp"
+#include "test_sample_support.hpp"
+
+using Sample = herding_dds_test_Sample;
+
+// Tests that the built-in configuration keeps DDS on loopback: 127.0.0.1, no multicast,
+// unicast peer discovery with enough automatic participant indices for ~60 processes.
+TEST(DomainConfig, BuiltInConfigurationIsLoopbackOnly) {
+  const std::string xml = herding_dds::localhost_config_xml();
+  EXPECT_NE(xml.find("<NetworkInterface address=\"127.0.0.1\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
+  EXPECT_GE(herding_dds::kMaxAutoParticipantIndex, 60);
+}
+
+// Tests that ROS_DOMAIN_ID picks the domain and that a bad value is an error naming it.
+TEST(DomainConfig, DomainIdComesFromRosDomainId) {
+  const char* saved = std::getenv("ROS_DOMAIN_ID");
+  const std::string keep = saved ? saved : "";
+  setenv("ROS_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(herding_dds::domain_id_from_environment(), 17u);
+  unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(herding_dds::domain_id_from_environment(), 0u);
+  for (const char* bad : {"abc", "-1", "233", "12x"}) {
+    setenv("ROS_DOMAIN_ID", bad, 1);
+    try {
+      herding_dds::domain_id_from_environment();
+      ADD_FAILURE() << "accepted ROS_DOMAIN_ID=" << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("ROS_DOMAIN_ID"), std::string::npos);
+    }
+  }
+  if (saved) setenv("ROS_DOMAIN_ID", keep.c_str(), 1); else unsetenv("ROS_DOMAIN_ID");
+}
+
+// Tests that two domains do not see each other: a writer in one never matches a reader of
+// the same topic in another.
+TEST(DomainConfig, TwoDomainsDoNotSeeEachOther) {
+  const dds_domainid_t base = herding_dds::domain_id_from_environment();
+  herding_dds::Participant a(base);
+  herding_dds::Participant b(base + 100);
+  herding_dds::Participant a2(base);
+  herding_dds::Writer<Sample> writer(a, "rt/test/isolation", herding_dds::QosProfile::kState);
+  herding_dds::Reader<Sample> other_domain(b, "rt/test/isolation", herding_dds::QosProfile::kState);
+  herding_dds::Reader<Sample> same_domain(a2, "rt/test/isolation", herding_dds::QosProfile::kState);
+  ASSERT_TRUE(writer.wait_for_readers(1, 10.0)) << "same-domain reader never matched";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // give a leak time to show
+  EXPECT_EQ(writer.matched_readers(), 1u);
+  EXPECT_EQ(other_domain.matched_writers(), 0u);
+}
+
+// Tests that a malformed CYCLONEDDS_URI gives a clear error naming it, not a crash.
+TEST(DomainConfig, MalformedCycloneUriIsAClearError) {
+  setenv("CYCLONEDDS_URI", "<CycloneDDS><Domain><General><Bogus>", 1);
+  try {
+    herding_dds::Participant p(herding_dds::domain_id_from_environment() + 50);
+    ADD_FAILURE() << "a participant was created from a malformed configuration";
+  } catch (const herding_dds::DdsError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("CYCLONEDDS_URI"), std::string::npos) << what;
+    EXPECT_NE(what.find("dds_create_participant"), std::string::npos) << what;
+  }
+  unsetenv("CYCLONEDDS_URI");
+}

@@ -1,0 +1,16 @@
+#pragma once
+// Test-only message type for exercising the layer without herding_msgs.
+#include "TestSample.h"
+#include "herding_dds/type_support.hpp"
+
+template <>
+struct herding_dds::TypeSupport<herding_dds_test_Sample> {
+  static const dds_topic_descriptor_t* descriptor() { return &herding_dds_test_Sample_desc; }
+};
+
+namespace herding_dds_test {
+// Runs `argv` as a child process; returns its pid.
+int spawn(const char* const* argv);
+// Path of the peer helper executable (HERDING_DDS_TEST_PEER).
+const char* peer_path();
+}  // namespace herding_dds_test
