@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.16)
+project(herding_msgs VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(CycloneDDS REQUIRED)
+find_package(herding_dds REQUIRED)
+
+set(_types RobotState WorldState VelocityCommand ImmuneSignal ArenaInfo Clock EpisodeEvent)
+set(_idl ${CMAKE_CURRENT_SOURCE_DIR}/idl/builtin_interfaces/msg/Time.idl)
+foreach(_t ${_types})
+  list(APPEND _idl ${CMAKE_CURRENT_SOURCE_DIR}/idl/herding_msgs/msg/${_t}.idl)
+endforeach()
+
+# @final everywhere: XCDR1, which ROS 2 and XCDR1-only readers match.
+idlc_generate(TARGET herding_msgs_idl FILES ${_idl}
+              BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/idl
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
+              DEFAULT_EXTENSIBILITY final)
+get_target_property(_generated herding_msgs_idl INTERFACE_SOURCES)
+
+# Self-contained IDL of each top-level type (its includes inlined, in dependency order), for
+# MCAP's omgidl schemas. Regenerated whenever an .idl changes.
+set(_time idl/builtin_interfaces/msg/Time.idl)
+set(_msg idl/herding_msgs/msg)
+set(_schema_WorldState ${_time} ${_msg}/RobotState.idl ${_msg}/WorldState.idl)
+set(_schema_VelocityCommand ${_msg}/VelocityCommand.idl)
+set(_schema_ImmuneSignal ${_msg}/ImmuneSignal.idl)
+set(_schema_ArenaInfo ${_msg}/ArenaInfo.idl)
+set(_schema_Clock ${_time} ${_msg}/Clock.idl)
+set(_schema_EpisodeEvent ${_time} ${_msg}/EpisodeEvent.idl)
+set(_inc "struct Schema { const char* name; const char* text; };\nconstexpr Schema kSchemas[] = {\n")
+foreach(_t WorldState VelocityCommand ImmuneSignal ArenaInfo Clock EpisodeEvent)
+  set(_text "")
+  foreach(_f ${_schema_${_t}})
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${_f} _part)
+    string(REGEX REPLACE "#include[^\n]*\n" "" _part "${_part}")
+    string(APPEND _text "${_part}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
+  endforeach()
+  string(APPEND _inc "  {\"herding_msgs::msg::dds_::${_t}_\", R\"idl(${_text})idl\"},\n")
+endforeach()
+string(APPEND _inc "};\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/schemas/idl_schemas.inc "${_inc}")
+
+# Compile the generated C once into a real library instead of into every consumer.
+add_library(herding_msgs SHARED ${_generated} src/idl_schema.cpp)
+add_dependencies(herding_msgs herding_msgs_idl_generate)
+target_include_directories(herding_msgs PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(herding_msgs PUBLIC CycloneDDS::ddsc herding_dds::herding_dds)
+target_include_directories(herding_msgs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/schemas)
+set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
+add_library(herding_msgs::herding_msgs ALIAS herding_msgs)
+
+herding_export(TARGETS herding_msgs DEPENDENCIES "CycloneDDS" "herding_dds")
+foreach(_t ${_types})
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/herding_msgs/msg/${_t}.h DESTINATION include/herding_msgs/msg)
+endforeach()
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/builtin_interfaces/msg/Time.h DESTINATION include/builtin_interfaces/msg)
+install(DIRECTORY idl/ DESTINATION share/herding_msgs/idl)
+install(DIRECTORY msg/ DESTINATION share/herding_msgs/msg)
+
+if(BUILD_TESTING)
+  herding_add_gtest(test_msg_idl_agreement SOURCES test/test_msg_idl_agreement.cpp
+    LIBRARIES herding_msgs
+    ENV "HERDING_MSGS_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  add_executable(msgs_roundtrip_peer test/msgs_roundtrip_peer.cpp)
+  target_link_libraries(msgs_roundtrip_peer PRIVATE herding_msgs)
+  herding_add_gtest(test_msgs_roundtrip SOURCES test/test_msgs_roundtrip.cpp
+    LIBRARIES herding_msgs DOMAIN_ID 2 TIMEOUT 120
+    ENV "HERDING_ROUNDTRIP_PEER=$<TARGET_FILE:msgs_roundtrip_peer>")
+endif()

@@ -1,0 +1,8 @@
+# The arena, latched (reliable, transient-local).
+float64 x_min        # m
+float64 x_max        # m
+float64 y_min        # m
+float64 y_max        # m
+Wall[] walls
+Circle safety_zone
+Circle[] obstacles
