@@ -24,7 +24,7 @@ struct Echo {
 };
 
 int main(int argc, char** argv) {
-  const int count = argc > 1 ? std::atoi(argv[1]) : 6;
+  const int count = argc > 1 ? std::atoi(argv[1]) : 7;
   try {
     herding_dds::Participant p;
     Echo<herding_msgs::WorldState> world(p, "WorldState", QosProfile::kState);
@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
     Echo<herding_msgs::ArenaInfo> arena(p, "ArenaInfo", QosProfile::kLatched);
     Echo<herding_msgs::Clock> clock(p, "Clock", QosProfile::kState);
     Echo<herding_msgs::EpisodeEvent> event(p, "EpisodeEvent", QosProfile::kEvents);
+    Echo<herding_msgs::WorldControl> control(p, "WorldControl", QosProfile::kEvents);
     herding_dds::WaitSet ws(p);
+    ws.attach_reader(control.in.handle(), 7);
     ws.attach_reader(world.in.handle(), 1);
     ws.attach_reader(cmd.in.handle(), 2);
     ws.attach_reader(sig.in.handle(), 3);
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (echoed < count && std::chrono::steady_clock::now() < give_up) {
       ws.wait(0.5);
-      echoed += world.pump() + cmd.pump() + sig.pump() + arena.pump() + clock.pump() + event.pump();
+      echoed += world.pump() + cmd.pump() + sig.pump() + arena.pump() + clock.pump() + event.pump() + control.pump();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     return echoed >= count ? 0 : 1;

@@ -116,7 +116,7 @@ TEST(MsgIdlAgreement, EveryMessageAgreesFieldByField) {
                         {"VelocityCommand", "VelocityCommand"}, {"ImmuneSignal", "ImmuneSignal"},
                         {"Wall", "ArenaInfo"}, {"Circle", "ArenaInfo"},
                         {"ArenaInfo", "ArenaInfo"}, {"Clock", "Clock"},
-                        {"EpisodeEvent", "EpisodeEvent"}};
+                        {"EpisodeEvent", "EpisodeEvent"}, {"WorldControl", "WorldControl"}};
   for (const auto& p : pairs) {
     SCOPED_TRACE(p.msg);
     const Definition msg = parse_msg(source_dir() + "/msg/" + p.msg + ".msg");

@@ -26,7 +26,7 @@ class RoundTrip : public ::testing::Test {
   static void SetUpTestSuite() {
     const char* peer = std::getenv("HERDING_ROUNDTRIP_PEER");
     ASSERT_NE(peer, nullptr) << "HERDING_ROUNDTRIP_PEER unset: run through ctest";
-    const char* argv[] = {peer, "6", nullptr};
+    const char* argv[] = {peer, "7", nullptr};
     ASSERT_EQ(posix_spawn(&pid_, peer, nullptr, nullptr, const_cast<char**>(argv), environ), 0);
   }
   static void TearDownTestSuite() {
@@ -191,6 +191,21 @@ TEST_F(RoundTrip, EpisodeEvent) {
   });
 }
 
+// Tests that a WorldControl crosses two processes intact.
+TEST_F(RoundTrip, WorldControl) {
+  herding_msgs::WorldControl c{500, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep,
+                               0.4, -0.3, 1.5};
+  round_trip<herding_msgs::WorldControl>("WorldControl", QosProfile::kEvents, c, [&](const auto& e) {
+    EXPECT_EQ(e.tick, 500u);
+    EXPECT_EQ(e.action, herding_msgs::control::kSpawn);
+    EXPECT_EQ(e.robot_id, 9u);
+    EXPECT_EQ(e.role, herding_msgs::kRoleSheep);
+    EXPECT_DOUBLE_EQ(e.x, 0.4);
+    EXPECT_DOUBLE_EQ(e.y, -0.3);
+    EXPECT_DOUBLE_EQ(e.yaw, 1.5);
+  });
+}
+
 // Tests that the embedded omgidl schema of each top-level type is self-contained.
 TEST(IdlSchema, SchemasAreSelfContained) {
   const auto world = herding_msgs::idl_schema("herding_msgs::msg::dds_::WorldState_");
@@ -198,7 +213,7 @@ TEST(IdlSchema, SchemasAreSelfContained) {
   EXPECT_NE(world.find("struct RobotState_"), std::string_view::npos);
   EXPECT_NE(world.find("struct WorldState_"), std::string_view::npos);
   EXPECT_EQ(world.find("#include"), std::string_view::npos);
-  for (const char* t : {"VelocityCommand_", "ImmuneSignal_", "ArenaInfo_", "Clock_", "EpisodeEvent_"}) {
+  for (const char* t : {"VelocityCommand_", "ImmuneSignal_", "ArenaInfo_", "Clock_", "EpisodeEvent_", "WorldControl_"}) {
     EXPECT_NE(herding_msgs::idl_schema(std::string("herding_msgs::msg::dds_::") + t).find(t),
               std::string_view::npos) << t;
   }

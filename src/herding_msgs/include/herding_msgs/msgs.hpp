@@ -10,6 +10,7 @@
 #include "herding_msgs/msg/ImmuneSignal.h"
 #include "herding_msgs/msg/RobotState.h"
 #include "herding_msgs/msg/VelocityCommand.h"
+#include "herding_msgs/msg/WorldControl.h"
 #include "herding_msgs/msg/WorldState.h"
 
 namespace herding_msgs {
@@ -24,6 +25,7 @@ using Circle = herding_msgs_msg_dds__Circle_;
 using ArenaInfo = herding_msgs_msg_dds__ArenaInfo_;
 using Clock = herding_msgs_msg_dds__Clock_;
 using EpisodeEvent = herding_msgs_msg_dds__EpisodeEvent_;
+using WorldControl = herding_msgs_msg_dds__WorldControl_;
 
 using RobotStateSeq = dds_sequence_herding_msgs_msg_dds__RobotState_;
 using WallSeq = dds_sequence_herding_msgs_msg_dds__Wall_;
@@ -49,6 +51,13 @@ constexpr uint8_t kCommandDeadlineMissed =
     herding_msgs_msg_EpisodeEvent_Constants_COMMAND_DEADLINE_MISSED;
 }  // namespace event
 
+namespace control {
+constexpr uint8_t kSpawn = herding_msgs_msg_WorldControl_Constants_SPAWN;
+constexpr uint8_t kDespawn = herding_msgs_msg_WorldControl_Constants_DESPAWN;
+constexpr uint8_t kFail = herding_msgs_msg_WorldControl_Constants_FAIL;
+constexpr uint8_t kRevive = herding_msgs_msg_WorldControl_Constants_REVIVE;
+}  // namespace control
+
 // ROS 2 topic names on the wire (rmw_cyclonedds: "rt/" + the ROS name).
 namespace topics {
 constexpr const char* kWorldState = "rt/herding/world_state";
@@ -57,6 +66,7 @@ constexpr const char* kImmuneSignal = "rt/herding/immune_signal";
 constexpr const char* kArenaInfo = "rt/herding/arena_info";
 constexpr const char* kClock = "rt/clock";
 constexpr const char* kEpisodeEvent = "rt/herding/episode_event";
+constexpr const char* kWorldControl = "rt/herding/world_control";
 }  // namespace topics
 
 // Self-contained OMG IDL text of a top-level type, by its DDS type name (e.g.
@@ -81,4 +91,5 @@ HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__ImmuneSignal_)
 HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__ArenaInfo_)
 HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__Clock_)
 HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__EpisodeEvent_)
+HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__WorldControl_)
 #undef HERDING_MSGS_TYPE_SUPPORT

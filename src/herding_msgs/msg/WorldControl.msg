@@ -1,0 +1,12 @@
+# A change of the world's population, applied before the world steps `tick`.
+uint8 SPAWN=0
+uint8 DESPAWN=1
+uint8 FAIL=2
+uint8 REVIVE=3
+uint64 tick
+uint8 action       # one of the constants above
+uint32 robot_id
+uint8 role         # RobotState ROLE_* (SPAWN only)
+float64 x          # m (SPAWN only)
+float64 y          # m
+float64 yaw        # rad
