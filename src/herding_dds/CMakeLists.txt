@@ -17,6 +17,13 @@ add_library(herding_dds::herding_dds ALIAS herding_dds)
 add_executable(herding_dds_config apps/herding_dds_config.cpp)
 target_link_libraries(herding_dds_config PRIVATE herding_dds)
 install(TARGETS herding_dds_config RUNTIME DESTINATION lib/${PROJECT_NAME})
+# The same configuration as a file, for Cyclone's own tools (ddsperf):
+#   CYCLONEDDS_URI=file://<prefix>/share/herding_dds/cyclonedds_localhost.xml
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml
+  COMMAND herding_dds_config > ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml
+  DEPENDS herding_dds_config)
+add_custom_target(herding_dds_config_xml ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml DESTINATION share/${PROJECT_NAME})
 
 herding_export(TARGETS herding_dds DEPENDENCIES "CycloneDDS" "Threads")
 
