@@ -74,3 +74,11 @@ if(BUILD_TESTING)
     LIBRARIES herding_msgs DOMAIN_ID 2 TIMEOUT 120
     ENV "HERDING_ROUNDTRIP_PEER=$<TARGET_FILE:msgs_roundtrip_peer>")
 endif()
+
+# Round-trip benchmark against ddsperf: tools/bench/dds_roundtrip.sh
+add_executable(bench_roundtrip bench/bench_roundtrip.cpp)
+target_link_libraries(bench_roundtrip PRIVATE herding_msgs)
+install(TARGETS bench_roundtrip RUNTIME DESTINATION lib/${PROJECT_NAME})
+add_executable(bench_roundtrip_raw bench/bench_roundtrip_raw.c)
+target_link_libraries(bench_roundtrip_raw PRIVATE herding_msgs)
+install(TARGETS bench_roundtrip_raw RUNTIME DESTINATION lib/${PROJECT_NAME})

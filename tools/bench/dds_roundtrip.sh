@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Round-trip latency of herding_dds (VelocityCommand, 20-robot WorldState) next to ddsperf's
+# ping/pong, in the same invocation and with the same loopback-only configuration.
+# Usage: tools/bench/dds_roundtrip.sh [SECONDS_FOR_DDSPERF] [COUNT]
+set -euo pipefail
+top="$(cd "$(dirname "$0")/../.." && pwd)"
+secs=${1:-10}
+count=${2:-20000}
+bench="$top/install/herding_msgs/lib/herding_msgs/bench_roundtrip"
+[ -x "$bench" ] || { echo "build first: colcon build --packages-up-to herding_msgs" >&2; exit 1; }
+export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-12}
+
+# ddsperf: ping/pong of its 12-byte keyed sample; p50/p99 of the last reporting second.
+# MODE listener (ddsperf's default: the reply is sent from the receive thread) or waitset
+# (an application thread wakes and takes, as herding's agents and this layer do).
+ddsperf_rtt() {
+  "$top/tools/ddsperf-local" -D$((secs + 2)) pong "$1" >/dev/null 2>&1 &
+  local pong_pid=$!
+  sleep 0.5
+  local out
+  out=$("$top/tools/ddsperf-local" -D"$secs" ping "$1" 2>&1)
+  wait $pong_pid || true
+  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
+}
+read -r dp50 dp99 < <(ddsperf_rtt listener)
+read -r dw50 dw99 < <(ddsperf_rtt waitset)
+
+# herding_dds layer: the same pattern with our types and QoS profiles
+"$bench" pong &
+bpid=$!
+read -r c50 c99 cmean < <("$bench" ping cmd "$count")
+read -r w50 w99 wmean < <("$bench" ping world "$count")
+kill -INT $bpid; wait $bpid || true
+
+# The same VelocityCommand pattern written directly on the C API: the layer's own cost is the
+# difference between this row and the herding_dds row.
+raw="$top/install/herding_msgs/lib/herding_msgs/bench_roundtrip_raw"
+export CYCLONEDDS_URI="file://$top/install/herding_dds/share/herding_dds/cyclonedds_localhost.xml"
+"$raw" pong &
+rpid=$!
+read -r r50 r99 < <("$raw" ping "$count")
+kill $rpid; wait $rpid 2>/dev/null || true
+unset CYCLONEDDS_URI
+
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
+printf '%-36s %9s %9s %16s %16s\n' "round trip (2 processes, loopback)" "p50 [us]" "p99 [us]" "/ddsperf listen" "/ddsperf waitset"
+row() { printf '%-36s %9s %9s %16s %16s\n' "$1" "$2" "$3" "$(ratio "$2" "$dp50")" "$(ratio "$2" "$dw50")"; }
+row "ddsperf ping/pong listener (12 B)" "$dp50" "$dp99"
+row "ddsperf ping/pong waitset (12 B)" "$dw50" "$dw99"
+row "C API directly, VelocityCommand" "$r50" "$r99"
+row "herding_dds VelocityCommand" "$c50" "$c99"
+row "herding_dds WorldState (20 robots)" "$w50" "$w99"
