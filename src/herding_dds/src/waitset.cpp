@@ -17,8 +17,12 @@ WaitSet::WaitSet(const Participant& participant) : participant_(participant.hand
 }
 
 void WaitSet::attach_reader(dds_entity_t reader, dds_attach_t token) {
-  check(dds_set_status_mask(reader, DDS_DATA_AVAILABLE_STATUS), "dds_set_status_mask");
-  check(dds_waitset_attach(waitset_.handle(), reader, token), "dds_waitset_attach(reader)");
+  // A read condition (not the DATA_AVAILABLE status) keeps triggering while samples remain,
+  // so a visitor that stops early cannot strand data. Measured: no latency difference.
+  const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
+  check(cond, "dds_create_readcondition");
+  conditions_.emplace_back(cond);
+  check(dds_waitset_attach(waitset_.handle(), cond, token), "dds_waitset_attach(reader)");
 }
 
 void WaitSet::wake() { check(dds_set_guardcondition(guard_.handle(), true), "dds_set_guardcondition"); }
