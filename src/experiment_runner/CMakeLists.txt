@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.16)
+project(experiment_runner VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+
+find_package(herding_dds REQUIRED)
+find_package(herding_msgs REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+# The in-process engine needs the world library and the algorithms; without them the package
+# still builds (multi-process runs, recording, scenarios) and `--inproc` says what is missing.
+find_package(immune_core QUIET)
+find_package(ode_world QUIET)
+
+add_library(experiment_runner SHARED
+  src/mcap_writer.cpp
+  src/mcap_reader.cpp
+  src/cdr_decoder.cpp
+  src/bus_recorder.cpp
+)
+add_library(experiment_runner::experiment_runner ALIAS experiment_runner)
+target_include_directories(experiment_runner PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(experiment_runner
+  PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
+         yaml-cpp Threads::Threads
+  PRIVATE ZLIB::ZLIB)
+
+herding_export(TARGETS experiment_runner
+  DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")
+
+if(BUILD_TESTING)
+  herding_add_gtest(test_mcap_reader SOURCES test/test_mcap_reader.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  herding_add_gtest(test_bus_recorder SOURCES test/test_bus_recorder.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 70 TIMEOUT 60)
+  herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+endif()

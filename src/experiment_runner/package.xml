@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>experiment_runner</name>
+  <version>0.1.0</version>
+  <description>Scenarios, episode supervision (multi-process over DDS or in-process), MCAP bus recording, results and batch experiments for the herding workspace.</description>
+  <maintainer email="dev@herding.local">herding developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>herding_cmake</buildtool_depend>
+  <depend>herding_dds</depend>
+  <depend>herding_msgs</depend>
+  <depend>libyaml-cpp-dev</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>libcli11-dev</depend>
+  <depend>zlib1g-dev</depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <test_depend>libgtest-dev</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

@@ -1,0 +1,349 @@
+#include "experiment_runner/cdr_decoder.hpp"
+
+#include <cctype>
+#include <cstring>
+#include <set>
+
+namespace experiment_runner {
+
+namespace {
+
+struct Token {
+  std::string text;
+  int line;
+};
+
+std::vector<Token> tokenize(const std::string& s) {
+  std::vector<Token> out;
+  int line = 1;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const char c = s[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else if (c == '/' && i + 1 < s.size() && s[i + 1] == '/') {
+      while (i < s.size() && s[i] != '\n') ++i;
+    } else if (c == '/' && i + 1 < s.size() && s[i + 1] == '*') {
+      i += 2;
+      while (i + 1 < s.size() && !(s[i] == '*' && s[i + 1] == '/')) {
+        if (s[i] == '\n') ++line;
+        ++i;
+      }
+      i += 2;
+    } else if (c == '#') {  // preprocessor line
+      while (i < s.size() && s[i] != '\n') ++i;
+    } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '@') {
+      std::size_t j = i + 1;
+      while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
+      out.push_back({s.substr(i, j - i), line});
+      i = j;
+    } else if (c == ':' && i + 1 < s.size() && s[i + 1] == ':') {
+      out.push_back({"::", line});
+      i += 2;
+    } else if (c == '"') {
+      std::size_t j = i + 1;
+      while (j < s.size() && s[j] != '"') ++j;
+      out.push_back({s.substr(i, j + 1 - i), line});
+      i = j + 1;
+    } else {
+      out.push_back({std::string(1, c), line});
+      ++i;
+    }
+  }
+  return out;
+}
+
+const std::map<std::string, std::size_t>& primitive_sizes() {
+  static const std::map<std::string, std::size_t> kSizes = {
+      {"boolean", 1}, {"char", 1},    {"octet", 1},  {"int8", 1},   {"uint8", 1},
+      {"int16", 2},   {"uint16", 2},  {"short", 2},  {"int32", 4},  {"uint32", 4},
+      {"long", 4},    {"float", 4},   {"int64", 8},  {"uint64", 8}, {"double", 8},
+      {"string", 4},
+  };
+  return kSizes;
+}
+
+std::string join(const std::vector<std::string>& scope, const std::string& name) {
+  std::string out;
+  for (const auto& s : scope) out += s + "::";
+  return out + name;
+}
+
+}  // namespace
+
+class CdrDecoder::Stream {
+ public:
+  Stream(const std::uint8_t* data, std::size_t size) : p_(data), size_(size) {}
+  void align(std::size_t n) {
+    const std::size_t a = std::min<std::size_t>(n, 8);
+    pos_ = (pos_ + a - 1) / a * a;
+  }
+  const std::uint8_t* take(std::size_t n) {
+    if (pos_ + n > size_) {
+      throw CdrError("payload too short: need " + std::to_string(n) + " bytes at offset " +
+                     std::to_string(pos_ + 4) + ", have " + std::to_string(size_ - std::min(pos_, size_)));
+    }
+    const std::uint8_t* q = p_ + pos_;
+    pos_ += n;
+    return q;
+  }
+  template <typename T>
+  T read() {
+    align(sizeof(T));
+    T v;
+    std::memcpy(&v, take(sizeof(T)), sizeof(T));
+    return v;
+  }
+  std::size_t pos() const { return pos_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
+CdrDecoder::CdrDecoder(const std::string& idl_text) {
+  const auto tokens = tokenize(idl_text);
+  std::vector<std::string> scope;
+  // Braces opened by modules vs other constructs, to pop the scope right.
+  std::vector<bool> brace_is_module;
+  struct PendingMember {
+    std::string type_name;
+    bool sequence;
+    std::size_t array;
+    std::string name;
+    int line;
+  };
+  std::vector<std::pair<std::string, std::vector<PendingMember>>> pending;
+  std::vector<std::vector<std::string>> pending_scopes;
+  std::size_t i = 0;
+  auto err = [&](const std::string& what) {
+    const int line = i < tokens.size() ? tokens[i].line : (tokens.empty() ? 0 : tokens.back().line);
+    throw CdrError("IDL line " + std::to_string(line) + ": " + what);
+  };
+  auto expect = [&](const std::string& t) {
+    if (i >= tokens.size() || tokens[i].text != t) err("expected '" + t + "'");
+    ++i;
+  };
+  auto scoped_name = [&]() {
+    std::string n;
+    if (i < tokens.size() && tokens[i].text == "::") {
+      n = "::";
+      ++i;
+    }
+    if (i >= tokens.size()) err("expected a name");
+    n += tokens[i++].text;
+    while (i < tokens.size() && tokens[i].text == "::") {
+      ++i;
+      if (i >= tokens.size()) err("expected a name after '::'");
+      n += "::" + tokens[i++].text;
+    }
+    return n;
+  };
+  auto skip_annotation = [&]() {
+    const std::string a = tokens[i].text;
+    if (a == "@appendable" || a == "@mutable") {
+      err(a + " structs use XCDR2, which this decoder (and XCDR1 peers) do not read");
+    }
+    ++i;
+    if (i < tokens.size() && tokens[i].text == "(") {
+      int depth = 0;
+      do {
+        if (tokens[i].text == "(") ++depth;
+        if (tokens[i].text == ")") --depth;
+        ++i;
+      } while (i < tokens.size() && depth > 0);
+    }
+  };
+  while (i < tokens.size()) {
+    const std::string& t = tokens[i].text;
+    if (t[0] == '@') {
+      skip_annotation();
+    } else if (t == "module") {
+      ++i;
+      if (i >= tokens.size()) err("module without a name");
+      scope.push_back(tokens[i++].text);
+      expect("{");
+      brace_is_module.push_back(true);
+    } else if (t == "}") {
+      ++i;
+      if (brace_is_module.empty()) err("unbalanced '}'");
+      brace_is_module.pop_back();
+      scope.pop_back();
+      if (i < tokens.size() && tokens[i].text == ";") ++i;
+    } else if (t == "const") {
+      while (i < tokens.size() && tokens[i].text != ";") ++i;
+      expect(";");
+    } else if (t == "struct") {
+      ++i;
+      if (i >= tokens.size()) err("struct without a name");
+      const std::string name = join(scope, tokens[i++].text);
+      if (i < tokens.size() && tokens[i].text == ";") {  // forward declaration
+        ++i;
+        continue;
+      }
+      if (i < tokens.size() && tokens[i].text == ":") err("struct inheritance not supported");
+      expect("{");
+      std::vector<PendingMember> members;
+      while (i < tokens.size() && tokens[i].text != "}") {
+        while (i < tokens.size() && tokens[i].text[0] == '@') skip_annotation();
+        PendingMember m{};
+        m.line = tokens[i].line;
+        if (tokens[i].text == "sequence") {
+          ++i;
+          expect("<");
+          m.type_name = scoped_name();
+          if (i < tokens.size() && tokens[i].text == ",") {  // bounded sequence
+            i += 2;
+          }
+          expect(">");
+          m.sequence = true;
+        } else {
+          m.type_name = scoped_name();
+          if (m.type_name == "unsigned") {
+            m.type_name = "u" + scoped_name();  // unsigned long/short -> ulong/ushort
+            if (m.type_name == "ulong") m.type_name = "uint32";
+            if (m.type_name == "ushort") m.type_name = "uint16";
+          }
+          if (m.type_name == "string" && i < tokens.size() && tokens[i].text == "<") {
+            i += 3;  // bounded string<N>
+          }
+        }
+        if (i >= tokens.size()) err("member without a name");
+        m.name = tokens[i++].text;
+        if (i < tokens.size() && tokens[i].text == "[") {
+          ++i;
+          m.array = static_cast<std::size_t>(std::stoul(tokens[i++].text));
+          expect("]");
+        }
+        expect(";");
+        members.push_back(m);
+      }
+      expect("}");
+      if (i < tokens.size() && tokens[i].text == ";") ++i;
+      pending.emplace_back(name, std::move(members));
+      pending_scopes.push_back(scope);
+    } else if (t == ";") {
+      ++i;
+    } else {
+      err("unsupported IDL construct '" + t + "'");
+    }
+  }
+  // Resolve member type names now that every struct is known.
+  for (const auto& [name, members] : pending) structs_[name];
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    Struct& s = structs_[pending[k].first];
+    for (const auto& m : pending[k].second) {
+      TypeRef ref;
+      ref.sequence = m.sequence;
+      ref.array = m.array;
+      std::string tn = m.type_name;
+      if (tn == "long") tn = "int32";
+      if (tn == "short") tn = "int16";
+      if (tn == "bool") tn = "boolean";
+      if (primitive_sizes().count(tn)) {
+        ref.name = tn;
+      } else {
+        ref.name = resolve(tn, pending_scopes[k]);
+        if (ref.name.empty()) {
+          throw CdrError("IDL line " + std::to_string(m.line) + ": unknown type '" +
+                         m.type_name + "' of member '" + m.name + "'");
+        }
+      }
+      s.members.push_back({m.name, ref});
+    }
+  }
+}
+
+std::string CdrDecoder::resolve(const std::string& name,
+                                const std::vector<std::string>& scope) const {
+  if (name.rfind("::", 0) == 0) {
+    const std::string n = name.substr(2);
+    return structs_.count(n) ? n : "";
+  }
+  // Innermost scope outwards, as IDL name lookup does.
+  for (std::size_t depth = scope.size() + 1; depth-- > 0;) {
+    const std::string candidate =
+        join(std::vector<std::string>(scope.begin(), scope.begin() + depth), name);
+    if (structs_.count(candidate)) return candidate;
+  }
+  return "";
+}
+
+std::vector<std::string> CdrDecoder::struct_names() const {
+  std::vector<std::string> out;
+  for (const auto& [n, s] : structs_) out.push_back(n);
+  return out;
+}
+
+nlohmann::json CdrDecoder::decode_type(const TypeRef& t, Stream& s, bool element) const {
+  if (!element && t.sequence) {
+    const auto n = s.read<std::uint32_t>();
+    if (n > s.size()) throw CdrError("sequence length " + std::to_string(n) + " exceeds payload");
+    nlohmann::json arr = nlohmann::json::array();
+    for (std::uint32_t k = 0; k < n; ++k) arr.push_back(decode_type(t, s, true));
+    return arr;
+  }
+  if (!element && t.array > 0) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (std::size_t k = 0; k < t.array; ++k) arr.push_back(decode_type(t, s, true));
+    return arr;
+  }
+  const std::string& n = t.name;
+  if (n == "boolean") {
+    const auto v = s.read<std::uint8_t>();
+    if (v > 1) throw CdrError("boolean byte " + std::to_string(v) + " is neither 0 nor 1");
+    return v == 1;
+  }
+  if (n == "uint8" || n == "octet" || n == "char") return s.read<std::uint8_t>();
+  if (n == "int8") return s.read<std::int8_t>();
+  if (n == "int16") return s.read<std::int16_t>();
+  if (n == "uint16") return s.read<std::uint16_t>();
+  if (n == "int32") return s.read<std::int32_t>();
+  if (n == "uint32") return s.read<std::uint32_t>();
+  if (n == "int64") return s.read<std::int64_t>();
+  if (n == "uint64") return s.read<std::uint64_t>();
+  if (n == "float") return s.read<float>();
+  if (n == "double") return s.read<double>();
+  if (n == "string") {
+    const auto len = s.read<std::uint32_t>();
+    if (len == 0) throw CdrError("string length 0 (CDR strings carry their NUL)");
+    const std::uint8_t* p = s.take(len);
+    if (p[len - 1] != 0) throw CdrError("string not NUL-terminated");
+    return std::string(reinterpret_cast<const char*>(p), len - 1);
+  }
+  return decode_struct(n, s);
+}
+
+nlohmann::json CdrDecoder::decode_struct(const std::string& name, Stream& s) const {
+  const auto it = structs_.find(name);
+  if (it == structs_.end()) throw CdrError("unknown struct '" + name + "'");
+  nlohmann::json obj = nlohmann::json::object();
+  for (const auto& m : it->second.members) obj[m.name] = decode_type(m.type, s, false);
+  return obj;
+}
+
+nlohmann::json CdrDecoder::decode(const std::string& type_name, const std::uint8_t* data,
+                                  std::size_t size) const {
+  if (size < 4) throw CdrError("payload shorter than its encapsulation header");
+  if (data[0] != 0x00 || data[1] != 0x01) {
+    throw CdrError("encapsulation " + std::to_string(data[0]) + "," + std::to_string(data[1]) +
+                   " is not CDR_LE (0,1)");
+  }
+  std::string n = type_name;
+  if (n.rfind("::", 0) == 0) n = n.substr(2);
+  Stream s(data + 4, size - 4);
+  nlohmann::json out = decode_struct(n, s);
+  // XCDR1 writers may pad the payload to a multiple of 4; anything more is a type mismatch.
+  const std::size_t rest = s.size() - s.pos();
+  if (rest > 3) {
+    throw CdrError(std::to_string(rest) + " bytes left after decoding " + type_name);
+  }
+  return out;
+}
+
+}  // namespace experiment_runner

@@ -1,0 +1,157 @@
+#include "experiment_runner/bus_recorder.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "experiment_runner/cdr_decoder.hpp"
+#include "experiment_runner/mcap_reader.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+
+namespace er = experiment_runner;
+namespace hm = herding_msgs;
+using herding_dds::QosProfile;
+
+namespace {
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
+}
+template <typename T>
+bool wait_until(T pred, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+}  // namespace
+
+// Tests that the recorder writes every herding topic as an MCAP channel with its ROS name,
+// its omgidl schema and cdr encoding, and that every recorded message - the wire bytes with
+// their encapsulation header - decodes with nothing but its channel's schema to the values
+// that were published.
+TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
+  const auto path = temp_path("bus.mcap");
+  // The recorder's readers keep deeper histories than the application's topics: Cyclone
+  // refuses one topic with two QoS in one participant, so the recorder has its own.
+  herding_dds::Participant recorder_participant;
+  herding_dds::Participant p;
+  {
+    er::BusRecorder rec(recorder_participant, path);
+    herding_dds::Writer<hm::WorldState> ws(p, hm::topics::kWorldState, QosProfile::kState);
+    herding_dds::Writer<hm::VelocityCommand> cmd(p, hm::topics::kVelocityCommand,
+                                                 QosProfile::kCommands);
+    herding_dds::Writer<hm::ImmuneSignal> sig(p, hm::topics::kImmuneSignal,
+                                              QosProfile::kSignals);
+    herding_dds::Writer<hm::EpisodeEvent> ev(p, hm::topics::kEpisodeEvent, QosProfile::kEvents);
+    herding_dds::Writer<hm::ArenaInfo> arena(p, hm::topics::kArenaInfo, QosProfile::kLatched);
+    ASSERT_TRUE(ws.wait_for_readers(1, 5.0));
+    ASSERT_TRUE(cmd.wait_for_readers(1, 5.0));
+    ASSERT_TRUE(sig.wait_for_readers(1, 5.0));
+    ASSERT_TRUE(ev.wait_for_readers(1, 5.0));
+    ASSERT_TRUE(arena.wait_for_readers(1, 5.0));
+
+    std::vector<hm::RobotState> robots(3);
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      robots[i] = {};
+      robots[i].robot_id = i + 1;
+      robots[i].role = i == 0 ? hm::kRoleDog : hm::kRoleSheep;
+      robots[i].x = 0.1 * (i + 1);
+      robots[i].y = -0.2;
+      robots[i].alive = true;
+    }
+    for (std::uint64_t k = 0; k < 50; ++k) {
+      hm::WorldState s{};
+      s.tick = k;
+      s.stamp = hm::to_time(0.02 * static_cast<double>(k));
+      s.session_id = 99;
+      s.robots = herding_dds::borrow_sequence<hm::RobotStateSeq>(robots);
+      ws.write(s);
+      hm::VelocityCommand c{};
+      c.robot_id = 1;
+      c.tick = k;
+      c.linear = 0.25;
+      c.angular = -1.5;
+      cmd.write(c);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    std::vector<std::int32_t> ids = {2, 3};
+    std::vector<double> g = {0.5, 0.25}, a = {1.0, 2.0};
+    hm::ImmuneSignal is{};
+    is.sender = 1;
+    is.level = hm::kLevelAllocation;
+    is.tick = 49;
+    is.target_sheep_id = 3;
+    is.antibody_ids = herding_dds::borrow_sequence<hm::Int32Seq>(ids);
+    is.affinities = herding_dds::borrow_sequence<hm::DoubleSeq>(g);
+    is.concentrations = herding_dds::borrow_sequence<hm::DoubleSeq>(a);
+    is.chosen_antibody = 3;
+    sig.write(is);
+    hm::EpisodeEvent e{};
+    e.tick = 49;
+    e.kind = hm::event::kEnded;
+    char detail[] = "success";
+    e.detail = detail;
+    ev.write(e);
+    hm::ArenaInfo ai{};
+    ai.x_min = -1.1;
+    ai.x_max = 1.1;
+    ai.y_min = -0.9;
+    ai.y_max = 0.9;
+    ai.safety_zone.x = 0.8;
+    ai.safety_zone.radius = 0.25;
+    arena.write(ai);
+    ASSERT_TRUE(wait_until([&] { return rec.stats().messages >= 103; }, 10.0))
+        << rec.stats().messages;
+    rec.stop();
+  }
+  const auto f = er::McapReader::read(path);
+  EXPECT_TRUE(f.complete);
+  ASSERT_EQ(f.channels.size(), 7u);
+  std::map<std::string, int> per_topic;
+  for (const auto& m : f.messages) {
+    const auto& ch = f.channels.at(m.channel_id);
+    const auto& schema = f.schemas.at(ch.schema_id);
+    EXPECT_EQ(ch.message_encoding, "cdr");
+    EXPECT_EQ(schema.encoding, "omgidl");
+    ASSERT_GE(m.data.size(), 4u);
+    EXPECT_EQ(m.data[0], 0x00);  // CDR_LE encapsulation header as on the wire
+    EXPECT_EQ(m.data[1], 0x01);
+    const er::CdrDecoder d(schema.data);
+    nlohmann::json j;
+    ASSERT_NO_THROW(j = d.decode(schema.name, m.data)) << ch.topic;
+    ++per_topic[ch.topic];
+    if (ch.topic == "/herding/world_state") {
+      EXPECT_EQ(j["session_id"], 99);
+      ASSERT_EQ(j["robots"].size(), 3u);
+      EXPECT_DOUBLE_EQ(j["robots"][2]["x"].get<double>(), 0.1 * 3);
+      EXPECT_EQ(j["robots"][0]["role"], hm::kRoleDog);
+    } else if (ch.topic == "/herding/cmd_vel") {
+      EXPECT_DOUBLE_EQ(j["angular"].get<double>(), -1.5);
+    } else if (ch.topic == "/herding/immune_signal") {
+      EXPECT_EQ(j["antibody_ids"], nlohmann::json({2, 3}));
+      EXPECT_EQ(j["concentrations"][1], 2.0);
+    } else if (ch.topic == "/herding/episode_event") {
+      EXPECT_EQ(j["detail"], "success");
+    } else if (ch.topic == "/herding/arena_info") {
+      EXPECT_DOUBLE_EQ(j["safety_zone"]["radius"].get<double>(), 0.25);
+    }
+  }
+  EXPECT_EQ(per_topic["/herding/world_state"], 50);
+  EXPECT_EQ(per_topic["/herding/cmd_vel"], 50);
+  EXPECT_EQ(per_topic["/herding/immune_signal"], 1);
+  EXPECT_EQ(per_topic["/herding/episode_event"], 1);
+  EXPECT_EQ(per_topic["/herding/arena_info"], 1);
+  std::remove(path.c_str());
+}
+
+// Tests that the DDS name maps onto the ROS 2 name Foxglove and rosbag2 show.
+TEST(BusRecorder, UsesRosTopicNames) {
+  EXPECT_EQ(er::ros_topic_name("rt/herding/world_state"), "/herding/world_state");
+  EXPECT_EQ(er::ros_topic_name("rt/clock"), "/clock");
+  EXPECT_EQ(er::ros_topic_name("plain"), "/plain");
+}

@@ -1,0 +1,111 @@
+#include "experiment_runner/cdr_decoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "herding_msgs/msgs.hpp"
+
+namespace er = experiment_runner;
+
+namespace {
+// Hand-written XCDR1 little-endian writer (the layout the decoder must agree with).
+struct Out {
+  std::vector<std::uint8_t> b{0x00, 0x01, 0x00, 0x00};
+  void align(std::size_t n) {
+    while ((b.size() - 4) % n) b.push_back(0);
+  }
+  template <typename T>
+  void put(T v) {
+    align(sizeof(T));
+    std::uint8_t tmp[sizeof(T)];
+    std::memcpy(tmp, &v, sizeof(T));
+    b.insert(b.end(), tmp, tmp + sizeof(T));
+  }
+  void str(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(s.size() + 1));
+    b.insert(b.end(), s.begin(), s.end());
+    b.push_back(0);
+  }
+};
+}  // namespace
+
+// Tests that herding_msgs' own EpisodeEvent schema parses and a hand-serialized sample
+// (uint64, nested Time, uint8, uint32 after padding, string) decodes to its field values.
+TEST(CdrDecoder, DecodesEpisodeEventWithAlignment) {
+  const std::string type = "herding_msgs::msg::dds_::EpisodeEvent_";
+  const er::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
+  ASSERT_TRUE(d.has_struct(type.c_str()));
+  Out o;
+  o.put<std::uint64_t>(42);
+  o.put<std::int32_t>(3);
+  o.put<std::uint32_t>(500);
+  o.put<std::uint8_t>(6);
+  o.put<std::uint32_t>(7);
+  o.str("sheep 7 entered");
+  const auto j = d.decode(type, o.b);
+  EXPECT_EQ(j["tick"], 42);
+  EXPECT_EQ(j["stamp"]["sec"], 3);
+  EXPECT_EQ(j["stamp"]["nanosec"], 500);
+  EXPECT_EQ(j["kind"], 6);
+  EXPECT_EQ(j["robot_id"], 7);
+  EXPECT_EQ(j["detail"], "sheep 7 entered");
+}
+
+// Tests that sequences of structs decode (WorldState's robots) and that extra or missing bytes
+// are reported as a mismatch instead of being ignored.
+TEST(CdrDecoder, DecodesSequencesAndRejectsWrongSizes) {
+  const std::string type = "herding_msgs::msg::dds_::WorldState_";
+  const er::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
+  Out o;
+  o.put<std::uint64_t>(9);
+  o.put<std::int32_t>(0);
+  o.put<std::uint32_t>(20000000);
+  o.put<std::uint32_t>(77);
+  o.put<std::uint32_t>(2);
+  for (std::uint32_t id : {1u, 2u}) {
+    o.put<std::uint32_t>(id);
+    o.put<std::uint8_t>(id == 1 ? 0 : 1);
+    o.put<double>(0.5 * id);
+    o.put<double>(-0.25);
+    o.put<double>(1.0);
+    o.put<double>(0.1);
+    o.put<double>(0.0);
+    o.put<std::uint8_t>(1);
+  }
+  const auto j = d.decode(type, o.b);
+  ASSERT_EQ(j["robots"].size(), 2u);
+  EXPECT_EQ(j["robots"][1]["robot_id"], 2);
+  EXPECT_DOUBLE_EQ(j["robots"][1]["x"].get<double>(), 1.0);
+  EXPECT_EQ(j["robots"][1]["alive"], true);
+
+  auto longer = o.b;
+  longer.insert(longer.end(), 16, 0);
+  EXPECT_THROW(d.decode(type, longer), er::CdrError);
+  auto shorter = o.b;
+  shorter.resize(shorter.size() - 10);
+  EXPECT_THROW(d.decode(type, shorter), er::CdrError);
+  auto big_endian = o.b;
+  big_endian[1] = 0x00;
+  EXPECT_THROW(d.decode(type, big_endian), er::CdrError);
+}
+
+// Tests that every herding_msgs schema parses, and that IDL the decoder cannot read
+// correctly (XCDR2 extensibility, unknown member types) is an error naming the line.
+TEST(CdrDecoder, ParsesAllSchemasAndRejectsUnsupportedIdl) {
+  for (const char* t : {"WorldState_", "VelocityCommand_", "ImmuneSignal_", "ArenaInfo_",
+                        "Clock_", "EpisodeEvent_", "WorldControl_"}) {
+    const std::string type = std::string("herding_msgs::msg::dds_::") + t;
+    const auto idl = herding_msgs::idl_schema(type);
+    ASSERT_FALSE(idl.empty()) << type;
+    const er::CdrDecoder d{std::string(idl)};
+    EXPECT_TRUE(d.has_struct(type)) << type;
+  }
+  try {
+    er::CdrDecoder d("module m {\n @appendable struct S { long x; };\n};");
+    FAIL();
+  } catch (const er::CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(er::CdrDecoder("module m { struct S { Foo x; }; };"), er::CdrError);
+}

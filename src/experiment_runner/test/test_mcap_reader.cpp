@@ -1,0 +1,160 @@
+#include "experiment_runner/mcap_reader.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "experiment_runner/mcap_format.hpp"
+#include "experiment_runner/mcap_writer.hpp"
+
+namespace er = experiment_runner;
+
+namespace {
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
+}
+std::vector<std::uint8_t> slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+// Writes 3 channels x 200 messages in small chunks.
+std::string write_sample(const std::string& name, std::size_t chunk_bytes = 2048) {
+  const std::string path = temp_path(name);
+  er::McapWriterOptions o;
+  o.chunk_size_bytes = chunk_bytes;
+  er::McapWriter w(path, o);
+  const auto s1 = w.add_schema("pkg::msg::dds_::A_", "omgidl", "module pkg { struct A_ {}; };");
+  const auto s2 = w.add_schema("pkg::msg::dds_::B_", "omgidl", "x");
+  EXPECT_EQ(w.add_schema("pkg::msg::dds_::A_", "omgidl", "module pkg { struct A_ {}; };"), s1);
+  const auto c1 = w.add_channel(s1, "/a", "cdr", {{"dds_topic", "rt/a"}});
+  const auto c2 = w.add_channel(s2, "/b", "cdr");
+  const auto c3 = w.add_channel(s1, "/c", "cdr");
+  for (std::uint32_t i = 0; i < 200; ++i) {
+    const std::uint8_t payload[8] = {0, 1, 0, 0, static_cast<std::uint8_t>(i), 0, 0, 0};
+    w.write_message(c1, 1000 + i, 900 + i, payload, sizeof(payload));
+    w.write_message(c2, 1000 + i, 900 + i, payload, 4);
+    w.write_message(c3, 1000 + i, 900 + i, payload, 6);
+  }
+  w.close();
+  return path;
+}
+}  // namespace
+
+// Tests that a written file starts and ends with the magic, has the record order the spec
+// asks for (Header first, DataEnd before the summary, Footer last) and gives back every
+// schema, channel and message with its content.
+TEST(McapReader, RoundTripsLayoutAndContent) {
+  const auto path = write_sample("roundtrip.mcap");
+  const auto bytes = slurp(path);
+  ASSERT_GE(bytes.size(), 16u);
+  EXPECT_EQ(0, std::memcmp(bytes.data(), er::mcap::kMagic, 8));
+  EXPECT_EQ(0, std::memcmp(bytes.data() + bytes.size() - 8, er::mcap::kMagic, 8));
+
+  const auto f = er::McapReader::read(path);
+  EXPECT_TRUE(f.complete);
+  EXPECT_TRUE(f.has_summary);
+  EXPECT_EQ(f.profile, "ros2");
+  ASSERT_EQ(f.schemas.size(), 2u);
+  ASSERT_EQ(f.channels.size(), 3u);
+  EXPECT_EQ(f.channels.at(1).topic, "/a");
+  EXPECT_EQ(f.channels.at(1).metadata.at("dds_topic"), "rt/a");
+  EXPECT_EQ(f.channels.at(2).schema_id, 2);
+  ASSERT_EQ(f.messages.size(), 600u);
+  EXPECT_EQ(f.statistics_message_count, 600u);
+  EXPECT_GT(f.chunk_count, 5u);  // small chunks: flushed often
+  EXPECT_EQ(f.chunk_index_count, f.chunk_count);
+  EXPECT_EQ(f.messages[3].data.size(), 8u);
+  EXPECT_EQ(f.messages[3].data[4], 1);
+  EXPECT_EQ(f.messages[3].log_time_ns, 1001u);
+  EXPECT_EQ(f.messages[3].publish_time_ns, 901u);
+  EXPECT_EQ(f.messages[3].sequence, 1u);
+
+  ASSERT_FALSE(f.opcodes.empty());
+  EXPECT_EQ(f.opcodes.front(), er::mcap::kHeader);
+  EXPECT_EQ(f.opcodes.back(), er::mcap::kFooter);
+  const auto data_end = std::find(f.opcodes.begin(), f.opcodes.end(), er::mcap::kDataEnd);
+  ASSERT_NE(data_end, f.opcodes.end());
+  EXPECT_EQ(std::count(data_end, f.opcodes.end(), er::mcap::kChunk), 0);
+  EXPECT_GT(std::count(data_end, f.opcodes.end(), er::mcap::kChunkIndex), 0);
+  EXPECT_GT(std::count(data_end, f.opcodes.end(), er::mcap::kSummaryOffset), 0);
+  std::remove(path.c_str());
+}
+
+// Tests that a flipped byte inside a chunk, in the data section or in the summary is caught by
+// the CRCs, each with an error that says which CRC failed.
+TEST(McapReader, DetectsCorruptionByCrc) {
+  const auto path = write_sample("crc.mcap");
+  const auto good = slurp(path);
+  const auto f = er::McapReader::parse(good, "good");
+  ASSERT_TRUE(f.complete);
+
+  // A message payload byte (inside the first chunk's records).
+  auto bad = good;
+  const std::uint8_t needle[8] = {0, 1, 0, 0, 7, 0, 0, 0};
+  auto it = std::search(bad.begin(), bad.end(), needle, needle + 8);
+  ASSERT_NE(it, bad.end());
+  it[4] = 0x55;
+  try {
+    er::McapReader::parse(bad, "bad");
+    FAIL() << "corrupt chunk accepted";
+  } catch (const er::McapFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("chunk CRC"), std::string::npos) << e.what();
+  }
+
+  // The Header's library string: outside any chunk, only the data-section CRC sees it.
+  bad = good;
+  const std::string lib = "experiment_runner";
+  auto jt = std::search(bad.begin(), bad.end(), lib.begin(), lib.end());
+  ASSERT_NE(jt, bad.end());
+  *jt = 'X';
+  try {
+    er::McapReader::parse(bad, "bad");
+    FAIL() << "corrupt data section accepted";
+  } catch (const er::McapFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("data section CRC"), std::string::npos) << e.what();
+  }
+
+  // A byte in the summary (the last Statistics/ChunkIndex region, just before the footer).
+  bad = good;
+  bad[bad.size() - 8 - 29 - 40] ^= 0x01;
+  EXPECT_THROW(er::McapReader::parse(bad, "bad"), er::McapFormatError);
+  std::remove(path.c_str());
+}
+
+// Tests that a file cut off mid-recording (a killed recorder) still yields every message of
+// its complete chunks and is reported as incomplete instead of failing.
+TEST(McapReader, ReadsTruncatedFileUpToLastCompleteRecord) {
+  const auto path = write_sample("trunc.mcap");
+  auto bytes = slurp(path);
+  const auto full = er::McapReader::parse(bytes, "full");
+  // Cut in the middle of the data section.
+  bytes.resize(bytes.size() / 2);
+  const auto f = er::McapReader::parse(bytes, "cut");
+  EXPECT_FALSE(f.complete);
+  EXPECT_GT(f.messages.size(), 100u);
+  EXPECT_LT(f.messages.size(), full.messages.size());
+  EXPECT_EQ(f.channels.size(), 3u);
+  std::remove(path.c_str());
+}
+
+// Tests that files that are not MCAP, or with a broken record length, are rejected with the
+// file name in the message.
+TEST(McapReader, RejectsBadMagicAndFraming) {
+  std::vector<std::uint8_t> junk = {'n', 'o', 't', ' ', 'm', 'c', 'a', 'p', 0, 0};
+  try {
+    er::McapReader::parse(junk, "junk.mcap");
+    FAIL();
+  } catch (const er::McapFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.mcap"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("magic"), std::string::npos);
+  }
+  const auto path = write_sample("framing.mcap");
+  auto bytes = slurp(path);
+  // The Header record length (bytes 9..16) made huge while both magics stay intact.
+  bytes[9 + 6] = 0x7f;
+  EXPECT_THROW(er::McapReader::parse(bytes, "framing"), er::McapFormatError);
+  std::remove(path.c_str());
+}
