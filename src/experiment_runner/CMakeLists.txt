@@ -22,6 +22,7 @@ add_library(experiment_runner SHARED
   src/mcap_reader.cpp
   src/cdr_decoder.cpp
   src/bus_recorder.cpp
+  src/scenario.cpp
 )
 add_library(experiment_runner::experiment_runner ALIAS experiment_runner)
 target_include_directories(experiment_runner PUBLIC
@@ -40,6 +41,10 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner TIMEOUT 60)
   herding_add_gtest(test_bus_recorder SOURCES test/test_bus_recorder.cpp
     LIBRARIES experiment_runner DOMAIN_ID 70 TIMEOUT 60)
+  herding_add_gtest(test_scenario SOURCES test/test_scenario.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  target_compile_definitions(test_scenario PRIVATE
+    SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios")
   herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
 endif()

@@ -1,0 +1,141 @@
+// A scenario file (scenarios/*.yaml, format in docs/scenarios.md): arena, safety zone, robot
+// model, robots (fixed poses or random placement regions), dog strategies and sheep model
+// with their parameters, perception, control limits, clocks, episode limits and timed events.
+// Loading is strict: an unknown key, a wrong type, a missing field or an impossible value is a
+// ScenarioError naming file, line and key, and nothing starts.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace experiment_runner {
+
+// what(): "<file>:<line>:<column>: <key>: <message>".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, int line, int column, const std::string& key,
+                const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  // 1-based, 0 if unknown
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+enum class Role { kDog, kSheep };
+const char* to_string(Role role);
+
+struct Pose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+struct Region {
+  double x_min_m = 0.0, x_max_m = 0.0, y_min_m = 0.0, y_max_m = 0.0;
+};
+
+struct CircleSpec {
+  double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
+};
+
+struct RobotSpec {
+  std::uint32_t id = 0;
+  Role role = Role::kSheep;
+  std::string name;                 // "D1", "S2": figure labels; default role letter + index
+  std::optional<Pose> pose;         // fixed start pose, or
+  std::optional<Region> region;     // uniform random position (and yaw) per seed
+  bool present_at_start = true;     // false: joins by a spawn event
+  int line = 0;
+};
+
+struct BehaviourSpec {
+  std::string name;
+  std::map<std::string, double> params;
+};
+
+struct PerceptionSpec {
+  double detection_range_m = 10.0;
+  double bearing_noise_std_rad = 0.0;
+  double distance_noise_std_m = 0.0;
+  double dropout_probability = 0.0;
+};
+
+struct ControlSpec {
+  double max_linear_mps = 0.5;
+  double max_angular_radps = 6.0;
+};
+
+struct TeamSpec {
+  std::string strategy;  // dogs: default strategy name; sheep: model name
+  // Parameters per strategy/model name; --strategy S picks params[S] (empty if absent).
+  std::map<std::string, std::map<std::string, double>> params;
+  PerceptionSpec perception;
+  ControlSpec control;
+  BehaviourSpec behaviour(const std::string& override_name = "") const;
+};
+
+enum class EventKind { kFail, kRevive, kSpawn, kDespawn, kCommLoss, kSensorNoise };
+const char* to_string(EventKind kind);
+
+struct EventSpec {
+  double at_s = 0.0;
+  EventKind kind = EventKind::kFail;
+  std::uint32_t robot_id = 0;  // fail, revive, spawn, despawn
+  // comm_loss / sensor_noise: a window [at_s, at_s + duration_s).
+  double duration_s = 0.0;
+  double drop_rate = 0.0;  // comm_loss: probability a peer signal is lost
+  std::optional<double> detection_range_m, bearing_noise_std_rad, distance_noise_std_m,
+      dropout_probability;  // sensor_noise: replaced perception values
+  int line = 0;
+};
+
+struct Scenario {
+  std::string source;  // file path (for messages)
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  // Arena: the MiroSot field by default.
+  double x_min_m = -1.1, x_max_m = 1.1, y_min_m = -0.9, y_max_m = 0.9;
+  double wall_height_m = 0.05, wall_thickness_m = 0.025, corner_triangle_m = 0.07;
+  std::vector<CircleSpec> obstacles;
+  CircleSpec zone{0.75, 0.5, 0.25};
+  std::string robot_urdf;        // empty: ode_world's shipped MiroSot model
+  double robot_radius_m = 0.0375;
+  std::vector<RobotSpec> robots;  // sorted by id
+  TeamSpec dogs, sheep;
+  double physics_rate_hz = 1000.0;
+  double control_rate_hz = 50.0;
+  double time_limit_s = 60.0;
+  double hold_time_s = 1.0;
+  double border_margin_m = 0.02;   // a robot this close to a wall counts as a border contact
+  std::string engine = "ode";      // in-process engine: "ode" (physics) or "point" (kinematic)
+  bool pen_sheep = false;          // point engine: freeze sheep on entering the zone
+  std::vector<EventSpec> events;   // sorted by at_s
+
+  std::vector<const RobotSpec*> dogs_list() const;
+  std::vector<const RobotSpec*> sheep_list() const;
+  const RobotSpec* find(std::uint32_t id) const;
+};
+
+// Loads and validates; throws ScenarioError.
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name);
+
+// A robot's start pose for one seed (fixed poses as given, regions sampled without overlap,
+// sheep kept out of the zone). Deterministic in (scenario, seed).
+struct Placement {
+  std::uint32_t id;
+  Role role;
+  Pose pose;
+};
+std::vector<Placement> place_robots(const Scenario& scenario, std::uint64_t seed);
+
+}  // namespace experiment_runner

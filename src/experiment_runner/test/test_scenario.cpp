@@ -1,0 +1,141 @@
+#include "experiment_runner/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+
+namespace er = experiment_runner;
+
+namespace {
+const std::string kBase = R"(format_version: 1
+name: t
+safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}
+robots:
+  - {id: 1, role: dog, pose: {x_m: -0.9, y_m: 0.0}}
+  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}
+episode: {time_limit_s: 60}
+)";
+
+// Parses `text` expecting a ScenarioError; returns it.
+er::ScenarioError expect_error(const std::string& text) {
+  try {
+    er::parse_scenario(text, "bad.yaml");
+  } catch (const er::ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return er::ScenarioError("", 0, 0, "", "");
+}
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+}  // namespace
+
+// Tests that every shipped scenario loads, and that the paper's 2/2 scene has D1 nearer to S2
+// than to S1 at the start, as in the paper's Fig. 8.
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* f : {"paper_1dog_1sheep", "paper_2dogs_2sheep", "physical_2dogs_1sheep",
+                        "dog_failure", "sheep_joins", "large_flock"}) {
+    const std::string path = std::string(SCENARIO_DIR) + "/" + f + ".yaml";
+    er::Scenario s;
+    ASSERT_NO_THROW(s = er::load_scenario(path)) << path;
+    EXPECT_EQ(s.name, f);
+    const auto placed = er::place_robots(s, 7);
+    EXPECT_EQ(placed.size(), s.robots.size());
+  }
+  const auto s = er::load_scenario(std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml");
+  auto pos = [&](const std::string& name) {
+    for (const auto& r : s.robots) if (r.name == name) return *r.pose;
+    ADD_FAILURE() << name;
+    return er::Pose{};
+  };
+  const auto d1 = pos("D1"), s1 = pos("S1"), s2 = pos("S2");
+  EXPECT_LT(std::hypot(d1.x_m - s2.x_m, d1.y_m - s2.y_m),
+            std::hypot(d1.x_m - s1.x_m, d1.y_m - s1.y_m));
+  const auto large = er::load_scenario(std::string(SCENARIO_DIR) + "/large_flock.yaml");
+  EXPECT_GE(large.dogs_list().size(), 5u);
+  EXPECT_EQ(large.sheep_list().size(), 50u);
+}
+
+// Tests that an unknown key is an error naming file, line and the full key path.
+TEST(Scenario, UnknownKeyNamesFileLineAndKey) {
+  const auto e = expect_error(replace(kBase, "episode: {time_limit_s: 60}",
+                                      "episode: {time_limit_s: 60, hold_tim_s: 2}"));
+  EXPECT_EQ(e.file(), "bad.yaml");
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_EQ(e.key(), "episode.hold_tim_s");
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("bad.yaml:7:"), std::string::npos) << e.what();
+}
+
+// Tests that a wrong type is an error naming the key and what was expected.
+TEST(Scenario, WrongTypeIsAnError) {
+  const auto e = expect_error(replace(kBase, "x_m: -0.9", "x_m: left"));
+  EXPECT_EQ(e.key(), "robots[0].pose.x_m");
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_NE(std::string(e.what()).find("expected a number"), std::string::npos) << e.what();
+  const auto e2 = expect_error(replace(kBase, "role: dog", "role: wolf"));
+  EXPECT_EQ(e2.key(), "robots[0].role");
+}
+
+// Tests that a missing required field is an error naming it.
+TEST(Scenario, MissingFieldIsAnError) {
+  const auto e = expect_error(replace(kBase, "episode: {time_limit_s: 60}", "episode: {}"));
+  EXPECT_EQ(e.key(), "episode.time_limit_s");
+  EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos);
+  const auto e2 = expect_error(replace(kBase, "safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}\n", ""));
+  EXPECT_EQ(e2.key(), "safety_zone");
+}
+
+// Tests that impossible values are rejected: negative radius, robot outside the arena,
+// duplicate ids, events on unknown robots, physics rate not a multiple of the control rate.
+TEST(Scenario, ImpossibleValuesAreErrors) {
+  EXPECT_EQ(expect_error(replace(kBase, "radius_m: 0.25", "radius_m: -0.25")).key(),
+            "safety_zone.radius_m");
+  const auto out = expect_error(replace(kBase, "x_m: -0.9", "x_m: -1.5"));
+  EXPECT_EQ(out.key(), "robots[0].pose");
+  EXPECT_NE(std::string(out.what()).find("outside the arena"), std::string::npos);
+  EXPECT_EQ(out.line(), 5);
+  EXPECT_EQ(expect_error(replace(kBase, "id: 11", "id: 1")).key(), "robots[1].id");
+  EXPECT_EQ(expect_error(kBase + "events:\n  - {at_s: 1, action: fail, robot: 5}\n").key(),
+            "events[0].robot");
+  EXPECT_EQ(expect_error(kBase + "events:\n  - {at_s: 99, action: fail, robot: 1}\n").key(),
+            "events[0].at_s");
+  EXPECT_EQ(expect_error(kBase + "clock: {physics_rate_hz: 1000, control_rate_hz: 30}\n").key(),
+            "clock.physics_rate_hz");
+  EXPECT_EQ(expect_error(replace(kBase, "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n", "")).key(),
+            "robots");  // no sheep
+  EXPECT_NE(std::string(expect_error("a: [").what()).find("not valid YAML"), std::string::npos);
+}
+
+// Tests that random placement is deterministic per seed, differs between seeds, keeps sheep
+// out of the zone and never overlaps robots.
+TEST(Scenario, RandomPlacementIsSeededAndValid) {
+  const auto s = er::load_scenario(std::string(SCENARIO_DIR) + "/large_flock.yaml");
+  const auto a = er::place_robots(s, 3), b = er::place_robots(s, 3), c = er::place_robots(s, 4);
+  ASSERT_EQ(a.size(), 56u);
+  EXPECT_EQ(a[10].pose.x_m, b[10].pose.x_m);
+  EXPECT_NE(a[10].pose.x_m, c[10].pose.x_m);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].role == er::Role::kSheep) {
+      EXPECT_GT(std::hypot(a[i].pose.x_m - s.zone.x_m, a[i].pose.y_m - s.zone.y_m), s.zone.radius_m);
+    }
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      EXPECT_GT(std::hypot(a[i].pose.x_m - a[j].pose.x_m, a[i].pose.y_m - a[j].pose.y_m),
+                2 * s.robot_radius_m);
+    }
+  }
+}
+
+// Tests that per-strategy parameters follow a --strategy override.
+TEST(Scenario, StrategyOverridePicksItsParameters) {
+  const auto s = er::parse_scenario(
+      kBase + "dogs:\n  strategy: immune\n  params:\n    immune: {alpha: 2}\n    greedy: {}\n",
+      "x.yaml");
+  EXPECT_EQ(s.dogs.behaviour().params.at("alpha"), 2.0);
+  EXPECT_EQ(s.dogs.behaviour("greedy").name, "greedy");
+  EXPECT_TRUE(s.dogs.behaviour("greedy").params.empty());
+}
