@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(ode_world VERSION 0.1.0 LANGUAGES CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_library(ode_world SHARED
+  src/arena.cpp
+  src/diff_drive.cpp
+  src/robot_model.cpp
+  src/world.cpp
+  src/world_config.cpp)
+add_library(ode_world::ode_world ALIAS ode_world)
+target_include_directories(ode_world PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# ODE, urdfdom, yaml-cpp and Eigen stay out of the public headers.
+target_link_libraries(ode_world PRIVATE PkgConfig::ODE urdfdom::urdfdom_model yaml-cpp
+                                        Eigen3::Eigen)
+target_compile_definitions(ode_world PRIVATE
+  ODE_WORLD_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/ode_world")
+
+install(DIRECTORY urdf config DESTINATION ${CMAKE_INSTALL_DATADIR}/ode_world)
+
+herding_export(TARGETS ode_world DEPENDENCIES "urdfdom" "yaml-cpp")
+# herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
+# the config also repeats that lookup (needed if the library is ever built static).
+file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
+"include(CMakeFindDependencyMacro)
+find_dependency(PkgConfig)
+pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+find_dependency(urdfdom)
+find_dependency(yaml-cpp)
+include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
+")
+
+if(BUILD_TESTING)
+  set(_data ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(_t test_robot_model test_diff_drive test_arena test_world_config test_world)
+    herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES ode_world::ode_world
+                      ENV "ODE_WORLD_SHARE_DIR=${_data}")
+    target_compile_definitions(${_t} PRIVATE ODE_WORLD_SOURCE_DIR="${_data}")
+  endforeach()
+endif()
+
+herding_add_benchmark(bench_ode_world SOURCES bench/bench_ode_world.cpp
+                      LIBRARIES ode_world::ode_world PkgConfig::ODE)

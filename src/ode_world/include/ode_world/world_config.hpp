@@ -1,0 +1,80 @@
+// Configuration of a World, in code or from YAML (load_world_config). Every field has a
+// documented default; the YAML loader rejects unknown keys instead of ignoring them.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "ode_world/arena.hpp"
+#include "ode_world/robot_model.hpp"
+
+namespace ode_world {
+
+// Thrown by load_world_config; what() is "file:line:column: key 'a.b': problem".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// kExact: dWorldStep (direct LCP per island: exact, symmetric, cost grows with the cube of an
+// island's constraint rows, so large touching clusters get expensive). kQuick: dWorldQuickStep
+// (iterative SOR: cost linear in rows x iterations, approximate).
+enum class Solver { kExact, kQuick };
+
+struct PhysicsConfig {
+  double rate_hz = 1000.0;         // physics steps per simulated second
+  double control_rate_hz = 50.0;   // control ticks per simulated second (rate_hz / this: integer)
+  Solver solver = Solver::kExact;
+  int solver_iterations = 10;      // dWorldQuickStep iterations (kQuick only)
+  double gravity_mps2 = 9.81;
+  std::uint64_t seed = 1;          // seeds ODE's constraint-reordering RNG
+};
+
+// Contact softness as a spring-damper, converted to ERP/CFM for the step size so that it does
+// not change with the physics rate. Friction of a pair is the smaller of the two coefficients.
+struct ContactConfig {
+  double wheel_mu = 1.0;    // rubber tyre
+  double caster_mu = 0.0;   // skid: frictionless (saves 2 solver rows per robot, see docs)
+  double body_mu = 0.3;     // chassis plastic
+  double floor_mu = 1.0;
+  double wall_mu = 0.3;
+  double stiffness_npm = 5.0e4;  // N/m per contact
+  double damping_nspm = 100.0;   // N s/m per contact
+  int max_contacts = 4;          // per colliding geom pair (wheel/floor and skid/floor give 1)
+};
+
+struct DriveConfig {
+  double command_timeout_s = 0.5;  // brake when no command arrived for this long
+  double reject_factor = 1.5;      // reject commands beyond this x the robot's limits
+};
+
+struct ModelConfig {
+  std::string urdf_path;
+  WheelJointNames wheels;  // empty: find the wheel joints in the model
+};
+
+struct WorldConfig {
+  PhysicsConfig physics;
+  ContactConfig contact;
+  DriveConfig drive;
+  ArenaConfig arena;
+  // Robot models by name; default_model names the one spawn() uses when none is given.
+  // Empty models: {"mirosot": the URDF shipped in share/ode_world/urdf}.
+  std::map<std::string, ModelConfig> models;
+  std::string default_model = "mirosot";
+};
+
+// Path of the shipped MiroSot URDF: $ODE_WORLD_SHARE_DIR/urdf/mirosot_robot.urdf if that
+// variable is set, else the installed share directory.
+std::string default_robot_urdf_path();
+
+// Loads a YAML world configuration. Relative URDF paths are resolved against the directory of
+// the YAML file. Throws ConfigError naming file, line, column and key.
+WorldConfig load_world_config(const std::string& path);
+// Same from text; source_name stands for the file in messages, base_dir resolves URDF paths.
+WorldConfig parse_world_config(const std::string& yaml_text, const std::string& source_name,
+                               const std::string& base_dir);
+
+}  // namespace ode_world

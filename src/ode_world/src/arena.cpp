@@ -1,0 +1,64 @@
+#include "ode_world/arena.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ode_world {
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("arena: " + what);
+}
+bool finite(double v) { return std::isfinite(v); }
+}  // namespace
+
+Arena::Arena(ArenaConfig config) : config_(std::move(config)) {
+  const ArenaConfig& c = config_;
+  require(finite(c.x_min_m) && finite(c.x_max_m) && c.x_min_m < c.x_max_m,
+          "x_min_m < x_max_m expected");
+  require(finite(c.y_min_m) && finite(c.y_max_m) && c.y_min_m < c.y_max_m,
+          "y_min_m < y_max_m expected");
+  require(finite(c.wall_height_m) && c.wall_height_m > 0, "wall_height_m must be > 0");
+  require(finite(c.wall_thickness_m) && c.wall_thickness_m > 0, "wall_thickness_m must be > 0");
+  require(finite(c.corner_triangle_m) && c.corner_triangle_m >= 0 &&
+              c.corner_triangle_m < 0.5 * std::min(length_m(), width_m()),
+          "corner_triangle_m must be >= 0 and smaller than half the field");
+  require(finite(c.safety_zone.x_m) && finite(c.safety_zone.y_m) &&
+              finite(c.safety_zone.radius_m) && c.safety_zone.radius_m > 0,
+          "safety_zone radius_m must be > 0");
+  for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
+    const Obstacle& o = c.obstacles[i];
+    require(finite(o.circle.x_m) && finite(o.circle.y_m) && finite(o.circle.radius_m) &&
+                o.circle.radius_m > 0 && finite(o.height_m) && o.height_m > 0,
+            "obstacles[" + std::to_string(i) + "] needs radius_m > 0 and height_m > 0");
+  }
+}
+
+bool Arena::inside(double x_m, double y_m, double margin_m) const {
+  const ArenaConfig& c = config_;
+  if (!(x_m - margin_m >= c.x_min_m && x_m + margin_m <= c.x_max_m &&
+        y_m - margin_m >= c.y_min_m && y_m + margin_m <= c.y_max_m)) {
+    return false;
+  }
+  if (c.corner_triangle_m <= 0) return true;
+  // Distance to each corner's hypotenuse (|dx| + |dy| >= leg) along the diagonal.
+  const double dx = std::min(x_m - c.x_min_m, c.x_max_m - x_m);
+  const double dy = std::min(y_m - c.y_min_m, c.y_max_m - y_m);
+  return (dx + dy - c.corner_triangle_m) / std::sqrt(2.0) >= margin_m;
+}
+
+bool Arena::in_safety_zone(double x_m, double y_m) const {
+  const Circle& z = config_.safety_zone;
+  return std::hypot(x_m - z.x_m, y_m - z.y_m) <= z.radius_m;
+}
+
+bool Arena::hits_obstacle(double x_m, double y_m, double margin_m) const {
+  for (const Obstacle& o : config_.obstacles) {
+    if (std::hypot(x_m - o.circle.x_m, y_m - o.circle.y_m) < o.circle.radius_m + margin_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace ode_world

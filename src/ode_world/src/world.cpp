@@ -1,0 +1,581 @@
+#include "ode_world/world.hpp"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <mutex>
+
+namespace ode_world {
+
+const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
+
+const char* to_string(DriveState state) {
+  switch (state) {
+    case DriveState::kDriving: return "driving";
+    case DriveState::kBraking: return "braking";
+    case DriveState::kFailed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+void init_ode_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  // Collision code keeps per-thread data; allocating again on the same thread is a no-op.
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+struct Robot;
+
+// Attached to every geom through dGeomSetData; robot is null for arena geoms.
+struct GeomTag {
+  Robot* robot = nullptr;
+  double mu = 0.0;
+};
+
+struct DampedJoint {
+  dJointID joint;
+  JointType type;
+  double damping;
+};
+
+struct Robot {
+  std::uint32_t id = 0;
+  Role role = Role::kSheep;
+  std::shared_ptr<const RobotModel> model;
+  DiffDrive drive{1, 1, 1, 1};
+  std::vector<dBodyID> bodies;
+  std::vector<dJointID> joints;
+  std::vector<dGeomID> geoms;
+  std::vector<GeomTag> tags;  // sized before geoms are created: pointers stay valid
+  std::vector<DampedJoint> damped;
+  dJointID left = nullptr;
+  dJointID right = nullptr;
+  WheelRates target;
+  DriveState state = DriveState::kBraking;
+  std::uint64_t last_command_step = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t timeouts = 0;
+  double last_warning_s = -1e9;
+};
+
+}  // namespace
+
+struct World::Impl {
+  WorldConfig config;
+  Arena arena;
+  std::map<std::string, std::shared_ptr<const RobotModel>> models;
+  std::string default_model;
+  LogSink log = [](LogLevel level, const std::string& text) {
+    std::cerr << "[ode_world] " << (level == LogLevel::kError     ? "ERROR"
+                                    : level == LogLevel::kWarning ? "WARN"
+                                                                  : "INFO")
+              << ": " << text << '\n';
+  };
+
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;  // robot bodies (except wheels), walls, obstacles
+  dGeomID floor = nullptr;   // in no space: each robot's geoms are tested against it directly
+  dJointGroupID contacts = nullptr;
+  std::vector<dGeomID> static_geoms;
+  std::vector<GeomTag> static_tags;
+  std::map<std::uint32_t, std::unique_ptr<Robot>> robots;  // ordered: deterministic iteration
+  std::vector<dContactGeom> scratch;
+
+  double dt_s = 0.001;
+  std::uint64_t substeps = 20;
+  std::uint64_t steps = 0;
+  std::uint64_t ticks = 0;
+  std::uint64_t timeout_steps = 500;
+  unsigned long rng_seed = 0;
+  dSurfaceParameters surface{};
+
+  explicit Impl(const WorldConfig& c) : config(c), arena(c.arena) {}
+
+  ~Impl() {
+    for (auto& [id, r] : robots) destroy(*r);
+    robots.clear();
+    for (dGeomID g : static_geoms) dGeomDestroy(g);
+    if (floor) dGeomDestroy(floor);
+    if (contacts) dJointGroupDestroy(contacts);
+    if (space) dSpaceDestroy(space);
+    if (world) dWorldDestroy(world);
+  }
+
+  void warn(const std::string& text) { log(LogLevel::kWarning, text); }
+
+  double time_s() const { return static_cast<double>(steps) * dt_s; }
+
+  void add_static(dGeomID g, double mu) {
+    static_geoms.push_back(g);
+    static_tags.push_back({nullptr, mu});
+  }
+
+  void build_arena() {
+    const ArenaConfig& a = arena.config();
+    const double h = a.wall_height_m;
+    const double t = a.wall_thickness_m;
+    const double cx = 0.5 * (a.x_min_m + a.x_max_m);
+    const double cy = 0.5 * (a.y_min_m + a.y_max_m);
+    const double lx = a.x_max_m - a.x_min_m + 2 * t;
+    const double ly = a.y_max_m - a.y_min_m + 2 * t;
+    const double mu = config.contact.wall_mu;
+    auto box = [&](double sx, double sy, double px, double py, double yaw) {
+      dGeomID g = dCreateBox(space, sx, sy, h);
+      dGeomSetPosition(g, px, py, 0.5 * h);
+      dMatrix3 r;
+      dRFromAxisAndAngle(r, 0, 0, 1, yaw);
+      dGeomSetRotation(g, r);
+      add_static(g, mu);
+    };
+    box(t, ly, a.x_min_m - 0.5 * t, cy, 0);
+    box(t, ly, a.x_max_m + 0.5 * t, cy, 0);
+    box(lx, t, cx, a.y_min_m - 0.5 * t, 0);
+    box(lx, t, cx, a.y_max_m + 0.5 * t, 0);
+    if (a.corner_triangle_m > 0) {
+      // A square of side leg*sqrt(2) turned 45 degrees about the corner shows the triangle's
+      // hypotenuse to the field; the rest of it is inside the walls.
+      const double s = a.corner_triangle_m * std::sqrt(2.0);
+      for (double x : {a.x_min_m, a.x_max_m}) {
+        for (double y : {a.y_min_m, a.y_max_m}) box(s, s, x, y, M_PI / 4);
+      }
+    }
+    for (const Obstacle& o : a.obstacles) {
+      dGeomID g = dCreateCylinder(space, o.circle.radius_m, o.height_m);
+      dGeomSetPosition(g, o.circle.x_m, o.circle.y_m, 0.5 * o.height_m);
+      add_static(g, mu);
+    }
+    for (std::size_t i = 0; i < static_geoms.size(); ++i) {
+      dGeomSetData(static_geoms[i], &static_tags[i]);
+    }
+  }
+
+  void add_contacts(dGeomID a, dGeomID b, double mu, int max) {
+    if (scratch.size() < static_cast<std::size_t>(max)) scratch.resize(max);
+    const int n = dCollide(a, b, max, scratch.data(), sizeof(dContactGeom));
+    if (n == 0) return;
+    dContact c;
+    c.surface = surface;
+    c.surface.mu = mu;
+    dBodyID ba = dGeomGetBody(a);
+    dBodyID bb = dGeomGetBody(b);
+    for (int i = 0; i < n; ++i) {
+      c.geom = scratch[i];
+      dJointID j = dJointCreateContact(world, contacts, &c);
+      dJointAttach(j, ba, bb);
+    }
+  }
+
+  static void near_callback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Impl*>(data);
+    const auto* ta = static_cast<const GeomTag*>(dGeomGetData(a));
+    const auto* tb = static_cast<const GeomTag*>(dGeomGetData(b));
+    // Arena pieces never move; a robot never collides with itself (its joints hold it).
+    if (ta->robot == tb->robot) return;
+    self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->config.contact.max_contacts);
+  }
+
+  void physics_step() {
+    const double floor_mu = config.contact.floor_mu;
+    for (auto& [id, r] : robots) {
+      for (std::size_t i = 0; i < r->geoms.size(); ++i) {
+        add_contacts(r->geoms[i], floor, std::min(r->tags[i].mu, floor_mu), 1);
+      }
+      for (const DampedJoint& d : r->damped) {
+        if (d.type == JointType::kHinge) {
+          dJointAddHingeTorque(d.joint, -d.damping * dJointGetHingeAngleRate(d.joint));
+        } else {
+          dJointAddSliderForce(d.joint, -d.damping * dJointGetSliderPositionRate(d.joint));
+        }
+      }
+    }
+    dSpaceCollide(space, this, &near_callback);
+    // QuickStep reorders constraints with ODE's global RNG: keep one stream per world.
+    dRandSetSeed(rng_seed);
+    if (config.physics.solver == Solver::kExact) {
+      dWorldStep(world, dt_s);
+    } else {
+      dWorldQuickStep(world, dt_s);
+    }
+    rng_seed = dRandGetSeed();
+    dJointGroupEmpty(contacts);
+    ++steps;
+  }
+
+  void apply_wheels(Robot& r) {
+    const RobotModel& m = *r.model;
+    dJointSetHingeParam(r.left, dParamVel, m.left_wheel_sign() * r.target.left_radps);
+    dJointSetHingeParam(r.right, dParamVel, m.right_wheel_sign() * r.target.right_radps);
+  }
+
+  void brake(Robot& r) {
+    r.target = {};
+    apply_wheels(r);
+  }
+
+  Robot& find(std::uint32_t id, const char* what) {
+    auto it = robots.find(id);
+    if (it == robots.end()) throw WorldError(std::string(what) + ": no robot with id " + std::to_string(id));
+    return *it->second;
+  }
+
+  void destroy(Robot& r) {
+    for (dJointID j : r.joints) dJointDestroy(j);
+    for (dGeomID g : r.geoms) dGeomDestroy(g);
+    for (dBodyID b : r.bodies) dBodyDestroy(b);
+    r.joints.clear();
+    r.geoms.clear();
+    r.bodies.clear();
+  }
+};
+
+World::World(const WorldConfig& config) {
+  init_ode_once();
+  const PhysicsConfig& p = config.physics;
+  if (!(p.rate_hz > 0) || !(p.control_rate_hz > 0) || !std::isfinite(p.rate_hz) ||
+      !std::isfinite(p.control_rate_hz)) {
+    throw WorldError("physics.rate_hz and physics.control_rate_hz must be > 0");
+  }
+  const double ratio = p.rate_hz / p.control_rate_hz;
+  if (ratio < 1.0 || std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw WorldError("physics.rate_hz must be an integer multiple of physics.control_rate_hz");
+  }
+  if (p.solver_iterations < 1) throw WorldError("physics.solver_iterations must be >= 1");
+  const ContactConfig& k = config.contact;
+  if (!(k.stiffness_npm > 0) || !(k.damping_nspm >= 0) || k.max_contacts < 1) {
+    throw WorldError("contact: stiffness_npm > 0, damping_nspm >= 0, max_contacts >= 1 expected");
+  }
+  if (!(config.drive.command_timeout_s > 0) || !(config.drive.reject_factor >= 1.0)) {
+    throw WorldError("drive: command_timeout_s > 0 and reject_factor >= 1 expected");
+  }
+  try {
+    impl_ = std::make_unique<Impl>(config);
+  } catch (const std::invalid_argument& e) {
+    throw WorldError(e.what());
+  }
+  Impl& w = *impl_;
+  w.dt_s = 1.0 / p.rate_hz;
+  w.substeps = static_cast<std::uint64_t>(std::llround(ratio));
+  w.timeout_steps = static_cast<std::uint64_t>(std::ceil(config.drive.command_timeout_s * p.rate_hz - 1e-9));
+  w.rng_seed = static_cast<unsigned long>(p.seed);
+
+  if (config.models.empty()) {
+    add_model("mirosot", RobotModel::load_file(default_robot_urdf_path()));
+    w.default_model = "mirosot";
+  } else {
+    for (const auto& [name, mc] : config.models) {
+      add_model(name, RobotModel::load_file(mc.urdf_path, mc.wheels));
+    }
+    w.default_model = config.default_model;
+    if (!w.models.count(w.default_model)) {
+      throw WorldError("robots.default_model '" + w.default_model + "' is not a configured model");
+    }
+  }
+
+  w.world = dWorldCreate();
+  dWorldSetGravity(w.world, 0, 0, -p.gravity_mps2);
+  dWorldSetQuickStepNumIterations(w.world, p.solver_iterations);
+  dWorldSetERP(w.world, 0.2);
+  dWorldSetCFM(w.world, 1e-9);
+  dWorldSetContactSurfaceLayer(w.world, 1e-4);
+  dWorldSetContactMaxCorrectingVel(w.world, 1.0);
+  // Sweep-and-prune over x, y: measured cheaper than dHashSpace and dQuadTreeSpace here, and
+  // its order depends only on the boxes, not on addresses.
+  w.space = dSweepAndPruneSpaceCreate(nullptr, dSAP_AXES_XYZ);
+  w.contacts = dJointGroupCreate(0);
+  w.floor = dCreatePlane(nullptr, 0, 0, 1, 0);
+  w.build_arena();
+
+  // Spring-damper contact (k, c) as ERP/CFM for this step: ERP = hk/(hk+c), CFM = 1/(hk+c).
+  const double hk = w.dt_s * k.stiffness_npm;
+  w.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+  w.surface.soft_erp = hk / (hk + k.damping_nspm);
+  w.surface.soft_cfm = 1.0 / (hk + k.damping_nspm);
+  w.surface.bounce = 0;
+}
+
+World::~World() = default;
+
+void World::set_log_sink(LogSink sink) {
+  if (sink) impl_->log = std::move(sink);
+}
+
+void World::add_model(const std::string& name, RobotModel model) {
+  if (impl_->models.count(name)) throw WorldError("model '" + name + "' already exists");
+  impl_->models[name] = std::make_shared<const RobotModel>(std::move(model));
+}
+
+const RobotModel& World::model(const std::string& name) const {
+  const std::string& n = name.empty() ? impl_->default_model : name;
+  auto it = impl_->models.find(n);
+  if (it == impl_->models.end()) throw WorldError("unknown robot model '" + n + "'");
+  return *it->second;
+}
+
+void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double yaw_rad,
+                  const std::string& model_name) {
+  Impl& w = *impl_;
+  const std::string what = "spawn robot " + std::to_string(id);
+  if (w.robots.count(id)) throw WorldError(what + ": id already in use");
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
+    throw WorldError(what + ": pose is not finite");
+  }
+  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
+    throw WorldError(what + ": (" + std::to_string(x_m) + ", " + std::to_string(y_m) +
+                     ") is outside the field or inside an obstacle");
+  }
+  const std::string& n = model_name.empty() ? w.default_model : model_name;
+  auto mit = w.models.find(n);
+  if (mit == w.models.end()) throw WorldError(what + ": unknown robot model '" + n + "'");
+
+  auto robot = std::make_unique<Robot>();
+  Robot& r = *robot;
+  r.id = id;
+  r.role = role;
+  r.model = mit->second;
+  const RobotModel& m = *r.model;
+  r.drive = DiffDrive(m.wheel_radius_m(), m.wheel_separation_m(), m.max_wheel_speed_radps(),
+                      w.config.drive.reject_factor);
+
+  // Root link frame in the world: yaw about z, resting on the floor.
+  dMatrix3 base_r;
+  dRFromAxisAndAngle(base_r, 0, 0, 1, yaw_rad);
+  const double base_p[3] = {x_m, y_m, m.rest_height_m()};
+  auto to_world = [&](const Vec3& v, double out[3]) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = base_p[i] + base_r[i * 4 + 0] * v.x + base_r[i * 4 + 1] * v.y + base_r[i * 4 + 2] * v.z;
+    }
+  };
+  auto rotate = [&](const Vec3& v, double out[3]) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = base_r[i * 4 + 0] * v.x + base_r[i * 4 + 1] * v.y + base_r[i * 4 + 2] * v.z;
+    }
+  };
+  dQuaternion base_q;
+  dQFromAxisAndAngle(base_q, 0, 0, 1, yaw_rad);
+
+  std::size_t shape_count = 0;
+  for (const BodySpec& b : m.bodies()) shape_count += b.shapes.size();
+  r.tags.reserve(shape_count);
+
+  const ContactConfig& k = w.config.contact;
+  for (const BodySpec& b : m.bodies()) {
+    dBodyID body = dBodyCreate(w.world);
+    double p[3];
+    to_world(b.pose_in_root.position_m, p);
+    dBodySetPosition(body, p[0], p[1], p[2]);
+    const dQuaternion bq = {b.pose_in_root.orientation.w, b.pose_in_root.orientation.x,
+                            b.pose_in_root.orientation.y, b.pose_in_root.orientation.z};
+    dQuaternion q;
+    dQMultiply0(q, base_q, bq);
+    dBodySetQuaternion(body, q);
+    dMass mass;
+    const auto& i = b.inertia_kgm2;
+    dMassSetParameters(&mass, b.mass_kg, 0, 0, 0, i[0], i[1], i[2], i[3], i[4], i[5]);
+    dBodySetMass(body, &mass);
+    r.bodies.push_back(body);
+    for (const Shape& s : b.shapes) {
+      // Wheels and skids touch only the floor (they sit under the chassis footprint): fewer
+      // geoms in the broad phase.
+      dSpaceID space = s.material == Material::kBody ? w.space : nullptr;
+      dGeomID g = nullptr;
+      switch (s.type) {
+        case ShapeType::kBox: g = dCreateBox(space, s.size_m.x, s.size_m.y, s.size_m.z); break;
+        case ShapeType::kCylinder: g = dCreateCylinder(space, s.size_m.x, s.size_m.z); break;
+        case ShapeType::kSphere: g = dCreateSphere(space, s.size_m.x); break;
+      }
+      dGeomSetBody(g, body);
+      dGeomSetOffsetPosition(g, s.pose_in_body.position_m.x, s.pose_in_body.position_m.y,
+                             s.pose_in_body.position_m.z);
+      const dQuaternion sq = {s.pose_in_body.orientation.w, s.pose_in_body.orientation.x,
+                              s.pose_in_body.orientation.y, s.pose_in_body.orientation.z};
+      dGeomSetOffsetQuaternion(g, sq);
+      const double mu = s.material == Material::kWheel    ? k.wheel_mu
+                        : s.material == Material::kCaster ? k.caster_mu
+                                                          : k.body_mu;
+      r.tags.push_back({&r, mu});
+      dGeomSetData(g, &r.tags.back());
+      r.geoms.push_back(g);
+    }
+  }
+
+  for (std::size_t ji = 0; ji < m.joints().size(); ++ji) {
+    const JointSpec& js = m.joints()[ji];
+    double anchor[3];
+    double axis[3];
+    to_world(js.anchor_in_root_m, anchor);
+    rotate(js.axis_in_root, axis);
+    dJointID j = nullptr;
+    // body1 = child, body2 = parent: a positive rate turns the child about +axis.
+    if (js.type == JointType::kHinge) {
+      j = dJointCreateHinge(w.world, nullptr);
+      dJointAttach(j, r.bodies[js.child_body], r.bodies[js.parent_body]);
+      dJointSetHingeAnchor(j, anchor[0], anchor[1], anchor[2]);
+      dJointSetHingeAxis(j, axis[0], axis[1], axis[2]);
+      if (js.limited) {
+        dJointSetHingeParam(j, dParamLoStop, js.lower);
+        dJointSetHingeParam(j, dParamHiStop, js.upper);
+      }
+      if (js.friction > 0) {
+        dJointSetHingeParam(j, dParamVel, 0);
+        dJointSetHingeParam(j, dParamFMax, js.friction);
+      }
+    } else {
+      j = dJointCreateSlider(w.world, nullptr);
+      dJointAttach(j, r.bodies[js.child_body], r.bodies[js.parent_body]);
+      dJointSetSliderAxis(j, axis[0], axis[1], axis[2]);
+      if (js.limited) {
+        dJointSetSliderParam(j, dParamLoStop, js.lower);
+        dJointSetSliderParam(j, dParamHiStop, js.upper);
+      }
+      if (js.friction > 0) {
+        dJointSetSliderParam(j, dParamVel, 0);
+        dJointSetSliderParam(j, dParamFMax, js.friction);
+      }
+    }
+    if (js.damping > 0) r.damped.push_back({j, js.type, js.damping});
+    r.joints.push_back(j);
+  }
+  r.left = r.joints[m.left_wheel_joint()];
+  r.right = r.joints[m.right_wheel_joint()];
+  // The wheel motors hold the commanded rate with at most the URDF effort limit (plus the
+  // joint's own friction, which the motor replaces).
+  dJointSetHingeParam(r.left, dParamFMax, m.joints()[m.left_wheel_joint()].effort_limit);
+  dJointSetHingeParam(r.right, dParamFMax, m.joints()[m.right_wheel_joint()].effort_limit);
+  w.brake(r);
+  r.last_command_step = w.steps;
+  w.robots[id] = std::move(robot);
+}
+
+void World::despawn(std::uint32_t id) {
+  Robot& r = impl_->find(id, "despawn");
+  impl_->destroy(r);
+  impl_->robots.erase(id);
+}
+
+void World::set_failed(std::uint32_t id) {
+  Robot& r = impl_->find(id, "set_failed");
+  r.state = DriveState::kFailed;
+  impl_->brake(r);
+}
+
+bool World::has_robot(std::uint32_t id) const { return impl_->robots.count(id) > 0; }
+std::size_t World::robot_count() const { return impl_->robots.size(); }
+
+CommandStatus World::set_command(std::uint32_t id, double linear_mps, double angular_radps) {
+  Impl& w = *impl_;
+  auto it = w.robots.find(id);
+  if (it == w.robots.end()) return CommandStatus::kUnknownRobot;
+  Robot& r = *it->second;
+  if (r.state == DriveState::kFailed) return CommandStatus::kRobotFailed;
+  WheelRates rates;
+  const CommandStatus status = r.drive.compute(linear_mps, angular_radps, &rates);
+  if (!applied(status)) {
+    ++r.rejected;
+    r.state = DriveState::kBraking;
+    w.brake(r);
+    // At most one warning per robot per simulated second: a broken controller at 50 Hz must
+    // not drown the log.
+    if (w.time_s() - r.last_warning_s >= 1.0) {
+      r.last_warning_s = w.time_s();
+      w.warn("robot " + std::to_string(id) + ": command (" + std::to_string(linear_mps) + " m/s, " +
+             std::to_string(angular_radps) + " rad/s) rejected: " + to_string(status) +
+             " (limits " + std::to_string(r.drive.max_linear_mps()) + " m/s, " +
+             std::to_string(r.drive.max_angular_radps()) + " rad/s); braking. " +
+             std::to_string(r.rejected) + " rejected so far");
+    }
+    return status;
+  }
+  r.target = rates;
+  r.state = DriveState::kDriving;
+  r.last_command_step = w.steps;
+  w.apply_wheels(r);
+  return status;
+}
+
+void World::step_control_period() {
+  Impl& w = *impl_;
+  for (auto& [id, r] : w.robots) {
+    if (r->state == DriveState::kDriving && w.steps - r->last_command_step >= w.timeout_steps) {
+      r->state = DriveState::kBraking;
+      ++r->timeouts;
+      w.brake(*r);
+      w.warn("robot " + std::to_string(id) + ": no command for " +
+             std::to_string(w.config.drive.command_timeout_s) + " s; braking");
+    }
+  }
+  for (std::uint64_t i = 0; i < w.substeps; ++i) w.physics_step();
+  ++w.ticks;
+}
+
+std::uint64_t World::tick() const { return impl_->ticks; }
+std::uint64_t World::physics_steps() const { return impl_->steps; }
+double World::time_s() const { return impl_->time_s(); }
+double World::physics_dt_s() const { return impl_->dt_s; }
+double World::control_period_s() const { return impl_->dt_s * static_cast<double>(impl_->substeps); }
+
+namespace {
+RobotState state_of(const Robot& r) {
+  RobotState s;
+  s.id = r.id;
+  s.role = r.role;
+  s.drive = r.state;
+  s.commands_rejected = r.rejected;
+  s.command_timeouts = r.timeouts;
+  dBodyID body = r.bodies[0];
+  const dReal* p = dBodyGetPosition(body);
+  const dReal* rot = dBodyGetRotation(body);
+  // The root body's axes are the root link's; only its origin is offset (centre of mass).
+  const Vec3& c = r.model->bodies()[0].pose_in_root.position_m;
+  double o[3];
+  for (int i = 0; i < 3; ++i) o[i] = p[i] - (rot[i * 4 + 0] * c.x + rot[i * 4 + 1] * c.y + rot[i * 4 + 2] * c.z);
+  s.x_m = o[0];
+  s.y_m = o[1];
+  s.yaw_rad = std::atan2(rot[4], rot[0]);
+  dVector3 v;
+  dBodyGetPointVel(body, o[0], o[1], o[2], v);
+  s.linear_mps = v[0] * std::cos(s.yaw_rad) + v[1] * std::sin(s.yaw_rad);
+  s.angular_radps = dBodyGetAngularVel(body)[2];
+  return s;
+}
+}  // namespace
+
+std::vector<RobotState> World::robot_states() const {
+  std::vector<RobotState> out;
+  out.reserve(impl_->robots.size());
+  for (const auto& [id, r] : impl_->robots) out.push_back(state_of(*r));
+  return out;
+}
+
+std::optional<RobotState> World::robot_state(std::uint32_t id) const {
+  auto it = impl_->robots.find(id);
+  if (it == impl_->robots.end()) return std::nullopt;
+  return state_of(*it->second);
+}
+
+MassReport World::mass_report(std::uint32_t id) const {
+  const Robot& r = impl_->find(id, "mass_report");
+  MassReport rep;
+  for (std::size_t i = 0; i < r.bodies.size(); ++i) {
+    dMass m;
+    dBodyGetMass(r.bodies[i], &m);
+    rep.total_mass_kg += m.mass;
+    if (i == 0) {
+      rep.root_mass_kg = m.mass;
+      rep.root_inertia_kgm2 = {m.I[0], m.I[5], m.I[10], m.I[1], m.I[2], m.I[6]};
+    }
+  }
+  rep.body_count = r.bodies.size();
+  rep.joint_count = r.joints.size();
+  return rep;
+}
+
+const Arena& World::arena() const { return impl_->arena; }
+const WorldConfig& World::config() const { return impl_->config; }
+
+}  // namespace ode_world

@@ -1,0 +1,315 @@
+#include "ode_world/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace ode_world {
+namespace {
+
+const std::string kSource = ODE_WORLD_SOURCE_DIR;
+constexpr double kPi = 3.14159265358979323846;
+
+WorldConfig config_at(double rate_hz) {
+  WorldConfig c;
+  c.physics.rate_hz = rate_hz;
+  return c;
+}
+
+double unwrap(double prev, double now) {
+  double d = now - prev;
+  while (d > kPi) d -= 2 * kPi;
+  while (d < -kPi) d += 2 * kPi;
+  return d;
+}
+
+// Runs seconds of control ticks, sending (linear, angular) to robot id every tick.
+void drive(World& w, std::uint32_t id, double linear, double angular, double seconds) {
+  const int ticks = static_cast<int>(std::lround(seconds / w.control_period_s()));
+  for (int i = 0; i < ticks; ++i) {
+    ASSERT_TRUE(applied(w.set_command(id, linear, angular)));
+    w.step_control_period();
+  }
+}
+
+// Driving tests run at the default 1 kHz and at the 250 Hz used for the benchmark targets.
+class Driving : public testing::TestWithParam<double> {};
+
+// Tests that equal wheel speeds drive straight at the commanded speed within 2 %.
+TEST_P(Driving, StraightAtCommandedSpeed) {
+  World w(config_at(GetParam()));
+  w.spawn(1, Role::kDog, -0.8, 0.0, 0.0);
+  drive(w, 1, 0.3, 0.0, 0.5);  // accelerate
+  const RobotState a = *w.robot_state(1);
+  drive(w, 1, 0.3, 0.0, 2.0);
+  const RobotState b = *w.robot_state(1);
+  EXPECT_NEAR((b.x_m - a.x_m) / 2.0, 0.3, 0.3 * 0.02);
+  EXPECT_NEAR(b.linear_mps, 0.3, 0.3 * 0.02);
+  EXPECT_NEAR(b.y_m, 0.0, 0.005);
+  EXPECT_NEAR(b.yaw_rad, 0.0, 0.01);
+}
+
+// Tests that opposite wheel speeds turn in place at the rate the geometry predicts (5 %).
+TEST_P(Driving, TurnInPlaceAtPredictedRate) {
+  World w(config_at(GetParam()));
+  w.spawn(1, Role::kDog, 0.0, 0.0, 0.0);
+  drive(w, 1, 0.0, 4.0, 0.5);
+  double yaw = w.robot_state(1)->yaw_rad;
+  double turned = 0.0;
+  for (int i = 0; i < 50; ++i) {  // 1 s at 50 Hz
+    drive(w, 1, 0.0, 4.0, w.control_period_s());
+    const double now = w.robot_state(1)->yaw_rad;
+    turned += unwrap(yaw, now);
+    yaw = now;
+  }
+  EXPECT_NEAR(turned, 4.0, 4.0 * 0.05);
+  EXPECT_NEAR(w.robot_state(1)->angular_radps, 4.0, 4.0 * 0.05);
+  EXPECT_NEAR(std::hypot(w.robot_state(1)->x_m, w.robot_state(1)->y_m), 0.0, 0.01);
+}
+
+// Tests that a robot driven at full speed into a wall or a corner never passes it.
+TEST_P(Driving, NeverPassesWall) {
+  World w(config_at(GetParam()));
+  const double half = 0.0375;
+  w.spawn(1, Role::kDog, 0.7, 0.0, 0.0);
+  w.spawn(2, Role::kDog, 0.0, -0.6, -kPi / 2);
+  w.spawn(3, Role::kDog, -0.8, 0.6, 3 * kPi / 4);  // into the corner triangle
+  const double vmax = w.model().max_linear_mps();
+  for (int i = 0; i < 150; ++i) {
+    for (std::uint32_t id : {1u, 2u, 3u}) w.set_command(id, vmax, 0.0);
+    w.step_control_period();
+    for (const RobotState& s : w.robot_states()) {
+      // The chassis corner reaches half * sqrt(2) from the centre.
+      ASSERT_TRUE(w.arena().inside(s.x_m, s.y_m, half - 0.005))
+          << "robot " << s.id << " at " << s.x_m << ", " << s.y_m << " tick " << i;
+    }
+  }
+  EXPECT_GT(w.robot_state(1)->x_m, 1.1 - 2 * half);  // it did reach the wall
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, Driving, testing::Values(1000.0, 250.0));
+
+// Tests that the bodies ODE simulates carry the URDF's masses and inertia.
+TEST(World, MassAndInertiaFromUrdf) {
+  World w(WorldConfig{});
+  w.spawn(5, Role::kSheep, 0.0, 0.0, 0.3);
+  const MassReport m = w.mass_report(5);
+  EXPECT_EQ(m.body_count, 3u);
+  EXPECT_EQ(m.joint_count, 2u);
+  EXPECT_NEAR(m.total_mass_kg, 0.5, 1e-12);
+  EXPECT_NEAR(m.root_mass_kg, 0.44, 1e-12);
+  const auto& expected = w.model().bodies()[0].inertia_kgm2;
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(m.root_inertia_kgm2[i], expected[i], 1e-15) << i;
+}
+
+// Tests that robots rest on the floor where spawned, REP-103: forward along yaw, CCW positive.
+TEST(World, Rep103Frames) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, 0.2, -0.1, kPi / 2);
+  drive(w, 1, 0.0, 0.0, 0.2);
+  RobotState s = *w.robot_state(1);
+  EXPECT_NEAR(s.x_m, 0.2, 1e-3);
+  EXPECT_NEAR(s.y_m, -0.1, 1e-3);
+  EXPECT_NEAR(s.yaw_rad, kPi / 2, 1e-3);
+  drive(w, 1, 0.2, 0.0, 1.0);
+  s = *w.robot_state(1);
+  EXPECT_GT(s.y_m, 0.0);            // forward is +y at yaw = pi/2
+  EXPECT_NEAR(s.x_m, 0.2, 0.01);
+  drive(w, 1, 0.0, 1.0, 0.5);
+  EXPECT_GT(w.robot_state(1)->yaw_rad, kPi / 2 + 0.2);  // CCW
+}
+
+std::vector<RobotState> run_scenario(std::uint64_t seed) {
+  WorldConfig c;
+  c.physics.seed = seed;
+  c.arena.obstacles.push_back({{0.3, 0.4, 0.05}, 0.05});
+  World w(c);
+  for (std::uint32_t i = 0; i < 6; ++i) {
+    w.spawn(i, i < 2 ? Role::kDog : Role::kSheep, -0.5 + 0.2 * i, 0.05 * (i % 2), 0.5 * i);
+  }
+  std::vector<RobotState> trace;
+  for (int t = 0; t < 200; ++t) {
+    for (std::uint32_t i = 0; i < 6; ++i) {
+      w.set_command(i, 0.5 * std::sin(0.05 * t + i), 3.0 * std::cos(0.03 * t * (i + 1)));
+    }
+    if (t == 60) w.despawn(4);
+    if (t == 90) w.spawn(9, Role::kSheep, 0.0, 0.5, 1.0);
+    if (t == 120) w.set_failed(2);
+    w.step_control_period();
+    for (const RobotState& s : w.robot_states()) trace.push_back(s);
+  }
+  return trace;
+}
+
+bool bit_identical(const RobotState& a, const RobotState& b) {
+  const double da[] = {a.x_m, a.y_m, a.yaw_rad, a.linear_mps, a.angular_radps};
+  const double db[] = {b.x_m, b.y_m, b.yaw_rad, b.linear_mps, b.angular_radps};
+  return a.id == b.id && a.drive == b.drive && std::memcmp(da, db, sizeof da) == 0;
+}
+
+// Tests that the same seed and commands give bit-identical trajectories, collisions,
+// spawns and despawns included, even with another world stepped in between.
+TEST(World, DeterministicForSameSeed) {
+  const auto a = run_scenario(42);
+  WorldConfig other;
+  World noise(other);  // steps ODE (and its RNG) between the two runs
+  noise.spawn(1, Role::kDog, 0, 0, 0);
+  drive(noise, 1, 0.3, 1.0, 1.0);
+  const auto b = run_scenario(42);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_TRUE(bit_identical(a[i], b[i])) << "sample " << i << " robot " << a[i].id;
+  }
+}
+
+// Tests that a robot stops when its commands stop for longer than the 0.5 s timeout.
+TEST(World, CommandTimeoutStopsRobot) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, -0.5, 0.0, 0.0);
+  w.set_command(1, 0.4, 0.0);
+  for (int i = 0; i < 24; ++i) w.step_control_period();  // 0.48 s: still within the timeout
+  EXPECT_EQ(w.robot_state(1)->drive, DriveState::kDriving);
+  EXPECT_GT(w.robot_state(1)->linear_mps, 0.3);
+  for (int i = 0; i < 2; ++i) w.step_control_period();
+  EXPECT_EQ(w.robot_state(1)->drive, DriveState::kBraking);
+  EXPECT_EQ(w.robot_state(1)->command_timeouts, 1u);
+  for (int i = 0; i < 25; ++i) w.step_control_period();
+  EXPECT_NEAR(w.robot_state(1)->linear_mps, 0.0, 0.005);
+  const double x = w.robot_state(1)->x_m;
+  for (int i = 0; i < 25; ++i) w.step_control_period();
+  EXPECT_NEAR(w.robot_state(1)->x_m, x, 0.002);
+}
+
+// Tests that NaN, infinite and out-of-range commands are rejected with a warning and brake.
+TEST(World, BadCommandsRejectedAndBrake) {
+  World w(WorldConfig{});
+  std::vector<std::string> warnings;
+  w.set_log_sink([&](LogLevel level, const std::string& text) {
+    if (level == LogLevel::kWarning) warnings.push_back(text);
+  });
+  w.spawn(1, Role::kDog, -0.5, 0.0, 0.0);
+  drive(w, 1, 0.4, 0.0, 0.5);
+  EXPECT_EQ(w.set_command(1, std::nan(""), 0.0), CommandStatus::kNotFinite);
+  EXPECT_EQ(w.robot_state(1)->drive, DriveState::kBraking);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("robot 1"), std::string::npos) << warnings[0];
+  EXPECT_EQ(w.set_command(1, 0.0, INFINITY), CommandStatus::kNotFinite);
+  EXPECT_EQ(w.set_command(1, 100.0, 0.0), CommandStatus::kOutOfRange);
+  EXPECT_EQ(w.set_command(7, 0.1, 0.0), CommandStatus::kUnknownRobot);
+  for (int i = 0; i < 25; ++i) w.step_control_period();
+  EXPECT_NEAR(w.robot_state(1)->linear_mps, 0.0, 0.005);
+  EXPECT_EQ(w.robot_state(1)->commands_rejected, 3u);
+  EXPECT_EQ(w.set_command(1, 1.2, 0.0), CommandStatus::kClamped);  // above 0.9 but not 1.5x
+}
+
+// Tests that robots spawn and despawn while the world runs, ids can be reused, and bad
+// requests are errors.
+TEST(World, SpawnAndDespawnWhileRunning) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, -0.5, 0.0, 0.0);
+  w.spawn(2, Role::kSheep, 0.5, 0.0, kPi);
+  drive(w, 1, 0.2, 0.0, 0.5);
+  w.despawn(2);
+  EXPECT_FALSE(w.has_robot(2));
+  w.spawn(3, Role::kSheep, 0.0, 0.5, 0.0);
+  w.spawn(2, Role::kSheep, 0.5, -0.5, 0.0);
+  drive(w, 3, 0.2, 0.0, 0.5);
+  const auto states = w.robot_states();
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_EQ(states[0].id, 1u);
+  EXPECT_EQ(states[1].id, 2u);
+  EXPECT_EQ(states[2].id, 3u);
+  EXPECT_NEAR(states[1].x_m, 0.5, 1e-3);
+  EXPECT_GT(states[2].x_m, 0.05);
+  EXPECT_THROW(w.spawn(1, Role::kDog, 0, 0, 0), WorldError);        // duplicate
+  EXPECT_THROW(w.spawn(4, Role::kDog, 3.0, 0, 0), WorldError);      // outside
+  EXPECT_THROW(w.spawn(4, Role::kDog, NAN, 0, 0), WorldError);
+  EXPECT_THROW(w.spawn(4, Role::kDog, 0, 0, 0, "nope"), WorldError);
+  EXPECT_THROW(w.despawn(99), WorldError);
+  EXPECT_EQ(w.robot_count(), 3u);
+}
+
+// Tests that a failed robot stops, ignores commands and still blocks others as an obstacle.
+TEST(World, FailedRobotStaysAsObstacle) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, -0.6, 0.0, 0.0);
+  w.spawn(2, Role::kSheep, 0.0, 0.0, 0.0);
+  drive(w, 2, 0.3, 0.0, 0.3);
+  w.set_failed(2);
+  EXPECT_EQ(w.set_command(2, 0.3, 0.0), CommandStatus::kRobotFailed);
+  drive(w, 1, 0.0, 0.0, 0.5);
+  const double x2 = w.robot_state(2)->x_m;
+  EXPECT_NEAR(w.robot_state(2)->linear_mps, 0.0, 0.005);
+  EXPECT_TRUE(w.robot_state(2)->failed());
+  for (int i = 0; i < 150; ++i) {
+    w.set_command(1, 0.3, 0.0);
+    w.step_control_period();
+    const RobotState a = *w.robot_state(1);
+    const RobotState b = *w.robot_state(2);
+    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
+  }
+  // Pushed, but not driven through: a locked-wheel robot slides only a little.
+  EXPECT_LT(std::abs(w.robot_state(2)->x_m - x2), 0.5);
+}
+
+// Tests that two robots driven head-on never overlap, and obstacles block robots.
+TEST(World, RobotsCollideWithEachOtherAndObstacles) {
+  WorldConfig c;
+  c.arena.obstacles.push_back({{0.0, 0.5, 0.05}, 0.05});
+  World w(c);
+  w.spawn(1, Role::kDog, -0.3, 0.0, 0.0);
+  w.spawn(2, Role::kSheep, 0.3, 0.0, kPi);
+  w.spawn(3, Role::kSheep, -0.3, 0.5, 0.0);
+  for (int i = 0; i < 100; ++i) {
+    for (std::uint32_t id : {1u, 2u, 3u}) w.set_command(id, 0.4, 0.0);
+    w.step_control_period();
+    const RobotState a = *w.robot_state(1);
+    const RobotState b = *w.robot_state(2);
+    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
+    const RobotState o = *w.robot_state(3);
+    ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
+  }
+}
+
+// Tests that another two-wheel URDF named in the configuration drives straight and turns at
+// the speeds its own geometry predicts.
+TEST(World, OtherModelFromConfig) {
+  WorldConfig c;
+  c.models["alt"] = {kSource + "/test/data/alt_diffdrive.urdf", {}};
+  c.default_model = "alt";
+  World w(c);
+  w.spawn(1, Role::kDog, -0.6, 0.0, 0.0);
+  drive(w, 1, 0.3, 0.0, 0.5);
+  const double x0 = w.robot_state(1)->x_m;
+  drive(w, 1, 0.3, 0.0, 2.0);
+  EXPECT_NEAR((w.robot_state(1)->x_m - x0) / 2.0, 0.3, 0.3 * 0.03);
+  drive(w, 1, 0.0, 2.0, 0.5);
+  EXPECT_NEAR(w.robot_state(1)->angular_radps, 2.0, 2.0 * 0.05);
+}
+
+// Tests that rate and model problems are reported at construction.
+TEST(World, BadConfigIsAnError) {
+  WorldConfig c;
+  c.physics.control_rate_hz = 33;
+  EXPECT_THROW(World{c}, WorldError);
+  WorldConfig m;
+  m.models["broken"] = {"/nonexistent.urdf", {}};
+  m.default_model = "broken";
+  EXPECT_THROW(World{m}, ModelError);
+}
+
+// Tests that a control period is rate / control_rate physics steps and time advances with it.
+TEST(World, ControlPeriodAdvancesTime) {
+  World w(config_at(250));
+  EXPECT_DOUBLE_EQ(w.control_period_s(), 0.02);
+  for (int i = 0; i < 50; ++i) w.step_control_period();
+  EXPECT_EQ(w.tick(), 50u);
+  EXPECT_EQ(w.physics_steps(), 250u);
+  EXPECT_DOUBLE_EQ(w.time_s(), 1.0);
+}
+
+}  // namespace
+}  // namespace ode_world
