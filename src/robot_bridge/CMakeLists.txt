@@ -1,0 +1,110 @@
+cmake_minimum_required(VERSION 3.16)
+project(robot_bridge VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(CycloneDDS REQUIRED)
+find_package(herding_dds REQUIRED)
+find_package(herding_msgs REQUIRED)
+find_package(ode_world REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# ROS 2 message types with rmw_cyclonedds naming; builtin_interfaces/Time comes from
+# herding_msgs (its IDL is installed; its generated code lives in libherding_msgs), so the
+# nested Time_ is not compiled twice.
+set(_herding_msgs_idl ${herding_msgs_DIR}/../idl)
+set(_ros_idl
+  geometry_msgs/msg/Vector3 geometry_msgs/msg/Twist geometry_msgs/msg/Point
+  geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose geometry_msgs/msg/PoseStamped
+  geometry_msgs/msg/PoseWithCovariance geometry_msgs/msg/TwistWithCovariance
+  std_msgs/msg/Header std_msgs/msg/Bool nav_msgs/msg/Odometry)
+set(_idl_files "")
+foreach(_t ${_ros_idl})
+  list(APPEND _idl_files ${CMAKE_CURRENT_SOURCE_DIR}/idl/${_t}.idl)
+endforeach()
+# @final everywhere: XCDR1, which ROS 2 nodes match.
+idlc_generate(TARGET robot_bridge_idl FILES ${_idl_files}
+              BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/idl
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl ${_herding_msgs_idl}
+              DEFAULT_EXTENSIBILITY final)
+get_target_property(_generated robot_bridge_idl INTERFACE_SOURCES)
+set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
+
+set(_warn -Wall -Wextra -Wpedantic -Werror)
+
+# The bridge library: configuration, wire frames, safety, tracking, transports, the bridge.
+add_library(robot_bridge SHARED ${_generated}
+  src/fleet_config.cpp src/wire_frames.cpp src/sequence_tracker.cpp src/safety_filter.cpp
+  src/fleet_tracker.cpp src/udp_socket.cpp src/udp_fleet_link.cpp src/ros2_types.cpp
+  src/ros2_fleet.cpp src/bridge.cpp)
+add_dependencies(robot_bridge robot_bridge_idl_generate)
+target_include_directories(robot_bridge PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(robot_bridge PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds
+                                          CycloneDDS::ddsc Threads::Threads
+                                   PRIVATE yaml-cpp ZLIB::ZLIB)
+target_compile_options(robot_bridge PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${_warn}>)
+add_library(robot_bridge::robot_bridge ALIAS robot_bridge)
+
+# The fleet emulator (ODE world behind the camera/radio protocol), a library of its own so the
+# bridge does not pull ODE in.
+add_library(robot_bridge_emulator SHARED src/fleet_emulator.cpp)
+target_include_directories(robot_bridge_emulator PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(robot_bridge_emulator PUBLIC robot_bridge ode_world::ode_world)
+target_compile_options(robot_bridge_emulator PRIVATE ${_warn})
+add_library(robot_bridge::robot_bridge_emulator ALIAS robot_bridge_emulator)
+
+add_executable(robot_bridge_node apps/robot_bridge_main.cpp)
+set_target_properties(robot_bridge_node PROPERTIES OUTPUT_NAME robot_bridge)
+target_link_libraries(robot_bridge_node PRIVATE robot_bridge CLI11::CLI11)
+target_compile_options(robot_bridge_node PRIVATE ${_warn})
+add_executable(fleet_emulator apps/fleet_emulator_main.cpp)
+target_link_libraries(fleet_emulator PRIVATE robot_bridge_emulator CLI11::CLI11)
+target_compile_options(fleet_emulator PRIVATE ${_warn})
+install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION lib/${PROJECT_NAME})
+install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION bin)
+
+herding_export(TARGETS robot_bridge robot_bridge_emulator
+               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_msgs" "ode_world" "Threads")
+foreach(_t ${_ros_idl})
+  get_filename_component(_dir ${_t} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${_t}.h DESTINATION include/${_dir})
+endforeach()
+install(DIRECTORY idl/ DESTINATION share/${PROJECT_NAME}/idl)
+install(DIRECTORY config/ DESTINATION share/${PROJECT_NAME}/config)
+
+if(BUILD_TESTING)
+  set(_src ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(_t test_fleet_config test_wire_frames test_sequence_tracker test_safety_filter
+             test_fleet_tracker)
+    herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES robot_bridge)
+    target_compile_options(${_t} PRIVATE ${_warn})
+    target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
+  endforeach()
+  herding_add_gtest(test_udp_fleet_link SOURCES test/test_udp_fleet_link.cpp
+    LIBRARIES robot_bridge)
+  herding_add_gtest(test_ros2_fleet SOURCES test/test_ros2_fleet.cpp
+    LIBRARIES robot_bridge DOMAIN_ID 100)
+  herding_add_gtest(test_bridge SOURCES test/test_bridge.cpp
+    LIBRARIES robot_bridge DOMAIN_ID 101)
+  herding_add_gtest(test_fleet_emulator SOURCES test/test_fleet_emulator.cpp
+    LIBRARIES robot_bridge_emulator ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
+  herding_add_gtest(test_end_to_end SOURCES test/test_end_to_end.cpp
+    LIBRARIES robot_bridge_emulator DOMAIN_ID 102 TIMEOUT 90
+    ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world"
+        "ROBOT_BRIDGE_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
+  foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end)
+    target_compile_options(${_t} PRIVATE ${_warn})
+    target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
+  endforeach()
+endif()
+
+herding_add_benchmark(bench_robot_bridge SOURCES bench/bench_robot_bridge.cpp
+                      LIBRARIES robot_bridge)
+target_compile_options(bench_robot_bridge PRIVATE ${_warn})

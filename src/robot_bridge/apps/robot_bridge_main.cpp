@@ -1,0 +1,100 @@
+// robot_bridge: drives a robot fleet from the herding bus, standing where ode_world stands.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "herding_dds/shutdown.hpp"
+#include "robot_bridge/bridge.hpp"
+#include "robot_bridge/fleet_config.hpp"
+
+namespace {
+void print_summary(const robot_bridge::FleetConfig& c) {
+  std::printf("fleet %s: %zu robots\n", c.source.c_str(), c.robots.size());
+  for (const auto& r : c.robots) {
+    std::printf("  robot %u: %s, %s%s%s, max %.3g m/s %.3g rad/s\n", r.id, to_string(r.role),
+                to_string(r.transport), r.transport == robot_bridge::Transport::kRos2 ? " ns " : "",
+                r.ros_namespace.c_str(), r.limits.max_linear_mps, r.limits.max_angular_radps);
+  }
+  const auto& g = c.safety.geofence;
+  std::printf("  geofence x [%.3f, %.3f] y [%.3f, %.3f] m, watchdog %.3f s, stale %d frames\n",
+              g.x_min_m, g.x_max_m, g.y_min_m, g.y_max_m, c.safety.command_timeout_s,
+              c.safety.stale_frames);
+  if (c.has_transport(robot_bridge::Transport::kUdp)) {
+    std::printf("  vision in %s:%u, radio out %s:%u\n", c.udp.vision_bind.address.c_str(),
+                c.udp.vision_bind.port, c.udp.radio_target.address.c_str(),
+                c.udp.radio_target.port);
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "robot_bridge: turns a robot fleet's measurements into WorldState and the agents'\n"
+      "VelocityCommands into fleet commands (ROS 2 Twist or UDP radio frames), through an\n"
+      "always-on safety filter (watchdog, limits, geofence, latched e-stop on rt/herding/estop).\n"
+      "Real time only. DDS domain: ROS_DOMAIN_ID unless --domain-id is given."};
+  std::string fleet_path;
+  int domain_id = -1;
+  bool check_only = false;
+  double duration_s = 0.0;
+  double stats_period_s = 10.0;
+  app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")
+      ->required();
+  app.add_option("--domain-id", domain_id, "DDS domain id (default: ROS_DOMAIN_ID)")
+      ->check(CLI::Range(0, 232));
+  app.add_flag("--check", check_only, "validate the fleet file, print a summary and exit");
+  app.add_option("--duration-s", duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stats-period-s", stats_period_s, "print counters this often (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  robot_bridge::FleetConfig config;
+  try {
+    config = robot_bridge::load_fleet_config(fleet_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "robot_bridge: %s\n", e.what());
+    return 2;
+  }
+  if (check_only) {
+    print_summary(config);
+    return 0;
+  }
+  try {
+    herding_dds::ShutdownSignal shutdown;  // before any DDS entity or thread
+    robot_bridge::BridgeOptions options;
+    if (domain_id >= 0) options.domain_id = static_cast<std::uint32_t>(domain_id);
+    robot_bridge::Bridge bridge(config, options);
+    print_summary(config);
+    bridge.start();
+    const auto start = std::chrono::steady_clock::now();
+    auto last_stats = start;
+    while (!shutdown.requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto now = std::chrono::steady_clock::now();
+      if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
+      if (stats_period_s > 0 && now - last_stats >= std::chrono::duration<double>(stats_period_s)) {
+        last_stats = now;
+        const auto s = bridge.stats();
+        std::fprintf(stderr,
+                     "robot_bridge: world_states %llu commands %llu vision ok %llu dropped %llu "
+                     "radio %llu watchdog %llu geofence %llu estop %s\n",
+                     static_cast<unsigned long long>(s.world_states),
+                     static_cast<unsigned long long>(s.commands),
+                     static_cast<unsigned long long>(s.link.accepted),
+                     static_cast<unsigned long long>(s.link.dropped()),
+                     static_cast<unsigned long long>(s.link.radio_sent),
+                     static_cast<unsigned long long>(s.safety.watchdog_stops),
+                     static_cast<unsigned long long>(s.safety.geofence_stops),
+                     s.estop_engaged ? "ENGAGED" : "clear");
+      }
+    }
+    bridge.stop();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "robot_bridge: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

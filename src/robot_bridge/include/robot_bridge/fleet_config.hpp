@@ -1,0 +1,139 @@
+// The fleet a bridge drives: robots (id, role, transport, limits), the arena and geofence,
+// the safety settings, the UDP camera/radio link and the emulator's settings. Loaded from YAML
+// (load_fleet_config); every error names file, line, column and key. Unknown keys are errors.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace robot_bridge {
+
+// what() is "file:line:column: key 'a.b': problem".
+class FleetConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Role : std::uint8_t { kDog, kSheep };
+enum class Transport : std::uint8_t { kRos2, kUdp };
+enum class PoseSource : std::uint8_t { kOdometry, kPoseStamped };
+
+const char* to_string(Role role);
+const char* to_string(Transport transport);
+
+struct RobotLimits {
+  double max_linear_mps = 0.5;            // |linear| is clamped to this
+  double max_angular_radps = 8.0;         // |angular| is clamped to this
+  double max_linear_accel_mps2 = 3.0;     // rate limit on the output's linear part
+  double max_angular_accel_radps2 = 60.0;  // rate limit on the output's angular part
+};
+
+struct RobotConfig {
+  std::uint32_t id = 0;
+  Role role = Role::kSheep;
+  Transport transport = Transport::kUdp;
+  // ROS 2 robots: namespace of rt/<ns>/cmd_vel and rt/<ns>/odom (or rt/<ns>/pose).
+  std::string ros_namespace;
+  PoseSource pose_source = PoseSource::kOdometry;
+  // UDP robots: twist -> wheel speeds (radio frames carry wheel surface speeds).
+  double wheel_separation_m = 0.06;
+  RobotLimits limits;
+};
+
+struct Circle {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.0;
+};
+
+struct ArenaConfig {
+  // MiroSot middle league field, inside of the walls (REP-103 world frame).
+  double x_min_m = -1.1;
+  double x_max_m = 1.1;
+  double y_min_m = -0.9;
+  double y_max_m = 0.9;
+  double wall_thickness_m = 0.025;
+  double wall_height_m = 0.05;
+  Circle safety_zone{0.8, 0.0, 0.25};
+};
+
+struct Geofence {
+  double x_min_m = 0.0;
+  double x_max_m = 0.0;
+  double y_min_m = 0.0;
+  double y_max_m = 0.0;
+  bool contains(double x_m, double y_m) const {
+    return x_m >= x_min_m && x_m <= x_max_m && y_m >= y_min_m && y_m <= y_max_m;
+  }
+};
+
+struct SafetyConfig {
+  double command_timeout_s = 0.5;  // watchdog: zero velocity this long after the last fresh command
+  double reject_factor = 1.5;      // commands beyond reject_factor x the limits are rejected
+  // A robot unseen for this many camera frames (or stale_frames / camera_rate_hz seconds) is
+  // published as not alive and stopped.
+  int stale_frames = 5;
+  // Default: the arena shrunk by geofence_margin_m.
+  Geofence geofence;
+  double geofence_margin_m = 0.04;
+};
+
+struct Endpoint {
+  std::string address = "127.0.0.1";  // IPv4 dotted quad
+  std::uint16_t port = 0;
+};
+
+struct UdpLinkConfig {
+  Endpoint vision_bind{"127.0.0.1", 10020};   // bridge receives vision frames here
+  Endpoint radio_target{"127.0.0.1", 10021};  // bridge sends radio frames here
+  double camera_rate_hz = 50.0;               // nominal; for the time-based staleness bound
+  bool allow_non_loopback = false;            // addresses other than 127.0.0.0/8 need this
+};
+
+struct BridgeConfig {
+  double rate_hz = 50.0;  // radio refresh, watchdog and (without camera) WorldState rate
+};
+
+struct StartPose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+struct EmulatorConfig {
+  std::string world_config;        // ode_world YAML (resolved against the fleet file); empty: defaults
+  double noise_xy_m = 0.002;       // std dev of Gaussian position noise per detection
+  double noise_yaw_rad = 0.01;     // std dev of Gaussian orientation noise
+  double latency_s = 0.01;         // capture -> packet sent
+  double drop_probability = 0.0;   // per detection
+  double frame_drop_probability = 0.0;  // per whole frame
+  std::uint64_t seed = 1;
+  double firmware_timeout_s = 0.25;  // robot firmware zeroes its wheels this long after the last radio frame
+  std::map<std::uint32_t, StartPose> start_poses;  // robots without one start on a line
+};
+
+struct FleetConfig {
+  std::string source;  // file the configuration came from (for messages)
+  BridgeConfig bridge;
+  ArenaConfig arena;
+  SafetyConfig safety;
+  UdpLinkConfig udp;
+  EmulatorConfig emulator;
+  std::vector<RobotConfig> robots;  // sorted by id, ids unique
+
+  const RobotConfig* robot(std::uint32_t id) const;
+  bool has_transport(Transport transport) const;
+};
+
+FleetConfig load_fleet_config(const std::string& path);
+// Same from text; source_name stands for the file in messages and base_dir resolves paths.
+FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& source_name,
+                               const std::string& base_dir = ".");
+
+// Throws FleetConfigError (prefixed with `where`) for an invalid combination of values.
+void validate(const FleetConfig& config, const std::string& where);
+
+}  // namespace robot_bridge

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>robot_bridge</name>
+  <version>0.1.0</version>
+  <description>Drives a real robot fleet with the unchanged agents: stands where ode_world stands on the bus. ROS 2 robots (Odometry/PoseStamped in, Twist out, rmw_cyclonedds naming) and overhead-camera micro-robots (UDP vision in, radio frames out), always-on safety, and an ODE fleet emulator speaking the camera/radio protocol.</description>
+  <maintainer email="dev@herding.local">herding developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>herding_cmake</buildtool_depend>
+  <depend>herding_dds</depend>
+  <depend>herding_msgs</depend>
+  <depend>ode_world</depend>
+  <depend>cyclonedds-dev</depend>
+  <depend>libyaml-cpp-dev</depend>
+  <depend>zlib</depend>
+  <build_depend>cyclonedds-tools</build_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <test_depend>libgtest-dev</test_depend>
+  <test_depend>libbenchmark-dev</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

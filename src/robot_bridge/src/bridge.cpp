@@ -1,0 +1,302 @@
+#include "robot_bridge/bridge.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "herding_dds/participant.hpp"
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+#include "robot_bridge/ros2_fleet.hpp"
+#include "robot_bridge/ros2_types.hpp"
+
+namespace robot_bridge {
+
+namespace {
+constexpr dds_attach_t kTokenCommands = 1;
+constexpr dds_attach_t kTokenEStop = 2;
+constexpr dds_attach_t kTokenRos2 = 3;
+
+// Agents' command writers carry a liveliness lease; the reader does not need one.
+herding_dds::Participant make_participant(const BridgeOptions& o) {
+  if (o.domain_id) return herding_dds::Participant(static_cast<dds_domainid_t>(*o.domain_id));
+  return herding_dds::Participant();
+}
+}  // namespace
+
+struct Bridge::Impl {
+  Impl(const FleetConfig& c, BridgeOptions o)
+      : config(c),
+        options(std::move(o)),
+        start(std::chrono::steady_clock::now()),
+        participant(make_participant(options)),
+        world_state_writer(participant, herding_msgs::topics::kWorldState,
+                           herding_dds::QosProfile::kState),
+        clock_writer(participant, herding_msgs::topics::kClock, herding_dds::QosProfile::kState),
+        arena_writer(participant, herding_msgs::topics::kArenaInfo,
+                     herding_dds::QosProfile::kLatched),
+        command_reader(participant, herding_msgs::topics::kVelocityCommand,
+                       herding_dds::QosProfile::kCommands),
+        estop_reader(participant, kEStopTopic, herding_dds::QosProfile::kEvents),
+        waitset(participant),
+        tracker(c.robots, c.safety.stale_frames,
+                static_cast<double>(c.safety.stale_frames) / c.udp.camera_rate_hz),
+        safety(c.safety, c.robots) {
+    if (!options.log) {
+      options.log = [](const std::string& m) { std::fprintf(stderr, "robot_bridge: %s\n", m.c_str()); };
+    }
+    if (c.has_transport(Transport::kUdp)) link = std::make_unique<UdpFleetLink>(c.udp);
+    if (c.has_transport(Transport::kRos2)) {
+      ros2 = std::make_unique<Ros2Fleet>(participant, c.robots);
+      ros2->attach(&waitset, kTokenRos2);
+    }
+    waitset.attach_reader(command_reader.handle(), kTokenCommands);
+    waitset.attach_reader(estop_reader.handle(), kTokenEStop);
+    std::random_device rd;
+    session_id = rd();
+    publish_arena();
+    // A robot is stopped from the first radio frame on: nothing moves before a command.
+    const std::lock_guard<std::mutex> lock(mutex);
+    send_outputs(safety.update(now()));
+  }
+
+  double now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  void publish_arena() {
+    const ArenaConfig& a = config.arena;
+    const double h = 0.5 * a.wall_thickness_m;
+    std::vector<herding_msgs::Wall> walls = {
+        {a.x_min_m - h, a.y_min_m - h, a.x_max_m + h, a.y_min_m - h, a.wall_thickness_m, a.wall_height_m},
+        {a.x_max_m + h, a.y_min_m - h, a.x_max_m + h, a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
+        {a.x_max_m + h, a.y_max_m + h, a.x_min_m - h, a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
+        {a.x_min_m - h, a.y_max_m + h, a.x_min_m - h, a.y_min_m - h, a.wall_thickness_m, a.wall_height_m}};
+    std::vector<herding_msgs::Circle> obstacles;
+    herding_msgs::ArenaInfo info{};
+    info.x_min = a.x_min_m;
+    info.x_max = a.x_max_m;
+    info.y_min = a.y_min_m;
+    info.y_max = a.y_max_m;
+    info.walls = herding_dds::borrow_sequence<herding_msgs::WallSeq>(walls);
+    info.safety_zone = {a.safety_zone.x_m, a.safety_zone.y_m, a.safety_zone.radius_m};
+    info.obstacles = herding_dds::borrow_sequence<herding_msgs::CircleSeq>(obstacles);
+    arena_writer.write(info);
+  }
+
+  // Caller holds the mutex.
+  void sync_poses() {
+    for (const TrackedRobot& r : tracker.robots()) {
+      if (r.alive) {
+        safety.set_pose(r.id, SafetyFilter::Pose{r.x_m, r.y_m, r.yaw_rad});
+      } else {
+        safety.set_pose(r.id, std::nullopt);
+      }
+    }
+  }
+
+  // Caller holds the mutex.
+  void publish_world_state(double now_s) {
+    states.clear();
+    for (const TrackedRobot& r : tracker.robots()) {
+      herding_msgs::RobotState s{};
+      s.robot_id = r.id;
+      s.role = r.role == Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep;
+      s.x = r.x_m;
+      s.y = r.y_m;
+      s.yaw = r.yaw_rad;
+      s.linear_velocity = r.linear_mps;
+      s.angular_velocity = r.angular_radps;
+      s.alive = r.alive;
+      states.push_back(s);
+    }
+    herding_msgs::WorldState ws{};
+    ws.tick = tick++;
+    ws.stamp = herding_msgs::to_time(now_s);
+    ws.session_id = session_id;
+    ws.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(states);
+    world_state_writer.write(ws);
+    herding_msgs::Clock clock{};
+    clock.clock = ws.stamp;
+    clock_writer.write(clock);
+    ++stats.world_states;
+    last_world_state_s = now_s;
+  }
+
+  // Caller holds the mutex.
+  void send_outputs(const std::vector<SafeCommand>& out) {
+    if (link) {
+      radio.commands.clear();
+      radio.flags = safety.estop_engaged() ? RadioFrame::kFlagEStop : 0;
+      radio.send_time_ns = static_cast<std::uint64_t>(now() * 1e9);
+      for (const SafeCommand& c : out) {
+        const RobotConfig* rc = config.robot(c.robot_id);
+        if (rc->transport != Transport::kUdp) continue;
+        radio.commands.push_back(
+            to_wheels(c.robot_id, c.linear_mps, c.angular_radps, rc->wheel_separation_m));
+      }
+      link->send(&radio);
+    }
+    if (ros2) {
+      for (const SafeCommand& c : out) {
+        if (ros2->send(c.robot_id, c.linear_mps, c.angular_radps)) ++stats.twists_sent;
+      }
+    }
+  }
+
+  void camera_loop() {
+    while (running.load()) {
+      const VisionFrame* frame = link->receive(0.05);
+      const std::lock_guard<std::mutex> lock(mutex);
+      link_rx = link->counters();  // snapshot: receive counters are this thread's alone
+      if (!frame) continue;
+      const double t = now();
+      tracker.on_vision_frame(*frame, static_cast<double>(frame->capture_time_ns) * 1e-9, t);
+      sync_poses();
+      publish_world_state(t);
+    }
+  }
+
+  void control_loop() {
+    const double period_s = 1.0 / config.bridge.rate_hz;
+    double next_tick_s = now() + period_s;
+    std::vector<std::pair<std::uint32_t, std::pair<double, double>>> commands;
+    while (running.load()) {
+      const auto tokens = waitset.wait(std::max(0.0, next_tick_s - now()));
+      if (!running.load()) break;
+      bool changed = false;
+      commands.clear();
+      command_reader.take_valid([&](const herding_msgs::VelocityCommand& c) {
+        commands.push_back({c.robot_id, {c.linear, c.angular}});
+      });
+      std::vector<bool> estops;
+      estop_reader.take_valid([&](const Bool& b) { estops.push_back(b.data); });
+      std::vector<Ros2Measurement> poses;
+      if (ros2) ros2->take([&](const Ros2Measurement& m) { poses.push_back(m); });
+
+      const std::lock_guard<std::mutex> lock(mutex);
+      const double t = now();
+      for (const auto& [id, twist] : commands) {
+        ++stats.commands;
+        const CommandVerdict v = safety.submit(id, twist.first, twist.second, t);
+        if (v == CommandVerdict::kNotFinite || v == CommandVerdict::kOutOfRange ||
+            v == CommandVerdict::kUnknownRobot) {
+          if (warnings_logged++ < 20) {
+            options.log("command for robot " + std::to_string(id) + " " + to_string(v));
+          }
+        }
+        changed = true;
+      }
+      for (const bool engaged : estops) {
+        ++stats.estop_messages;
+        if (engaged != safety.estop_engaged()) {
+          options.log(engaged ? "E-STOP engaged: every robot stopped (latched)"
+                              : "e-stop cleared: robots move again on fresh commands");
+        }
+        safety.set_estop(engaged, t);
+        changed = true;
+      }
+      for (const Ros2Measurement& m : poses) {
+        ++stats.ros2_measurements;
+        tracker.on_pose(m.robot_id, m.x_m, m.y_m, m.yaw_rad, m.linear_mps, m.angular_radps, t);
+      }
+      const bool tick_due = t >= next_tick_s;
+      if (tick_due) {
+        next_tick_s += period_s;
+        if (next_tick_s < t) next_tick_s = t + period_s;  // fell behind: do not burst
+        tracker.refresh(t);
+      }
+      if (changed || tick_due || !poses.empty()) {
+        sync_poses();
+        send_outputs(safety.update(t));
+      }
+      if (tick_due && t - last_world_state_s > 1.5 * period_s) publish_world_state(t);
+      (void)tokens;
+    }
+  }
+
+  FleetConfig config;
+  BridgeOptions options;
+  std::chrono::steady_clock::time_point start;
+  herding_dds::Participant participant;
+  herding_dds::Writer<herding_msgs::WorldState> world_state_writer;
+  herding_dds::Writer<herding_msgs::Clock> clock_writer;
+  herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
+  herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
+  herding_dds::Reader<Bool> estop_reader;
+  herding_dds::WaitSet waitset;
+  std::unique_ptr<UdpFleetLink> link;
+  std::unique_ptr<Ros2Fleet> ros2;
+
+  mutable std::mutex mutex;  // guards everything below
+  FleetTracker tracker;
+  SafetyFilter safety;
+  BridgeStats stats;
+  RadioFrame radio;
+  std::vector<herding_msgs::RobotState> states;
+  std::uint64_t tick = 0;
+  std::uint32_t session_id = 0;
+  double last_world_state_s = -1e9;
+  int warnings_logged = 0;
+  LinkCounters link_rx;
+
+  std::atomic<bool> running{false};
+  std::thread camera_thread;
+  std::thread control_thread;
+};
+
+Bridge::Bridge(const FleetConfig& config, BridgeOptions options)
+    : impl_(std::make_unique<Impl>(config, std::move(options))) {}
+
+Bridge::~Bridge() { stop(); }
+
+void Bridge::start() {
+  if (impl_->running.exchange(true)) return;
+  if (impl_->link) impl_->camera_thread = std::thread([this] { impl_->camera_loop(); });
+  impl_->control_thread = std::thread([this] { impl_->control_loop(); });
+}
+
+void Bridge::stop() {
+  if (!impl_->running.exchange(false)) return;
+  impl_->waitset.wake();
+  if (impl_->camera_thread.joinable()) impl_->camera_thread.join();
+  if (impl_->control_thread.joinable()) impl_->control_thread.join();
+  // Leave every robot commanded to zero.
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->safety.set_estop(true, impl_->now());
+  impl_->send_outputs(impl_->safety.update(impl_->now()));
+}
+
+BridgeStats Bridge::stats() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  BridgeStats s = impl_->stats;
+  if (impl_->link) {
+    s.link = impl_->link_rx;
+    s.link.radio_sent = impl_->link->counters().radio_sent;  // written under the mutex
+    s.link.radio_errors = impl_->link->counters().radio_errors;
+  }
+  s.tracker = impl_->tracker.counters();
+  s.safety = impl_->safety.counters();
+  s.estop_engaged = impl_->safety.estop_engaged();
+  return s;
+}
+
+std::vector<SafeCommand> Bridge::last_output() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->safety.last_output();
+}
+
+std::vector<TrackedRobot> Bridge::tracked() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->tracker.robots();
+}
+
+std::uint16_t Bridge::vision_port() const {
+  return impl_->link ? impl_->link->vision_port() : 0;
+}
+
+double Bridge::now_s() const { return impl_->now(); }
+
+}  // namespace robot_bridge
