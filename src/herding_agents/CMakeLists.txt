@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.16)
+project(herding_agents VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(herding_dds REQUIRED)
+find_package(herding_msgs REQUIRED)
+find_package(immune_core REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(herding_agents SHARED
+  src/agent_config.cpp
+  src/world_snapshot.cpp
+  src/perception_model.cpp
+  src/fault_schedule.cpp
+  src/heading_controller.cpp
+  src/bus_diagnostics.cpp
+  src/sample_validator.cpp
+  src/peer_tracker.cpp
+  src/dog_brain.cpp
+  src/sheep_brain.cpp
+  src/agent_runtime.cpp
+  src/strategy_plugins.cpp
+  src/agent_main.cpp)
+target_include_directories(herding_agents PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(herding_agents
+  PUBLIC herding_dds::herding_dds herding_msgs::herding_msgs immune_core::immune_core
+         Eigen3::Eigen
+  PRIVATE yaml-cpp CLI11::CLI11 ${CMAKE_DL_LIBS})
+add_library(herding_agents::herding_agents ALIAS herding_agents)
+
+foreach(_app dog_agent sheep_agent)
+  add_executable(${_app} apps/${_app}.cpp)
+  target_link_libraries(${_app} PRIVATE herding_agents)
+  # Plugins dlopen()ed by the agent resolve immune_core's registry from the executable's
+  # libraries: export them.
+  set_target_properties(${_app} PROPERTIES ENABLE_EXPORTS ON)
+endforeach()
+install(TARGETS dog_agent sheep_agent RUNTIME DESTINATION lib/${PROJECT_NAME})
+install(DIRECTORY config/ DESTINATION share/${PROJECT_NAME}/config)
+
+herding_export(TARGETS herding_agents
+               DEPENDENCIES "herding_dds" "herding_msgs" "immune_core" "Eigen3 3.3")
+
+if(BUILD_TESTING)
+  set(_libs herding_agents)
+  foreach(_t agent_config perception_model fault_schedule heading_controller bus_diagnostics
+             sample_validator peer_tracker dog_brain sheep_brain)
+    herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES ${_libs} TIMEOUT 60)
+  endforeach()
+  herding_add_gtest(test_agent_runtime SOURCES test/test_agent_runtime.cpp
+    LIBRARIES ${_libs} DOMAIN_ID 40 TIMEOUT 60)
+
+  # Test-only lockstep world stand-in (point kinematics) for the multi-process tests.
+  add_executable(lockstep_world_stub test/lockstep_world_stub.cpp)
+  target_link_libraries(lockstep_world_stub PRIVATE herding_agents)
+  set(_env "HERDING_DOG_AGENT=$<TARGET_FILE:dog_agent>"
+           "HERDING_SHEEP_AGENT=$<TARGET_FILE:sheep_agent>"
+           "HERDING_WORLD_STUB=$<TARGET_FILE:lockstep_world_stub>"
+           "HERDING_AGENTS_TEST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/test")
+  herding_add_gtest(test_agents_lockstep SOURCES test/test_agents_lockstep.cpp
+    LIBRARIES ${_libs} DOMAIN_ID 41 TIMEOUT 120 ENV ${_env})
+  herding_add_gtest(test_agents_dog_kill SOURCES test/test_agents_dog_kill.cpp
+    LIBRARIES ${_libs} DOMAIN_ID 42 TIMEOUT 120 ENV ${_env})
+  herding_add_gtest(test_agents_cli SOURCES test/test_agents_cli.cpp
+    LIBRARIES ${_libs} DOMAIN_ID 43 TIMEOUT 60 ENV ${_env})
+endif()

@@ -1,0 +1,89 @@
+// The agent YAML file (docs/agents.md): one format for dog_agent and sheep_agent.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace herding_agents {
+
+// A bad configuration: what() reads "<file>:<line>: <key>: <what was expected>".
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string& file, int line, const std::string& key,
+              const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  // 1-based, 0 when unknown
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+// How a robot sees the others (Section 4.1: azimuth and distance of what is in range).
+struct PerceptionConfig {
+  double detection_range_m = 10.0;     // robots farther than this are not seen
+  double bearing_noise_std_rad = 0.0;  // Gaussian noise on the world-frame azimuth
+  double distance_noise_std_m = 0.0;   // Gaussian noise on the distance
+  double dropout_probability = 0.0;    // each detection is missed with this probability
+};
+
+// Heading controller and speed limits of a differential-drive robot.
+struct ControlConfig {
+  double max_linear_mps = 0.5;
+  double max_angular_radps = 6.0;
+  double heading_gain = 5.0;           // angular = heading_gain * heading error (rad/s per rad)
+  double position_gain = 2.0;          // target point: desired speed = gain * distance (1/s)
+  double arrival_tolerance_m = 0.005;  // target point closer than this: stop
+  bool allow_reverse = true;           // drive backwards when the goal is behind
+  double default_dt_s = 0.02;          // control period until two WorldStates give one
+  double robot_radius_m = 0.0375;      // failed robots become obstacles of this radius
+};
+
+// Bus and lockstep timing.
+struct CommConfig {
+  double liveliness_lease_s = 0.5;    // offered on the ImmuneSignal and VelocityCommand writers
+  double peer_wait_timeout_s = 0.05;  // lockstep: longest wait for a peer's previous-tick signal
+  double resend_interval_s = 0.05;    // a republished WorldState tick is re-answered this often
+  double warn_interval_s = 1.0;       // rate limit of bad-input warnings (per kind)
+};
+
+// A timed fault window [start_s, end_s) in sim time (WorldState stamp).
+struct FaultWindow {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double signal_drop_rate = 0.0;  // probability an incoming peer signal is withheld
+  // Perception while the window is active; fields not given keep the base value.
+  bool has_detection_range = false, has_bearing_noise = false, has_distance_noise = false,
+       has_dropout = false;
+  PerceptionConfig perception;
+};
+
+// A strategy (dogs) or sheep model by registry name with its parameter map.
+struct BehaviourConfig {
+  std::string name;
+  std::map<std::string, double> params;
+};
+
+struct AgentConfig {
+  std::string source = "<defaults>";  // file name, for messages
+  std::uint64_t seed = 1;
+  BehaviourConfig strategy{"immune", {}};
+  BehaviourConfig sheep_model{"paper", {}};
+  std::vector<std::string> plugins;  // shared libraries that register strategies or models
+  PerceptionConfig perception;
+  ControlConfig control;
+  CommConfig comm;
+  std::vector<FaultWindow> faults;  // sorted by start_s
+};
+
+// Parses `text` (the file content); `file` is used in messages. Throws ConfigError.
+AgentConfig parse_agent_config(const std::string& text, const std::string& file = "<string>");
+// Reads and parses a file. Throws ConfigError (also for an unreadable file).
+AgentConfig load_agent_config(const std::string& path);
+
+}  // namespace herding_agents

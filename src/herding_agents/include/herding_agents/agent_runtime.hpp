@@ -1,0 +1,95 @@
+// The DDS side of an agent process: joins the domain, reads WorldState and ArenaInfo,
+// exchanges ImmuneSignals (dogs), runs a RobotController once per lockstep tick and publishes
+// one VelocityCommand per robot stamped with the tick. See docs/agents.md, "Lockstep timing".
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "herding_agents/agent_config.hpp"
+#include "herding_agents/bus_diagnostics.hpp"
+#include "herding_agents/fault_schedule.hpp"
+#include "herding_agents/peer_tracker.hpp"
+#include "herding_agents/robot_controller.hpp"
+#include "herding_agents/sample_validator.hpp"
+#include "herding_dds/participant.hpp"
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+
+namespace herding_agents {
+
+struct RuntimeStats {
+  std::uint64_t ticks_answered = 0;      // decisions made (one per tick per session)
+  std::uint64_t resends = 0;             // cached answers re-sent for a republished tick
+  std::uint64_t ticks_skipped = 0;       // a newer tick arrived before an older one was answered
+  std::uint64_t peer_wait_timeouts = 0;  // decided without some live peer's previous signal
+  std::uint64_t sessions = 0;            // world sessions seen (restarts + 1)
+  std::uint64_t peers_joined = 0;
+  std::uint64_t peers_left = 0;
+};
+
+class AgentRuntime {
+ public:
+  // `participant` must outlive the runtime. `diagnostics` (not null) must too.
+  AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
+               std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics);
+
+  // Serves ticks until stop() is called (from any thread, e.g. a ShutdownSignal callback).
+  void run();
+  void stop();
+  // One pass: waits at most `timeout_s` for bus input, processes it, answers a tick if due.
+  void spin_once(double timeout_s);
+
+  const RuntimeStats& stats() const { return stats_; }
+  const PeerTracker& peers() const { return tracker_; }
+  RobotController& controller() { return *controller_; }
+
+ private:
+  using SteadyClock = std::chrono::steady_clock;
+  void drain_arena();
+  void drain_signals();
+  void drain_world();
+  void accept_world(const WorldSnapshot& w);
+  bool ready_to_answer(SteadyClock::time_point now) const;
+  void answer(SteadyClock::time_point now);
+  void publish(const std::vector<RobotCommand>& commands, std::uint64_t tick);
+  double estimated_time_s(std::uint64_t tick) const;
+
+  AgentConfig config_;
+  std::unique_ptr<RobotController> controller_;
+  BusDiagnostics* diag_;
+  SampleValidator validator_;
+  FaultSchedule faults_;
+  PeerTracker tracker_;
+  std::uint32_t self_id_;
+
+  herding_dds::Reader<herding_msgs::WorldState> world_reader_;
+  herding_dds::Reader<herding_msgs::ArenaInfo> arena_reader_;
+  herding_dds::Writer<herding_msgs::VelocityCommand> command_writer_;
+  std::unique_ptr<herding_dds::Reader<herding_msgs::ImmuneSignal>> signal_reader_;
+  std::unique_ptr<herding_dds::Writer<herding_msgs::ImmuneSignal>> signal_writer_;
+  herding_dds::WaitSet waitset_;
+  std::atomic<bool> stop_{false};
+  RuntimeStats stats_;
+
+  std::optional<ArenaSnapshot> arena_;
+  bool have_session_ = false;
+  std::uint32_t session_id_ = 0;
+  std::optional<WorldSnapshot> pending_;  // newest tick not answered yet
+  SteadyClock::time_point pending_since_{};
+  bool have_answered_ = false;
+  std::uint64_t answered_tick_ = 0;
+  std::vector<RobotCommand> answered_commands_;
+  SteadyClock::time_point answered_at_{};
+  std::uint64_t last_tick_ = 0;  // of the newest WorldState accepted, for signal times
+  double last_time_s_ = 0.0;
+  double dt_estimate_s_;
+};
+
+}  // namespace herding_agents

@@ -1,0 +1,47 @@
+// One dog: perception -> immune_core::DogStrategy -> heading controller, plus the signals it
+// broadcasts. Free of DDS, so tests drive it directly.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "herding_agents/agent_config.hpp"
+#include "herding_agents/fault_schedule.hpp"
+#include "herding_agents/heading_controller.hpp"
+#include "herding_agents/perception_model.hpp"
+#include "herding_agents/robot_controller.hpp"
+#include "immune_core/strategy.hpp"
+
+namespace herding_agents {
+
+class DogBrain : public RobotController {
+ public:
+  DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrategy> strategy,
+           const AgentConfig& config);
+
+  // A dog missing from the world or failed (alive false) stands still and broadcasts an empty
+  // allocation signal (a heartbeat: peers still hear it every tick and it claims no sheep).
+  std::vector<RobotCommand> decide(const WorldSnapshot& world, const ArenaSnapshot& arena,
+                                   const std::vector<immune_core::PeerSignal>& peers,
+                                   std::vector<immune_core::PeerSignal>* signals) override;
+  const std::vector<std::uint32_t>& robot_ids() const override { return ids_; }
+  bool exchanges_signals() const override { return true; }
+  void reset() override { strategy_->reset(); }
+
+  // The observation built for the last decision (perception applied) and the decision.
+  immune_core::Observation observe(const WorldSnapshot& world, const ArenaSnapshot& arena) const;
+  const immune_core::Decision& last_decision() const { return last_decision_; }
+  immune_core::DogStrategy& strategy() { return *strategy_; }
+
+ private:
+  std::vector<std::uint32_t> ids_;
+  std::unique_ptr<immune_core::DogStrategy> strategy_;
+  PerceptionModel perception_;
+  FaultSchedule faults_;
+  HeadingController controller_;
+  double robot_radius_m_;
+  immune_core::Decision last_decision_;
+};
+
+}  // namespace herding_agents

@@ -1,0 +1,40 @@
+// A robot's perception (Section 4.1): it knows the azimuth and distance of the robots within
+// its detection range, with Gaussian noise on both and random missed detections.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "herding_agents/agent_config.hpp"
+#include "herding_agents/world_snapshot.hpp"
+
+namespace herding_agents {
+
+struct Detection {
+  std::uint32_t id = 0;
+  Role role = Role::kSheep;
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // world frame, noisy
+  bool alive = true;
+};
+
+class PerceptionModel {
+ public:
+  // `seed` makes the noise reproducible: the draws depend only on (seed, observer, tick,
+  // robot id), not on call order, so a re-answered tick sees exactly the same scene.
+  explicit PerceptionModel(std::uint64_t seed) : seed_(seed) {}
+
+  // Every robot other than `observer_id` that `config` lets the observer see, in id order.
+  // An observer missing from `world` sees nothing.
+  std::vector<Detection> perceive(const WorldSnapshot& world, std::uint32_t observer_id,
+                                  const PerceptionConfig& config) const;
+
+ private:
+  std::uint64_t seed_;
+};
+
+// A 64-bit mix of several values (splitmix64 steps): the project's order-free random streams.
+std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_t d = 0);
+
+}  // namespace herding_agents

@@ -1,0 +1,35 @@
+// Checks every sample the bus delivers before anything uses it: NaN poses, duplicate or
+// unknown ids, malformed sequences, bad enums. Bad parts are dropped and counted, never trusted.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "herding_agents/bus_diagnostics.hpp"
+#include "herding_agents/world_snapshot.hpp"
+#include "herding_msgs/msgs.hpp"
+#include "immune_core/types.hpp"
+
+namespace herding_agents {
+
+class SampleValidator {
+ public:
+  explicit SampleValidator(BusDiagnostics* diagnostics) : diag_(diagnostics) {}
+
+  // A WorldState as a snapshot: robots with a non-finite pose or velocity, an unknown role or
+  // a repeated id are dropped (counted); a non-finite stamp drops the whole sample.
+  std::optional<WorldSnapshot> world_state(const herding_msgs::WorldState& msg) const;
+  // ArenaInfo with finite, ordered bounds and a positive zone radius; bad obstacles dropped.
+  std::optional<ArenaSnapshot> arena_info(const herding_msgs::ArenaInfo& msg) const;
+  // An ImmuneSignal whose level is known, whose three sequences have one length and whose
+  // numbers are finite.
+  std::optional<immune_core::PeerSignal> immune_signal(const herding_msgs::ImmuneSignal& msg) const;
+
+ private:
+  BusDiagnostics* diag_;
+};
+
+// The DDS sample of a signal to publish; the sequences borrow `signal`'s vectors.
+herding_msgs::ImmuneSignal to_message(immune_core::PeerSignal& signal);
+
+}  // namespace herding_agents

@@ -1,0 +1,191 @@
+#include "herding_agents/agent_main.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "herding_agents/agent_config.hpp"
+#include "herding_agents/agent_runtime.hpp"
+#include "herding_agents/bus_diagnostics.hpp"
+#include "herding_agents/dog_brain.hpp"
+#include "herding_agents/sheep_brain.hpp"
+#include "herding_agents/strategy_plugins.hpp"
+#include "herding_dds/participant.hpp"
+#include "herding_dds/shutdown.hpp"
+#include "immune_core/registry.hpp"
+
+namespace herding_agents {
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::vector<std::uint32_t> parse_ids(const std::string& text) {
+  std::vector<std::uint32_t> ids;
+  std::set<std::uint32_t> seen;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    std::size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      v = std::stoull(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || item[0] == '-' || v > 0xFFFFFFFFULL) {
+      throw CLI::ValidationError("--robot-ids", "'" + item + "' is not a robot id (uint32)");
+    }
+    if (!seen.insert(static_cast<std::uint32_t>(v)).second) {
+      throw CLI::ValidationError("--robot-ids", "robot id " + item + " given twice");
+    }
+    ids.push_back(static_cast<std::uint32_t>(v));
+  }
+  if (ids.empty()) throw CLI::ValidationError("--robot-ids", "no robot id given");
+  return ids;
+}
+
+// Everything after the command line: shared by both executables.
+int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
+          std::unique_ptr<RobotController> controller, const char* what) {
+  BusDiagnostics diagnostics(config.comm.warn_interval_s);
+  herding_dds::Participant participant;
+  AgentRuntime runtime(participant, config, std::move(controller), &diagnostics);
+  shutdown.on_shutdown([&runtime] { runtime.stop(); });
+  if (shutdown.requested()) runtime.stop();
+  std::fprintf(stderr, "[info] %s running on domain %d\n", what,
+               static_cast<int>(participant.domain_id()));
+  runtime.run();
+  const RuntimeStats& s = runtime.stats();
+  std::fprintf(stderr,
+               "[info] %s exiting: ticks=%llu resends=%llu skipped=%llu peer_wait_timeouts=%llu "
+               "sessions=%llu peers_joined=%llu peers_left=%llu dropped{%s}\n",
+               what, (unsigned long long)s.ticks_answered, (unsigned long long)s.resends,
+               (unsigned long long)s.ticks_skipped, (unsigned long long)s.peer_wait_timeouts,
+               (unsigned long long)s.sessions, (unsigned long long)s.peers_joined,
+               (unsigned long long)s.peers_left, diagnostics.summary().c_str());
+  return 0;
+}
+
+std::string behaviour_error(const AgentConfig& c, const char* section, const std::exception& e) {
+  if (auto* p = dynamic_cast<const immune_core::ParameterError*>(&e)) {
+    return c.source + ": " + section + ".params." + p->key() + ": " + p->what();
+  }
+  return c.source + ": " + section + ".name: " + e.what();
+}
+
+}  // namespace
+
+int dog_agent_main(int argc, char** argv) {
+  herding_dds::ShutdownSignal shutdown;  // first: before any DDS thread exists
+  CLI::App app{
+      "dog_agent: one herding dog as a DDS process. Reads WorldState and ArenaInfo, exchanges "
+      "ImmuneSignals with the other dogs, answers every lockstep tick with a VelocityCommand. "
+      "Configuration format: docs/agents.md."};
+  std::string config_path, strategy;
+  std::uint32_t robot_id = 0;
+  std::vector<std::string> plugins;
+  app.add_option("--config", config_path, "agent YAML file")->required();
+  app.add_option("--robot-id", robot_id, "id of the robot this process controls")->required();
+  app.add_option("--strategy", strategy,
+                 "dog strategy name, overrides strategy.name (built in: " +
+                     join(immune_core::StrategyRegistry::instance().dog_strategy_names()) + ")");
+  app.add_option("--plugin", plugins,
+                 "shared library registering extra strategies (repeatable; also "
+                 "strategy.plugins and HERDING_AGENTS_PLUGINS)");
+  app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    AgentConfig config = load_agent_config(config_path);
+    if (!strategy.empty()) config.strategy.name = strategy;
+    std::vector<std::string> libs = config.plugins;
+    for (auto& p : plugins_from_environment()) libs.push_back(p);
+    for (auto& p : plugins) libs.push_back(p);
+    load_strategy_plugins(libs);
+    std::unique_ptr<immune_core::DogStrategy> s;
+    try {
+      s = immune_core::make_dog_strategy(config.strategy.name, config.strategy.params);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "dog_agent: %s\n", behaviour_error(config, "strategy", e).c_str());
+      return 2;
+    }
+    const std::string what = "dog_agent robot " + std::to_string(robot_id) + " (" +
+                             config.strategy.name + ")";
+    return serve(shutdown, config, std::make_unique<DogBrain>(robot_id, std::move(s), config),
+                 what.c_str());
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "dog_agent: %s\n", e.what());
+    return 2;
+  } catch (const PluginError& e) {
+    std::fprintf(stderr, "dog_agent: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dog_agent: %s\n", e.what());
+    return 1;
+  }
+}
+
+int sheep_agent_main(int argc, char** argv) {
+  herding_dds::ShutdownSignal shutdown;
+  CLI::App app{
+      "sheep_agent: one or many sheep robots in one DDS process. Reads WorldState and ArenaInfo "
+      "and answers every lockstep tick with one VelocityCommand per robot. Configuration "
+      "format: docs/agents.md."};
+  std::string config_path, model, ids_text;
+  std::vector<std::string> plugins;
+  app.add_option("--config", config_path, "agent YAML file")->required();
+  app.add_option("--robot-ids", ids_text, "comma-separated ids of the robots, e.g. 10,11,12")
+      ->required();
+  app.add_option("--model", model,
+                 "sheep model name, overrides sheep_model.name (built in: " +
+                     join(immune_core::StrategyRegistry::instance().sheep_model_names()) + ")");
+  app.add_option("--plugin", plugins, "shared library registering extra models (repeatable)");
+  app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<std::uint32_t> ids;
+  try {
+    ids = parse_ids(ids_text);
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  }
+  try {
+    AgentConfig config = load_agent_config(config_path);
+    if (!model.empty()) config.sheep_model.name = model;
+    std::vector<std::string> libs = config.plugins;
+    for (auto& p : plugins_from_environment()) libs.push_back(p);
+    for (auto& p : plugins) libs.push_back(p);
+    load_strategy_plugins(libs);
+    std::unique_ptr<SheepBrain> brain;
+    try {
+      brain = std::make_unique<SheepBrain>(
+          ids,
+          [&](std::uint32_t id) { return make_seeded_sheep_model(config.sheep_model, config.seed, id); },
+          config);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "sheep_agent: %s\n", behaviour_error(config, "sheep_model", e).c_str());
+      return 2;
+    }
+    const std::string what = "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")";
+    return serve(shutdown, config, std::move(brain), what.c_str());
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "sheep_agent: %s\n", e.what());
+    return 2;
+  } catch (const PluginError& e) {
+    std::fprintf(stderr, "sheep_agent: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sheep_agent: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace herding_agents

@@ -1,0 +1,275 @@
+#include "herding_agents/agent_runtime.hpp"
+
+#include "herding_agents/perception_model.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+namespace herding_agents {
+
+namespace {
+constexpr dds_attach_t kWorldToken = 1;
+constexpr dds_attach_t kArenaToken = 2;
+constexpr dds_attach_t kSignalToken = 3;
+
+herding_dds::QosOptions lease(double lease_s) {
+  herding_dds::QosOptions o;
+  o.liveliness_lease_s = lease_s;
+  return o;
+}
+herding_dds::QosOptions signal_reader_options() {
+  herding_dds::QosOptions o;
+  // Several ticks per (sender, level): a slow dog must not lose a peer's tick k-1 signal
+  // because tick k overwrote it before it was taken.
+  o.depth = 16;
+  return o;
+}
+double monotonic_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
+                           std::unique_ptr<RobotController> controller,
+                           BusDiagnostics* diagnostics)
+    : config_(config),
+      controller_(std::move(controller)),
+      diag_(diagnostics),
+      validator_(diagnostics),
+      faults_(config.perception, config.faults,
+              mix_seed(config.seed, controller_->robot_ids().empty()
+                                        ? 0
+                                        : controller_->robot_ids().front(),
+                       2)),
+      tracker_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
+      self_id_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
+      // Readers request no lease (infinite) so they match writers of any lease.
+      world_reader_(participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState),
+      arena_reader_(participant, herding_msgs::topics::kArenaInfo,
+                    herding_dds::QosProfile::kLatched),
+      command_writer_(participant, herding_msgs::topics::kVelocityCommand,
+                      herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s)),
+      waitset_(participant),
+      dt_estimate_s_(config.control.default_dt_s) {
+  waitset_.attach_reader(world_reader_.handle(), kWorldToken);
+  waitset_.attach_reader(arena_reader_.handle(), kArenaToken);
+  if (controller_->exchanges_signals()) {
+    signal_reader_ = std::make_unique<herding_dds::Reader<herding_msgs::ImmuneSignal>>(
+        participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
+        signal_reader_options());
+    signal_writer_ = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
+        participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
+        lease(config.comm.liveliness_lease_s));
+    waitset_.attach_reader(signal_reader_->handle(), kSignalToken);
+  }
+}
+
+void AgentRuntime::stop() {
+  stop_ = true;
+  waitset_.wake();
+}
+
+void AgentRuntime::run() {
+  while (!stop_) spin_once(0.1);
+}
+
+void AgentRuntime::spin_once(double timeout_s) {
+  if (pending_ && controller_->exchanges_signals()) {
+    const double left_s =
+        config_.comm.peer_wait_timeout_s -
+        std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
+    timeout_s = std::clamp(left_s, 0.0, timeout_s);
+  }
+  waitset_.wait(timeout_s);
+  if (stop_) return;
+  drain_arena();
+  drain_signals();
+  drain_world();
+  const auto now = SteadyClock::now();
+  if (pending_ && ready_to_answer(now)) answer(now);
+}
+
+void AgentRuntime::drain_arena() {
+  arena_reader_.take([&](const herding_msgs::ArenaInfo& msg, const dds_sample_info_t& info) {
+    if (!info.valid_data) return;
+    if (auto a = validator_.arena_info(msg)) arena_ = std::move(*a);
+  });
+}
+
+double AgentRuntime::estimated_time_s(std::uint64_t tick) const {
+  return last_time_s_ + (static_cast<double>(tick) - static_cast<double>(last_tick_)) * dt_estimate_s_;
+}
+
+void AgentRuntime::drain_signals() {
+  if (!signal_reader_) return;
+  signal_reader_->take([&](const herding_msgs::ImmuneSignal& msg, const dds_sample_info_t& info) {
+    if (msg.sender == self_id_) return;  // our own broadcast
+    if (!info.valid_data) {
+      // Key-only sample: the sender's writer lost liveliness, was deleted or disposed.
+      if (info.instance_state != DDS_IST_ALIVE && tracker_.remove(msg.sender)) {
+        ++stats_.peers_left;
+        char line[160];
+        std::snprintf(line, sizeof line,
+                      "[info] peer dog %u left (liveliness lost or writer gone) monotonic_s=%.6f",
+                      msg.sender, monotonic_s());
+        diag_->info(line);
+      }
+      return;
+    }
+    auto signal = validator_.immune_signal(msg);
+    if (!signal) return;
+    if (signal->tick > last_tick_ + 1000 && have_session_) {
+      diag_->drop("immune_signal.future_tick", "sender " + std::to_string(msg.sender) + " tick " +
+                                                   std::to_string(msg.tick));
+      return;
+    }
+    const bool delivered = !faults_.drop_signal(signal->sender, msg.level, signal->tick,
+                                                estimated_time_s(signal->tick));
+    if (tracker_.add(*signal, delivered)) {
+      ++stats_.peers_joined;
+      char line[128];
+      std::snprintf(line, sizeof line, "[info] peer dog %u joined monotonic_s=%.6f", msg.sender,
+                    monotonic_s());
+      diag_->info(line);
+    }
+  });
+}
+
+void AgentRuntime::drain_world() {
+  world_reader_.take([&](const herding_msgs::WorldState& msg, const dds_sample_info_t& info) {
+    if (!info.valid_data) return;
+    if (auto w = validator_.world_state(msg)) accept_world(*w);
+  });
+}
+
+void AgentRuntime::accept_world(const WorldSnapshot& w) {
+  const auto now = SteadyClock::now();
+  if (!have_session_ || w.session_id != session_id_) {
+    // A (re)started world: new episode, ticks start over; answer it from scratch.
+    if (have_session_) {
+      diag_->info("[info] world session changed " + std::to_string(session_id_) + " -> " +
+                  std::to_string(w.session_id) + " at tick " + std::to_string(w.tick) +
+                  ": rejoining lockstep");
+    }
+    ++stats_.sessions;
+    have_session_ = true;
+    session_id_ = w.session_id;
+    have_answered_ = false;
+    controller_->reset();
+    tracker_.forget_after(w.tick);  // signals of the old session's later ticks
+    pending_ = w;
+    pending_since_ = now;
+    last_tick_ = w.tick;
+    last_time_s_ = w.time_s;
+    dt_estimate_s_ = config_.control.default_dt_s;
+    return;
+  }
+  const std::uint64_t newest =
+      pending_ ? pending_->tick : (have_answered_ ? answered_tick_ : w.tick);
+  if (have_answered_ && !pending_ && w.tick == answered_tick_) {
+    // The world republishes a tick until it has every command: re-send, never re-decide.
+    if (std::chrono::duration<double>(now - answered_at_).count() >= config_.comm.resend_interval_s) {
+      publish(answered_commands_, answered_tick_);
+      answered_at_ = now;
+      ++stats_.resends;
+    }
+    return;
+  }
+  if ((have_answered_ && w.tick <= answered_tick_) || (pending_ && w.tick < newest)) {
+    diag_->drop("world_state.out_of_order", "tick " + std::to_string(w.tick) + " after tick " +
+                                                std::to_string(std::max(newest, answered_tick_)));
+    return;
+  }
+  if (pending_ && w.tick == pending_->tick) return;  // republished while we wait for peers
+  if (pending_) ++stats_.ticks_skipped;  // real-time world moved on before we answered
+  if (w.tick > last_tick_ && w.time_s > last_time_s_) {
+    dt_estimate_s_ = (w.time_s - last_time_s_) / static_cast<double>(w.tick - last_tick_);
+  }
+  last_tick_ = w.tick;
+  last_time_s_ = w.time_s;
+  pending_ = w;
+  pending_since_ = now;
+}
+
+bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
+  if (!controller_->exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
+  // Lockstep determinism: decide tick k on every live peer's signal of tick k - 1. Each peer
+  // sent it before its command of k - 1, which the world had before it published k, so it is
+  // on its way; a dead peer is dropped by liveliness within the lease, and the timeout bounds
+  // the wait meanwhile.
+  if (tracker_.has_all(pending_->tick - 1)) return true;
+  return std::chrono::duration<double>(now - pending_since_).count() >=
+         config_.comm.peer_wait_timeout_s;
+}
+
+void AgentRuntime::answer(SteadyClock::time_point now) {
+  const WorldSnapshot w = std::move(*pending_);
+  pending_.reset();
+  std::vector<immune_core::PeerSignal> peers;
+  if (controller_->exchanges_signals()) {
+    if (w.tick > 0 && have_answered_) {
+      const auto missing = tracker_.missing(w.tick - 1);
+      if (!missing.empty()) {
+        ++stats_.peer_wait_timeouts;
+        std::string who;
+        for (std::uint32_t id : missing) who += " " + std::to_string(id);
+        diag_->drop("lockstep.peer_wait_timeout",
+                    "tick " + std::to_string(w.tick) + " decided without the tick " +
+                        std::to_string(w.tick - 1) + " signal of peer(s)" + who);
+      }
+    }
+    tracker_.forget_after(w.tick);  // stale future ticks (e.g. of a previous session)
+    peers = tracker_.signals_for(w.tick);
+  }
+  std::vector<RobotCommand> commands;
+  std::vector<immune_core::PeerSignal> signals;
+  if (!arena_) {
+    diag_->drop("arena_info.missing", "no valid ArenaInfo yet: robots told to stand still");
+    for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
+    if (controller_->exchanges_signals()) {
+      immune_core::PeerSignal heartbeat;
+      heartbeat.sender = self_id_;
+      heartbeat.tick = w.tick;
+      signals.push_back(heartbeat);
+    }
+  } else {
+    try {
+      commands = controller_->decide(w, *arena_, peers, &signals);
+    } catch (const std::exception& e) {
+      diag_->drop("strategy.exception", e.what());
+      commands.clear();
+      signals.clear();
+      for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
+    }
+  }
+  // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2).
+  if (signal_writer_) {
+    for (immune_core::PeerSignal& s : signals) {
+      s.sender = self_id_;
+      s.tick = w.tick;
+      const herding_msgs::ImmuneSignal msg = to_message(s);
+      signal_writer_->write(msg);
+    }
+  }
+  publish(commands, w.tick);
+  have_answered_ = true;
+  answered_tick_ = w.tick;
+  answered_commands_ = std::move(commands);
+  answered_at_ = now;
+  ++stats_.ticks_answered;
+}
+
+void AgentRuntime::publish(const std::vector<RobotCommand>& commands, std::uint64_t tick) {
+  for (const RobotCommand& c : commands) {
+    herding_msgs::VelocityCommand msg{};
+    msg.robot_id = c.robot_id;
+    msg.tick = tick;
+    msg.linear = c.twist.linear_mps;
+    msg.angular = c.twist.angular_radps;
+    command_writer_.write(msg);
+  }
+}
+
+}  // namespace herding_agents

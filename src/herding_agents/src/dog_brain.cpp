@@ -1,0 +1,78 @@
+#include "herding_agents/dog_brain.hpp"
+
+#include <cmath>
+
+namespace herding_agents {
+
+DogBrain::DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrategy> strategy,
+                   const AgentConfig& config)
+    : ids_{robot_id},
+      strategy_(std::move(strategy)),
+      perception_(mix_seed(config.seed, robot_id)),
+      faults_(config.perception, config.faults, mix_seed(config.seed, robot_id, 1)),
+      controller_(config.control),
+      robot_radius_m_(config.control.robot_radius_m) {}
+
+immune_core::Observation DogBrain::observe(const WorldSnapshot& world,
+                                           const ArenaSnapshot& arena) const {
+  immune_core::Observation obs;
+  const std::uint32_t id = ids_.front();
+  obs.tick = world.tick;
+  obs.time_s = world.time_s;
+  obs.self_id = id;
+  obs.arena = arena.bounds;
+  obs.zone = arena.zone;
+  obs.obstacles = arena.obstacles;
+  const RobotSnapshot* self = world.find(id);
+  if (self == nullptr) return obs;
+  obs.position_m = self->position_m;
+  obs.yaw_rad = self->yaw_rad;
+  obs.velocity_mps =
+      self->linear_mps * Eigen::Vector2d(std::cos(self->yaw_rad), std::sin(self->yaw_rad));
+  for (const Detection& d : perception_.perceive(world, id, faults_.perception_at(world.time_s))) {
+    if (!d.alive) {
+      obs.obstacles.push_back({d.position_m, robot_radius_m_});  // a failed robot stays in the way
+    } else if (d.role == Role::kDog) {
+      obs.dogs.push_back({d.id, d.position_m});
+    } else {
+      obs.sheep.push_back({d.id, d.position_m});
+    }
+  }
+  return obs;
+}
+
+std::vector<RobotCommand> DogBrain::decide(const WorldSnapshot& world, const ArenaSnapshot& arena,
+                                           const std::vector<immune_core::PeerSignal>& peers,
+                                           std::vector<immune_core::PeerSignal>* signals) {
+  const std::uint32_t id = ids_.front();
+  RobotCommand command{id, {}};
+  const RobotSnapshot* self = world.find(id);
+  immune_core::Decision decision;
+  if (self != nullptr && self->alive) {
+    const immune_core::Observation obs = observe(world, arena);
+    decision = strategy_->decide(obs, peers);
+    if (decision.has_velocity && decision.velocity_mps.allFinite()) {
+      command.twist = controller_.track_velocity(self->yaw_rad, decision.velocity_mps);
+    } else if (decision.has_target && decision.target_m.allFinite()) {
+      command.twist = controller_.track_point(self->position_m, self->yaw_rad, decision.target_m);
+    }
+  }
+  if (signals != nullptr) {
+    for (immune_core::PeerSignal s : decision.signals) {
+      s.sender = id;  // whatever the strategy wrote, the signal is ours and of this tick
+      s.tick = world.tick;
+      signals->push_back(std::move(s));
+    }
+    if (decision.signals.empty()) {
+      immune_core::PeerSignal heartbeat;
+      heartbeat.sender = id;
+      heartbeat.tick = world.tick;
+      heartbeat.level = immune_core::SignalLevel::kAllocation;
+      signals->push_back(heartbeat);
+    }
+  }
+  last_decision_ = std::move(decision);
+  return {command};
+}
+
+}  // namespace herding_agents

@@ -1,0 +1,68 @@
+#include "herding_agents/peer_tracker.hpp"
+
+#include <iterator>
+
+namespace herding_agents {
+
+bool PeerTracker::add(const immune_core::PeerSignal& signal, bool delivered) {
+  if (signal.sender == self_id_) return false;
+  auto [it, joined] = peers_.try_emplace(signal.sender);
+  auto& history = it->second;
+  const Key key{signal.tick, static_cast<std::uint8_t>(signal.level)};
+  history[key] = Entry{signal, delivered};
+  // Bounded memory: keep the last history_ticks_ ticks of this peer.
+  const std::uint64_t newest = history.rbegin()->first.first;
+  while (!history.empty() && history.begin()->first.first + history_ticks_ < newest) {
+    history.erase(history.begin());
+  }
+  return joined;
+}
+
+bool PeerTracker::remove(std::uint32_t sender) { return peers_.erase(sender) != 0; }
+
+std::vector<std::uint32_t> PeerTracker::live_peers() const {
+  std::vector<std::uint32_t> out;
+  for (const auto& kv : peers_) out.push_back(kv.first);
+  return out;
+}
+
+std::vector<std::uint32_t> PeerTracker::missing(std::uint64_t tick) const {
+  std::vector<std::uint32_t> out;
+  for (const auto& [sender, history] : peers_) {
+    auto it = history.lower_bound(Key{tick, 0});
+    if (it == history.end() || it->first.first != tick) out.push_back(sender);
+  }
+  return out;
+}
+
+std::vector<immune_core::PeerSignal> PeerTracker::signals_for(std::uint64_t tick) const {
+  std::vector<immune_core::PeerSignal> out;
+  for (const auto& [sender, history] : peers_) {
+    // The peer's broadcast of its newest tick before `tick` that was delivered (every level of
+    // that one tick, so allocation and motion signals of different ticks never mix).
+    auto end = history.lower_bound(Key{tick, 0});
+    std::uint64_t chosen = 0;
+    bool found = false;
+    for (auto it = std::make_reverse_iterator(end); it != history.rend(); ++it) {
+      if (it->second.delivered) {
+        chosen = it->first.first;
+        found = true;
+        break;
+      }
+    }
+    if (!found) continue;
+    for (auto it = history.lower_bound(Key{chosen, 0}); it != end && it->first.first == chosen;
+         ++it) {
+      if (it->second.delivered) out.push_back(it->second.signal);
+    }
+  }
+  return out;
+}
+
+void PeerTracker::forget_after(std::uint64_t tick) {
+  for (auto& [sender, history] : peers_) {
+    history.erase(history.lower_bound(Key{tick + 1, 0}), history.end());
+  }
+}
+
+}  // namespace herding_agents

@@ -1,0 +1,13 @@
+#include "herding_agents/world_snapshot.hpp"
+
+#include <algorithm>
+
+namespace herding_agents {
+
+const RobotSnapshot* WorldSnapshot::find(std::uint32_t id) const {
+  auto it = std::lower_bound(robots.begin(), robots.end(), id,
+                             [](const RobotSnapshot& r, std::uint32_t v) { return r.id < v; });
+  return it != robots.end() && it->id == id ? &*it : nullptr;
+}
+
+}  // namespace herding_agents
