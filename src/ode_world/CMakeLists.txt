@@ -51,3 +51,30 @@ endif()
 
 herding_add_benchmark(bench_ode_world SOURCES bench/bench_ode_world.cpp
                       LIBRARIES ode_world::ode_world PkgConfig::ODE)
+
+# --- The DDS face: `ode_world` executable (WorldServer). The library above stays DDS-free.
+find_package(herding_dds REQUIRED)
+find_package(herding_msgs REQUIRED)
+find_package(CLI11 REQUIRED)
+add_library(ode_world_server SHARED src/server_config.cpp src/world_server.cpp)
+add_library(ode_world::ode_world_server ALIAS ode_world_server)
+target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs
+                                       PRIVATE yaml-cpp)
+install(TARGETS ode_world_server
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+add_executable(ode_world_exe apps/ode_world_main.cpp)
+set_target_properties(ode_world_exe PROPERTIES OUTPUT_NAME ode_world)
+target_link_libraries(ode_world_exe PRIVATE ode_world_server CLI11::CLI11)
+install(TARGETS ode_world_exe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ode_world_exe RUNTIME DESTINATION lib/${PROJECT_NAME})
+
+if(BUILD_TESTING)
+  herding_add_gtest(test_server_config SOURCES test/test_server_config.cpp
+    LIBRARIES ode_world_server ENV "ODE_WORLD_SHARE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  add_executable(world_server_test_controller test/world_server_test_controller.cpp)
+  target_link_libraries(world_server_test_controller PRIVATE herding_msgs::herding_msgs)
+  set_target_properties(world_server_test_controller PROPERTIES RUNTIME_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:ode_world_exe>)
+  herding_add_gtest(test_world_server SOURCES test/test_world_server.cpp
+    LIBRARIES ode_world_server DOMAIN_ID 21 TIMEOUT 180
+    ENV "ODE_WORLD_SHARE_DIR=${CMAKE_CURRENT_SOURCE_DIR}" "ODE_WORLD_EXE=$<TARGET_FILE:ode_world_exe>")
+endif()

@@ -14,6 +14,9 @@
   <depend>liburdfdom-headers-dev</depend>
   <depend>libconsole-bridge-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>herding_dds</depend>
+  <depend>herding_msgs</depend>
+  <depend>libcli11-dev</depend>
   <build_depend>eigen</build_depend>
 
   <test_depend>gtest</test_depend>

@@ -49,6 +49,8 @@ constexpr uint8_t kSheepEnteredZone = herding_msgs_msg_EpisodeEvent_Constants_SH
 constexpr uint8_t kSheepLeftZone = herding_msgs_msg_EpisodeEvent_Constants_SHEEP_LEFT_ZONE;
 constexpr uint8_t kCommandDeadlineMissed =
     herding_msgs_msg_EpisodeEvent_Constants_COMMAND_DEADLINE_MISSED;
+constexpr uint8_t kControllerLost = herding_msgs_msg_EpisodeEvent_Constants_CONTROLLER_LOST;
+constexpr uint8_t kControllerJoined = herding_msgs_msg_EpisodeEvent_Constants_CONTROLLER_JOINED;
 }  // namespace event
 
 namespace control {

@@ -1,0 +1,54 @@
+// ode_world: serves the ODE world over DDS (herding_msgs) in lockstep or real time.
+#include <CLI/CLI.hpp>
+#include <sys/prctl.h>
+
+#include <csignal>
+
+#include <cstdio>
+#include <exception>
+
+#include "herding_dds/participant.hpp"
+#include "herding_dds/shutdown.hpp"
+#include "ode_world/server_config.hpp"
+#include "ode_world/world_server.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ode_world: an ODE world of URDF micro-robots served over Cyclone DDS.\n"
+      "Publishes rt/herding/world_state, rt/clock, rt/herding/arena_info (latched) and\n"
+      "rt/herding/episode_event; reads rt/herding/cmd_vel and rt/herding/world_control.\n"
+      "Loopback-only DDS unless CYCLONEDDS_URI is set; ROS_DOMAIN_ID picks the domain."};
+  std::string config_path;
+  std::uint64_t seed = 0;
+  bool realtime = false;
+  std::uint64_t max_ticks = 0;
+  app.add_option("--config", config_path, "server YAML (world file, robots, clock)")->required()->check(CLI::ExistingFile);
+  app.add_option("--seed", seed, "overrides physics.seed of the world file");
+  app.add_flag("--realtime", realtime, "step on the wall clock instead of lockstep");
+  app.add_option("--max-ticks", max_ticks, "stop after this many control ticks (0: never)");
+  CLI11_PARSE(app, argc, argv);
+
+  // A world whose supervisor died must not run on, orphaned, at full speed.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  herding_dds::ShutdownSignal shutdown;  // first: before DDS starts its threads
+  try {
+    ode_world::ServerConfig config = ode_world::load_server_config(config_path);
+    if (app.count("--seed")) config.world.physics.seed = seed;
+    if (realtime) config.clock = ode_world::ClockMode::kRealtime;
+    if (app.count("--max-ticks")) config.max_ticks = max_ticks;
+    herding_dds::Participant participant;
+    ode_world::WorldServer server(config, participant);
+    shutdown.on_shutdown([&] { server.stop(); });
+    const ode_world::ServerStats s = server.run();
+    std::fprintf(stderr,
+                 "ode_world: %llu ticks, %llu commands applied, %llu deadline misses, %llu stale, "
+                 "%llu controllers lost\n",
+                 static_cast<unsigned long long>(s.ticks), static_cast<unsigned long long>(s.commands_applied),
+                 static_cast<unsigned long long>(s.deadline_misses), static_cast<unsigned long long>(s.stale_commands),
+                 static_cast<unsigned long long>(s.controllers_lost));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ode_world: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,373 @@
+#include "ode_world/world_server.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+#include <unistd.h>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+
+namespace ode_world {
+namespace {
+
+using herding_dds::QosProfile;
+using SteadyClock = std::chrono::steady_clock;
+
+constexpr dds_attach_t kCommandToken = 1;
+constexpr dds_attach_t kControlToken = 2;
+
+uint8_t to_msg_role(Role r) { return r == Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep; }
+
+std::string join_ids(const std::set<std::uint32_t>& ids) {
+  std::string s;
+  for (auto id : ids) s += (s.empty() ? "" : ",") + std::to_string(id);
+  return s;
+}
+
+}  // namespace
+
+struct WorldServer::Impl {
+  struct Controller {
+    bool alive = false;
+    bool seen = false;
+  };
+  struct PendingControl {
+    herding_msgs::WorldControl control;
+  };
+
+  Impl(const ServerConfig& c, const herding_dds::Participant& p)
+      : config(c),
+        world(c.world),
+        participant(p),
+        state_writer(p, herding_msgs::topics::kWorldState, QosProfile::kState),
+        clock_writer(p, herding_msgs::topics::kClock, QosProfile::kState),
+        arena_writer(p, herding_msgs::topics::kArenaInfo, QosProfile::kLatched),
+        event_writer(p, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents),
+        command_reader(p, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands),
+        control_reader(p, herding_msgs::topics::kWorldControl, QosProfile::kEvents),
+        waitset(p) {
+    waitset.attach_reader(command_reader.handle(), kCommandToken);
+    waitset.attach_reader(control_reader.handle(), kControlToken);
+    for (const auto& r : c.robots) world.spawn(r.id, r.role, r.x_m, r.y_m, r.yaw_rad, r.model);
+    // Identifies this run of the world to the agents, so they notice a restart.
+    std::random_device rd;
+    session_id = rd() ^ static_cast<std::uint32_t>(getpid());
+    for (auto id : c.expected_controllers) awaited_at_start.insert(id);
+    for (const auto& s : world.robot_states()) in_zone[s.id] = in_safety_zone(s);
+  }
+
+  bool in_safety_zone(const RobotState& s) const {
+    return s.role == Role::kSheep && !s.failed() && world.arena().in_safety_zone(s.x_m, s.y_m);
+  }
+
+  void publish_arena() {
+    const ArenaConfig& a = world.arena().config();
+    herding_msgs::ArenaInfo info{};
+    info.x_min = a.x_min_m;
+    info.x_max = a.x_max_m;
+    info.y_min = a.y_min_m;
+    info.y_max = a.y_max_m;
+    const double t = a.wall_thickness_m, h = a.wall_height_m, c = a.corner_triangle_m;
+    walls = {{a.x_min_m, a.y_min_m, a.x_max_m, a.y_min_m, t, h},
+             {a.x_max_m, a.y_min_m, a.x_max_m, a.y_max_m, t, h},
+             {a.x_max_m, a.y_max_m, a.x_min_m, a.y_max_m, t, h},
+             {a.x_min_m, a.y_max_m, a.x_min_m, a.y_min_m, t, h}};
+    if (c > 0) {  // the corner triangles' hypotenuses
+      walls.push_back({a.x_min_m + c, a.y_min_m, a.x_min_m, a.y_min_m + c, t, h});
+      walls.push_back({a.x_max_m - c, a.y_min_m, a.x_max_m, a.y_min_m + c, t, h});
+      walls.push_back({a.x_max_m, a.y_max_m - c, a.x_max_m - c, a.y_max_m, t, h});
+      walls.push_back({a.x_min_m, a.y_max_m - c, a.x_min_m + c, a.y_max_m, t, h});
+    }
+    obstacles.clear();
+    for (const auto& o : a.obstacles) obstacles.push_back({o.circle.x_m, o.circle.y_m, o.circle.radius_m});
+    info.walls = herding_dds::borrow_sequence<herding_msgs::WallSeq>(walls);
+    info.safety_zone = {a.safety_zone.x_m, a.safety_zone.y_m, a.safety_zone.radius_m};
+    info.obstacles = herding_dds::borrow_sequence<herding_msgs::CircleSeq>(obstacles);
+    arena_writer.write(info);
+  }
+
+  void publish_state() {
+    const auto states = world.robot_states();
+    robots.clear();
+    for (const auto& s : states) {
+      robots.push_back({s.id, to_msg_role(s.role), s.x_m, s.y_m, s.yaw_rad, s.linear_mps,
+                        s.angular_radps, !s.failed()});
+    }
+    herding_msgs::WorldState ws{};
+    ws.tick = world.tick();
+    ws.stamp = herding_msgs::to_time(world.time_s());
+    ws.session_id = session_id;
+    ws.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(robots);
+    state_writer.write(ws);
+    herding_msgs::Clock clock{ws.stamp};
+    clock_writer.write(clock);
+  }
+
+  void event(uint8_t kind, std::uint32_t robot_id, const std::string& detail) {
+    herding_msgs::EpisodeEvent ev{};
+    ev.tick = world.tick();
+    ev.stamp = herding_msgs::to_time(world.time_s());
+    ev.kind = kind;
+    ev.robot_id = robot_id;
+    ev.detail = const_cast<char*>(detail.c_str());
+    event_writer.write(ev);
+  }
+
+  void warn(const std::string& what) { std::fprintf(stderr, "ode_world: %s\n", what.c_str()); }
+
+  // Takes every command sample; in lockstep keeps those of `tick`, in real time the latest.
+  void drain_commands(std::uint64_t tick, bool lockstep) {
+    command_reader.take([&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+      Controller& ctl = controllers[c.robot_id];
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE && ctl.alive) {
+          ctl.alive = false;
+          ++stats.controllers_lost;
+          event(herding_msgs::event::kControllerLost, c.robot_id,
+                "controller of robot " + std::to_string(c.robot_id) + " lost liveliness");
+        }
+        return;
+      }
+      if (!world.has_robot(c.robot_id)) {
+        if (++stats.unknown_robot_commands <= 5 || stats.unknown_robot_commands % 1000 == 0) {
+          warn("command for unknown robot " + std::to_string(c.robot_id) + " dropped (" +
+               std::to_string(stats.unknown_robot_commands) + " so far)");
+        }
+        return;
+      }
+      if (!ctl.alive) {
+        ctl.alive = true;
+        if (!ctl.seen) {
+          event(herding_msgs::event::kControllerJoined, c.robot_id,
+                "first command for robot " + std::to_string(c.robot_id));
+        }
+        ctl.seen = true;
+      }
+      if (!lockstep || c.tick == tick) {
+        pending[c.robot_id] = c;
+      } else if (c.tick < tick) {
+        ++stats.stale_commands;
+      } else {
+        ++stats.future_commands;
+      }
+    });
+  }
+
+  void drain_controls() {
+    control_reader.take_valid([&](const herding_msgs::WorldControl& c) { controls.push_back({c}); });
+  }
+
+  void apply_controls() {
+    const std::uint64_t tick = world.tick();
+    auto due = std::stable_partition(controls.begin(), controls.end(),
+                                     [&](const PendingControl& p) { return p.control.tick > tick; });
+    for (auto it = due; it != controls.end(); ++it) apply_control(it->control);
+    controls.erase(due, controls.end());
+  }
+
+  void apply_control(const herding_msgs::WorldControl& c) {
+    const std::string who = "robot " + std::to_string(c.robot_id);
+    try {
+      switch (c.action) {
+        case herding_msgs::control::kSpawn:
+          world.spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x, c.y, c.yaw);
+          in_zone[c.robot_id] = false;
+          event(herding_msgs::event::kRobotJoined, c.robot_id, who + " spawned");
+          break;
+        case herding_msgs::control::kDespawn:
+          world.despawn(c.robot_id);
+          in_zone.erase(c.robot_id);
+          pending.erase(c.robot_id);
+          event(herding_msgs::event::kRobotLeft, c.robot_id, who + " despawned");
+          break;
+        case herding_msgs::control::kFail:
+          world.set_failed(c.robot_id);
+          event(herding_msgs::event::kRobotFailed, c.robot_id, who + " failed");
+          break;
+        case herding_msgs::control::kRevive: {
+          // A revived robot is the same machine put back into service where it stopped.
+          const auto s = world.robot_state(c.robot_id);
+          if (!s) throw WorldError("no " + who);
+          if (!s->failed()) throw WorldError(who + " has not failed");
+          world.despawn(c.robot_id);
+          world.spawn(c.robot_id, s->role, s->x_m, s->y_m, s->yaw_rad);
+          event(herding_msgs::event::kRobotRevived, c.robot_id, who + " revived");
+          break;
+        }
+        default:
+          throw WorldError("unknown action " + std::to_string(c.action));
+      }
+      ++stats.controls_applied;
+    } catch (const std::exception& e) {
+      ++stats.controls_rejected;
+      warn("world control rejected: " + std::string(e.what()));
+    }
+  }
+
+  std::set<std::uint32_t> awaited(bool starting) const {
+    std::set<std::uint32_t> ids;
+    for (const auto& [id, ctl] : controllers) {
+      if (ctl.alive && world.has_robot(id)) ids.insert(id);
+    }
+    if (starting) {
+      for (auto id : awaited_at_start) {
+        if (world.has_robot(id)) ids.insert(id);
+      }
+    }
+    return ids;
+  }
+
+  bool all_in(const std::set<std::uint32_t>& ids) const {
+    for (auto id : ids) {
+      if (!pending.count(id)) return false;
+    }
+    return true;
+  }
+
+  void apply_commands() {
+    for (const auto& [id, c] : pending) {
+      world.set_command(id, c.linear, c.angular);
+      ++stats.commands_applied;
+    }
+    pending.clear();
+  }
+
+  void step() {
+    apply_controls();
+    world.step_control_period();
+    ++stats.ticks;
+    for (const auto& s : world.robot_states()) {
+      if (s.role != Role::kSheep) continue;
+      const bool now = in_safety_zone(s);
+      bool& before = in_zone[s.id];
+      if (now != before) {
+        event(now ? herding_msgs::event::kSheepEnteredZone : herding_msgs::event::kSheepLeftZone, s.id,
+              "sheep " + std::to_string(s.id) + (now ? " entered" : " left") + " the safety zone");
+      }
+      before = now;
+    }
+  }
+
+  // One lockstep tick: publish, gather every live controller's command, step.
+  void lockstep_tick() {
+    const std::uint64_t tick = world.tick();
+    const bool starting = tick == 0;
+    const double limit_s = starting ? config.startup_timeout_s : config.command_deadline_s;
+    publish_state();
+    auto start = SteadyClock::now();
+    auto last_publish = start;
+    for (;;) {
+      drain_controls();
+      drain_commands(tick, true);
+      const auto want = awaited(starting);
+      if (!want.empty() && all_in(want)) break;
+      if (want.empty() && !starting) break;  // nobody to wait for: the world runs on its own
+      const auto now = SteadyClock::now();
+      const double waited_s = std::chrono::duration<double>(now - start).count();
+      if (stopping.load()) return;
+      if (waited_s >= limit_s) {
+        std::set<std::uint32_t> missing;
+        for (auto id : want) {
+          if (!pending.count(id)) missing.insert(id);
+        }
+        ++stats.deadline_misses;
+        if (starting) awaited_at_start.clear();
+        event(herding_msgs::event::kCommandDeadlineMissed, 0,
+              "tick " + std::to_string(tick) + ": no command from robots " + join_ids(missing) +
+                  " within " + std::to_string(limit_s) + " s");
+        if (stats.deadline_misses <= 5 || stats.deadline_misses % 100 == 0) {
+          warn("tick " + std::to_string(tick) + ": stepping without commands from robots " +
+               join_ids(missing) + " (" + std::to_string(stats.deadline_misses) + " deadline misses)");
+        }
+        break;
+      }
+      if (std::chrono::duration<double>(now - last_publish).count() >= config.republish_s) {
+        publish_state();  // a controller that joined late missed the first one (volatile)
+        last_publish = now;
+      }
+      const double remaining_s = std::min(limit_s - waited_s, config.republish_s);
+      waitset.wait(std::max(remaining_s, 1e-4));
+    }
+    if (starting) awaited_at_start.clear();
+    apply_commands();
+    step();
+  }
+
+  void realtime_tick(SteadyClock::time_point deadline) {
+    drain_controls();
+    drain_commands(0, false);
+    apply_commands();
+    step();
+    publish_state();
+    while (!stopping.load()) {
+      const auto now = SteadyClock::now();
+      if (now >= deadline) break;
+      waitset.wait(std::chrono::duration<double>(deadline - now).count());
+      drain_controls();
+    }
+  }
+
+  ServerStats run() {
+    publish_arena();
+    event(herding_msgs::event::kStarted, 0,
+          std::string("world started, ") + (config.clock == ClockMode::kLockstep ? "lockstep" : "real time"));
+    const auto period = std::chrono::duration<double>(world.control_period_s() / config.realtime_factor);
+    auto next = SteadyClock::now();
+    if (config.clock == ClockMode::kRealtime) publish_state();
+    while (!stopping.load() && (config.max_ticks == 0 || world.tick() < config.max_ticks)) {
+      if (config.clock == ClockMode::kLockstep) {
+        lockstep_tick();
+      } else {
+        next += std::chrono::duration_cast<SteadyClock::duration>(period);
+        realtime_tick(next);
+      }
+    }
+    publish_state();
+    event(herding_msgs::event::kEnded, 0,
+          "world stopped at tick " + std::to_string(world.tick()) + ", " +
+              std::to_string(stats.deadline_misses) + " deadline misses");
+    // Give reliable readers a moment to receive the last samples before the writers go away.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return stats;
+  }
+
+  ServerConfig config;
+  World world;
+  const herding_dds::Participant& participant;
+  herding_dds::Writer<herding_msgs::WorldState> state_writer;
+  herding_dds::Writer<herding_msgs::Clock> clock_writer;
+  herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
+  herding_dds::Writer<herding_msgs::EpisodeEvent> event_writer;
+  herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
+  herding_dds::Reader<herding_msgs::WorldControl> control_reader;
+  herding_dds::WaitSet waitset;
+  std::uint32_t session_id = 0;
+  std::map<std::uint32_t, Controller> controllers;
+  std::set<std::uint32_t> awaited_at_start;
+  std::map<std::uint32_t, herding_msgs::VelocityCommand> pending;
+  std::vector<PendingControl> controls;
+  std::map<std::uint32_t, bool> in_zone;
+  std::vector<herding_msgs::RobotState> robots;
+  std::vector<herding_msgs::Wall> walls;
+  std::vector<herding_msgs::Circle> obstacles;
+  ServerStats stats;
+  std::atomic<bool> stopping{false};
+};
+
+WorldServer::WorldServer(const ServerConfig& config, const herding_dds::Participant& participant)
+    : impl_(std::make_unique<Impl>(config, participant)) {}
+WorldServer::~WorldServer() = default;
+ServerStats WorldServer::run() { return impl_->run(); }
+void WorldServer::stop() {
+  impl_->stopping.store(true);
+  impl_->waitset.wake();
+}
+const World& WorldServer::world() const { return impl_->world; }
+
+}  // namespace ode_world

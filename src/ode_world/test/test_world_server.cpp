@@ -1,0 +1,244 @@
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+
+extern char** environ;
+using herding_dds::QosProfile;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+std::string write_config(const std::string& name, const std::string& body) {
+  const std::string path = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << body;
+  return path;
+}
+
+// An ode_world process and a controller for robot 1 living in this test process.
+class WorldServerTest : public ::testing::Test {
+ protected:
+  void start_world(const std::string& yaml, std::vector<std::string> extra = {}) {
+    const char* exe = std::getenv("ODE_WORLD_EXE");
+    ASSERT_NE(exe, nullptr) << "ODE_WORLD_EXE unset: run through ctest";
+    std::vector<std::string> args{exe, "--config", write_config("server", yaml)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    world_pid_ = spawn(args);
+    ASSERT_GT(world_pid_, 0);
+    ASSERT_TRUE(commands_.wait_for_readers(1, 20.0)) << "ode_world never subscribed to commands";
+  }
+  void TearDown() override {
+    if (world_pid_ > 0) {
+      kill(world_pid_, SIGINT);
+      waitpid(world_pid_, nullptr, 0);
+    }
+  }
+
+  // Waits for a WorldState whose tick passes `accept`; nullopt on timeout.
+  std::optional<std::pair<uint64_t, std::vector<herding_msgs::RobotState>>> next_state(
+      double timeout_s, uint64_t min_tick) {
+    const auto deadline = SteadyClock::now() + std::chrono::duration<double>(timeout_s);
+    std::optional<std::pair<uint64_t, std::vector<herding_msgs::RobotState>>> got;
+    while (!got && SteadyClock::now() < deadline) {
+      waitset_.wait(0.05);
+      states_.take_valid([&](const herding_msgs::WorldState& s) {
+        if (s.tick < min_tick || got) return;
+        got.emplace(s.tick, std::vector<herding_msgs::RobotState>(s.robots._buffer,
+                                                                   s.robots._buffer + s.robots._length));
+      });
+    }
+    return got;
+  }
+  std::vector<herding_msgs::EpisodeEvent> events() {
+    std::vector<herding_msgs::EpisodeEvent> out;
+    events_.take_valid([&](const herding_msgs::EpisodeEvent& e) {
+      auto copy = e;
+      copy.detail = nullptr;
+      out.push_back(copy);
+    });
+    return out;
+  }
+  void command(uint32_t id, uint64_t tick, double linear, double angular) {
+    commands_.write(herding_msgs::VelocityCommand{id, tick, linear, angular});
+  }
+
+  herding_dds::Participant participant_;
+  herding_dds::Reader<herding_msgs::WorldState> states_{participant_, herding_msgs::topics::kWorldState,
+                                                        QosProfile::kState};
+  herding_dds::Reader<herding_msgs::EpisodeEvent> events_{participant_, herding_msgs::topics::kEpisodeEvent,
+                                                          QosProfile::kEvents};
+  herding_dds::Writer<herding_msgs::VelocityCommand> commands_{
+      participant_, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands,
+      [] { herding_dds::QosOptions o; o.liveliness_lease_s = 0.5; return o; }()};
+  herding_dds::Writer<herding_msgs::WorldControl> control_{participant_, herding_msgs::topics::kWorldControl,
+                                                           QosProfile::kEvents};
+  herding_dds::WaitSet waitset_{participant_};
+  pid_t world_pid_ = -1;
+
+  void SetUp() override { waitset_.attach_reader(states_.handle(), 1); }
+};
+
+const char* kOneDogOneSheep =
+    "clock: {mode: lockstep, command_deadline_s: 5.0}\n"
+    "expected_controllers: [1]\n"
+    "robots:\n"
+    "  - {id: 1, role: dog, x_m: -0.5, y_m: 0.0, yaw_rad: 0.0}\n"
+    "  - {id: 2, role: sheep, x_m: 0.3, y_m: 0.4}\n";
+
+const herding_msgs::RobotState* find(const std::vector<herding_msgs::RobotState>& robots, uint32_t id) {
+  for (const auto& r : robots) {
+    if (r.robot_id == id) return &r;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+// Tests that in lockstep the world does not step tick k before the live controller's command
+// of tick k, and steps promptly once it arrives; the commanded robot then drives forward.
+TEST_F(WorldServerTest, LockstepWaitsForEveryLiveController) {
+  start_world(kOneDogOneSheep);
+  auto s0 = next_state(20.0, 0);
+  ASSERT_TRUE(s0) << "no WorldState from ode_world";
+  ASSERT_EQ(s0->first, 0u);
+  EXPECT_FALSE(next_state(0.4, 1)) << "the world stepped without the command of tick 0";
+  const double x0 = find(s0->second, 1)->x;
+  for (uint64_t k = 0; k < 50; ++k) {
+    command(1, k, 0.2, 0.0);
+    auto s = next_state(2.0, k + 1);
+    ASSERT_TRUE(s) << "the world did not step after the command of tick " << k;
+    EXPECT_EQ(s->first, k + 1);
+    if (k == 49) {
+      const auto* dog = find(s->second, 1);
+      ASSERT_NE(dog, nullptr);
+      EXPECT_GT(dog->x - x0, 0.05) << "50 ticks (1 s) at 0.2 m/s moved the dog only " << dog->x - x0;
+      EXPECT_LT(dog->x - x0, 0.21);
+      EXPECT_TRUE(dog->alive);
+    }
+  }
+}
+
+// Tests that the same seed and the same commands give bit-identical trajectories.
+TEST_F(WorldServerTest, LockstepIsDeterministic) {
+  std::vector<std::vector<double>> runs;
+  for (int run = 0; run < 2; ++run) {
+    start_world(kOneDogOneSheep, {"--seed", "7", "--max-ticks", "60"});
+    std::vector<double> trace;
+    for (uint64_t k = 0; k < 60; ++k) {
+      auto s = next_state(20.0, k);
+      ASSERT_TRUE(s) << "run " << run << " stalled at tick " << k;
+      for (const auto& r : s->second) trace.insert(trace.end(), {r.x, r.y, r.yaw});
+      command(1, k, 0.3, k < 30 ? 1.0 : -0.5);
+    }
+    runs.push_back(trace);
+    kill(world_pid_, SIGINT);
+    waitpid(world_pid_, nullptr, 0);
+    world_pid_ = -1;
+    while (states_.take([](const auto&, const auto&) {}) > 0) {}
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (size_t i = 0; i < runs[0].size(); ++i) {
+    ASSERT_EQ(runs[0][i], runs[1][i]) << "trajectories differ at value " << i;
+  }
+}
+
+// Tests that a SIGKILLed controller process is reported lost within its lease plus a margin,
+// and that the world then stops waiting for it.
+TEST_F(WorldServerTest, KilledControllerIsDroppedFromLockstep) {
+  start_world("clock: {mode: lockstep, command_deadline_s: 10.0}\n"
+              "expected_controllers: [3]\n"
+              "robots:\n"
+              "  - {id: 3, role: dog, x_m: 0.0, y_m: 0.0}\n");
+  const std::string controller = std::string(std::getenv("ODE_WORLD_EXE"));
+  const std::string helper = controller.substr(0, controller.rfind('/')) + "/world_server_test_controller";
+  const pid_t ctl = spawn({helper, "3"});
+  ASSERT_GT(ctl, 0);
+  auto s = next_state(20.0, 20);
+  ASSERT_TRUE(s) << "the world did not run with the controller process";
+  events();
+  const auto killed_at = SteadyClock::now();
+  kill(ctl, SIGKILL);
+  waitpid(ctl, nullptr, 0);
+  bool lost = false;
+  double lost_after_s = 0;
+  while (!lost && SteadyClock::now() < killed_at + std::chrono::seconds(5)) {
+    waitset_.wait(0.01);
+    for (const auto& e : events()) {
+      if (e.kind == herding_msgs::event::kControllerLost && e.robot_id == 3) {
+        lost = true;
+        lost_after_s = std::chrono::duration<double>(SteadyClock::now() - killed_at).count();
+      }
+    }
+  }
+  ASSERT_TRUE(lost) << "controller loss never reported";
+  EXPECT_LT(lost_after_s, 0.5 + 0.7);
+  // With nobody left to wait for, ticks run on without the 10 s deadline.
+  auto later = next_state(3.0, s->first + 100);
+  EXPECT_TRUE(later) << "the world kept waiting for a dead controller";
+}
+
+// Tests that WorldControl spawns, fails and despawns robots while the world runs.
+TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
+  start_world(kOneDogOneSheep);
+  ASSERT_TRUE(next_state(20.0, 0));
+  control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep, 0.5, -0.5, 0});
+  control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kFail, 2, 0, 0, 0, 0});
+  control_.write(herding_msgs::WorldControl{6, herding_msgs::control::kDespawn, 9, 0, 0, 0, 0});
+  std::map<uint64_t, std::vector<herding_msgs::RobotState>> seen;
+  for (uint64_t k = 0; k < 10; ++k) {
+    if (k == 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));  // controls arrive
+    command(1, k, 0.0, 0.0);
+    auto s = next_state(2.0, k + 1);
+    ASSERT_TRUE(s);
+    seen[s->first] = s->second;
+  }
+  EXPECT_EQ(find(seen[2], 9), nullptr) << "spawned before its tick";
+  ASSERT_NE(find(seen[3], 9), nullptr) << "sheep 9 never spawned";
+  EXPECT_FALSE(find(seen[3], 2)->alive) << "robot 2 not marked failed";
+  EXPECT_TRUE(find(seen[3], 1)->alive);
+  EXPECT_EQ(find(seen[8], 9), nullptr) << "sheep 9 never despawned";
+}
+
+// Tests that a controller that stays alive but stops answering costs one deadline per tick,
+// each reported as an event, and the world still advances.
+TEST_F(WorldServerTest, MissedDeadlinesAreReported) {
+  start_world("clock: {mode: lockstep, command_deadline_s: 0.1}\n"
+              "expected_controllers: [1]\n"
+              "robots:\n"
+              "  - {id: 1, role: dog, x_m: 0.0, y_m: 0.0}\n");
+  ASSERT_TRUE(next_state(20.0, 0));
+  command(1, 0, 0.0, 0.0);
+  ASSERT_TRUE(next_state(2.0, 1));
+  events();
+  const auto start = SteadyClock::now();
+  auto s = next_state(3.0, 6);  // five ticks with no answer
+  ASSERT_TRUE(s) << "the world stopped at a missed deadline";
+  EXPECT_GE(SteadyClock::now() - start, std::chrono::milliseconds(400));
+  int misses = 0;
+  for (const auto& e : events()) misses += e.kind == herding_msgs::event::kCommandDeadlineMissed;
+  EXPECT_GE(misses, 4);
+}
