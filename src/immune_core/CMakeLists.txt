@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.16)
+project(immune_core VERSION 0.1.0 LANGUAGES CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(immune_core
+  src/parameters.cpp
+  src/registry.cpp
+  src/antigen.cpp
+  src/potential_field.cpp
+  src/immune_network.cpp
+  src/idiotypic_coupling.cpp
+  src/immune_memory.cpp
+  src/immune_dog.cpp
+  src/greedy_dog.cpp
+  src/strombom_dog.cpp
+  src/paper_sheep.cpp
+  src/strombom_sheep.cpp
+  src/point_robot_harness.cpp
+)
+add_library(immune_core::immune_core ALIAS immune_core)
+target_include_directories(immune_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(immune_core PUBLIC Eigen3::Eigen)
+
+herding_export(TARGETS immune_core DEPENDENCIES "Eigen3 3.3")
+
+if(BUILD_TESTING)
+  foreach(_t parameters registry antigen potential_field immune_network idiotypic_coupling
+             immune_memory immune_dog greedy_dog strombom_dog paper_sheep strombom_sheep
+             point_robot_harness)
+    herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES immune_core TIMEOUT 60)
+  endforeach()
+endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  herding_add_benchmark(bench_immune_core SOURCES benchmark/bench_immune_core.cpp
+                        LIBRARIES immune_core)
+endif()

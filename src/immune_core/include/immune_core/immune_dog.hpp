@@ -1,0 +1,107 @@
+// The immune agent of Section 3 (Fig. 3) applied to the dog and sheep problem of Section 4.
+//
+// Per tick: (1) memory: decisions whose evaluation horizon passed are judged (did the target
+// sheep get nearer the zone?) and stored, reinforced or weakened; (2) allocation level: one
+// antibody "chase sheep s" per seen sheep outside the zone, g_s = F_max - |F_new| at the dog's
+// position with X_goal = the driving point of s, S_s from the peers' allocation signals,
+// A_s by eq. 1 (or the dynamic variant), the highest A wins (a memory hit replaces the
+// network); (3) motion level, when a fresh peer's allocation signal chose the same sheep:
+// the nine motions, g_k = F_max - |F_new| at the position motion k reaches after lookahead_s,
+// coupled by flank with the peers' motion signals. The chosen motion is the command; at the
+// allocation level alone the dog follows the field (velocity = F, saturated).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "immune_core/antigen.hpp"
+#include "immune_core/idiotypic_coupling.hpp"
+#include "immune_core/immune_memory.hpp"
+#include "immune_core/immune_network.hpp"
+#include "immune_core/parameters.hpp"
+#include "immune_core/potential_field.hpp"
+#include "immune_core/strategy.hpp"
+
+namespace immune_core {
+
+/// Every parameter of the immune dog; the names accepted by from_parameters() are the field
+/// names (alpha, beta, natural_death_rate, K, k_a, k_r, rho_0, F_max, band_half_width, ...),
+/// listed in ImmuneDogParams::binder().
+struct ImmuneDogParams {
+  ImmuneNetworkParams network;
+  PotentialFieldParams field;
+  CouplingParams coupling;
+  MemoryParams memory;
+  AntigenQuantisation quantisation;
+  double max_speed_mps = 0.5;         ///< dog top speed
+  double lookahead_s = 0.1;           ///< motion antibodies are judged this far ahead
+  int peer_timeout_ticks = 25;        ///< signals older than this are ignored (0.5 s at 50 Hz)
+  bool memory_enabled = true;
+  double memory_horizon_s = 0.5;      ///< a decision is judged this long after it was made
+  double memory_progress_m = 0.01;    ///< "nearer the zone" means by at least this much
+  int memory_pending_limit = 128;     ///< decisions awaiting judgement (oldest dropped)
+
+  /// Binds every name; `owner` is used in error messages.
+  static ParameterBinder binder(ImmuneDogParams* p, const std::string& owner);
+  /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
+  static ImmuneDogParams from_parameters(const Parameters& params,
+                                         const std::string& owner = "immune");
+};
+
+class ImmuneDog : public DogStrategy {
+ public:
+  explicit ImmuneDog(const ImmuneDogParams& params = {});
+
+  Decision decide(const Observation& observation, const std::vector<PeerSignal>& peers) override;
+  void reset() override;
+  std::string name() const override { return params_.network.dynamic ? "immune-dynamic" : "immune"; }
+
+  const ImmuneDogParams& params() const { return params_; }
+  ImmuneMemory& memory() { return memory_; }
+  const ImmuneMemory& memory() const { return memory_; }
+  /// How many times eqs. 1-2 (or the dynamic step) ran; a memory hit does not count.
+  std::uint64_t network_evaluations() const { return network_evaluations_; }
+
+  /// Affinity of "chase sheep at `sheep_m`" for a dog at X (used by decide and tests).
+  double chase_affinity(const Observation& obs, const Eigen::Vector2d& X,
+                        const Eigen::Vector2d& sheep_m, std::uint32_t sheep_id) const;
+  /// Affinities g_k of the nine motions while working sheep `sheep_id` (index = motion id).
+  std::vector<double> motion_affinities(const Observation& obs, std::uint32_t sheep_id) const;
+
+ private:
+  struct Pending {
+    MemoryKey key;
+    std::int32_t antibody;
+    std::uint32_t target;
+    double distance_m;
+    double time_s;
+    bool from_memory;
+  };
+  Eigen::Vector2d drive_velocity(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
+  void build_scene(const Observation& obs, const Eigen::Vector2d& sheep_m,
+                   std::uint32_t sheep_id, FieldScene* scene) const;
+  void judge_pending(const Observation& obs);
+  MemoryKey make_key(const Observation& obs, SignalLevel level, std::uint32_t target) const;
+  void remember(const Observation& obs, MemoryKey key, std::int32_t antibody,
+                std::uint32_t target, bool from_memory);
+
+  ImmuneDogParams params_;
+  PotentialField field_;
+  IdiotypicCoupling coupling_;
+  ImmuneNetwork allocation_network_;
+  ImmuneNetwork motion_network_;
+  ImmuneMemory memory_;
+  std::deque<Pending> pending_;
+  std::uint32_t motion_target_ = kNoSheep;
+  std::uint64_t network_evaluations_ = 0;
+  // Scratch buffers reused between ticks (no allocation in steady state).
+  mutable FieldScene scene_;
+  std::vector<std::int32_t> ids_;
+  std::vector<double> g_, S_, A_;
+  std::vector<const PeerSignal*> fresh_;
+};
+
+}  // namespace immune_core

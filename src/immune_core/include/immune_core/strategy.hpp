@@ -1,0 +1,36 @@
+// The two interfaces every dog strategy and sheep model implements.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "immune_core/types.hpp"
+
+namespace immune_core {
+
+/// One dog's decision maker. Called once per control tick with the dog's observation and the
+/// latest signal of each peer (any order; stale or own signals are ignored by implementations).
+class DogStrategy {
+ public:
+  virtual ~DogStrategy() = default;
+  virtual Decision decide(const Observation& observation,
+                          const std::vector<PeerSignal>& peers) = 0;
+  /// Forgets per-episode state (dynamic concentrations, pending evaluations). Implementations
+  /// with long-term state (the immune memory) keep it: it is meant to carry over.
+  virtual void reset() {}
+  virtual std::string name() const = 0;
+};
+
+/// One sheep's behaviour: the planar velocity it wants this tick (world frame, m/s).
+/// One instance per sheep, so models may keep state (inertia, random stream).
+class SheepModel {
+ public:
+  virtual ~SheepModel() = default;
+  virtual Eigen::Vector2d desired_velocity(const SheepObservation& observation) = 0;
+  virtual void reset() {}
+  virtual std::string name() const = 0;
+};
+
+}  // namespace immune_core

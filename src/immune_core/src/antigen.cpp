@@ -1,0 +1,68 @@
+#include "immune_core/antigen.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace immune_core {
+
+PolarCode polar_code(std::uint32_t id, const Eigen::Vector2d& origin, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = p - origin;
+  return PolarCode{id, std::atan2(d.y(), d.x()), d.norm()};
+}
+
+Antigen Antigen::encode(const Observation& obs) {
+  Antigen a;
+  a.dogs.reserve(obs.dogs.size());
+  for (const auto& d : obs.dogs) a.dogs.push_back(polar_code(d.id, obs.position_m, d.position_m));
+  a.sheep.reserve(obs.sheep.size());
+  for (const auto& s : obs.sheep) {
+    a.sheep.push_back(polar_code(s.id, obs.position_m, s.position_m));
+  }
+  auto by_id = [](const PolarCode& l, const PolarCode& r) { return l.id < r.id; };
+  std::sort(a.dogs.begin(), a.dogs.end(), by_id);
+  std::sort(a.sheep.begin(), a.sheep.end(), by_id);
+  a.zone = polar_code(0, obs.position_m, obs.zone.centre_m);
+  a.zone_radius_m = obs.zone.radius_m;
+  a.border_distance_m = {obs.arena.x_max_m - obs.position_m.x(),
+                         obs.position_m.x() - obs.arena.x_min_m,
+                         obs.arena.y_max_m - obs.position_m.y(),
+                         obs.position_m.y() - obs.arena.y_min_m};
+  return a;
+}
+
+namespace {
+std::int32_t cell(double v, double size) {
+  return static_cast<std::int32_t>(std::floor(v / size));
+}
+// Azimuth cells are taken of the angle in [0, 2 pi) so that the -pi/pi seam is one cell edge.
+std::int32_t angle_cell(double a, double size) {
+  const double two_pi = 2.0 * M_PI;
+  double w = std::fmod(a, two_pi);
+  if (w < 0) w += two_pi;
+  return cell(w, size);
+}
+}  // namespace
+
+std::vector<std::int32_t> Antigen::quantise(const AntigenQuantisation& q) const {
+  std::vector<std::int32_t> out;
+  out.reserve(3 + 3 * (dogs.size() + sheep.size()) + 6);
+  out.push_back(angle_cell(zone.azimuth_rad, q.azimuth_cell_rad));
+  out.push_back(cell(zone.distance_m, q.distance_cell_m));
+  out.push_back(cell(zone_radius_m, q.distance_cell_m));
+  out.push_back(static_cast<std::int32_t>(dogs.size()));
+  for (const auto& d : dogs) {
+    out.push_back(static_cast<std::int32_t>(d.id));
+    out.push_back(angle_cell(d.azimuth_rad, q.azimuth_cell_rad));
+    out.push_back(cell(d.distance_m, q.distance_cell_m));
+  }
+  out.push_back(static_cast<std::int32_t>(sheep.size()));
+  for (const auto& s : sheep) {
+    out.push_back(static_cast<std::int32_t>(s.id));
+    out.push_back(angle_cell(s.azimuth_rad, q.azimuth_cell_rad));
+    out.push_back(cell(s.distance_m, q.distance_cell_m));
+  }
+  for (double b : border_distance_m) out.push_back(cell(b, q.border_cell_m));
+  return out;
+}
+
+}  // namespace immune_core

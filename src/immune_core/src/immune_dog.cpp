@@ -1,0 +1,325 @@
+#include "immune_core/immune_dog.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace immune_core {
+
+ParameterBinder ImmuneDogParams::binder(ImmuneDogParams* p, const std::string& owner) {
+  ParameterBinder b(owner);
+  const double inf = 1e300;
+  b.bind("alpha", &p->network.alpha)
+      .bind("beta", &p->network.beta)
+      .bind("natural_death_rate", &p->network.natural_death_rate)
+      .bind("K", &p->network.natural_death_rate)  // the paper's K_i
+      .bind_bool("dynamic", &p->network.dynamic)
+      .bind("dynamic_decay_per_s", &p->network.dynamic_decay_per_s, 0.0, inf)
+      .bind("dynamic_max_dt_s", &p->network.dynamic_max_dt_s, 1e-6, 10.0)
+      .bind("initial_concentration", &p->network.initial_concentration)
+      .bind("concentration_limit", &p->network.concentration_limit, 1e-6, inf)
+      .bind("k_a", &p->field.k_a, 0.0, inf)
+      .bind("k_r", &p->field.k_r, 0.0, inf)
+      .bind("rho_0_m", &p->field.rho_0_m, 1e-6, 100.0)
+      .bind("F_max", &p->field.F_max, 1e-9, inf)
+      .bind("band_half_width_m", &p->field.band_half_width_m, 0.0, 100.0)
+      .bind("drive_offset_m", &p->field.drive_offset_m, 0.0, 100.0)
+      .bind("wall_margin_m", &p->field.wall_margin_m, 0.0, 100.0)
+      .bind("m_same_target", &p->coupling.m_same_target)
+      .bind("m_other_target", &p->coupling.m_other_target)
+      .bind("m_same_flank", &p->coupling.m_same_flank)
+      .bind("m_opposite_flank", &p->coupling.m_opposite_flank)
+      .bind_int("memory_capacity", &p->memory.capacity, 1, 10000000)
+      .bind("memory_initial_strength", &p->memory.initial_strength, 1e-9, inf)
+      .bind("memory_reinforce_step", &p->memory.reinforce_step, 0.0, inf)
+      .bind("memory_weaken_step", &p->memory.weaken_step, 0.0, inf)
+      .bind("memory_max_strength", &p->memory.max_strength, 1e-9, inf)
+      .bind("memory_distance_cell_m", &p->quantisation.distance_cell_m, 1e-6, 100.0)
+      .bind("memory_azimuth_cell_rad", &p->quantisation.azimuth_cell_rad, 1e-6, 2 * M_PI)
+      .bind("memory_border_cell_m", &p->quantisation.border_cell_m, 1e-6, 100.0)
+      .bind_bool("memory_enabled", &p->memory_enabled)
+      .bind("memory_horizon_s", &p->memory_horizon_s, 0.0, 1e6)
+      .bind("memory_progress_m", &p->memory_progress_m, 0.0, 100.0)
+      .bind_int("memory_pending_limit", &p->memory_pending_limit, 1, 1000000)
+      .bind("max_speed_mps", &p->max_speed_mps, 1e-6, 100.0)
+      .bind("lookahead_s", &p->lookahead_s, 1e-6, 100.0)
+      .bind_int("peer_timeout_ticks", &p->peer_timeout_ticks, 0, 1000000000);
+  return b;
+}
+
+ImmuneDogParams ImmuneDogParams::from_parameters(const Parameters& params,
+                                                 const std::string& owner) {
+  ImmuneDogParams p;
+  binder(&p, owner).apply(params);
+  if (p.memory.initial_strength > p.memory.max_strength) {
+    throw ParameterError("memory_initial_strength",
+                         owner + ": memory_initial_strength exceeds memory_max_strength");
+  }
+  return p;
+}
+
+ImmuneDog::ImmuneDog(const ImmuneDogParams& params)
+    : params_(params),
+      field_(params.field),
+      coupling_(params.coupling),
+      allocation_network_(params.network),
+      motion_network_(params.network),
+      memory_(params.memory) {}
+
+void ImmuneDog::reset() {
+  pending_.clear();
+  allocation_network_.reset();
+  motion_network_.reset();
+  motion_target_ = kNoSheep;
+}
+
+void ImmuneDog::build_scene(const Observation& obs, const Eigen::Vector2d& sheep_m,
+                            std::uint32_t /*sheep_id*/, FieldScene* scene) const {
+  make_drive_scene(field_, obs, sheep_m, scene);
+}
+
+double ImmuneDog::chase_affinity(const Observation& obs, const Eigen::Vector2d& X,
+                                 const Eigen::Vector2d& sheep_m, std::uint32_t sheep_id) const {
+  build_scene(obs, sheep_m, sheep_id, &scene_);
+  return field_.affinity(field_.evaluate(X, scene_).magnitude);
+}
+
+std::vector<double> ImmuneDog::motion_affinities(const Observation& obs,
+                                                 std::uint32_t sheep_id) const {
+  std::vector<double> g(kMotionCount, 0.0);
+  const SeenAgent* sheep = nullptr;
+  for (const auto& s : obs.sheep) {
+    if (s.id == sheep_id) sheep = &s;
+  }
+  if (sheep == nullptr) return g;
+  build_scene(obs, sheep->position_m, sheep_id, &scene_);
+  const double step_m = params_.max_speed_mps * params_.lookahead_s;
+  for (int k = 0; k < kMotionCount; ++k) {
+    const Eigen::Vector2d Xk = obs.position_m + step_m * motion_direction(k);
+    g[k] = field_.affinity(field_.evaluate(Xk, scene_).magnitude);
+  }
+  return g;
+}
+
+MemoryKey ImmuneDog::make_key(const Observation& obs, SignalLevel level,
+                              std::uint32_t target) const {
+  MemoryKey key;
+  key.level = static_cast<std::uint8_t>(level);
+  key.target = target;
+  key.pattern = Antigen::encode(obs).quantise(params_.quantisation);
+  return key;
+}
+
+void ImmuneDog::remember(const Observation& obs, MemoryKey key, std::int32_t antibody,
+                         std::uint32_t target, bool from_memory) {
+  double distance_m = -1.0;
+  for (const auto& s : obs.sheep) {
+    if (s.id == target) distance_m = (s.position_m - obs.zone.centre_m).norm();
+  }
+  if (distance_m < 0.0) return;
+  pending_.push_back(Pending{std::move(key), antibody, target, distance_m, obs.time_s, from_memory});
+  while (pending_.size() > static_cast<std::size_t>(params_.memory_pending_limit)) {
+    pending_.pop_front();
+  }
+}
+
+void ImmuneDog::judge_pending(const Observation& obs) {
+  while (!pending_.empty() && obs.time_s - pending_.front().time_s >= params_.memory_horizon_s) {
+    Pending p = std::move(pending_.front());
+    pending_.pop_front();
+    const SeenAgent* sheep = nullptr;
+    for (const auto& s : obs.sheep) {
+      if (s.id == p.target) sheep = &s;
+    }
+    if (sheep == nullptr) continue;  // out of sight: no evidence either way
+    const double now_m = (sheep->position_m - obs.zone.centre_m).norm();
+    const bool worked =
+        obs.zone.contains(sheep->position_m) || p.distance_m - now_m >= params_.memory_progress_m;
+    const MemoryEntry* e = memory_.find(p.key);
+    const bool same = e != nullptr && e->antibody == p.antibody;
+    if (worked) {
+      if (same) {
+        memory_.reinforce(p.key, p.antibody);
+      } else if (!p.from_memory) {
+        memory_.store(p.key, p.antibody, obs.tick);
+      }
+    } else if (same && p.from_memory) {
+      memory_.weaken(p.key, p.antibody);
+    }
+  }
+}
+
+Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {
+  Decision d;
+  const Eigen::Vector2d& X = obs.position_m;
+  fresh_.clear();
+  for (const auto& p : peers) {
+    if (p.sender == obs.self_id) continue;
+    if (p.tick + static_cast<std::uint64_t>(params_.peer_timeout_ticks) < obs.tick) continue;
+    fresh_.push_back(&p);
+  }
+  if (params_.memory_enabled) judge_pending(obs);
+
+  // --- Allocation level: one antibody "chase sheep s" per sheep outside the zone.
+  ids_.clear();
+  g_.clear();
+  for (const auto& s : obs.sheep) {
+    if (obs.zone.contains(s.position_m)) continue;
+    ids_.push_back(static_cast<std::int32_t>(s.id));
+    g_.push_back(chase_affinity(obs, X, s.position_m, s.id));
+  }
+  PeerSignal alloc;
+  alloc.sender = obs.self_id;
+  alloc.tick = obs.tick;
+  alloc.level = SignalLevel::kAllocation;
+  alloc.antibody_ids = ids_;
+  alloc.affinities = g_;
+  d.target_m = X;
+  d.has_target = true;
+  d.has_velocity = true;  // zero unless set below
+  if (ids_.empty()) {
+    motion_target_ = kNoSheep;
+    motion_network_.reset();
+    d.signals.push_back(std::move(alloc));
+    return d;
+  }
+
+  int chosen = -1;
+  bool alloc_from_memory = false;
+  MemoryKey alloc_key;
+  if (params_.memory_enabled) {
+    alloc_key = make_key(obs, SignalLevel::kAllocation, 0);
+    if (auto hit = memory_.recall(alloc_key, obs.tick)) {
+      auto it = std::find(ids_.begin(), ids_.end(), *hit);
+      if (it != ids_.end()) {
+        chosen = static_cast<int>(it - ids_.begin());
+        alloc_from_memory = true;
+      }
+    }
+  }
+  if (alloc_from_memory) {
+    // Secondary response: no network; the broadcast concentrations are the antigen term only.
+    alloc.concentrations.resize(g_.size());
+    for (std::size_t i = 0; i < g_.size(); ++i) {
+      alloc.concentrations[i] =
+          params_.network.alpha * g_[i] - params_.network.natural_death_rate;
+    }
+  } else {
+    S_.assign(ids_.size(), 0.0);
+    coupling_.allocation_stimulation(ids_, fresh_, &S_);
+    allocation_network_.concentrations(ids_, g_, S_, obs.time_s, &A_);
+    ++network_evaluations_;
+    chosen = ImmuneNetwork::select(A_);
+    alloc.concentrations = A_;
+  }
+  const std::uint32_t target = static_cast<std::uint32_t>(ids_[chosen]);
+  Eigen::Vector2d sheep_m = Eigen::Vector2d::Zero();
+  for (const auto& s : obs.sheep) {
+    if (s.id == target) sheep_m = s.position_m;
+  }
+  alloc.chosen_antibody = ids_[chosen];
+  alloc.target_sheep_id = target;
+  d.target_sheep_id = target;
+  if (params_.memory_enabled) {
+    remember(obs, std::move(alloc_key), ids_[chosen], target, alloc_from_memory);
+  }
+
+  // --- Cooperation: does a peer work the same sheep?
+  bool cooperate = false;
+  for (const PeerSignal* p : fresh_) {
+    if (p->level == SignalLevel::kAllocation && p->chosen_antibody == ids_[chosen]) {
+      cooperate = true;
+    }
+  }
+  if (!cooperate) {
+    motion_target_ = kNoSheep;
+    motion_network_.reset();
+    // One dog, one sheep: follow the field (Section 4.2).
+    const Eigen::Vector2d v = drive_velocity(obs, sheep_m);
+    d.level = SignalLevel::kAllocation;
+    d.chosen_antibody = ids_[chosen];
+    d.velocity_mps = v;
+    d.target_m = X + v * params_.lookahead_s;
+    d.from_memory = alloc_from_memory;
+    d.signals.push_back(std::move(alloc));
+    return d;
+  }
+
+  // --- Motion level: the nine motions of Fig. 6.
+  if (motion_target_ != target) {
+    motion_network_.reset();
+    motion_target_ = target;
+  }
+  const double step_m = params_.max_speed_mps * params_.lookahead_s;
+  static const std::vector<std::int32_t> kMotionIds = {0, 1, 2, 3, 4, 5, 6, 7, kStandstill};
+  std::vector<double> g = motion_affinities(obs, target);
+  std::vector<int> sides(kMotionCount);
+  for (int k = 0; k < kMotionCount; ++k) {
+    sides[k] = IdiotypicCoupling::flank_side(X + step_m * motion_direction(k), sheep_m,
+                                             obs.zone.centre_m);
+  }
+  PeerSignal motion;
+  motion.sender = obs.self_id;
+  motion.tick = obs.tick;
+  motion.level = SignalLevel::kMotion;
+  motion.target_sheep_id = target;
+  motion.antibody_ids = kMotionIds;
+  motion.affinities = g;
+
+  int k_chosen = -1;
+  bool motion_from_memory = false;
+  MemoryKey motion_key;
+  if (params_.memory_enabled) {
+    motion_key = make_key(obs, SignalLevel::kMotion, target);
+    if (auto hit = memory_.recall(motion_key, obs.tick)) {
+      if (*hit >= 0 && *hit < kMotionCount) {
+        k_chosen = *hit;
+        motion_from_memory = true;
+      }
+    }
+  }
+  if (motion_from_memory) {
+    motion.concentrations.resize(kMotionCount);
+    for (int k = 0; k < kMotionCount; ++k) {
+      motion.concentrations[k] = params_.network.alpha * g[k] - params_.network.natural_death_rate;
+    }
+  } else {
+    S_.assign(kMotionCount, 0.0);
+    for (const PeerSignal* p : fresh_) {
+      if (p->level != SignalLevel::kMotion || p->target_sheep_id != target) continue;
+      for (const auto& dog : obs.dogs) {
+        if (dog.id == p->sender) {
+          coupling_.motion_stimulation(sides, *p, dog.position_m, step_m, sheep_m,
+                                       obs.zone.centre_m, &S_);
+        }
+      }
+    }
+    motion_network_.concentrations(kMotionIds, g, S_, obs.time_s, &A_);
+    ++network_evaluations_;
+    k_chosen = ImmuneNetwork::select(A_);
+    motion.concentrations = A_;
+  }
+  motion.chosen_antibody = k_chosen;
+  if (params_.memory_enabled) {
+    remember(obs, std::move(motion_key), k_chosen, target, motion_from_memory);
+  }
+  const Eigen::Vector2d dir = motion_direction(k_chosen);
+  d.level = SignalLevel::kMotion;
+  d.chosen_antibody = k_chosen;
+  d.velocity_mps = params_.max_speed_mps * dir;
+  d.target_m = X + step_m * dir;
+  d.from_memory = motion_from_memory;
+  d.signals.push_back(std::move(alloc));
+  d.signals.push_back(std::move(motion));
+  return d;
+}
+
+Eigen::Vector2d ImmuneDog::drive_velocity(const Observation& obs,
+                                          const Eigen::Vector2d& sheep_m) const {
+  make_drive_scene(field_, obs, sheep_m, &scene_);
+  Eigen::Vector2d v = field_.evaluate(obs.position_m, scene_).force;
+  const double n = v.norm();
+  if (n > params_.max_speed_mps) v *= params_.max_speed_mps / n;
+  return v;
+}
+
+}  // namespace immune_core
