@@ -18,10 +18,12 @@ herding_dds::QosOptions lease(double lease_s) {
   o.liveliness_lease_s = lease_s;
   return o;
 }
-herding_dds::QosOptions signal_reader_options() {
+herding_dds::QosOptions signal_options(double lease_s) {
   herding_dds::QosOptions o;
+  o.liveliness_lease_s = lease_s;
   // Several ticks per (sender, level): a slow dog must not lose a peer's tick k-1 signal
-  // because tick k overwrote it before it was taken.
+  // because tick k overwrote it before it was taken. Reader and writer share one topic
+  // entity in this participant, so they must ask for the same QoS.
   o.depth = 16;
   return o;
 }
@@ -58,10 +60,10 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
   if (controller_->exchanges_signals()) {
     signal_reader_ = std::make_unique<herding_dds::Reader<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
-        signal_reader_options());
+        signal_options(config.comm.liveliness_lease_s));
     signal_writer_ = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
-        lease(config.comm.liveliness_lease_s));
+        signal_options(config.comm.liveliness_lease_s));
     waitset_.attach_reader(signal_reader_->handle(), kSignalToken);
   }
 }
@@ -171,6 +173,8 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
   if (have_answered_ && !pending_ && w.tick == answered_tick_) {
     // The world republishes a tick until it has every command: re-send, never re-decide.
     if (std::chrono::duration<double>(now - answered_at_).count() >= config_.comm.resend_interval_s) {
+      // Signals too: a dog that joined after our first answer still gets our tick-k signal.
+      publish_signals(&answered_signals_);
       publish(answered_commands_, answered_tick_);
       answered_at_ = now;
       ++stats_.resends;
@@ -199,9 +203,22 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // sent it before its command of k - 1, which the world had before it published k, so it is
   // on its way; a dead peer is dropped by liveliness within the lease, and the timeout bounds
   // the wait meanwhile.
-  if (tracker_.has_all(pending_->tick - 1)) return true;
+  // A peer that is live on the bus but not heard yet (it joined a moment ago, its first signal
+  // is on its way) counts too: the reader's alive writers, minus our own.
+  const std::uint64_t prev = pending_->tick - 1;
+  if (tracker_.has_all(prev) && tracker_.count_at(prev) >= live_peer_writers()) return true;
   return std::chrono::duration<double>(now - pending_since_).count() >=
          config_.comm.peer_wait_timeout_s;
+}
+
+std::size_t AgentRuntime::live_peer_writers() const {
+  dds_liveliness_changed_status_t status;
+  if (!signal_reader_ ||
+      dds_get_liveliness_changed_status(signal_reader_->handle(), &status) != DDS_RETCODE_OK) {
+    return 0;
+  }
+  // Our own writer matches our reader (same participant) and is always alive.
+  return status.alive_count > 0 ? static_cast<std::size_t>(status.alive_count) - 1 : 0;
 }
 
 void AgentRuntime::answer(SteadyClock::time_point now) {
@@ -211,10 +228,13 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   if (controller_->exchanges_signals()) {
     if (w.tick > 0 && have_answered_) {
       const auto missing = tracker_.missing(w.tick - 1);
-      if (!missing.empty()) {
+      const std::size_t heard = tracker_.count_at(w.tick - 1);
+      const std::size_t live = live_peer_writers();
+      if (!missing.empty() || heard < live) {
         ++stats_.peer_wait_timeouts;
         std::string who;
         for (std::uint32_t id : missing) who += " " + std::to_string(id);
+        if (heard < live) who += " (+" + std::to_string(live - heard) + " live but unheard)";
         diag_->drop("lockstep.peer_wait_timeout",
                     "tick " + std::to_string(w.tick) + " decided without the tick " +
                         std::to_string(w.tick - 1) + " signal of peer(s)" + who);
@@ -245,20 +265,31 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
     }
   }
   // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2).
-  if (signal_writer_) {
-    for (immune_core::PeerSignal& s : signals) {
-      s.sender = self_id_;
-      s.tick = w.tick;
-      const herding_msgs::ImmuneSignal msg = to_message(s);
-      signal_writer_->write(msg);
-    }
+  for (immune_core::PeerSignal& s : signals) {
+    s.sender = self_id_;
+    s.tick = w.tick;
   }
+  publish_signals(&signals);
   publish(commands, w.tick);
+  if (!arena_) {
+    // Not a real answer: decide this tick again when it is republished and the arena is known,
+    // so the decision never depends on when the latched ArenaInfo happened to arrive.
+    return;
+  }
   have_answered_ = true;
   answered_tick_ = w.tick;
   answered_commands_ = std::move(commands);
+  answered_signals_ = std::move(signals);
   answered_at_ = now;
   ++stats_.ticks_answered;
+}
+
+void AgentRuntime::publish_signals(std::vector<immune_core::PeerSignal>* signals) {
+  if (!signal_writer_) return;
+  for (immune_core::PeerSignal& s : *signals) {
+    const herding_msgs::ImmuneSignal msg = to_message(s);
+    signal_writer_->write(msg);
+  }
 }
 
 void AgentRuntime::publish(const std::vector<RobotCommand>& commands, std::uint64_t tick) {

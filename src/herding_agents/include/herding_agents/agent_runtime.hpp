@@ -57,8 +57,10 @@ class AgentRuntime {
   void drain_world();
   void accept_world(const WorldSnapshot& w);
   bool ready_to_answer(SteadyClock::time_point now) const;
+  std::size_t live_peer_writers() const;
   void answer(SteadyClock::time_point now);
   void publish(const std::vector<RobotCommand>& commands, std::uint64_t tick);
+  void publish_signals(std::vector<immune_core::PeerSignal>* signals);
   double estimated_time_s(std::uint64_t tick) const;
 
   AgentConfig config_;
@@ -86,6 +88,7 @@ class AgentRuntime {
   bool have_answered_ = false;
   std::uint64_t answered_tick_ = 0;
   std::vector<RobotCommand> answered_commands_;
+  std::vector<immune_core::PeerSignal> answered_signals_;
   SteadyClock::time_point answered_at_{};
   std::uint64_t last_tick_ = 0;  // of the newest WorldState accepted, for signal times
   double last_time_s_ = 0.0;

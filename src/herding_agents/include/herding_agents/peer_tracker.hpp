@@ -30,6 +30,8 @@ class PeerTracker {
   // Live peers whose signal of `tick` has not arrived.
   std::vector<std::uint32_t> missing(std::uint64_t tick) const;
   bool has_all(std::uint64_t tick) const { return missing(tick).empty(); }
+  // Live peers whose signal of `tick` has arrived.
+  std::size_t count_at(std::uint64_t tick) const { return peers_.size() - missing(tick).size(); }
   // What the strategy gets when deciding `tick`: per live peer, every delivered signal of its
   // newest tick before `tick` (in lockstep, tick - 1), ordered by sender then level.
   std::vector<immune_core::PeerSignal> signals_for(std::uint64_t tick) const;
