@@ -23,7 +23,24 @@ add_library(experiment_runner SHARED
   src/cdr_decoder.cpp
   src/bus_recorder.cpp
   src/scenario.cpp
+  src/episode_monitor.cpp
+  src/result_writer.cpp
+  src/process_supervisor.cpp
+  src/process_configs.cpp
+  src/dds_episode.cpp
+  src/batch.cpp
 )
+if(immune_core_FOUND AND ode_world_FOUND)
+  target_sources(experiment_runner PRIVATE src/inproc_episode.cpp)
+  target_link_libraries(experiment_runner PRIVATE immune_core::immune_core ode_world::ode_world)
+  message(STATUS "experiment_runner: in-process engine enabled")
+else()
+  target_sources(experiment_runner PRIVATE src/inproc_episode_unavailable.cpp)
+  message(WARNING "experiment_runner: immune_core/ode_world not found: --inproc disabled")
+endif()
+target_compile_definitions(experiment_runner PRIVATE
+  EXPERIMENT_RUNNER_SOURCE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools"
+  EXPERIMENT_RUNNER_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/experiment_runner")
 add_library(experiment_runner::experiment_runner ALIAS experiment_runner)
 target_include_directories(experiment_runner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -32,6 +49,13 @@ target_link_libraries(experiment_runner
   PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
          yaml-cpp Threads::Threads
   PRIVATE ZLIB::ZLIB)
+
+add_executable(experiment_runner_exe apps/experiment_runner.cpp)
+set_target_properties(experiment_runner_exe PROPERTIES OUTPUT_NAME experiment_runner)
+target_link_libraries(experiment_runner_exe PRIVATE experiment_runner CLI11::CLI11)
+install(TARGETS experiment_runner_exe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ../../tools/plot_episode.py ../../tools/plot_batch.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/experiment_runner/tools OPTIONAL)
 
 herding_export(TARGETS experiment_runner
   DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")

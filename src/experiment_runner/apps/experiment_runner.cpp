@@ -1,0 +1,187 @@
+// experiment_runner run|batch|merge: scenarios -> episodes -> results (docs/scenarios.md).
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "experiment_runner/batch.hpp"
+#include "experiment_runner/dds_episode.hpp"
+#include "experiment_runner/inproc_episode.hpp"
+#include "experiment_runner/result_writer.hpp"
+#include "experiment_runner/scenario.hpp"
+#include "herding_dds/shutdown.hpp"
+
+namespace er = experiment_runner;
+
+namespace {
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? "experiment_runner" : p.string();
+}
+
+int exit_code(er::Outcome o) {
+  switch (o) {
+    case er::Outcome::kSuccess: return 0;
+    case er::Outcome::kTimeLimit: return 0;  // a valid experiment result, not a tool failure
+    case er::Outcome::kInterrupted: return 130;
+    case er::Outcome::kChildFailed: return 3;
+    default: return 4;
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  // First, before any thread or DDS entity: Ctrl-C becomes an orderly stop.
+  herding_dds::ShutdownSignal shutdown;
+  auto interrupted = [&] { return shutdown.requested(); };
+
+  CLI::App app{"experiment_runner: run herding scenarios, batches of them, and merge results"};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "run one episode of a scenario");
+  std::string scenario_path, out_dir, strategy, engine;
+  std::uint64_t seed = 0;
+  bool realtime = false, inproc = false, quiet = false, no_figures = false, no_traj = false;
+  run->add_option("scenario", scenario_path, "scenario YAML (scenarios/*.yaml)")->required();
+  run->add_option("--seed", seed, "random seed (default: the scenario's)");
+  run->add_option("--strategy", strategy, "dog strategy: immune, immune-dynamic, greedy, strombom, ...");
+  run->add_option("--out", out_dir, "output folder (default results/<scenario>)");
+  run->add_flag("--realtime", realtime, "world steps on the wall clock instead of lockstep (DDS)");
+  run->add_flag("--inproc", inproc, "one process: ode_world library + immune_core, no DDS");
+  run->add_option("--engine", engine, "in-process engine: ode (physics) or point (kinematic)")
+      ->check(CLI::IsMember({"ode", "point"}));
+  run->add_flag("--quiet", quiet, "no summary on stdout (batch children)");
+  run->add_flag("--no-figures", no_figures, "skip tools/plot_episode.py");
+  run->add_flag("--no-trajectories", no_traj, "in-process: write summary.json only");
+
+  auto* batch = app.add_subcommand("batch", "Monte Carlo: seeds x strategies, resumable, shardable");
+  std::string b_scenario, b_out, b_strategies = "immune,greedy,strombom", b_shard = "0/1", b_engine;
+  std::uint64_t b_seeds = 10, b_first = 1;
+  int b_jobs = 1;
+  bool b_dds = false, b_no_fig = false;
+  batch->add_option("scenario", b_scenario, "scenario YAML")->required();
+  batch->add_option("--seeds", b_seeds, "number of seeds per strategy")->required();
+  batch->add_option("--first-seed", b_first, "first seed (default 1)");
+  batch->add_option("--strategies", b_strategies, "comma-separated dog strategies");
+  batch->add_option("--jobs,-j", b_jobs, "episodes in parallel")->check(CLI::Range(1, 256));
+  batch->add_option("--shard", b_shard, "i/n: run every n-th episode starting at i (0-based)");
+  batch->add_option("--out", b_out, "output folder (default results/batch_<scenario>)");
+  batch->add_option("--engine", b_engine, "in-process engine override: ode or point")
+      ->check(CLI::IsMember({"ode", "point"}));
+  batch->add_flag("--dds", b_dds, "run episodes as DDS processes (default: in-process)");
+  batch->add_flag("--no-figures", b_no_fig, "skip tools/plot_batch.py");
+
+  auto* merge = app.add_subcommand("merge", "combine batch (shard) folders into one table");
+  std::vector<std::string> m_dirs;
+  std::string m_out;
+  bool m_no_fig = false;
+  merge->add_option("dirs", m_dirs, "batch output folders")->required();
+  merge->add_option("--out", m_out, "output folder (default: the first folder)");
+  merge->add_flag("--no-figures", m_no_fig, "skip tools/plot_batch.py");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*run) {
+      const er::Scenario s = er::load_scenario(scenario_path);  // throws before anything starts
+      if (out_dir.empty()) out_dir = "results/" + s.name;
+      er::EpisodeResult r;
+      const std::uint64_t the_seed = run->count("--seed") ? seed : s.seed;
+      if (inproc) {
+        er::InprocEpisodeOptions o;
+        o.episode = {the_seed, strategy, realtime};
+        o.out_dir = out_dir;
+        o.engine = engine;
+        o.write_trajectories = !no_traj;
+        o.interrupted = interrupted;
+        r = er::run_inproc_episode(s, o);
+      } else {
+        er::DdsEpisodeOptions o;
+        o.episode = {the_seed, strategy, realtime};
+        o.out_dir = out_dir;
+        o.interrupted = interrupted;
+        o.verbose = !quiet;
+        r = er::run_dds_episode(s, o);
+      }
+      if (!no_figures && r.outcome != er::Outcome::kError && !no_traj) {
+        er::ResultWriter(out_dir).plot(er::find_tool("plot_episode.py"));
+      }
+      if (!quiet) {
+        std::cout << r.report;
+        char buf[160];
+        std::snprintf(buf, sizeof(buf), "wall %.2f s, %.1fx real time\n", r.wall_time_s, r.realtime_factor);
+        std::cout << buf << "results: " << out_dir << "/ (summary.json, trajectories.csv, events.jsonl"
+                  << (inproc ? "" : ", bus.mcap") << (no_figures ? "" : ", figures/") << ")\n";
+      }
+      return exit_code(r.outcome);
+    }
+    if (*batch) {
+      const er::Scenario s = er::load_scenario(b_scenario);
+      er::BatchOptions o;
+      o.scenario_path = std::filesystem::absolute(b_scenario).string();
+      o.out_dir = b_out.empty() ? "results/batch_" + s.name : b_out;
+      std::stringstream ss(b_strategies);
+      for (std::string st; std::getline(ss, st, ',');) if (!st.empty()) o.strategies.push_back(st);
+      if (o.strategies.empty()) throw CLI::ValidationError("--strategies", "no strategy given");
+      o.seeds = b_seeds;
+      o.first_seed = b_first;
+      o.jobs = b_jobs;
+      const auto slash = b_shard.find('/');
+      try {
+        if (slash == std::string::npos) throw std::invalid_argument("");
+        o.shard_index = std::stoi(b_shard.substr(0, slash));
+        o.shard_count = std::stoi(b_shard.substr(slash + 1));
+      } catch (const std::exception&) {
+        std::cerr << "--shard: expected i/n, got '" << b_shard << "'\n";
+        return 2;
+      }
+      if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
+        std::cerr << "--shard: need 0 <= i < n, got " << b_shard << "\n";
+        return 2;
+      }
+      o.inproc = !b_dds;
+      o.engine = b_engine;
+      o.self_exe = self_exe();
+      o.interrupted = interrupted;
+      const auto rep = er::run_batch(o);
+      std::cout << "batch: " << rep.planned << " episodes in this shard, " << rep.skipped
+                << " already done, " << rep.ran << " run, " << rep.failed_to_run
+                << " without result, " << rep.wall_time_s << " s wall\n";
+      if (rep.interrupted) {
+        std::cout << "interrupted: rerun the same command to resume\n";
+        return 130;
+      }
+      const auto res = er::merge_batches({o.out_dir}, o.out_dir);
+      std::cout << er::results_table_markdown(res);
+      if (!b_no_fig) {
+        const std::string script = er::find_tool("plot_batch.py");
+        if (!script.empty()) {
+          std::system(("/usr/bin/python3 '" + script + "' '" + o.out_dir + "' > '" + o.out_dir + "/plot.log' 2>&1").c_str());
+        }
+      }
+      std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir << "/comparison.png\n";
+      return rep.failed_to_run > 0 ? 3 : 0;
+    }
+    if (*merge) {
+      const std::string out = m_out.empty() ? m_dirs.front() : m_out;
+      const auto res = er::merge_batches(m_dirs, out);
+      std::cout << er::results_table_markdown(res);
+      if (!m_no_fig) {
+        const std::string script = er::find_tool("plot_batch.py");
+        if (!script.empty()) {
+          std::system(("/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plot.log' 2>&1").c_str());
+        }
+      }
+      return 0;
+    }
+  } catch (const er::ScenarioError& e) {
+    std::cerr << "scenario error: " << e.what() << "\nnothing was started.\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "experiment_runner: " << e.what() << "\n";
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+// One episode as deployed: ode_world and the agents as separate processes over DDS, the runner
+// watching WorldState and ImmuneSignal, sending timed WorldControl events, recording the bus to
+// MCAP. A child that exits early ends the episode (outcome child_failed, with its exit status
+// and the tail of its log); Ctrl-C stops every child and keeps what was recorded; a world that
+// stops publishing ends the episode after a stall timeout. Never waits without a deadline.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "experiment_runner/episode_monitor.hpp"
+#include "experiment_runner/process_configs.hpp"
+#include "experiment_runner/scenario.hpp"
+
+namespace experiment_runner {
+
+struct DdsEpisodeOptions {
+  EpisodeOptions episode;
+  std::string out_dir;
+  // Executables; empty: find_executable() on the colcon install tree / PATH.
+  std::string world_exe, dog_exe, sheep_exe;
+  double startup_timeout_s = 30.0;  // wall time to the first WorldState
+  double stall_timeout_s = 10.0;    // wall time without a new tick after that
+  bool record = true;               // bus.mcap
+  // Polled about every 50 ms; true ends the episode as interrupted (Ctrl-C).
+  std::function<bool()> interrupted = [] { return false; };
+  bool verbose = true;
+};
+
+struct EpisodeResult {
+  Outcome outcome = Outcome::kError;
+  std::string report;          // one-screen summary
+  double wall_time_s = 0.0;
+  double sim_time_s = 0.0;
+  double realtime_factor = 0.0;  // sim / wall
+};
+
+// Runs it; writes config/, logs/, bus.mcap and the result files into options.out_dir.
+EpisodeResult run_dds_episode(const Scenario& scenario, const DdsEpisodeOptions& options);
+
+}  // namespace experiment_runner

@@ -1,0 +1,104 @@
+// Judges an episode from the world's states, whatever runs it (DDS processes or in-process):
+// success when every sheep in the world is inside the safety zone for hold_time_s, else the
+// time limit. Collects what summary.json reports: per-sheep entry times, dog path lengths,
+// border contacts, allocation switches, the phase timeline (Fig. 9's T1 "each dog chases one
+// sheep" and T2 "dogs cooperate on the remaining sheep"), trajectories and events.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiment_runner/scenario.hpp"
+
+namespace experiment_runner {
+
+struct RobotObs {
+  std::uint32_t id = 0;
+  Role role = Role::kSheep;
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  bool alive = true;
+};
+
+struct WorldObs {
+  std::uint64_t tick = 0;
+  double time_s = 0.0;
+  std::vector<RobotObs> robots;
+};
+
+enum class Outcome { kRunning, kSuccess, kTimeLimit, kChildFailed, kInterrupted, kError };
+const char* to_string(Outcome outcome);
+
+class EpisodeMonitor {
+ public:
+  EpisodeMonitor(const Scenario& scenario, std::uint64_t seed, std::string strategy,
+                 std::string mode);
+
+  // Feeds one world state (ticks in increasing order; repeats are ignored). Returns the
+  // outcome so far (kRunning, kSuccess or kTimeLimit).
+  Outcome observe(const WorldObs& world);
+  // What a dog chose this tick: allocation target (kNone for nothing) and whether it acted
+  // on the motion level (cooperating on one sheep, Fig. 6).
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  void note_decision(std::uint32_t dog_id, double time_s, std::uint32_t target_sheep_id,
+                     bool motion_level);
+  // A free-form event for events.jsonl (kind e.g. "robot_failed", "child_exited").
+  void note_event(double time_s, const std::string& kind, const nlohmann::json& detail = {});
+  // Ends the episode for a reason other than success/time limit.
+  void abort(Outcome outcome, const std::string& reason);
+
+  Outcome outcome() const { return outcome_; }
+  double time_s() const { return last_time_s_; }
+  std::uint64_t ticks() const { return ticks_; }
+  bool finished() const { return outcome_ != Outcome::kRunning; }
+
+  nlohmann::json summary() const;
+  // trajectories.csv: tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target
+  std::string trajectories_csv() const;
+  // events.jsonl: one JSON object a line.
+  std::string events_jsonl() const;
+  // The one-screen text summary.
+  std::string text_summary() const;
+
+ private:
+  bool in_zone(const RobotObs& r) const;
+  bool near_border(const RobotObs& r) const;
+  std::string name_of(std::uint32_t id) const;
+
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  std::string strategy_, mode_;
+  Outcome outcome_ = Outcome::kRunning;
+  std::string reason_;
+  std::optional<std::uint64_t> last_tick_;
+  std::uint64_t ticks_ = 0;
+  double last_time_s_ = 0.0;
+  std::optional<double> all_in_since_s_;
+  std::optional<double> time_to_herd_s_;
+
+  struct RobotTrack {
+    Role role = Role::kSheep;
+    double path_m = 0.0;
+    double last_x = 0.0, last_y = 0.0;
+    bool seen = false, was_in_zone = false, was_near_border = false, was_alive = true;
+    std::optional<double> first_entry_s, last_entry_s;
+    int zone_entries = 0, zone_exits = 0, border_contacts = 0;
+    std::uint32_t target = kNone;
+    int allocation_switches = 0;
+    bool motion = false;
+  };
+  std::map<std::uint32_t, RobotTrack> tracks_;
+  struct Phase {
+    std::string name;
+    double start_s, end_s;
+  };
+  std::vector<Phase> phases_;
+  std::vector<nlohmann::json> events_;
+  std::string csv_;
+};
+
+}  // namespace experiment_runner

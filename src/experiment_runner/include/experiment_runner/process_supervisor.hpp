@@ -1,0 +1,61 @@
+// Starts child processes (own process group each, stdout/stderr to log files), notices when
+// one exits, and stops them all: SIGINT, then SIGKILL after a grace period. Never blocks
+// forever: every wait has a deadline.
+#pragma once
+
+#include <sys/types.h>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace experiment_runner {
+
+struct ChildExit {
+  std::string name;
+  pid_t pid = 0;
+  int exit_code = 0;    // valid when !signaled
+  int signal = 0;       // valid when signaled
+  bool signaled = false;
+  bool expected = false;  // we stopped it
+  std::string describe() const;  // "dog_agent[1] (pid 123) exited with code 2" / "killed by SIGSEGV"
+  bool clean() const { return !signaled && exit_code == 0; }
+};
+
+class ProcessSupervisor {
+ public:
+  ProcessSupervisor() = default;
+  ~ProcessSupervisor();  // stop_all()
+  ProcessSupervisor(const ProcessSupervisor&) = delete;
+  ProcessSupervisor& operator=(const ProcessSupervisor&) = delete;
+
+  // Starts argv[0] with `env` added to the environment; output goes to log_path. Throws
+  // std::runtime_error if the program cannot be started.
+  pid_t start(const std::string& name, const std::vector<std::string>& argv,
+              const std::string& log_path, const std::map<std::string, std::string>& env = {});
+  // Reaps children that exited since the last call (non-blocking).
+  std::vector<ChildExit> poll();
+  // SIGINT to every running child, SIGKILL to those still alive after grace_s. Returns their
+  // exits (marked expected).
+  std::vector<ChildExit> stop_all(double grace_s = 3.0);
+  std::size_t running() const { return children_.size(); }
+  std::optional<std::string> log_of(const std::string& name) const;
+  // Last lines of a child's log (for crash reports).
+  std::string log_tail(const std::string& name, std::size_t lines = 15) const;
+
+ private:
+  struct Child {
+    std::string name, log;
+    bool stopping = false;
+  };
+  std::map<pid_t, Child> children_;
+  std::map<std::string, std::string> logs_;
+};
+
+// Locates an executable of a colcon package: $HERDING_<NAME>_EXE, then
+// <prefix>/lib/<package>/<exe> and <prefix>/bin/<exe> for each prefix in AMENT_PREFIX_PATH /
+// CMAKE_PREFIX_PATH and the install tree next to this program, then PATH. Empty if not found.
+std::string find_executable(const std::string& package, const std::string& exe);
+
+}  // namespace experiment_runner

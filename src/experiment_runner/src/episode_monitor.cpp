@@ -1,0 +1,261 @@
+#include "experiment_runner/episode_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace experiment_runner {
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kRunning: return "running";
+    case Outcome::kSuccess: return "success";
+    case Outcome::kTimeLimit: return "time_limit";
+    case Outcome::kChildFailed: return "child_failed";
+    case Outcome::kInterrupted: return "interrupted";
+    case Outcome::kError: return "error";
+  }
+  return "?";
+}
+
+EpisodeMonitor::EpisodeMonitor(const Scenario& scenario, std::uint64_t seed,
+                               std::string strategy, std::string mode)
+    : scenario_(scenario), seed_(seed), strategy_(std::move(strategy)), mode_(std::move(mode)) {
+  csv_ = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
+}
+
+bool EpisodeMonitor::in_zone(const RobotObs& r) const {
+  return std::hypot(r.x_m - scenario_.zone.x_m, r.y_m - scenario_.zone.y_m) <=
+         scenario_.zone.radius_m;
+}
+
+bool EpisodeMonitor::near_border(const RobotObs& r) const {
+  const double reach = scenario_.robot_radius_m + scenario_.border_margin_m;
+  return r.x_m - reach <= scenario_.x_min_m || r.x_m + reach >= scenario_.x_max_m ||
+         r.y_m - reach <= scenario_.y_min_m || r.y_m + reach >= scenario_.y_max_m;
+}
+
+std::string EpisodeMonitor::name_of(std::uint32_t id) const {
+  const RobotSpec* r = scenario_.find(id);
+  return r ? r->name : "R" + std::to_string(id);
+}
+
+void EpisodeMonitor::note_event(double time_s, const std::string& kind,
+                                const nlohmann::json& detail) {
+  nlohmann::json e = {{"time_s", time_s}, {"kind", kind}};
+  if (!detail.is_null()) e["detail"] = detail;
+  events_.push_back(e);
+}
+
+void EpisodeMonitor::note_decision(std::uint32_t dog_id, double time_s,
+                                   std::uint32_t target_sheep_id, bool motion_level) {
+  auto& t = tracks_[dog_id];
+  t.role = Role::kDog;
+  if (target_sheep_id != t.target) {
+    if (t.target != kNone && target_sheep_id != kNone) ++t.allocation_switches;
+    note_event(time_s, "allocation",
+               {{"dog", name_of(dog_id)},
+                {"sheep", target_sheep_id == kNone ? "" : name_of(target_sheep_id)}});
+    t.target = target_sheep_id;
+  }
+  t.motion = motion_level;
+}
+
+void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
+  if (finished()) return;
+  outcome_ = outcome;
+  reason_ = reason;
+  note_event(last_time_s_, "ended", {{"outcome", to_string(outcome)}, {"reason", reason}});
+  if (!phases_.empty()) phases_.back().end_s = last_time_s_;
+}
+
+Outcome EpisodeMonitor::observe(const WorldObs& w) {
+  if (finished()) return outcome_;
+  if (last_tick_ && w.tick <= *last_tick_) return outcome_;
+  if (!last_tick_) note_event(w.time_s, "started", {{"tick", w.tick}});
+  last_tick_ = w.tick;
+  ++ticks_;
+  last_time_s_ = w.time_s;
+
+  int sheep_total = 0, sheep_in = 0, dogs_alive = 0;
+  bool any_motion = false;
+  char buf[256];
+  for (const auto& r : w.robots) {
+    auto& t = tracks_[r.id];
+    t.role = r.role;
+    const bool z = in_zone(r);
+    const bool b = near_border(r);
+    if (t.seen) {
+      t.path_m += std::hypot(r.x_m - t.last_x, r.y_m - t.last_y);
+      if (t.was_alive && !r.alive) note_event(w.time_s, "robot_failed", {{"robot", name_of(r.id)}});
+      if (!t.was_alive && r.alive) note_event(w.time_s, "robot_revived", {{"robot", name_of(r.id)}});
+    } else if (ticks_ > 1) {
+      note_event(w.time_s, "robot_joined", {{"robot", name_of(r.id)}});
+    }
+    if (b && (!t.seen || !t.was_near_border)) ++t.border_contacts;
+    if (r.role == Role::kSheep) {
+      ++sheep_total;
+      if (z) ++sheep_in;
+      if (z && (!t.seen || !t.was_in_zone)) {
+        if (!t.first_entry_s) t.first_entry_s = w.time_s;
+        t.last_entry_s = w.time_s;
+        ++t.zone_entries;
+        note_event(w.time_s, "sheep_entered_zone", {{"sheep", name_of(r.id)}});
+      } else if (!z && t.seen && t.was_in_zone) {
+        ++t.zone_exits;
+        note_event(w.time_s, "sheep_left_zone", {{"sheep", name_of(r.id)}});
+      }
+    } else {
+      if (r.alive) ++dogs_alive;
+      any_motion = any_motion || t.motion;
+    }
+    t.seen = true;
+    t.was_in_zone = z;
+    t.was_near_border = b;
+    t.was_alive = r.alive;
+    t.last_x = r.x_m;
+    t.last_y = r.y_m;
+    std::string target;
+    if (r.role == Role::kDog && t.target != kNone) target = name_of(t.target);
+    std::snprintf(buf, sizeof(buf), "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s\n",
+                  static_cast<unsigned long long>(w.tick), w.time_s, r.id, name_of(r.id).c_str(),
+                  to_string(r.role), r.x_m, r.y_m, r.yaw_rad, r.alive ? 1 : 0, z ? 1 : 0,
+                  target.c_str());
+    csv_ += buf;
+  }
+  // Phases: T2 (cooperation) when dogs act on the motion level, or - for strategies without
+  // that level - when fewer sheep are left outside than dogs are alive; T1 otherwise.
+  const int outside = sheep_total - sheep_in;
+  const bool t2 = any_motion || (outside > 0 && outside < dogs_alive);
+  const std::string phase = outside == 0 ? "done" : (t2 ? "T2" : "T1");
+  if (phases_.empty() || phases_.back().name != phase) {
+    if (!phases_.empty()) phases_.back().end_s = w.time_s;
+    phases_.push_back({phase, w.time_s, w.time_s});
+  } else {
+    phases_.back().end_s = w.time_s;
+  }
+
+  if (sheep_total > 0 && sheep_in == sheep_total) {
+    if (!all_in_since_s_) all_in_since_s_ = w.time_s;
+    if (w.time_s - *all_in_since_s_ >= scenario_.hold_time_s - 1e-9) {
+      time_to_herd_s_ = *all_in_since_s_;
+      outcome_ = Outcome::kSuccess;
+      reason_ = "every sheep in the zone for " + std::to_string(scenario_.hold_time_s) + " s";
+      note_event(w.time_s, "ended", {{"outcome", "success"}, {"time_to_herd_s", *time_to_herd_s_}});
+    }
+  } else {
+    all_in_since_s_.reset();
+  }
+  if (!finished() && w.time_s >= scenario_.time_limit_s - 1e-9) {
+    outcome_ = Outcome::kTimeLimit;
+    reason_ = "time limit " + std::to_string(scenario_.time_limit_s) + " s";
+    note_event(w.time_s, "ended", {{"outcome", "time_limit"}});
+  }
+  return outcome_;
+}
+
+nlohmann::json EpisodeMonitor::summary() const {
+  nlohmann::json s;
+  s["scenario"] = scenario_.name;
+  s["scenario_file"] = scenario_.source;
+  s["seed"] = seed_;
+  s["strategy"] = strategy_;
+  s["mode"] = mode_;
+  s["outcome"] = to_string(outcome_);
+  s["success"] = outcome_ == Outcome::kSuccess;
+  s["reason"] = reason_;
+  s["time_to_herd_s"] = time_to_herd_s_ ? nlohmann::json(*time_to_herd_s_) : nlohmann::json();
+  s["sim_time_s"] = last_time_s_;
+  s["ticks"] = ticks_;
+  s["zone"] = {{"x_m", scenario_.zone.x_m}, {"y_m", scenario_.zone.y_m},
+               {"radius_m", scenario_.zone.radius_m}};
+  s["arena"] = {{"x_min_m", scenario_.x_min_m}, {"x_max_m", scenario_.x_max_m},
+                {"y_min_m", scenario_.y_min_m}, {"y_max_m", scenario_.y_max_m}};
+  nlohmann::json sheep = nlohmann::json::object(), dogs = nlohmann::json::object();
+  double dog_path_total = 0.0;
+  int border_total = 0, switches_total = 0;
+  for (const auto& [id, t] : tracks_) {
+    if (!t.seen) continue;
+    border_total += t.border_contacts;
+    if (t.role == Role::kSheep) {
+      sheep[name_of(id)] = {
+          {"id", id},
+          {"first_entry_s", t.first_entry_s ? nlohmann::json(*t.first_entry_s) : nlohmann::json()},
+          {"last_entry_s", t.last_entry_s ? nlohmann::json(*t.last_entry_s) : nlohmann::json()},
+          {"zone_entries", t.zone_entries},
+          {"zone_exits", t.zone_exits},
+          {"in_zone_at_end", t.was_in_zone},
+          {"path_length_m", t.path_m},
+          {"border_contacts", t.border_contacts}};
+    } else {
+      dog_path_total += t.path_m;
+      switches_total += t.allocation_switches;
+      dogs[name_of(id)] = {{"id", id},
+                           {"path_length_m", t.path_m},
+                           {"border_contacts", t.border_contacts},
+                           {"allocation_switches", t.allocation_switches}};
+    }
+  }
+  s["sheep"] = sheep;
+  s["dogs"] = dogs;
+  s["dog_path_length_total_m"] = dog_path_total;
+  s["border_contacts_total"] = border_total;
+  s["allocation_switches_total"] = switches_total;
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& p : phases_) {
+    phases.push_back({{"phase", p.name}, {"start_s", p.start_s}, {"end_s", p.end_s}});
+  }
+  s["phases"] = phases;
+  return s;
+}
+
+std::string EpisodeMonitor::trajectories_csv() const { return csv_; }
+
+std::string EpisodeMonitor::events_jsonl() const {
+  std::string out;
+  for (const auto& e : events_) out += e.dump() + "\n";
+  return out;
+}
+
+std::string EpisodeMonitor::text_summary() const {
+  const auto s = summary();
+  std::ostringstream o;
+  char buf[256];
+  o << "== " << scenario_.name << "  seed " << seed_ << "  strategy " << strategy_ << "  ("
+    << mode_ << ")\n";
+  o << "outcome: " << to_string(outcome_);
+  if (time_to_herd_s_) {
+    std::snprintf(buf, sizeof(buf), "  time to herd %.2f s", *time_to_herd_s_);
+    o << buf;
+  }
+  std::snprintf(buf, sizeof(buf), "  (sim %.2f s, %llu ticks)\n", last_time_s_,
+                static_cast<unsigned long long>(ticks_));
+  o << buf;
+  if (!reason_.empty()) o << "reason: " << reason_ << "\n";
+  o << "sheep:";
+  for (const auto& [name, v] : s["sheep"].items()) {
+    o << "  " << name << " ";
+    if (v["first_entry_s"].is_null()) {
+      o << "never in";
+    } else {
+      std::snprintf(buf, sizeof(buf), "in at %.2f s", v["first_entry_s"].get<double>());
+      o << buf;
+    }
+  }
+  o << "\ndogs: ";
+  for (const auto& [name, v] : s["dogs"].items()) {
+    std::snprintf(buf, sizeof(buf), "  %s %.2f m, %d switches", name.c_str(),
+                  v["path_length_m"].get<double>(), v["allocation_switches"].get<int>());
+    o << buf;
+  }
+  o << "\nborder contacts: " << s["border_contacts_total"] << "\nphases:";
+  for (const auto& p : phases_) {
+    std::snprintf(buf, sizeof(buf), "  %s %.2f-%.2f s", p.name.c_str(), p.start_s, p.end_s);
+    o << buf;
+  }
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace experiment_runner

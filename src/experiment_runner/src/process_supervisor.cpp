@@ -1,0 +1,199 @@
+#include "experiment_runner/process_supervisor.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace experiment_runner {
+
+std::string ChildExit::describe() const {
+  std::ostringstream o;
+  o << name << " (pid " << pid << ") ";
+  if (signaled) {
+    const char* s = strsignal(signal);
+    o << "killed by signal " << signal << " (" << (s ? s : "?") << ")";
+  } else {
+    o << "exited with code " << exit_code;
+  }
+  return o.str();
+}
+
+ProcessSupervisor::~ProcessSupervisor() { stop_all(1.0); }
+
+pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::string>& argv,
+                               const std::string& log_path,
+                               const std::map<std::string, std::string>& env) {
+  if (argv.empty()) throw std::invalid_argument("start: empty argv");
+  if (::access(argv[0].c_str(), X_OK) != 0) {
+    throw std::runtime_error(name + ": cannot execute " + argv[0]);
+  }
+  // Prepare everything the child needs before fork (no allocation after it).
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    const std::string key = kv.substr(0, kv.find('='));
+    if (!env.count(key)) env_strings.push_back(kv);
+  }
+  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
+  std::vector<char*> envp, args;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::vector<std::string> argv_copy = argv;
+  for (auto& a : argv_copy) args.push_back(a.data());
+  args.push_back(nullptr);
+  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(name + ": cannot open log " + log_path);
+
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd);
+    throw std::runtime_error(name + ": fork failed");
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);  // own group: a terminal Ctrl-C reaches only us; we forward it
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    // The parent may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal);
+    // children must start with them unblocked and default.
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::execve(args[0], args.data(), envp.data());
+    _exit(127);
+  }
+  ::close(fd);
+  ::setpgid(pid, pid);
+  children_[pid] = {name, log_path, false};
+  logs_[name] = log_path;
+  return pid;
+}
+
+namespace {
+ChildExit make_exit(const std::string& name, pid_t pid, int status, bool expected) {
+  ChildExit e;
+  e.name = name;
+  e.pid = pid;
+  e.expected = expected;
+  if (WIFSIGNALED(status)) {
+    e.signaled = true;
+    e.signal = WTERMSIG(status);
+  } else {
+    e.exit_code = WEXITSTATUS(status);
+  }
+  return e;
+}
+}  // namespace
+
+std::vector<ChildExit> ProcessSupervisor::poll() {
+  std::vector<ChildExit> out;
+  for (auto it = children_.begin(); it != children_.end();) {
+    int status = 0;
+    const pid_t r = ::waitpid(it->first, &status, WNOHANG);
+    if (r == it->first) {
+      out.push_back(make_exit(it->second.name, it->first, status, it->second.stopping));
+      it = children_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return out;
+}
+
+std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
+  std::vector<ChildExit> out;
+  for (auto& [pid, c] : children_) {
+    c.stopping = true;
+    ::kill(-pid, SIGINT);
+  }
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  while (!children_.empty() && std::chrono::steady_clock::now() < deadline) {
+    for (auto& e : poll()) out.push_back(e);
+    if (!children_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& [pid, c] : children_) ::kill(-pid, SIGKILL);
+  for (auto& [pid, c] : children_) {
+    int status = 0;
+    if (::waitpid(pid, &status, 0) == pid) out.push_back(make_exit(c.name, pid, status, true));
+  }
+  children_.clear();
+  return out;
+}
+
+std::optional<std::string> ProcessSupervisor::log_of(const std::string& name) const {
+  const auto it = logs_.find(name);
+  if (it == logs_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string ProcessSupervisor::log_tail(const std::string& name, std::size_t lines) const {
+  const auto p = log_of(name);
+  if (!p) return "";
+  std::ifstream in(*p);
+  std::deque<std::string> tail;
+  std::string line;
+  while (std::getline(in, line)) {
+    tail.push_back(line);
+    if (tail.size() > lines) tail.pop_front();
+  }
+  std::string out;
+  for (const auto& l : tail) out += "    | " + l + "\n";
+  return out;
+}
+
+std::string find_executable(const std::string& package, const std::string& exe) {
+  std::string var = "HERDING_" + exe + "_EXE";
+  std::transform(var.begin(), var.end(), var.begin(),
+                 [](unsigned char c) { return c == '-' ? '_' : std::toupper(c); });
+  if (const char* v = std::getenv(var.c_str())) {
+    if (*v) return v;
+  }
+  std::vector<std::string> prefixes;
+  for (const char* env : {"AMENT_PREFIX_PATH", "CMAKE_PREFIX_PATH"}) {
+    if (const char* v = std::getenv(env)) {
+      std::stringstream ss(v);
+      std::string p;
+      while (std::getline(ss, p, ':')) if (!p.empty()) prefixes.push_back(p);
+    }
+  }
+  // The install tree next to this program (install/experiment_runner/bin/experiment_runner).
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto install = self.parent_path().parent_path().parent_path();
+    prefixes.push_back((install / package).string());
+  }
+  for (const auto& p : prefixes) {
+    for (const auto& c : {p + "/lib/" + package + "/" + exe, p + "/bin/" + exe}) {
+      if (::access(c.c_str(), X_OK) == 0) return c;
+    }
+  }
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream ss(path);
+    std::string d;
+    while (std::getline(ss, d, ':')) {
+      const std::string c = d + "/" + exe;
+      if (::access(c.c_str(), X_OK) == 0) return c;
+    }
+  }
+  return "";
+}
+
+}  // namespace experiment_runner
