@@ -214,15 +214,17 @@ void validate(const FleetConfig& c, const std::string& where) {
 FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& source_name,
                                const std::string& base_dir) {
   const Parser p(source_name);
-  YAML::Node root;
+  YAML::Node loaded;
   try {
-    root = YAML::Load(yaml_text);
+    loaded = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     std::ostringstream out;
     out << source_name << ':' << e.mark.line + 1 << ':' << e.mark.column + 1
         << ": YAML syntax error: " << e.msg;
     throw FleetConfigError(out.str());
   }
+  // Const from here on: operator[] on a non-const node would insert what it looks up.
+  const YAML::Node root = loaded;
   if (!root || root.IsNull()) throw FleetConfigError(source_name + ": empty fleet file");
   FleetConfig c;
   c.source = source_name;
@@ -265,7 +267,8 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     const double margin = c.safety.geofence_margin_m;
     c.safety.geofence = {c.arena.x_min_m + margin, c.arena.x_max_m - margin,
                          c.arena.y_min_m + margin, c.arena.y_max_m - margin};
-    if (const YAML::Node g = root["safety"] ? root["safety"]["geofence"] : YAML::Node()) {
+    const YAML::Node safety = root["safety"];
+    if (const YAML::Node g = safety ? safety["geofence"] : safety) {
       p.expect_map(g, "safety.geofence", {"x_min_m", "x_max_m", "y_min_m", "y_max_m"});
       const double big = 1e4;
       p.get(g, "safety.geofence", "x_min_m", &c.safety.geofence.x_min_m, -big, big);

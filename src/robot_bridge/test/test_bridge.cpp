@@ -1,1 +1,298 @@
+#include "robot_bridge/bridge.hpp"
+
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+#include "robot_bridge/ros2_types.hpp"
+#include "robot_bridge/udp_socket.hpp"
+
+using namespace robot_bridge;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A bridge with two udp robots, a fake camera (50 Hz, settable poses) and a fake radio receiver.
+class BridgeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_.robots.resize(2);
+    config_.robots[0].id = 1;
+    config_.robots[0].role = Role::kDog;
+    config_.robots[1].id = 7;
+    for (auto& r : config_.robots) r.limits = {0.5, 8.0, 1000.0, 1000.0};
+    config_.safety.geofence = {-1.0, 1.0, -0.8, 0.8};
+    config_.udp.vision_bind = {"127.0.0.1", 0};
+    config_.udp.radio_target = {"127.0.0.1", radio_.local_port()};
+    bridge_ = std::make_unique<Bridge>(config_);
+    vision_ = {"127.0.0.1", bridge_->vision_port()};
+    bridge_->start();
+    camera_thread_ = std::thread([this] {
+      std::uint32_t n = 0;
+      while (camera_on_.load() || !stop_.load()) {
+        if (stop_.load()) break;
+        if (camera_on_.load()) {
+          VisionFrame f;
+          f.sequence = f.frame_number = ++n;
+          f.capture_time_ns = static_cast<std::uint64_t>(since(t0_) * 1e9);
+          {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            f.detections = detections_;
+          }
+          std::vector<std::uint8_t> b;
+          encode(f, &b);
+          camera_.send_to(vision_, b.data(), b.size());
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+  }
+  void TearDown() override {
+    stop_ = true;
+    camera_on_ = false;
+    camera_thread_.join();
+    bridge_->stop();
+  }
+  void set_pose(std::uint32_t id, float x, float y, float yaw) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& d : detections_) {
+      if (d.robot_id == id) d = {id, x, y, yaw};
+    }
+  }
+  // Next radio frame (waits up to 1 s).
+  bool next_radio(RadioFrame* frame) {
+    std::uint8_t buf[1024];
+    const auto deadline = Clock::now() + std::chrono::seconds(1);
+    while (Clock::now() < deadline) {
+      const long n = radio_.receive(buf, sizeof(buf), 0.2);
+      if (n > 0 && decode(buf, static_cast<std::size_t>(n), frame) == DecodeError::kNone) return true;
+    }
+    return false;
+  }
+  static const WheelCommand* find(const RadioFrame& f, std::uint32_t id) {
+    for (const auto& c : f.commands) {
+      if (c.robot_id == id) return &c;
+    }
+    return nullptr;
+  }
+  // Waits for a radio frame satisfying pred; returns the time it arrived (s since t0_) or -1.
+  template <typename Pred>
+  double wait_radio(Pred pred, double timeout_s) {
+    RadioFrame f;
+    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < deadline) {
+      if (next_radio(&f) && pred(f)) return since(t0_);
+    }
+    return -1.0;
+  }
+  void command(std::uint32_t id, double v, double w) {
+    herding_msgs::VelocityCommand c{};
+    c.robot_id = id;
+    c.linear = v;
+    c.angular = w;
+    commands_.write(c);
+  }
+
+  Clock::time_point t0_ = Clock::now();
+  FleetConfig config_;
+  UdpSocket radio_{Endpoint{"127.0.0.1", 0}};
+  UdpSocket camera_{Endpoint{"127.0.0.1", 0}};
+  Endpoint vision_;
+  std::unique_ptr<Bridge> bridge_;
+  std::mutex mutex_;
+  std::vector<Detection> detections_{{1, 0.0f, 0.0f, 0.0f}, {7, 0.2f, 0.1f, 1.0f}};
+  std::atomic<bool> camera_on_{true};
+  std::atomic<bool> stop_{false};
+  std::thread camera_thread_;
+  herding_dds::Participant participant_;
+  herding_dds::Writer<herding_msgs::VelocityCommand> commands_{
+      participant_, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands};
+  herding_dds::Writer<Bool> estop_{participant_, kEStopTopic, herding_dds::QosProfile::kEvents};
+  herding_dds::Reader<herding_msgs::WorldState> world_{
+      participant_, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState};
+};
+
+}  // namespace
+
+// Tests that vision frames become WorldState (poses, roles, alive) and ArenaInfo is latched.
+TEST_F(BridgeTest, VisionBecomesWorldState) {
+  herding_dds::Reader<herding_msgs::ArenaInfo> arena(participant_, herding_msgs::topics::kArenaInfo,
+                                                     herding_dds::QosProfile::kLatched);
+  ASSERT_TRUE(world_.wait_for_writers(1, 5.0));
+  bool got = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  while (!got && Clock::now() < deadline) {
+    world_.take_valid([&](const herding_msgs::WorldState& ws) {
+      if (ws.robots._length != 2 || !ws.robots._buffer[1].alive) return;
+      EXPECT_EQ(ws.robots._buffer[0].robot_id, 1u);
+      EXPECT_EQ(ws.robots._buffer[0].role, herding_msgs::kRoleDog);
+      EXPECT_EQ(ws.robots._buffer[1].role, herding_msgs::kRoleSheep);
+      EXPECT_NEAR(ws.robots._buffer[1].x, 0.2, 1e-6);
+      EXPECT_NEAR(ws.robots._buffer[1].yaw, 1.0, 1e-6);
+      got = true;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(got);
+  ASSERT_TRUE(arena.wait_for_writers(1, 5.0));
+  bool arena_ok = false;
+  const auto deadline2 = Clock::now() + std::chrono::seconds(5);
+  while (!arena_ok && Clock::now() < deadline2) {
+    arena.take_valid([&](const herding_msgs::ArenaInfo& a) {
+      EXPECT_DOUBLE_EQ(a.x_max, 1.1);
+      EXPECT_EQ(a.walls._length, 4u);
+      EXPECT_DOUBLE_EQ(a.safety_zone.radius, 0.25);
+      arena_ok = true;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(arena_ok);
+}
+
+// Tests that a VelocityCommand becomes wheel speeds in a radio frame, that the watchdog zeroes
+// the robot about 0.5 s after the last command, and that robots never commanded stay at zero.
+TEST_F(BridgeTest, CommandToRadioAndWatchdog) {
+  ASSERT_TRUE(commands_.wait_for_readers(1, 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // robots seen by the camera
+  command(1, 0.3, 2.0);
+  const double sent_s = since(t0_);
+  const double moving_s = wait_radio(
+      [](const RadioFrame& f) {
+        const WheelCommand* c = find(f, 1);
+        return c && std::fabs(c->left_mps - (0.3f - 0.06f)) < 1e-4 &&
+               std::fabs(c->right_mps - (0.3f + 0.06f)) < 1e-4;
+      },
+      2.0);
+  ASSERT_GT(moving_s, 0.0);
+  EXPECT_LT(moving_s - sent_s, 0.3);
+  RadioFrame f;
+  ASSERT_TRUE(next_radio(&f));
+  ASSERT_NE(find(f, 7), nullptr);
+  EXPECT_EQ(find(f, 7)->left_mps, 0.0f);
+  const double stopped_s = wait_radio(
+      [](const RadioFrame& fr) {
+        const WheelCommand* c = find(fr, 1);
+        return c && c->left_mps == 0.0f && c->right_mps == 0.0f;
+      },
+      3.0);
+  ASSERT_GT(stopped_s, 0.0);
+  EXPECT_GE(stopped_s - sent_s, 0.5);
+  EXPECT_LT(stopped_s - sent_s, 0.75);  // next 50 Hz tick after 0.5 s, with slack for load
+  EXPECT_GE(bridge_->stats().safety.watchdog_stops, 1u);
+}
+
+// Tests that the e-stop topic halts every robot at once, latches until cleared, and that
+// robots move again only on commands sent after the clear.
+TEST_F(BridgeTest, EStopLatchesUntilCleared) {
+  ASSERT_TRUE(commands_.wait_for_readers(1, 5.0));
+  ASSERT_TRUE(estop_.wait_for_readers(1, 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  command(1, 0.3, 0.0);
+  ASSERT_GT(wait_radio([](const RadioFrame& f) { return find(f, 1)->left_mps > 0.29f; }, 2.0), 0);
+  estop_.write(Bool{true});
+  ASSERT_GT(wait_radio(
+                [](const RadioFrame& f) {
+                  return (f.flags & RadioFrame::kFlagEStop) && find(f, 1)->left_mps == 0.0f;
+                },
+                2.0),
+            0);
+  command(1, 0.3, 0.0);  // ignored while engaged
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  RadioFrame f;
+  ASSERT_TRUE(next_radio(&f));
+  EXPECT_TRUE(f.flags & RadioFrame::kFlagEStop);
+  EXPECT_EQ(find(f, 1)->left_mps, 0.0f);
+  EXPECT_TRUE(bridge_->stats().estop_engaged);
+  estop_.write(Bool{false});
+  ASSERT_GT(wait_radio([](const RadioFrame& fr) { return !(fr.flags & RadioFrame::kFlagEStop); },
+                       2.0),
+            0);
+  ASSERT_TRUE(next_radio(&f));
+  EXPECT_EQ(find(f, 1)->left_mps, 0.0f);  // the command sent while engaged does not count
+  command(1, 0.2, 0.0);
+  EXPECT_GT(wait_radio([](const RadioFrame& fr) { return find(fr, 1)->left_mps > 0.19f; }, 2.0),
+            0);
+}
+
+// Tests that a robot leaving the geofence is stopped.
+TEST_F(BridgeTest, GeofenceStopsRobot) {
+  ASSERT_TRUE(commands_.wait_for_readers(1, 5.0));
+  set_pose(1, 1.05f, 0.0f, 0.0f);  // beyond x_max, facing out
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (int i = 0; i < 5; ++i) {
+    command(1, 0.3, 0.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  RadioFrame f;
+  ASSERT_TRUE(next_radio(&f));
+  EXPECT_EQ(find(f, 1)->left_mps, 0.0f);
+  EXPECT_GE(bridge_->stats().safety.geofence_stops, 1u);
+}
+
+// Tests that robots the camera stops seeing are published as not alive (and stopped).
+TEST_F(BridgeTest, StaleRobotsNotAlive) {
+  ASSERT_TRUE(world_.wait_for_writers(1, 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  camera_on_ = false;
+  bool dead = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(3);
+  while (!dead && Clock::now() < deadline) {
+    world_.take_valid([&](const herding_msgs::WorldState& ws) {
+      if (ws.robots._length == 2 && !ws.robots._buffer[0].alive && !ws.robots._buffer[1].alive) {
+        dead = true;
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(dead);
+  EXPECT_GE(bridge_->stats().tracker.went_stale, 2u);
+}
+
+// Tests that malformed datagrams and bad commands are counted and the bridge keeps working.
+TEST_F(BridgeTest, SurvivesGarbage) {
+  ASSERT_TRUE(commands_.wait_for_readers(1, 5.0));
+  UdpSocket attacker(Endpoint{"127.0.0.1", 0});
+  std::vector<std::uint8_t> junk = {'H', 'V', 1};
+  attacker.send_to(vision_, junk.data(), junk.size());
+  VisionFrame old;
+  old.sequence = 1;  // far behind the camera's numbering once it has run a while
+  old.detections = {{1, 0.9f, 0.9f, 0.0f}};
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<std::uint8_t> b;
+  encode(old, &b);
+  attacker.send_to(vision_, b.data(), b.size());
+  b[b.size() - 1] ^= 0xff;
+  attacker.send_to(vision_, b.data(), b.size());
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    detections_.push_back({99, 0.0f, 0.0f, 0.0f});  // an id the fleet does not have
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    detections_.pop_back();
+  }
+  command(1, std::nan(""), 0.0);
+  command(42, 0.1, 0.0);
+  command(1, 100.0, 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const BridgeStats s = bridge_->stats();
+  EXPECT_EQ(s.link.too_short, 1u);
+  EXPECT_GE(s.link.old + s.link.replayed, 1u);
+  EXPECT_EQ(s.link.bad_checksum, 1u);
+  EXPECT_GE(s.tracker.unknown_id, 1u);
+  EXPECT_GE(s.safety.not_finite + s.safety.out_of_range + s.safety.unknown_robot, 1u);
+  command(1, 0.25, 0.0);
+  EXPECT_GT(wait_radio([](const RadioFrame& f) { return find(f, 1)->left_mps > 0.24f; }, 2.0), 0);
+}

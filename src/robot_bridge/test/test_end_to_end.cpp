@@ -1,1 +1,99 @@
+// Agents' side -> DDS -> robot_bridge -> UDP radio -> emulated robots (ODE) -> emulated camera
+// -> UDP vision -> robot_bridge -> DDS -> agents' side, on one machine, on loopback, in real time.
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/writer.hpp"
+#include "herding_msgs/msgs.hpp"
+#include "robot_bridge/bridge.hpp"
+#include "robot_bridge/fleet_emulator.hpp"
+#include "robot_bridge/fleet_tracker.hpp"
+#include "robot_bridge/udp_socket.hpp"
+
+using namespace robot_bridge;
+
+namespace {
+std::uint16_t free_port() {
+  UdpSocket s(Endpoint{"127.0.0.1", 0});
+  return s.local_port();
+}
+}  // namespace
+
+// Tests that a controller on the bus drives an emulated robot to a goal through the bridge,
+// with camera noise, latency and drops, while an uncommanded robot stays where it is.
+TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
+  FleetConfig config = parse_fleet_config(
+      "robots:\n"
+      "  - {id: 1, role: dog, transport: udp}\n"
+      "  - {id: 10, role: sheep, transport: udp}\n"
+      "emulator:\n"
+      "  noise_xy_m: 0.001\n"
+      "  noise_yaw_rad: 0.005\n"
+      "  latency_s: 0.01\n"
+      "  drop_probability: 0.05\n"
+      "  start_poses: {1: [-0.6, -0.3, 0.0], 10: [0.5, 0.4, 0.0]}\n",
+      "e2e");
+  config.udp.vision_bind.port = 0;
+  config.udp.radio_target.port = free_port();
+  Bridge bridge(config);
+  config.udp.vision_bind.port = bridge.vision_port();
+  FleetEmulator emulator(config, ode_world::WorldConfig{});
+  std::atomic<bool> stop{false};
+  std::thread emulator_thread([&] { emulator.run(stop, 30.0); });
+  bridge.start();
+
+  herding_dds::Participant participant;
+  herding_dds::Reader<herding_msgs::WorldState> world(
+      participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
+  herding_dds::Writer<herding_msgs::VelocityCommand> commands(
+      participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
+      herding_dds::QosOptions{0.5, -1.0, 0});
+  ASSERT_TRUE(world.wait_for_writers(1, 5.0));
+  ASSERT_TRUE(commands.wait_for_readers(1, 5.0));
+
+  const double goal_x = 0.2, goal_y = 0.1;
+  bool reached = false;
+  double sheep_x = 0.0, sheep_y = 0.0;
+  std::uint64_t states = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  while (!reached && std::chrono::steady_clock::now() < deadline) {
+    world.take_valid([&](const herding_msgs::WorldState& ws) {
+      ++states;
+      for (std::uint32_t i = 0; i < ws.robots._length; ++i) {
+        const auto& r = ws.robots._buffer[i];
+        if (r.robot_id == 10 && r.alive) {
+          sheep_x = r.x;
+          sheep_y = r.y;
+        }
+        if (r.robot_id != 1 || !r.alive) continue;
+        const double dx = goal_x - r.x, dy = goal_y - r.y;
+        const double dist = std::hypot(dx, dy);
+        if (dist < 0.04) reached = true;
+        const double heading_error = wrap_angle(std::atan2(dy, dx) - r.yaw);
+        herding_msgs::VelocityCommand c{};
+        c.robot_id = 1;
+        c.tick = ws.tick;
+        c.linear = reached ? 0.0 : std::min(0.3, 1.5 * dist) * std::max(0.0, std::cos(heading_error));
+        c.angular = reached ? 0.0 : 4.0 * heading_error;
+        commands.write(c);
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const BridgeStats s = bridge.stats();
+  stop = true;
+  emulator_thread.join();
+  bridge.stop();
+  EXPECT_TRUE(reached) << "world states " << states;
+  EXPECT_NEAR(sheep_x, 0.5, 0.02);
+  EXPECT_NEAR(sheep_y, 0.4, 0.02);
+  EXPECT_GT(s.link.accepted, 20u);
+  EXPECT_EQ(s.link.dropped(), 0u);
+  EXPECT_GT(emulator.counters().radio_frames, 20u);
+  EXPECT_EQ(emulator.counters().radio_rejected, 0u);
+}

@@ -1,1 +1,133 @@
+#include "robot_bridge/fleet_config.hpp"
+
 #include <gtest/gtest.h>
+
+#include <string>
+
+using robot_bridge::FleetConfigError;
+using robot_bridge::parse_fleet_config;
+
+namespace {
+// The error text of parsing `yaml`, or "" when it parses.
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_fleet_config(yaml, "fleet.yaml");
+  } catch (const FleetConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+const char* kMinimal = "robots:\n  - {id: 1, role: dog, transport: udp}\n";
+}  // namespace
+
+// Tests that the shipped example fleets load with the documented values.
+TEST(FleetConfig, LoadsShippedExamples) {
+  const auto udp = robot_bridge::load_fleet_config(std::string(ROBOT_BRIDGE_SOURCE_DIR) +
+                                                   "/config/fleet_udp_example.yaml");
+  ASSERT_EQ(udp.robots.size(), 3u);
+  EXPECT_EQ(udp.robots[2].id, 10u);
+  EXPECT_EQ(udp.robots[2].role, robot_bridge::Role::kSheep);
+  EXPECT_DOUBLE_EQ(udp.robots[2].limits.max_linear_mps, 0.3);
+  EXPECT_EQ(udp.udp.vision_bind.port, 10020);
+  EXPECT_EQ(udp.udp.radio_target.address, "127.0.0.1");
+  EXPECT_DOUBLE_EQ(udp.emulator.start_poses.at(2).y_m, -0.5);
+  EXPECT_NEAR(udp.safety.geofence.x_max_m, 1.1 - 0.04, 1e-12);
+  const auto ros = robot_bridge::load_fleet_config(std::string(ROBOT_BRIDGE_SOURCE_DIR) +
+                                                   "/config/fleet_ros2_example.yaml");
+  ASSERT_EQ(ros.robots.size(), 3u);
+  EXPECT_EQ(ros.robots[1].ros_namespace, "dog2");
+  EXPECT_EQ(ros.robots[1].pose_source, robot_bridge::PoseSource::kPoseStamped);
+  EXPECT_EQ(ros.robots[0].pose_source, robot_bridge::PoseSource::kOdometry);
+}
+
+// Tests that defaults apply when only robots are given (watchdog 0.5 s, loopback UDP).
+TEST(FleetConfig, DefaultsAreDocumentedOnes) {
+  const auto c = parse_fleet_config(kMinimal, "fleet.yaml");
+  EXPECT_DOUBLE_EQ(c.safety.command_timeout_s, 0.5);
+  EXPECT_EQ(c.udp.vision_bind.address, "127.0.0.1");
+  EXPECT_EQ(c.safety.stale_frames, 5);
+}
+
+// Tests that errors name the file, the line and the key.
+TEST(FleetConfig, ErrorsNameFileLineAndKey) {
+  const std::string e = error_of(
+      "robots:\n"
+      "  - id: 1\n"
+      "    role: dog\n"
+      "    transport: udp\n"
+      "    limits: {max_linear_mps: fast}\n");
+  EXPECT_NE(e.find("fleet.yaml:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("robots[0].limits.max_linear_mps"), std::string::npos) << e;
+  EXPECT_NE(e.find("fast"), std::string::npos) << e;
+}
+
+// Tests that unknown keys are rejected instead of ignored.
+TEST(FleetConfig, RejectsUnknownKeys) {
+  const std::string e = error_of(std::string(kMinimal) + "safety: {comand_timeout_s: 1}\n");
+  EXPECT_NE(e.find("fleet.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("safety.comand_timeout_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+// Tests that each kind of bad value is refused with its key named.
+TEST(FleetConfig, RejectsBadValues) {
+  struct Case {
+    const char* yaml;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"robots: []\n", "robots"},
+      {"bridge: {rate_hz: 1}\n", "key 'robots': missing"},
+      {"robots:\n  - {id: 1, role: cat, transport: udp}\n", "expected dog or sheep"},
+      {"robots:\n  - {id: 1, role: dog, transport: wifi}\n", "expected ros2 or udp"},
+      {"robots:\n  - {id: 1, role: dog, transport: udp}\n  - {id: 1, role: dog, transport: udp}\n",
+       "duplicate robot id 1"},
+      {"robots:\n  - {id: -3, role: dog, transport: udp}\n", "robots[0].id"},
+      {"robots:\n  - {id: 1.5, role: dog, transport: udp}\n", "expected an integer"},
+      {"robots:\n  - {id: 1, role: dog, transport: ros2}\n", "robots[0].namespace"},
+      {"robots:\n  - {id: 1, role: dog, transport: ros2, namespace: '9bad'}\n",
+       "not a valid ROS 2 namespace"},
+      {"robots:\n  - {id: 1, role: dog, transport: udp, limits: {max_linear_mps: .nan}}\n",
+       "got '.nan'"},
+      {"robots:\n  - {id: 1, role: dog, transport: udp, limits: {max_linear_mps: -1}}\n",
+       "out of range"},
+      {"udp: {vision_bind: 10.0.0.5:9000}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "allow_non_loopback"},
+      {"udp: {vision_bind: '127.0.0.1:99999'}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "port"},
+      {"udp: {vision_bind: localhost}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "address:port"},
+      {"arena: {x_min_m: 1, x_max_m: 0}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "x_min_m must be < x_max_m"},
+      {"emulator: {start_poses: {7: [0, 0, 0]}}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "no robot with this id"},
+      {"emulator: {start_poses: {1: [0, 0]}}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
+       "[x_m, y_m, yaw_rad]"},
+      {"robots: {id: 1}\n", "non-empty list"},
+      {"robots:\n  - [1, 2]\n", "expected a mapping"},
+      {"robots:\n  - {id: 1, role: dog, transport: udp\n", "YAML syntax error"},
+      {"a: &x [*x]\n", "fleet.yaml"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(c.yaml);
+    EXPECT_NE(e.find(c.expect), std::string::npos) << "yaml:\n" << c.yaml << "error: " << e;
+    EXPECT_EQ(e.rfind("fleet.yaml", 0), 0u) << e;
+  }
+}
+
+// Tests that a missing file is a clear error, not a crash.
+TEST(FleetConfig, MissingFileIsAnError) {
+  try {
+    robot_bridge::load_fleet_config("/nonexistent/fleet.yaml");
+    FAIL() << "no error";
+  } catch (const FleetConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/fleet.yaml"), std::string::npos);
+  }
+}
+
+// Tests that an emulator world path is resolved against the fleet file's directory.
+TEST(FleetConfig, ResolvesEmulatorWorldPath) {
+  const auto c = parse_fleet_config(std::string(kMinimal) + "emulator: {world_config: w.yaml}\n",
+                                    "fleet.yaml", "/etc/herding");
+  EXPECT_EQ(c.emulator.world_config, "/etc/herding/w.yaml");
+}

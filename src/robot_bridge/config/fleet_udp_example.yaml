@@ -1,0 +1,36 @@
+# The physical experiment's fleet: two dogs and one sheep, MiroSot micro-robots under an
+# overhead camera, one radio link (docs/robot_bridge.md). Every key except robots is optional.
+bridge:
+  rate_hz: 50
+arena:
+  x_min_m: -1.1
+  x_max_m: 1.1
+  y_min_m: -0.9
+  y_max_m: 0.9
+  safety_zone: {x_m: 0.8, y_m: 0.0, radius_m: 0.25}
+safety:
+  command_timeout_s: 0.5
+  stale_frames: 5
+  geofence_margin_m: 0.04
+udp:
+  vision_bind: 127.0.0.1:10020
+  radio_target: 127.0.0.1:10021
+  camera_rate_hz: 50
+robots:
+  - {id: 1, role: dog, transport: udp, wheel_separation_m: 0.06}
+  - {id: 2, role: dog, transport: udp, wheel_separation_m: 0.06}
+  - id: 10
+    role: sheep
+    transport: udp
+    wheel_separation_m: 0.06
+    limits: {max_linear_mps: 0.3, max_angular_radps: 6.0}
+emulator:
+  noise_xy_m: 0.002
+  noise_yaw_rad: 0.01
+  latency_s: 0.01
+  drop_probability: 0.02
+  seed: 1
+  start_poses:
+    1: [-0.8, 0.5, 0.0]
+    2: [-0.8, -0.5, 0.0]
+    10: [-0.3, 0.0, 0.0]
