@@ -1,1 +1,75 @@
 #include <gtest/gtest.h>
+
+#include "herding_agents/peer_tracker.hpp"
+
+using herding_agents::PeerTracker;
+using immune_core::PeerSignal;
+using immune_core::SignalLevel;
+
+namespace {
+PeerSignal sig(std::uint32_t sender, std::uint64_t tick, SignalLevel level = SignalLevel::kAllocation) {
+  PeerSignal s;
+  s.sender = sender;
+  s.tick = tick;
+  s.level = level;
+  s.chosen_antibody = static_cast<int>(tick);
+  return s;
+}
+}  // namespace
+
+// Tests that peers join with their first signal, own signals are ignored, and the lockstep wait
+// reports which live peers have not sent a tick yet.
+TEST(PeerTracker, JoinAndMissing) {
+  PeerTracker t(1);
+  EXPECT_FALSE(t.add(sig(1, 0), true));  // own
+  EXPECT_TRUE(t.add(sig(2, 0), true));
+  EXPECT_FALSE(t.add(sig(2, 1), true));
+  EXPECT_TRUE(t.add(sig(3, 0), true));
+  EXPECT_TRUE(t.has_all(0));
+  EXPECT_EQ(t.missing(1), (std::vector<std::uint32_t>{3}));
+  EXPECT_EQ(t.count_at(1), 1u);
+}
+
+// Tests that a peer whose writer is gone is forgotten at once: no wait and no signal depend on it.
+TEST(PeerTracker, RemovedPeerIsNeverWaitedFor) {
+  PeerTracker t(1);
+  t.add(sig(2, 4), true);
+  t.add(sig(3, 3), true);
+  EXPECT_FALSE(t.has_all(4));
+  EXPECT_TRUE(t.remove(3));
+  EXPECT_FALSE(t.remove(3));
+  EXPECT_TRUE(t.has_all(4));
+  EXPECT_EQ(t.signals_for(5).size(), 1u);
+  EXPECT_EQ(t.live_peers(), (std::vector<std::uint32_t>{2}));
+  EXPECT_TRUE(t.add(sig(3, 5), true));  // it rejoins
+}
+
+// Tests that deciding tick k uses each peer's signals of its newest tick before k (both
+// levels of that one tick), skipping withheld (comm-loss) signals and ignoring later ticks.
+TEST(PeerTracker, SignalsForUsesPreviousTick) {
+  PeerTracker t(1);
+  t.add(sig(2, 3), true);
+  t.add(sig(2, 3, SignalLevel::kMotion), true);
+  t.add(sig(2, 4), true);
+  t.add(sig(2, 5), true);  // already the next tick: not used for deciding 5
+  auto s = t.signals_for(5);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].tick, 4u);
+  s = t.signals_for(4);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].level, SignalLevel::kMotion);
+  t.add(sig(2, 6), false);  // withheld by comm loss: arrived, but not delivered
+  EXPECT_TRUE(t.has_all(6));
+  EXPECT_EQ(t.signals_for(7)[0].tick, 5u);
+}
+
+// Tests that a world restart forgets the old session's later ticks and history stays bounded.
+TEST(PeerTracker, ForgetAfterAndBoundedHistory) {
+  PeerTracker t(1, 8);
+  for (std::uint64_t k = 0; k < 100; ++k) t.add(sig(2, k), true);
+  EXPECT_TRUE(t.has_all(99));
+  EXPECT_FALSE(t.has_all(80));  // long forgotten
+  t.forget_after(0);
+  EXPECT_TRUE(t.signals_for(50).empty());
+  EXPECT_TRUE(t.is_live(2));
+}
