@@ -1,1 +1,89 @@
+// Real agent processes over real DDS against the test-only lockstep world stand-in
+// (lockstep_world_stub, point kinematics): two dog_agents and one sheep_agent.
 #include <gtest/gtest.h>
+
+#include "process_util.hpp"
+
+using namespace agents_test;
+
+namespace {
+const char* kConfig = R"(
+seed: 3
+strategy: {name: immune}
+sheep_model: {name: paper}
+perception: {detection_range_m: 3.0}
+comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2}
+)";
+
+std::vector<std::string> world_args(const std::string& trace, std::uint32_t session,
+                                    std::uint64_t max_ticks) {
+  return {env("HERDING_WORLD_STUB"), "--dog", "1,-0.5,-0.3,0", "--dog", "2,-0.5,0.3,0",
+          "--sheep", "10,0.0,0.0,0", "--wait-for", "3", "--max-ticks", std::to_string(max_ticks),
+          "--session", std::to_string(session), "--trace", trace, "--deadline", "2.0"};
+}
+
+struct Agents {
+  std::vector<pid_t> pids;
+  std::vector<std::string> logs;
+  explicit Agents(const std::string& config, const std::string& tag) {
+    for (const char* id : {"1", "2"}) {
+      logs.push_back(tmp(tag + "_dog" + id + ".err"));
+      pids.push_back(spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", id}, "",
+                           logs.back()));
+    }
+    logs.push_back(tmp(tag + "_sheep.err"));
+    pids.push_back(
+        spawn({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"}, "", logs.back()));
+  }
+  ~Agents() {
+    for (pid_t p : pids) stop(p);
+  }
+};
+}  // namespace
+
+// Tests that two dog processes and one sheep process bring the sheep into the zone in lockstep,
+// with no peer-wait timeout, and that a second identical run (agents started afresh) produces a
+// bit-identical command trace: lockstep decisions are deterministic.
+TEST(AgentsLockstep, TwoDogsOneSheepPenInZoneDeterministically) {
+  const std::string config = write_file("lockstep.yaml", kConfig);
+  std::string traces[2];
+  for (int run = 0; run < 2; ++run) {
+    traces[run] = tmp("trace" + std::to_string(run) + ".txt");
+    const std::string out = tmp("world" + std::to_string(run) + ".out");
+    const pid_t world = spawn(world_args(traces[run], 1, 3000), out);
+    std::string dog_log;
+    {
+      Agents agents(config, "run" + std::to_string(run));
+      ASSERT_EQ(wait_exit(world, 60.0), 0) << slurp(out);
+      dog_log = agents.logs[0];
+    }
+    EXPECT_NE(slurp(out).find("RESULT penned=1"), std::string::npos) << slurp(out);
+    EXPECT_NE(slurp(out).find("deadline_misses=0"), std::string::npos) << slurp(out);
+    const std::string log = slurp(dog_log);
+    EXPECT_NE(log.find("peer dog 2 joined"), std::string::npos) << log;
+    EXPECT_NE(log.find("peer_wait_timeouts=0"), std::string::npos) << log;
+  }
+  const std::string a = slurp(traces[0]), b = slurp(traces[1]);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b) << "two lockstep runs of the same episode differ";
+}
+
+// Tests that agents survive a world restart: a first world (session 1) is stopped mid-episode,
+// a second one (session 2) starts from tick 0 and the same agent processes rejoin its lockstep
+// and finish the episode.
+TEST(AgentsLockstep, AgentsRejoinAfterWorldRestart) {
+  const std::string config = write_file("restart.yaml", kConfig);
+  Agents agents(config, "restart");
+  const std::string out1 = tmp("world_s1.out"), out2 = tmp("world_s2.out");
+  const pid_t first = spawn(world_args(tmp("trace_s1.txt"), 1, 40), out1);
+  EXPECT_EQ(wait_exit(first, 60.0), 3) << slurp(out1);  // max ticks reached mid-episode
+  EXPECT_NE(slurp(out1).find("RESULT penned=0 tick=40"), std::string::npos) << slurp(out1);
+  const pid_t second = spawn(world_args(tmp("trace_s2.txt"), 2, 3000), out2);
+  EXPECT_EQ(wait_exit(second, 60.0), 0) << slurp(out2);
+  EXPECT_NE(slurp(out2).find("RESULT penned=1"), std::string::npos) << slurp(out2);
+  for (pid_t p : agents.pids) stop(p);
+  agents.pids.clear();
+  const std::string log = slurp(agents.logs[0]);
+  EXPECT_NE(log.find("world session changed 1 -> 2"), std::string::npos) << log;
+  EXPECT_NE(log.find("sessions=2"), std::string::npos) << log;
+}
