@@ -476,6 +476,12 @@ class RobotModelBuilder {
                      std::sqrt(std::max(0.0, 1.0 - r(2, 2) * r(2, 2))) * s.size_m.x;
             break;
         }
+        // Horizontal reach: the shape's bounding sphere (boxes: their xy half-diagonal).
+        double reach = s.size_m.x;
+        if (s.type == ShapeType::kBox) reach = 0.5 * std::hypot(s.size_m.x, s.size_m.y);
+        if (s.type == ShapeType::kCylinder) reach = std::hypot(s.size_m.x, 0.5 * s.size_m.z);
+        model_.footprint_radius_m_ = std::max(
+            model_.footprint_radius_m_, std::hypot(w.translation().x(), w.translation().y()) + reach);
         const double z = w.translation().z() - extent;
         min_z = any ? std::min(min_z, z) : z;
         any = true;

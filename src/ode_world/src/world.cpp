@@ -3,6 +3,10 @@
 #include <ode/ode.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -23,9 +27,28 @@ const char* to_string(DriveState state) {
 
 namespace {
 
+std::atomic<std::uint64_t> g_lcp_warnings{0};
+
+// Dantzig's "LCP internal error, s <= 0" is a degenerate pivot (a wheel motor switching
+// between its torque limit and velocity tracking against a friction row); ODE recovers and
+// the result stays within tolerance. Count it instead of printing thousands of lines; every
+// other ODE message still goes to stderr.
+void ode_message(int num, const char* msg, va_list ap) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, msg, ap);
+  if (std::strstr(text, "LCP internal error") != nullptr) {
+    g_lcp_warnings.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  std::fprintf(stderr, "[ode_world] ODE message %d: %s\n", num, text);
+}
+
 void init_ode_once() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&ode_message);
+  });
   // Collision code keeps per-thread data; allocating again on the same thread is a no-op.
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
@@ -36,6 +59,9 @@ struct Robot;
 struct GeomTag {
   Robot* robot = nullptr;
   double mu = 0.0;
+  // Distance from the body origin that bounds the geom: if the body is higher than this above
+  // the floor, the geom cannot touch it and the narrow-phase test is skipped.
+  double reach_m = 0.0;
 };
 
 struct DampedJoint {
@@ -63,6 +89,8 @@ struct Robot {
   std::uint64_t timeouts = 0;
   double last_warning_s = -1e9;
 };
+
+RobotState state_of(const Robot& r);
 
 }  // namespace
 
@@ -184,7 +212,9 @@ struct World::Impl {
     const double floor_mu = config.contact.floor_mu;
     for (auto& [id, r] : robots) {
       for (std::size_t i = 0; i < r->geoms.size(); ++i) {
-        add_contacts(r->geoms[i], floor, std::min(r->tags[i].mu, floor_mu), 1);
+        dGeomID g = r->geoms[i];
+        if (dBodyGetPosition(dGeomGetBody(g))[2] > r->tags[i].reach_m) continue;
+        add_contacts(g, floor, std::min(r->tags[i].mu, floor_mu), 1);
       }
       for (const DampedJoint& d : r->damped) {
         if (d.type == JointType::kHinge) {
@@ -325,13 +355,23 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
     throw WorldError(what + ": pose is not finite");
   }
-  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
-    throw WorldError(what + ": (" + std::to_string(x_m) + ", " + std::to_string(y_m) +
-                     ") is outside the field or inside an obstacle");
-  }
   const std::string& n = model_name.empty() ? w.default_model : model_name;
   auto mit = w.models.find(n);
   if (mit == w.models.end()) throw WorldError(what + ": unknown robot model '" + n + "'");
+  // Reject only what cannot be resolved: a centre outside the field or in an obstacle, or a
+  // centre inside another robot's footprint (ODE would throw the two apart). Shallower
+  // overlaps are pushed apart gently (contact max correcting velocity 1 m/s).
+  const std::string at = " at (" + std::to_string(x_m) + ", " + std::to_string(y_m) + ")";
+  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
+    throw WorldError(what + at + ": outside the field or inside an obstacle");
+  }
+  for (const auto& [other_id, other] : w.robots) {
+    const RobotState s = state_of(*other);
+    const double limit = std::max(mit->second->footprint_radius_m(), other->model->footprint_radius_m());
+    if (std::hypot(s.x_m - x_m, s.y_m - y_m) < limit) {
+      throw WorldError(what + at + ": overlaps robot " + std::to_string(other_id));
+    }
+  }
 
   auto robot = std::make_unique<Robot>();
   Robot& r = *robot;
@@ -345,7 +385,8 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
   // Root link frame in the world: yaw about z, resting on the floor.
   dMatrix3 base_r;
   dRFromAxisAndAngle(base_r, 0, 0, 1, yaw_rad);
-  const double base_p[3] = {x_m, y_m, m.rest_height_m()};
+  // 0.5 mm above the floor: a zero-depth first contact makes a degenerate LCP.
+  const double base_p[3] = {x_m, y_m, m.rest_height_m() + 5e-4};
   auto to_world = [&](const Vec3& v, double out[3]) {
     for (int i = 0; i < 3; ++i) {
       out[i] = base_p[i] + base_r[i * 4 + 0] * v.x + base_r[i * 4 + 1] * v.y + base_r[i * 4 + 2] * v.z;
@@ -398,7 +439,14 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
       const double mu = s.material == Material::kWheel    ? k.wheel_mu
                         : s.material == Material::kCaster ? k.caster_mu
                                                           : k.body_mu;
-      r.tags.push_back({&r, mu});
+      const Vec3& o = s.pose_in_body.position_m;
+      const double bound = s.type == ShapeType::kBox
+                               ? 0.5 * std::sqrt(s.size_m.x * s.size_m.x + s.size_m.y * s.size_m.y +
+                                                 s.size_m.z * s.size_m.z)
+                           : s.type == ShapeType::kCylinder ? std::hypot(s.size_m.x, 0.5 * s.size_m.z)
+                                                            : s.size_m.x;
+      // 1 mm margin on top of the exact bound keeps the skip conservative.
+      r.tags.push_back({&r, mu, std::sqrt(o.x * o.x + o.y * o.y + o.z * o.z) + bound + 1e-3});
       dGeomSetData(g, &r.tags.back());
       r.geoms.push_back(g);
     }
@@ -574,6 +622,8 @@ MassReport World::mass_report(std::uint32_t id) const {
   rep.joint_count = r.joints.size();
   return rep;
 }
+
+std::uint64_t ode_lcp_warning_count() { return g_lcp_warnings.load(std::memory_order_relaxed); }
 
 const Arena& World::arena() const { return impl_->arena; }
 const WorldConfig& World::config() const { return impl_->config; }

@@ -86,6 +86,8 @@ TEST(RobotModel, ShippedRobotWheels) {
   EXPECT_EQ(m.left_wheel_sign(), 1);
   EXPECT_EQ(m.right_wheel_sign(), 1);
   EXPECT_NEAR(m.rest_height_m(), 0.0225, 1e-12);
+  // The wheel contact spheres (y = 32.5 mm, r = 22.5 mm) reach furthest.
+  EXPECT_NEAR(m.footprint_radius_m(), 0.055, 1e-9);
   // Within the MiroSot 7.5 cm cube.
   EXPECT_NEAR(m.max_linear_mps(), 0.9, 1e-12);
 }

@@ -228,6 +228,7 @@ TEST(World, SpawnAndDespawnWhileRunning) {
   EXPECT_THROW(w.spawn(4, Role::kDog, 3.0, 0, 0), WorldError);      // outside
   EXPECT_THROW(w.spawn(4, Role::kDog, NAN, 0, 0), WorldError);
   EXPECT_THROW(w.spawn(4, Role::kDog, 0, 0, 0, "nope"), WorldError);
+  EXPECT_THROW(w.spawn(4, Role::kDog, 0.51, -0.49, 0), WorldError);  // on top of robot 2
   EXPECT_THROW(w.despawn(99), WorldError);
   EXPECT_EQ(w.robot_count(), 3u);
 }
@@ -288,6 +289,27 @@ TEST(World, OtherModelFromConfig) {
   EXPECT_NEAR((w.robot_state(1)->x_m - x0) / 2.0, 0.3, 0.3 * 0.03);
   drive(w, 1, 0.0, 2.0, 0.5);
   EXPECT_NEAR(w.robot_state(1)->angular_radps, 2.0, 2.0 * 0.05);
+}
+
+// Tests that the shipped YAML configuration builds a world that drives.
+TEST(World, FromShippedYamlConfig) {
+  World w(load_world_config(kSource + "/config/world.yaml"));
+  w.spawn(1, Role::kDog, 0.0, 0.0, 0.0);
+  drive(w, 1, 0.2, 0.0, 1.0);
+  EXPECT_GT(w.robot_state(1)->x_m, 0.15);
+}
+
+// Tests that the quick (iterative) solver option also drives, less exactly (10 %).
+TEST(World, QuickSolverDrives) {
+  WorldConfig c;
+  c.physics.solver = Solver::kQuick;
+  c.physics.solver_iterations = 20;
+  World w(c);
+  w.spawn(1, Role::kDog, -0.8, 0.0, 0.0);
+  drive(w, 1, 0.3, 0.0, 0.5);
+  const double x0 = w.robot_state(1)->x_m;
+  drive(w, 1, 0.3, 0.0, 1.0);
+  EXPECT_NEAR(w.robot_state(1)->x_m - x0, 0.3, 0.03);
 }
 
 // Tests that rate and model problems are reported at construction.

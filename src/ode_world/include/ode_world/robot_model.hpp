@@ -117,6 +117,8 @@ class RobotModel {
   // Height of the root link origin above the floor when every collision shape is above it and
   // the lowest one touches it.
   double rest_height_m() const { return rest_height_m_; }
+  // Radius about the root origin, in the floor plane, that holds every collision shape.
+  double footprint_radius_m() const { return footprint_radius_m_; }
 
  private:
   RobotModel() = default;
@@ -134,6 +136,7 @@ class RobotModel {
   double max_wheel_speed_radps_ = 0.0;
   double max_wheel_torque_nm_ = 0.0;
   double rest_height_m_ = 0.0;
+  double footprint_radius_m_ = 0.0;
 
   friend class RobotModelBuilder;
 };

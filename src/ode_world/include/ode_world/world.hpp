@@ -65,6 +65,10 @@ struct MassReport {
 enum class LogLevel { kInfo, kWarning, kError };
 using LogSink = std::function<void(LogLevel, const std::string&)>;
 
+// Process-wide count of ODE's benign "LCP internal error, s <= 0" messages (degenerate
+// pivots ODE recovers from), which are counted instead of printed.
+std::uint64_t ode_lcp_warning_count();
+
 class World {
  public:
   // Loads every configured robot model (or the shipped MiroSot URDF). Throws WorldError,
