@@ -155,7 +155,8 @@ int sheep_agent_main(int argc, char** argv) {
   try {
     ids = parse_ids(ids_text);
   } catch (const CLI::Error& e) {
-    return app.exit(e);
+    std::fprintf(stderr, "sheep_agent: %s\n", e.what());
+    return 2;
   }
   try {
     AgentConfig config = load_agent_config(config_path);

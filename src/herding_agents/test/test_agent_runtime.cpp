@@ -1,1 +1,180 @@
+// AgentRuntime in-process over real DDS: the test plays the world and a peer dog.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "herding_agents/agent_runtime.hpp"
+#include "herding_agents/dog_brain.hpp"
+#include "herding_agents/sample_validator.hpp"
+#include "immune_core/registry.hpp"
+
+using namespace herding_agents;
+
+namespace {
+struct Bus {
+  herding_dds::Participant p;
+  herding_dds::Writer<herding_msgs::WorldState> world{p, herding_msgs::topics::kWorldState,
+                                                      herding_dds::QosProfile::kState};
+  herding_dds::Writer<herding_msgs::ArenaInfo> arena{p, herding_msgs::topics::kArenaInfo,
+                                                     herding_dds::QosProfile::kLatched};
+  herding_dds::Reader<herding_msgs::VelocityCommand> commands{
+      p, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
+      herding_dds::QosOptions{-1.0, -1.0, 64}};
+  std::vector<herding_msgs::RobotState> robots;
+  Bus() {
+    herding_msgs::ArenaInfo a{};
+    a.x_min = -1.1;
+    a.x_max = 1.1;
+    a.y_min = -0.9;
+    a.y_max = 0.9;
+    a.safety_zone = {0.8, 0.5, 0.25};
+    arena.write(a);
+    herding_msgs::RobotState dog{};
+    dog.robot_id = 1;
+    dog.role = herding_msgs::kRoleDog;
+    dog.x = -0.5;
+    dog.alive = true;
+    herding_msgs::RobotState sheep{};
+    sheep.robot_id = 10;
+    sheep.role = herding_msgs::kRoleSheep;
+    sheep.alive = true;
+    robots = {dog, sheep};
+  }
+  void publish(std::uint64_t tick, std::uint32_t session = 1) {
+    herding_msgs::WorldState w{};
+    w.tick = tick;
+    w.stamp = herding_msgs::to_time(0.02 * tick);
+    w.session_id = session;
+    w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(robots);
+    world.write(w);
+  }
+  std::vector<std::uint64_t> command_ticks() {
+    std::vector<std::uint64_t> ticks;
+    commands.take_valid([&](const herding_msgs::VelocityCommand& c) {
+      EXPECT_TRUE(std::isfinite(c.linear));
+      ticks.push_back(c.tick);
+    });
+    return ticks;
+  }
+};
+
+struct Fixture {
+  Bus bus;
+  herding_dds::Participant agent_participant;  // its own, as the agent process would have
+  BusDiagnostics diag{3600.0, [](const std::string&) {}};
+  AgentConfig config;
+  std::unique_ptr<AgentRuntime> runtime;
+  Fixture() {
+    config.comm.peer_wait_timeout_s = 0.05;
+    runtime = std::make_unique<AgentRuntime>(
+        agent_participant, config,
+        std::make_unique<DogBrain>(1, immune_core::make_dog_strategy("immune"), config), &diag);
+    EXPECT_TRUE(bus.world.wait_for_readers(1, 10.0));
+    EXPECT_TRUE(bus.commands.wait_for_writers(1, 10.0));
+  }
+  void spin(double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) runtime->spin_once(0.01);
+  }
+};
+}  // namespace
+
+// Tests that every tick is answered exactly once with its tick stamp, a republished tick is
+// re-sent from cache (not re-decided) and an older tick is dropped as out of order.
+TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
+  Fixture f;
+  f.spin(0.3);  // ArenaInfo (latched) arrives
+  f.bus.publish(0);
+  f.spin(0.1);
+  f.bus.publish(1);
+  f.spin(0.1);
+  f.bus.publish(1);  // republished: re-sent
+  f.spin(0.1);
+  f.bus.publish(0);  // older than answered: dropped
+  f.spin(0.1);
+  const auto ticks = f.bus.command_ticks();
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 2u);
+  EXPECT_EQ(f.runtime->stats().resends, 1u);
+  EXPECT_EQ(ticks, (std::vector<std::uint64_t>{0, 1, 1}));
+  EXPECT_EQ(f.diag.count("world_state.out_of_order"), 1u);
+}
+
+// Tests that NaN poses, malformed and nonsense ImmuneSignals from the bus are dropped and
+// counted and the agent keeps answering.
+TEST(AgentRuntime, SurvivesBadBusInput) {
+  Fixture f;
+  herding_dds::Writer<herding_msgs::ImmuneSignal> peer(
+      f.bus.p, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
+      herding_dds::QosOptions{0.5, -1.0, 16});
+  ASSERT_TRUE(peer.wait_for_readers(1, 10.0));
+  f.spin(0.3);
+  f.bus.robots[1].x = NAN;  // the sheep's pose
+  f.bus.publish(0);
+  f.spin(0.1);
+  std::vector<std::int32_t> ids = {10, 11};
+  std::vector<double> g = {1.0};
+  herding_msgs::ImmuneSignal bad{};
+  bad.sender = 2;
+  bad.level = 0;
+  bad.antibody_ids = herding_dds::borrow_sequence<herding_msgs::Int32Seq>(ids);
+  bad.affinities = herding_dds::borrow_sequence<herding_msgs::DoubleSeq>(g);
+  peer.write(bad);
+  bad.level = 42;
+  peer.write(bad);
+  f.spin(0.1);
+  f.bus.robots[1].x = 0.0;
+  f.bus.publish(1);
+  f.spin(0.2);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 2u);
+  EXPECT_EQ(f.diag.count("world_state.nan_pose"), 1u);
+  EXPECT_EQ(f.diag.count("immune_signal.malformed"), 1u);
+  EXPECT_EQ(f.diag.count("immune_signal.unknown_level"), 1u);
+  EXPECT_FALSE(f.runtime->peers().is_live(2));  // never a valid signal: never a peer
+}
+
+// Tests the lockstep peer wait: with a live peer, tick k waits for its tick k-1 signal (and is
+// answered as soon as it arrives); a peer whose writer is deleted is dropped at once and never
+// waited for again; a new session id resets and is answered at once.
+TEST(AgentRuntime, WaitsForLivePeerAndDropsGonePeer) {
+  Fixture f;
+  f.config.comm.peer_wait_timeout_s = 0.05;
+  auto peer = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
+      f.bus.p, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
+      herding_dds::QosOptions{0.5, -1.0, 16});
+  ASSERT_TRUE(peer->wait_for_readers(1, 10.0));
+  auto send = [&](std::uint64_t tick) {
+    immune_core::PeerSignal s;
+    s.sender = 2;
+    s.tick = tick;
+    herding_msgs::ImmuneSignal m = to_message(s);
+    peer->write(m);
+  };
+  f.spin(0.3);
+  f.bus.publish(0);
+  send(0);
+  f.spin(0.1);
+  EXPECT_TRUE(f.runtime->peers().is_live(2));
+  f.bus.publish(1);
+  f.spin(0.1);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 2u);
+  EXPECT_EQ(f.runtime->stats().peer_wait_timeouts, 0u);  // tick 0 signal was there
+  f.bus.publish(2);  // peer never sends tick 1: decided after the timeout
+  f.spin(0.2);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 3u);
+  EXPECT_EQ(f.runtime->stats().peer_wait_timeouts, 1u);
+  peer.reset();  // writer deleted: instance not alive
+  f.spin(0.2);
+  EXPECT_FALSE(f.runtime->peers().is_live(2));
+  EXPECT_EQ(f.runtime->stats().peers_left, 1u);
+  f.bus.publish(3);
+  f.spin(0.02);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 4u);  // no wait on a gone peer
+  EXPECT_EQ(f.runtime->stats().peer_wait_timeouts, 1u);
+  f.bus.publish(0, 2);  // world restart
+  f.spin(0.1);
+  EXPECT_EQ(f.runtime->stats().sessions, 2u);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 5u);
+}
