@@ -129,11 +129,26 @@ Outcome EpisodeMonitor::observe(const WorldObs& w) {
   const int outside = sheep_total - sheep_in;
   const bool t2 = any_motion || (outside > 0 && outside < dogs_alive);
   const std::string phase = outside == 0 ? "done" : (t2 ? "T2" : "T1");
-  if (phases_.empty() || phases_.back().name != phase) {
-    if (!phases_.empty()) phases_.back().end_s = w.time_s;
+  // A change counts once it lasted kMinPhaseS (one-tick flickers of the motion level are not
+  // phases); "done" counts at once.
+  constexpr double kMinPhaseS = 0.25;
+  if (phases_.empty()) {
     phases_.push_back({phase, w.time_s, w.time_s});
-  } else {
+  } else if (phase == phases_.back().name) {
+    pending_phase_.clear();
     phases_.back().end_s = w.time_s;
+  } else {
+    if (phase != pending_phase_) {
+      pending_phase_ = phase;
+      pending_since_s_ = w.time_s;
+    }
+    if (phase == "done" || w.time_s - pending_since_s_ >= kMinPhaseS) {
+      phases_.back().end_s = pending_since_s_;
+      phases_.push_back({phase, pending_since_s_, w.time_s});
+      pending_phase_.clear();
+    } else {
+      phases_.back().end_s = w.time_s;
+    }
   }
 
   if (sheep_total > 0 && sheep_in == sheep_total) {

@@ -97,6 +97,8 @@ class EpisodeMonitor {
     double start_s, end_s;
   };
   std::vector<Phase> phases_;
+  std::string pending_phase_;
+  double pending_since_s_ = 0.0;
   std::vector<nlohmann::json> events_;
   std::string csv_;
 };
