@@ -1,0 +1,21 @@
+cmake_minimum_required(VERSION 3.16)
+project(example_strategy VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(herding_agents REQUIRED)
+
+# The plugin: a shared library whose static registrar adds "example-behind" to the registry
+# when dog_agent loads it (--plugin libexample_strategy.so or strategy.plugins).
+add_library(example_strategy MODULE src/behind_sheep_dog.cpp)
+target_link_libraries(example_strategy PRIVATE herding_agents::herding_agents)
+install(TARGETS example_strategy LIBRARY DESTINATION lib)
+
+if(BUILD_TESTING)
+  find_program(DOG_AGENT dog_agent REQUIRED
+               HINTS ${herding_agents_DIR}/../../../lib/herding_agents NO_DEFAULT_PATH)
+  herding_add_gtest(test_behind_sheep_dog SOURCES test/test_behind_sheep_dog.cpp
+    LIBRARIES herding_agents::herding_agents DOMAIN_ID 60 TIMEOUT 60
+    ENV "EXAMPLE_STRATEGY_PLUGIN=$<TARGET_FILE:example_strategy>" "HERDING_DOG_AGENT=${DOG_AGENT}")
+  add_dependencies(test_behind_sheep_dog example_strategy)
+endif()
