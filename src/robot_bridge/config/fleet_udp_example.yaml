@@ -13,8 +13,8 @@ safety:
   stale_frames: 5
   geofence_margin_m: 0.04
 udp:
-  vision_bind: 127.0.0.1:10020
-  radio_target: 127.0.0.1:10021
+  vision_bind: 127.0.0.1:10120
+  radio_target: 127.0.0.1:10121
   camera_rate_hz: 50
 robots:
   - {id: 1, role: dog, transport: udp, wheel_separation_m: 0.06}

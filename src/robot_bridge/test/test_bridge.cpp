@@ -33,7 +33,8 @@ class BridgeTest : public ::testing::Test {
     config_.robots[1].id = 7;
     for (auto& r : config_.robots) r.limits = {0.5, 8.0, 1000.0, 1000.0};
     config_.safety.geofence = {-1.0, 1.0, -0.8, 0.8};
-    config_.udp.vision_bind = {"127.0.0.1", 0};
+    // Fixed ports between DDS domains' port ranges (see test_udp_fleet_link.cpp).
+    config_.udp.vision_bind = {"127.0.0.1", 10090};
     config_.udp.radio_target = {"127.0.0.1", radio_.local_port()};
     bridge_ = std::make_unique<Bridge>(config_);
     vision_ = {"127.0.0.1", bridge_->vision_port()};
@@ -106,7 +107,7 @@ class BridgeTest : public ::testing::Test {
 
   Clock::time_point t0_ = Clock::now();
   FleetConfig config_;
-  UdpSocket radio_{Endpoint{"127.0.0.1", 0}};
+  UdpSocket radio_{Endpoint{"127.0.0.1", 10091}};
   UdpSocket camera_{Endpoint{"127.0.0.1", 0}};
   Endpoint vision_;
   std::unique_ptr<Bridge> bridge_;

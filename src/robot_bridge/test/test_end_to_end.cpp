@@ -17,13 +17,6 @@
 
 using namespace robot_bridge;
 
-namespace {
-std::uint16_t free_port() {
-  UdpSocket s(Endpoint{"127.0.0.1", 0});
-  return s.local_port();
-}
-}  // namespace
-
 // Tests that a controller on the bus drives an emulated robot to a goal through the bridge,
 // with camera noise, latency and drops, while an uncommanded robot stays where it is.
 TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
@@ -38,10 +31,11 @@ TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
       "  drop_probability: 0.05\n"
       "  start_poses: {1: [-0.6, -0.3, 0.0], 10: [0.5, 0.4, 0.0]}\n",
       "e2e");
-  config.udp.vision_bind.port = 0;
-  config.udp.radio_target.port = free_port();
+  // Fixed ports between DDS domains' port ranges: a port-0 socket may sit where this very
+  // test's DDS discovery datagrams go (see test_udp_fleet_link.cpp).
+  config.udp.vision_bind.port = 10094;
+  config.udp.radio_target.port = 10095;
   Bridge bridge(config);
-  config.udp.vision_bind.port = bridge.vision_port();
   FleetEmulator emulator(config, ode_world::WorldConfig{});
   std::atomic<bool> stop{false};
   std::thread emulator_thread([&] { emulator.run(stop, 30.0); });
@@ -93,7 +87,10 @@ TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
   EXPECT_NEAR(sheep_x, 0.5, 0.02);
   EXPECT_NEAR(sheep_y, 0.4, 0.02);
   EXPECT_GT(s.link.accepted, 20u);
-  EXPECT_EQ(s.link.dropped(), 0u);
+  EXPECT_EQ(s.link.dropped(), 0u)
+      << "short " << s.link.too_short << " oversized " << s.link.oversized << " magic "
+      << s.link.bad_magic << " length " << s.link.bad_length << " checksum " << s.link.bad_checksum
+      << " replayed " << s.link.replayed << " old " << s.link.old;
   EXPECT_GT(emulator.counters().radio_frames, 20u);
   EXPECT_EQ(emulator.counters().radio_rejected, 0u);
 }

@@ -28,7 +28,7 @@ TEST(FleetConfig, LoadsShippedExamples) {
   EXPECT_EQ(udp.robots[2].id, 10u);
   EXPECT_EQ(udp.robots[2].role, robot_bridge::Role::kSheep);
   EXPECT_DOUBLE_EQ(udp.robots[2].limits.max_linear_mps, 0.3);
-  EXPECT_EQ(udp.udp.vision_bind.port, 10020);
+  EXPECT_EQ(udp.udp.vision_bind.port, 10120);
   EXPECT_EQ(udp.udp.radio_target.address, "127.0.0.1");
   EXPECT_DOUBLE_EQ(udp.emulator.start_poses.at(2).y_m, -0.5);
   EXPECT_NEAR(udp.safety.geofence.x_max_m, 1.1 - 0.04, 1e-12);

@@ -7,15 +7,20 @@
 using namespace robot_bridge;
 
 namespace {
+// Fixed ports in a gap between DDS domains' unicast port ranges, never ephemeral ones: with
+// ROS_DOMAIN_ID >= 102, Cyclone's discovery ports fall in the ephemeral range and a socket
+// bound to port 0 can receive other processes' SPDP datagrams.
+constexpr std::uint16_t kVisionPort = 10080;
+constexpr std::uint16_t kRadioPort = 10081;
 struct Fixture {
   UdpSocket camera{Endpoint{"127.0.0.1", 0}};
-  UdpSocket robots{Endpoint{"127.0.0.1", 0}};
+  UdpSocket robots{Endpoint{"127.0.0.1", kRadioPort}};
   std::unique_ptr<UdpFleetLink> link;
   Endpoint vision;
   Fixture() {
     UdpLinkConfig c;
-    c.vision_bind = {"127.0.0.1", 0};
-    c.radio_target = {"127.0.0.1", robots.local_port()};
+    c.vision_bind = {"127.0.0.1", kVisionPort};
+    c.radio_target = {"127.0.0.1", kRadioPort};
     link = std::make_unique<UdpFleetLink>(c);
     vision = {"127.0.0.1", link->vision_port()};
   }

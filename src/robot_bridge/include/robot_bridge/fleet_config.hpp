@@ -87,8 +87,11 @@ struct Endpoint {
 };
 
 struct UdpLinkConfig {
-  Endpoint vision_bind{"127.0.0.1", 10020};   // bridge receives vision frames here
-  Endpoint radio_target{"127.0.0.1", 10021};  // bridge sends radio frames here
+  // Default ports sit where no DDS domain's unicast ports are (each domain d uses
+  // 7410 + 250 d ... 7571 + 250 d with herding_dds' 80 participant indices) and below the
+  // kernel's ephemeral range, so neither discovery traffic nor a random socket lands on them.
+  Endpoint vision_bind{"127.0.0.1", 10120};   // bridge receives vision frames here
+  Endpoint radio_target{"127.0.0.1", 10121};  // bridge sends radio frames here
   double camera_rate_hz = 50.0;               // nominal; for the time-based staleness bound
   bool allow_non_loopback = false;            // addresses other than 127.0.0.0/8 need this
 };
