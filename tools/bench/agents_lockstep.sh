@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Lockstep control-loop overhead of the bus for 4 agent processes (3 dog_agent + 1 sheep_agent
+# running 2 sheep) against the world stand-in, next to ddsperf's ping/pong round trip measured
+# in the same invocation with the same loopback-only configuration (tools/ddsperf-local).
+# One lockstep round = world publishes WorldState k -> every agent takes it, decides, publishes
+# its ImmuneSignals and VelocityCommands of k -> world holds all 5 commands of k.
+# Usage: tools/bench/agents_lockstep.sh [TICKS] [STRATEGY]
+# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), STUB (lockstep_world_stub path).
+set -euo pipefail
+top="$(cd "$(dirname "$0")/../.." && pwd)"
+ticks=${1:-3000}
+strategy=${2:-immune}
+bin=${AGENTS_BIN:-$top/install/herding_agents/lib/herding_agents}
+stub=${STUB:-$top/build/herding_agents/lockstep_world_stub}
+[ -x "$bin/dog_agent" ] && [ -x "$stub" ] || { echo "build herding_agents (with tests) first" >&2; exit 1; }
+export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-69}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# ddsperf ping/pong of its 12-byte sample, waitset mode (an application thread wakes and
+# takes, as the agents do) and its default listener mode; p50/p99 of the last second.
+ddsperf_rtt() {
+  "$top/tools/ddsperf-local" -D7 pong "$1" >/dev/null 2>&1 &
+  local pong_pid=$!
+  sleep 0.5
+  local out
+  out=$("$top/tools/ddsperf-local" -D5 ping "$1" 2>&1)
+  wait $pong_pid || true
+  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
+}
+read -r dl50 dl99 < <(ddsperf_rtt listener)
+read -r dw50 dw99 < <(ddsperf_rtt waitset)
+
+cat > "$work/agent.yaml" <<YAML
+seed: 1
+strategy: {name: $strategy}
+perception: {detection_range_m: 3.0}
+comm: {peer_wait_timeout_s: 0.2}
+YAML
+pids=()
+for id in 1 2 3; do
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
+done
+"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 2>"$work/sheep.err" & pids+=($!)
+"$stub" --dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0 \
+        --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for 5 --run-on \
+        --max-ticks "$ticks" --stats > "$work/world.out" || true
+for p in "${pids[@]}"; do kill -TERM "$p"; done
+wait "${pids[@]}" 2>/dev/null || true
+round=$(grep '^ROUND' "$work/world.out")
+p50=$(echo "$round" | sed 's/.*p50_us=\([0-9.]*\).*/\1/')
+p90=$(echo "$round" | sed 's/.*p90_us=\([0-9.]*\).*/\1/')
+p99=$(echo "$round" | sed 's/.*p99_us=\([0-9.]*\).*/\1/')
+mean=$(echo "$round" | sed 's/.*mean_us=\([0-9.]*\).*/\1/')
+timeouts=$(grep -ho 'peer_wait_timeouts=[0-9]*' "$work"/dog*.err | tr '\n' ' ')
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
+echo "$(grep '^RESULT' "$work/world.out")"
+echo "agents: $timeouts"
+printf '%-44s %9s %9s %9s %14s %14s\n' "measurement" "p50 [us]" "p99 [us]" "mean" "p50/ddsperf-ws" "p50/ddsperf-li"
+printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
+printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
+printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, 4 agent procs ($strategy, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"
