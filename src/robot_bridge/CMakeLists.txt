@@ -99,7 +99,16 @@ if(BUILD_TESTING)
     LIBRARIES robot_bridge_emulator DOMAIN_ID 102 TIMEOUT 90
     ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world"
         "ROBOT_BRIDGE_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
-  foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end)
+  # herding_agents is found at run time only (a test skips without it), so that its state does
+  # not decide whether this package builds.
+  get_filename_component(_install_root ${CMAKE_INSTALL_PREFIX} DIRECTORY)
+  herding_add_gtest(test_physical_scenario SOURCES test/test_physical_scenario.cpp
+    LIBRARIES robot_bridge DOMAIN_ID 103 TIMEOUT 100
+    ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
+        "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
+        "HERDING_AGENTS_BIN_DIR=${_install_root}/herding_agents/lib/herding_agents")
+  foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
+             test_physical_scenario)
     target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()

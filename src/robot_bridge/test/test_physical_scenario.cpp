@@ -1,0 +1,169 @@
+// The physical experiment (2 dogs, 1 sheep, circular zone) through robot_bridge against the
+// fleet emulator in real time, every part its own process as on the real field:
+//   fleet_emulator <-UDP-> robot_bridge <-DDS-> dog_agent x2, sheep_agent
+// The test only watches WorldState and judges the episode like the scenario does (sheep inside
+// the zone for hold_time_s). Skipped when herding_agents' executables are not installed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "herding_dds/reader.hpp"
+#include "herding_msgs/msgs.hpp"
+
+extern char** environ;
+
+namespace {
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : fallback;
+}
+
+bool executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
+
+// A child process with its output in a log file; terminated (SIGTERM, then SIGKILL) on scope exit.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::string& log) : log_(log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Child() { stop(); }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return false;
+    }
+    return true;
+  }
+  void stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    for (int i = 0; i < 100; ++i) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+  std::string log_tail() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    const std::string t = s.str();
+    return t.size() > 1500 ? t.substr(t.size() - 1500) : t;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string log_;
+};
+
+}  // namespace
+
+// Tests that the unchanged agents herd the emulated sheep into the circular zone through the
+// bridge in real time (2 dogs, 1 sheep: the paper's physical experiment).
+TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
+  const std::string agents = env_or("HERDING_AGENTS_BIN_DIR", "");
+  const std::string dog = env_or("HERDING_DOG_AGENT_EXE", agents + "/dog_agent");
+  const std::string sheep = env_or("HERDING_SHEEP_AGENT_EXE", agents + "/sheep_agent");
+  if (!executable(dog) || !executable(sheep)) {
+    GTEST_SKIP() << "herding_agents executables not installed (" << dog << ", " << sheep
+                 << "): build herding_agents first";
+  }
+  const std::string scenarios = std::string(ROBOT_BRIDGE_SOURCE_DIR) + "/../../scenarios/fleet";
+  // The shipped fleet file with test ports (between DDS domains' port ranges), so a demo on
+  // the default ports does not disturb the test.
+  std::ifstream in(scenarios + "/physical_2dogs_1sheep.yaml");
+  ASSERT_TRUE(in) << scenarios;
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string fleet = text.str();
+  for (auto [from, to] : {std::pair<std::string, std::string>{"10120", "10096"}, {"10121", "10097"}}) {
+    const auto at = fleet.find(from);
+    ASSERT_NE(at, std::string::npos);
+    fleet.replace(at, from.size(), to);
+  }
+  char dir_template[] = "/tmp/robot_bridge_scenario_XXXXXX";
+  const std::string dir = mkdtemp(dir_template);
+  const std::string fleet_path = dir + "/fleet.yaml";
+  std::ofstream(fleet_path) << fleet;
+
+  herding_dds::Participant participant;
+  herding_dds::Reader<herding_msgs::WorldState> world(
+      participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
+
+  Child emulator({env_or("ROBOT_BRIDGE_EMULATOR_EXE", ""), "--fleet", fleet_path}, dir + "/emulator.log");
+  Child bridge({env_or("ROBOT_BRIDGE_EXE", ""), "--fleet", fleet_path, "--stats-period-s", "5"},
+               dir + "/bridge.log");
+  Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1"}, dir + "/dog1.log");
+  Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2"}, dir + "/dog2.log");
+  Child sheep11({sheep, "--config", scenarios + "/agent_sheep.yaml", "--robot-ids", "11"},
+                dir + "/sheep.log");
+
+  const double zone_x = 0.0, zone_y = 0.0, zone_r = 0.25, hold_s = 1.0, limit_s = 60.0;
+  const auto start = std::chrono::steady_clock::now();
+  double inside_since = -1.0, sheep_x = NAN, sheep_y = NAN, stamp = 0.0;
+  bool success = false;
+  std::uint64_t states = 0;
+  while (!success &&
+         std::chrono::steady_clock::now() - start < std::chrono::duration<double>(limit_s)) {
+    world.take_valid([&](const herding_msgs::WorldState& ws) {
+      ++states;
+      stamp = herding_msgs::to_seconds(ws.stamp);
+      for (std::uint32_t i = 0; i < ws.robots._length; ++i) {
+        const auto& r = ws.robots._buffer[i];
+        if (r.robot_id != 11 || !r.alive) continue;
+        sheep_x = r.x;
+        sheep_y = r.y;
+        const bool inside = std::hypot(r.x - zone_x, r.y - zone_y) <= zone_r;
+        if (!inside) {
+          inside_since = -1.0;
+        } else if (inside_since < 0) {
+          inside_since = stamp;
+        } else if (stamp - inside_since >= hold_s) {
+          success = true;
+        }
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!emulator.running() || !bridge.running()) break;
+  }
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool processes_ok = emulator.running() && bridge.running() && dog1.running() &&
+                            dog2.running() && sheep11.running();
+  RecordProperty("episode_s", std::to_string(took_s));
+  std::printf("scenario: success %d after %.1f s wall, %llu world states, sheep at (%.3f, %.3f)\n",
+              success, took_s, static_cast<unsigned long long>(states), sheep_x, sheep_y);
+  EXPECT_TRUE(processes_ok) << "bridge:\n" << bridge.log_tail() << "\nemulator:\n"
+                            << emulator.log_tail() << "\ndog1:\n" << dog1.log_tail();
+  EXPECT_GT(states, 50u);
+  EXPECT_TRUE(success) << "sheep at (" << sheep_x << ", " << sheep_y << ") after " << took_s
+                       << " s\nbridge:\n" << bridge.log_tail() << "\ndog1:\n" << dog1.log_tail()
+                       << "\nsheep:\n" << sheep11.log_tail();
+}
