@@ -39,6 +39,7 @@ else()
   message(WARNING "experiment_runner: immune_core/ode_world not found: --inproc disabled")
 endif()
 target_compile_definitions(experiment_runner PRIVATE
+  EXPERIMENT_RUNNER_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
   EXPERIMENT_RUNNER_SOURCE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools"
   EXPERIMENT_RUNNER_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/experiment_runner")
 add_library(experiment_runner::experiment_runner ALIAS experiment_runner)
@@ -69,6 +70,19 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner TIMEOUT 60)
   target_compile_definitions(test_scenario PRIVATE
     SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios")
+  herding_add_gtest(test_episode_monitor SOURCES test/test_episode_monitor.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  herding_add_gtest(test_process_supervisor SOURCES test/test_process_supervisor.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  herding_add_gtest(test_batch SOURCES test/test_batch.cpp
+    LIBRARIES experiment_runner TIMEOUT 170)
+  herding_add_gtest(test_run_cli SOURCES test/test_run_cli.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 71 TIMEOUT 170)
+  foreach(_t test_batch test_run_cli)
+    target_compile_definitions(${_t} PRIVATE
+      SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
+      EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
+  endforeach()
   herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
 endif()

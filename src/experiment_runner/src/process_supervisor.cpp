@@ -180,6 +180,8 @@ std::string find_executable(const std::string& package, const std::string& exe) 
     const auto install = self.parent_path().parent_path().parent_path();
     prefixes.push_back((install / package).string());
   }
+  // The colcon install tree this package was installed into (install/<package>).
+  prefixes.push_back((std::filesystem::path(EXPERIMENT_RUNNER_INSTALL_PREFIX).parent_path() / package).string());
   for (const auto& p : prefixes) {
     for (const auto& c : {p + "/lib/" + package + "/" + exe, p + "/bin/" + exe}) {
       if (::access(c.c_str(), X_OK) == 0) return c;

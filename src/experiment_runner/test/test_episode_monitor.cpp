@@ -1,0 +1,91 @@
+#include "experiment_runner/episode_monitor.hpp"
+
+#include <gtest/gtest.h>
+
+namespace er = experiment_runner;
+
+namespace {
+er::Scenario scenario() {
+  return er::parse_scenario(R"(format_version: 1
+name: t
+safety_zone: {x_m: 0.5, y_m: 0.0, radius_m: 0.2}
+robots:
+  - {id: 1, role: dog, name: D1, pose: {x_m: -0.9, y_m: 0.0}}
+  - {id: 2, role: dog, name: D2, pose: {x_m: -0.9, y_m: 0.5}}
+  - {id: 11, role: sheep, name: S1, pose: {x_m: 0.0, y_m: 0.0}}
+  - {id: 12, role: sheep, name: S2, pose: {x_m: 0.0, y_m: 0.5}}
+episode: {time_limit_s: 10, hold_time_s: 1.0}
+)", "t.yaml");
+}
+er::WorldObs at(std::uint64_t tick, double s1_x, double s2_x, double d1_y = 0.0) {
+  er::WorldObs w;
+  w.tick = tick;
+  w.time_s = 0.1 * static_cast<double>(tick);
+  w.robots = {{1, er::Role::kDog, -0.9, d1_y, 0, true},
+              {2, er::Role::kDog, -0.9, 0.5, 0, true},
+              {11, er::Role::kSheep, s1_x, 0.0, 0, true},
+              {12, er::Role::kSheep, s2_x, 0.0, 0, true}};
+  return w;
+}
+}  // namespace
+
+// Tests that success needs every sheep in the zone for the hold time, that time to herd is
+// when the last one entered, and that per-sheep entry times and the T1 -> T2 -> done phases
+// (fewer sheep outside than dogs) are reported.
+TEST(EpisodeMonitor, SuccessAfterHoldTimeWithEntryTimesAndPhases) {
+  const auto s = scenario();
+  er::EpisodeMonitor m(s, 3, "immune", "test");
+  std::uint64_t k = 0;
+  for (; k < 20; ++k) EXPECT_EQ(m.observe(at(k, 0.0, 0.0)), er::Outcome::kRunning);
+  for (; k < 40; ++k) EXPECT_EQ(m.observe(at(k, 0.0, 0.5)), er::Outcome::kRunning);  // S2 in at 2.0
+  er::Outcome o = er::Outcome::kRunning;
+  for (; k < 60 && o == er::Outcome::kRunning; ++k) o = m.observe(at(k, 0.5, 0.5));  // S1 in at 4.0
+  EXPECT_EQ(o, er::Outcome::kSuccess);
+  const auto j = m.summary();
+  EXPECT_EQ(j["outcome"], "success");
+  EXPECT_DOUBLE_EQ(j["time_to_herd_s"].get<double>(), 4.0);
+  EXPECT_NEAR(m.time_s(), 5.0, 1e-9);
+  EXPECT_DOUBLE_EQ(j["sheep"]["S2"]["first_entry_s"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j["sheep"]["S1"]["first_entry_s"].get<double>(), 4.0);
+  ASSERT_EQ(j["phases"].size(), 3u);
+  EXPECT_EQ(j["phases"][0]["phase"], "T1");
+  EXPECT_EQ(j["phases"][1]["phase"], "T2");
+  EXPECT_DOUBLE_EQ(j["phases"][1]["start_s"].get<double>(), 2.0);
+  EXPECT_EQ(j["phases"][2]["phase"], "done");
+}
+
+// Tests that a sheep leaving the zone resets the hold, and the time limit ends the episode.
+TEST(EpisodeMonitor, LeavingResetsHoldAndTimeLimitEnds) {
+  const auto s = scenario();
+  er::EpisodeMonitor m(s, 1, "immune", "test");
+  std::uint64_t k = 0;
+  er::Outcome o = er::Outcome::kRunning;
+  for (; k <= 100 && o == er::Outcome::kRunning; ++k) {
+    // In for 0.5 s, out for 0.1 s: never a full second.
+    o = m.observe(at(k, k % 6 == 5 ? 0.0 : 0.5, 0.5));
+  }
+  EXPECT_EQ(o, er::Outcome::kTimeLimit);
+  EXPECT_EQ(m.summary()["time_to_herd_s"], nullptr);
+  EXPECT_GT(m.summary()["sheep"]["S1"]["zone_exits"].get<int>(), 5);
+}
+
+// Tests path lengths, border contacts (counted on arrival at the wall, not per tick) and
+// allocation switches (target changes between two sheep).
+TEST(EpisodeMonitor, PathBorderAndAllocationSwitches) {
+  const auto s = scenario();
+  er::EpisodeMonitor m(s, 1, "immune", "test");
+  m.observe(at(0, 0, 0, 0.0));
+  m.observe(at(1, 0, 0, 0.3));
+  m.observe(at(2, 0, 0, 0.87));  // at the y wall
+  m.observe(at(3, 0, 0, 0.87));
+  m.note_decision(1, 0.3, 11, false);
+  m.note_decision(1, 0.4, 12, false);
+  m.note_decision(1, 0.5, 12, true);
+  m.note_decision(1, 0.6, 11, false);
+  const auto j = m.summary();
+  EXPECT_NEAR(j["dogs"]["D1"]["path_length_m"].get<double>(), 0.87, 1e-9);
+  EXPECT_EQ(j["dogs"]["D1"]["border_contacts"], 1 + 0);  // D1 arrives at the wall once
+  EXPECT_EQ(j["dogs"]["D1"]["allocation_switches"], 2);
+  EXPECT_NE(m.events_jsonl().find("\"allocation\""), std::string::npos);
+  EXPECT_NE(m.trajectories_csv().find("3,0.3000,1,D1,dog"), std::string::npos);
+}

@@ -1,0 +1,59 @@
+#include "experiment_runner/process_supervisor.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+namespace er = experiment_runner;
+
+namespace {
+std::vector<er::ChildExit> wait_exits(er::ProcessSupervisor& s, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::vector<er::ChildExit> out;
+  while (out.empty() && std::chrono::steady_clock::now() < end) {
+    out = s.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return out;
+}
+}  // namespace
+
+// Tests that a child's exit code, a crash by signal and its log tail are reported.
+TEST(ProcessSupervisor, ReportsExitCodesSignalsAndLogs) {
+  er::ProcessSupervisor s;
+  const std::string log = ::testing::TempDir() + "/sup_" + std::to_string(::getpid()) + ".log";
+  s.start("failing", {"/bin/sh", "-c", "echo about to fail; exit 3"}, log);
+  auto exits = wait_exits(s, 5.0);
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_EQ(exits[0].exit_code, 3);
+  EXPECT_FALSE(exits[0].clean());
+  EXPECT_NE(exits[0].describe().find("exited with code 3"), std::string::npos);
+  EXPECT_NE(s.log_tail("failing").find("about to fail"), std::string::npos);
+
+  s.start("crashing", {"/bin/sh", "-c", "kill -SEGV $$"}, log + "2");
+  exits = wait_exits(s, 5.0);
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_TRUE(exits[0].signaled);
+  EXPECT_EQ(exits[0].signal, SIGSEGV);
+  EXPECT_NE(exits[0].describe().find("killed by signal"), std::string::npos);
+}
+
+// Tests that stop_all ends children that ignore SIGINT within the grace period plus SIGKILL,
+// and that a missing program is an error at start.
+TEST(ProcessSupervisor, StopAllNeverHangs) {
+  er::ProcessSupervisor s;
+  const std::string log = ::testing::TempDir() + "/sup_stop_" + std::to_string(::getpid()) + ".log";
+  s.start("stubborn", {"/bin/sh", "-c", "trap '' INT; sleep 60"}, log);
+  s.start("polite", {"/bin/sleep", "60"}, log + "2");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto exits = s.stop_all(0.5);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(exits.size(), 2u);
+  EXPECT_LT(took, 5.0);
+  EXPECT_EQ(s.running(), 0u);
+  for (const auto& e : exits) EXPECT_TRUE(e.expected);
+  EXPECT_THROW(s.start("nothing", {"/no/such/program"}, log + "3"), std::runtime_error);
+}

@@ -1,0 +1,166 @@
+// End-to-end tests of `experiment_runner run` as a user runs it (a child process).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment_runner/inproc_episode.hpp"
+#include "experiment_runner/mcap_reader.hpp"
+#include "experiment_runner/process_supervisor.hpp"
+
+namespace er = experiment_runner;
+namespace fs = std::filesystem;
+
+namespace {
+std::string tmp(const std::string& name) {
+  return ::testing::TempDir() + "/cli_" + std::to_string(::getpid()) + "_" + name;
+}
+pid_t spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
+            const std::string& log = "/dev/null") {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    freopen(log.c_str(), "w", stdout);
+    freopen(log.c_str(), "a", stderr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  return pid;
+}
+int wait_exit(pid_t pid, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > end) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;  // hung
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+std::string script(const std::string& name, const std::string& body) {
+  const std::string p = tmp(name);
+  std::ofstream(p) << "#!/bin/sh\n" << body << "\n";
+  fs::permissions(p, fs::perms::owner_all);
+  return p;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+// Tests that a bad scenario stops everything before it starts: exit code 2, the error names
+// file, line and key, and no output folder is created.
+TEST(RunCli, BadScenarioStartsNothing) {
+  const std::string bad = tmp("bad.yaml");
+  std::ofstream(bad) << "format_version: 1\nname: b\nsafety_zone: {x_m: 0, y_m: 0, radius_m: -1}\n"
+                        "robots: [{id: 1, role: dog, pose: {x_m: 0, y_m: 0}}]\nepisode: {time_limit_s: 5}\n";
+  const std::string out = tmp("bad_out"), log = tmp("bad.log");
+  EXPECT_EQ(wait_exit(spawn({EXPERIMENT_RUNNER_EXE, "run", bad, "--out", out}, {}, log), 30), 2);
+  EXPECT_FALSE(fs::exists(out));
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find(bad + ":3:"), std::string::npos) << text;
+  EXPECT_NE(text.find("safety_zone.radius_m"), std::string::npos) << text;
+}
+
+// Tests that Ctrl-C during a multi-process run stops every child and keeps a readable
+// partial result: summary.json (outcome interrupted) and a complete bus.mcap with all channels.
+// The children here are stand-ins that never publish, so the test needs no other package.
+TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
+  const std::string stay = script("stay.sh", "exec sleep 120");
+  const std::string out = tmp("ctrlc_dds");
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+                           "--out", out, "--no-figures"},
+                          {{"HERDING_ODE_WORLD_EXE", stay}, {"HERDING_DOG_AGENT_EXE", stay},
+                           {"HERDING_SHEEP_AGENT_EXE", stay}});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!fs::exists(out + "/logs/sheep_agent.log") && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid, 20), 130);
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_EQ(j["outcome"], "interrupted");
+  const auto f = er::McapReader::read(out + "/bus.mcap");
+  EXPECT_TRUE(f.complete);
+  EXPECT_EQ(f.channels.size(), 7u);
+  EXPECT_TRUE(fs::exists(out + "/config/world.yaml"));
+  EXPECT_TRUE(fs::exists(out + "/config/dogs.yaml"));
+  // No stand-in survived.
+  EXPECT_NE(system(("pgrep -f '" + stay + "' > /dev/null").c_str()), 0);
+}
+
+// Tests that a child that dies ends the episode at once with a report naming it and its exit
+// status (no hang), exit code 3.
+TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
+  const std::string stay = script("stay2.sh", "exec sleep 120");
+  const std::string crash = script("crash.sh", "echo 'world: something broke' >&2; exit 5");
+  const std::string out = tmp("crash"), log = tmp("crash.log");
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+                           "--out", out, "--no-figures"},
+                          {{"HERDING_ODE_WORLD_EXE", crash}, {"HERDING_DOG_AGENT_EXE", stay},
+                           {"HERDING_SHEEP_AGENT_EXE", stay}}, log);
+  EXPECT_EQ(wait_exit(pid, 30), 3);
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_EQ(j["outcome"], "child_failed");
+  const std::string reason = j["reason"];
+  EXPECT_NE(reason.find("ode_world"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("exited with code 5"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("something broke"), std::string::npos) << reason;
+}
+
+// Tests that Ctrl-C during an in-process run keeps readable partial results.
+TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
+  if (!er::inproc_available()) GTEST_SKIP() << "built without the in-process engine";
+  const std::string out = tmp("ctrlc_inproc");
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",
+                           "--inproc", "--out", out, "--no-figures"});
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid, 30), 130);
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_EQ(j["outcome"], "interrupted");
+  EXPECT_GT(j["ticks"].get<int>(), 0);
+  EXPECT_GT(slurp(out + "/trajectories.csv").size(), 1000u);
+}
+
+// Tests that the paper's 2 dogs / 2 sheep scenario runs over DDS with the real ode_world and
+// agents and the dogs herd both sheep, with a bus recording that decodes.
+TEST(RunCli, PaperScenarioOverDdsSucceeds) {
+  const auto world = er::find_executable("ode_world", "ode_world");
+  const auto dog = er::find_executable("herding_agents", "dog_agent");
+  const auto sheep = er::find_executable("herding_agents", "sheep_agent");
+  if (world.empty() || dog.empty() || sheep.empty()) {
+    GTEST_SKIP() << "ode_world / dog_agent / sheep_agent not built yet";
+  }
+  const std::string out = tmp("paper_dds");
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+                           "--out", out, "--no-figures"});
+  EXPECT_EQ(wait_exit(pid, 150), 0);
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_EQ(j["outcome"], "success") << j.dump(2);
+  const auto f = er::McapReader::read(out + "/bus.mcap");
+  EXPECT_TRUE(f.complete);
+  EXPECT_GT(f.messages.size(), 100u);
+}
