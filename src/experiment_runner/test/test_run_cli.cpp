@@ -87,7 +87,7 @@ TEST(RunCli, BadScenarioStartsNothing) {
 // partial result: summary.json (outcome interrupted) and a complete bus.mcap with all channels.
 // The children here are stand-ins that never publish, so the test needs no other package.
 TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
-  const std::string stay = script("stay.sh", "exec sleep 120");
+  const std::string stay = script("stay.sh", "exec sleep 1234");
   const std::string out = tmp("ctrlc_dds");
   const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
                            "--out", out, "--no-figures"},
@@ -108,7 +108,7 @@ TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
   EXPECT_TRUE(fs::exists(out + "/config/world.yaml"));
   EXPECT_TRUE(fs::exists(out + "/config/dogs.yaml"));
   // No stand-in survived.
-  EXPECT_NE(system(("pgrep -f '" + stay + "' > /dev/null").c_str()), 0);
+  EXPECT_NE(system("pgrep -f 'sleep 123[4]' > /dev/null"), 0);
 }
 
 // Tests that a child that dies ends the episode at once with a report naming it and its exit
