@@ -33,7 +33,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration-s", duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help: 0; a bad command line: 2
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
