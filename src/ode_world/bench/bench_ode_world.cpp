@@ -124,8 +124,8 @@ void BM_Reference(benchmark::State& state) {
     ref.step();
     ++steps;
   }
-  state.counters["rtf"] = benchmark::Counter(0.001 * static_cast<double>(steps),
-                                             benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(0.001 * static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["us_per_robot_step"] = benchmark::Counter(
       static_cast<double>(steps) * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["robots"] = n;
@@ -158,9 +158,9 @@ void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver
   const std::uint64_t s0 = w.physics_steps();
   for (auto _ : state) tick();
   state.counters["rtf"] = benchmark::Counter(w.time_s() - t0, benchmark::Counter::kIsRate);
-  state.counters["us_per_robot_step"] = benchmark::Counter(
-      static_cast<double>(w.physics_steps() - s0) * n,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_robot_step"] =
+      benchmark::Counter(static_cast<double>(w.physics_steps() - s0) * n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["robots"] = n;
 }
 

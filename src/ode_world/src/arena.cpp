@@ -36,8 +36,8 @@ Arena::Arena(ArenaConfig config) : config_(std::move(config)) {
 
 bool Arena::inside(double x_m, double y_m, double margin_m) const {
   const ArenaConfig& c = config_;
-  if (!(x_m - margin_m >= c.x_min_m && x_m + margin_m <= c.x_max_m &&
-        y_m - margin_m >= c.y_min_m && y_m + margin_m <= c.y_max_m)) {
+  if (!(x_m - margin_m >= c.x_min_m && x_m + margin_m <= c.x_max_m && y_m - margin_m >= c.y_min_m &&
+        y_m + margin_m <= c.y_max_m)) {
     return false;
   }
   if (c.corner_triangle_m <= 0) return true;

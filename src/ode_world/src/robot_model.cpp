@@ -77,13 +77,20 @@ bool starts_with(const std::string& s, const std::string& prefix) {
 
 std::string joint_type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -106,8 +113,8 @@ class RobotModelBuilder {
     if (visited.size() != urdf_.links_.size()) {
       for (const auto& [name, link] : urdf_.links_) {
         if (!visited.count(name)) {
-          fail("<link name=\"" + name + "\">", "not connected to the root link '" +
-                                                   root->name + "' (joint loop or second root)");
+          fail("<link name=\"" + name + "\">",
+               "not connected to the root link '" + root->name + "' (joint loop or second root)");
         }
       }
     }
@@ -130,9 +137,7 @@ class RobotModelBuilder {
   }
 
   static std::string link_el(const std::string& name) { return "<link name=\"" + name + "\">"; }
-  static std::string joint_el(const std::string& name) {
-    return "<joint name=\"" + name + "\">";
-  }
+  static std::string joint_el(const std::string& name) { return "<joint name=\"" + name + "\">"; }
 
   // urdfdom accepts "nan" and "inf" as numbers; ODE would silently produce NaN states.
   void validate_numbers() const {
@@ -182,7 +187,8 @@ class RobotModelBuilder {
     if (my_head == link->name) heads_.push_back(link->name);
     for (const auto& joint : link->child_joints) {
       const auto child = urdf_.getLink(joint->child_link_name);
-      if (!child) fail(joint_el(joint->name), "child link '" + joint->child_link_name + "' missing");
+      if (!child)
+        fail(joint_el(joint->name), "child link '" + joint->child_link_name + "' missing");
       const Eigen::Isometry3d child_in_root =
           in_root * to_eigen(joint->parent_to_joint_origin_transform);
       const bool merged = joint->type == urdf::Joint::FIXED;
@@ -200,8 +206,7 @@ class RobotModelBuilder {
 
   std::size_t body_index(const std::string& link) const {
     const std::string& head = info(link).head;
-    return static_cast<std::size_t>(std::find(heads_.begin(), heads_.end(), head) -
-                                    heads_.begin());
+    return static_cast<std::size_t>(std::find(heads_.begin(), heads_.end(), head) - heads_.begin());
   }
 
   void check_inertia(const std::string& name, const urdf::Inertial& in) const {
@@ -267,8 +272,12 @@ class RobotModelBuilder {
       spec.name = j->name;
       switch (j->type) {
         case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS: spec.type = JointType::kHinge; break;
-        case urdf::Joint::PRISMATIC: spec.type = JointType::kSlider; break;
+        case urdf::Joint::CONTINUOUS:
+          spec.type = JointType::kHinge;
+          break;
+        case urdf::Joint::PRISMATIC:
+          spec.type = JointType::kSlider;
+          break;
         default:
           fail(joint_el(j->name), "type '" + joint_type_name(j->type) +
                                       "' is not supported (use fixed, continuous, revolute or "
@@ -317,8 +326,8 @@ class RobotModelBuilder {
     const Eigen::Isometry3d in_body = body_in_root_[b].inverse() * l.in_root * to_eigen(c.origin);
     s.pose_in_body = to_pose(in_body);
     const std::string n = lower(c.name);
-    s.material = (starts_with(n, "caster") || starts_with(n, "skid")) ? Material::kCaster
-                                                                       : Material::kBody;
+    s.material =
+        (starts_with(n, "caster") || starts_with(n, "skid")) ? Material::kCaster : Material::kBody;
     auto positive = [&](double v, const char* what) {
       if (!finite(v) || !(v > 0.0)) fail(el + " <geometry>", std::string(what) + " must be > 0");
     };
@@ -347,7 +356,8 @@ class RobotModelBuilder {
         s.size_m = {g.radius, 0.0, 0.0};
         break;
       }
-      default: fail(el + " <geometry>", "mesh geometry is not supported (use box, cylinder, sphere)");
+      default:
+        fail(el + " <geometry>", "mesh geometry is not supported (use box, cylinder, sphere)");
     }
     model_.bodies_[b].shapes.push_back(s);
   }
@@ -380,7 +390,8 @@ class RobotModelBuilder {
       }
       left = named_wheel(wheel_names_.left);
       right = named_wheel(wheel_names_.right);
-      if (left == right) fail(joint_el(wheel_names_.left), "left and right wheel are the same joint");
+      if (left == right)
+        fail(joint_el(wheel_names_.left), "left and right wheel are the same joint");
     } else {
       std::vector<std::size_t> candidates;
       for (std::size_t i = 0; i < joints.size(); ++i) {
@@ -404,7 +415,8 @@ class RobotModelBuilder {
       }
       left = candidates[0];
       right = candidates[1];
-      if (joints[left].anchor_in_root_m.y < joints[right].anchor_in_root_m.y) std::swap(left, right);
+      if (joints[left].anchor_in_root_m.y < joints[right].anchor_in_root_m.y)
+        std::swap(left, right);
     }
     for (std::size_t w : {left, right}) {
       const JointSpec& j = joints[w];
@@ -415,7 +427,8 @@ class RobotModelBuilder {
       if (!(j.effort_limit > 0.0) || !(j.velocity_limit > 0.0)) {
         fail(el + " <limit>", "a wheel joint needs effort > 0 and velocity > 0");
       }
-      if (std::abs(j.axis_in_root.y) < 0.9) fail(el + " <axis>", "a wheel axis must be lateral (y)");
+      if (std::abs(j.axis_in_root.y) < 0.9)
+        fail(el + " <axis>", "a wheel axis must be lateral (y)");
       if (j.parent_body != 0) fail(el, "a wheel must be attached to the root body");
       if (wheel_shape_radius(model_.bodies_[j.child_body]) <= 0.0) {
         fail(link_el(model_.bodies_[j.child_body].name),
@@ -437,7 +450,8 @@ class RobotModelBuilder {
     model_.right_wheel_sign_ = joints[right].axis_in_root.y > 0 ? 1 : -1;
     model_.wheel_radius_m_ = 0.5 * (rl + rr);
     model_.wheel_separation_m_ = sep;
-    model_.max_wheel_speed_radps_ = std::min(joints[left].velocity_limit, joints[right].velocity_limit);
+    model_.max_wheel_speed_radps_ =
+        std::min(joints[left].velocity_limit, joints[right].velocity_limit);
     model_.max_wheel_torque_nm_ = std::min(joints[left].effort_limit, joints[right].effort_limit);
     // A wheel touches the floor at one point: its collision becomes a sphere of the wheel radius
     // (a cylinder lying on a plane gives several jittering contacts and costs solver rows).
@@ -466,7 +480,9 @@ class RobotModelBuilder {
         const Eigen::Matrix3d& r = w.linear();
         double extent = 0.0;
         switch (s.type) {
-          case ShapeType::kSphere: extent = s.size_m.x; break;
+          case ShapeType::kSphere:
+            extent = s.size_m.x;
+            break;
           case ShapeType::kBox:
             extent = 0.5 * (std::abs(r(2, 0)) * s.size_m.x + std::abs(r(2, 1)) * s.size_m.y +
                             std::abs(r(2, 2)) * s.size_m.z);
@@ -480,8 +496,9 @@ class RobotModelBuilder {
         double reach = s.size_m.x;
         if (s.type == ShapeType::kBox) reach = 0.5 * std::hypot(s.size_m.x, s.size_m.y);
         if (s.type == ShapeType::kCylinder) reach = std::hypot(s.size_m.x, 0.5 * s.size_m.z);
-        model_.footprint_radius_m_ = std::max(
-            model_.footprint_radius_m_, std::hypot(w.translation().x(), w.translation().y()) + reach);
+        model_.footprint_radius_m_ =
+            std::max(model_.footprint_radius_m_,
+                     std::hypot(w.translation().x(), w.translation().y()) + reach);
         const double z = w.translation().z() - extent;
         min_z = any ? std::min(min_z, z) : z;
         any = true;

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <cmath>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -18,9 +18,12 @@ const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; 
 
 const char* to_string(DriveState state) {
   switch (state) {
-    case DriveState::kDriving: return "driving";
-    case DriveState::kBraking: return "braking";
-    case DriveState::kFailed: return "failed";
+    case DriveState::kDriving:
+      return "driving";
+    case DriveState::kBraking:
+      return "braking";
+    case DriveState::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -100,9 +103,10 @@ struct World::Impl {
   std::map<std::string, std::shared_ptr<const RobotModel>> models;
   std::string default_model;
   LogSink log = [](LogLevel level, const std::string& text) {
-    std::cerr << "[ode_world] " << (level == LogLevel::kError     ? "ERROR"
-                                    : level == LogLevel::kWarning ? "WARN"
-                                                                  : "INFO")
+    std::cerr << "[ode_world] "
+              << (level == LogLevel::kError     ? "ERROR"
+                  : level == LogLevel::kWarning ? "WARN"
+                                                : "INFO")
               << ": " << text << '\n';
   };
 
@@ -250,7 +254,8 @@ struct World::Impl {
 
   Robot& find(std::uint32_t id, const char* what) {
     auto it = robots.find(id);
-    if (it == robots.end()) throw WorldError(std::string(what) + ": no robot with id " + std::to_string(id));
+    if (it == robots.end())
+      throw WorldError(std::string(what) + ": no robot with id " + std::to_string(id));
     return *it->second;
   }
 
@@ -291,7 +296,8 @@ World::World(const WorldConfig& config) {
   Impl& w = *impl_;
   w.dt_s = 1.0 / p.rate_hz;
   w.substeps = static_cast<std::uint64_t>(std::llround(ratio));
-  w.timeout_steps = static_cast<std::uint64_t>(std::ceil(config.drive.command_timeout_s * p.rate_hz - 1e-9));
+  w.timeout_steps =
+      static_cast<std::uint64_t>(std::ceil(config.drive.command_timeout_s * p.rate_hz - 1e-9));
   w.rng_seed = static_cast<unsigned long>(p.seed);
 
   if (config.models.empty()) {
@@ -367,7 +373,8 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
   }
   for (const auto& [other_id, other] : w.robots) {
     const RobotState s = state_of(*other);
-    const double limit = std::max(mit->second->footprint_radius_m(), other->model->footprint_radius_m());
+    const double limit =
+        std::max(mit->second->footprint_radius_m(), other->model->footprint_radius_m());
     if (std::hypot(s.x_m - x_m, s.y_m - y_m) < limit) {
       throw WorldError(what + at + ": overlaps robot " + std::to_string(other_id));
     }
@@ -389,7 +396,8 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
   const double base_p[3] = {x_m, y_m, m.rest_height_m() + 5e-4};
   auto to_world = [&](const Vec3& v, double out[3]) {
     for (int i = 0; i < 3; ++i) {
-      out[i] = base_p[i] + base_r[i * 4 + 0] * v.x + base_r[i * 4 + 1] * v.y + base_r[i * 4 + 2] * v.z;
+      out[i] =
+          base_p[i] + base_r[i * 4 + 0] * v.x + base_r[i * 4 + 1] * v.y + base_r[i * 4 + 2] * v.z;
     }
   };
   auto rotate = [&](const Vec3& v, double out[3]) {
@@ -426,9 +434,15 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
       dSpaceID space = s.material == Material::kBody ? w.space : nullptr;
       dGeomID g = nullptr;
       switch (s.type) {
-        case ShapeType::kBox: g = dCreateBox(space, s.size_m.x, s.size_m.y, s.size_m.z); break;
-        case ShapeType::kCylinder: g = dCreateCylinder(space, s.size_m.x, s.size_m.z); break;
-        case ShapeType::kSphere: g = dCreateSphere(space, s.size_m.x); break;
+        case ShapeType::kBox:
+          g = dCreateBox(space, s.size_m.x, s.size_m.y, s.size_m.z);
+          break;
+        case ShapeType::kCylinder:
+          g = dCreateCylinder(space, s.size_m.x, s.size_m.z);
+          break;
+        case ShapeType::kSphere:
+          g = dCreateSphere(space, s.size_m.x);
+          break;
       }
       dGeomSetBody(g, body);
       dGeomSetOffsetPosition(g, s.pose_in_body.position_m.x, s.pose_in_body.position_m.y,
@@ -443,8 +457,9 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
       const double bound = s.type == ShapeType::kBox
                                ? 0.5 * std::sqrt(s.size_m.x * s.size_m.x + s.size_m.y * s.size_m.y +
                                                  s.size_m.z * s.size_m.z)
-                           : s.type == ShapeType::kCylinder ? std::hypot(s.size_m.x, 0.5 * s.size_m.z)
-                                                            : s.size_m.x;
+                           : s.type == ShapeType::kCylinder
+                               ? std::hypot(s.size_m.x, 0.5 * s.size_m.z)
+                               : s.size_m.x;
       // 1 mm margin on top of the exact bound keeps the skip conservative.
       r.tags.push_back({&r, mu, std::sqrt(o.x * o.x + o.y * o.y + o.z * o.z) + bound + 1e-3});
       dGeomSetData(g, &r.tags.back());
@@ -565,7 +580,9 @@ std::uint64_t World::tick() const { return impl_->ticks; }
 std::uint64_t World::physics_steps() const { return impl_->steps; }
 double World::time_s() const { return impl_->time_s(); }
 double World::physics_dt_s() const { return impl_->dt_s; }
-double World::control_period_s() const { return impl_->dt_s * static_cast<double>(impl_->substeps); }
+double World::control_period_s() const {
+  return impl_->dt_s * static_cast<double>(impl_->substeps);
+}
 
 namespace {
 RobotState state_of(const Robot& r) {
@@ -581,7 +598,8 @@ RobotState state_of(const Robot& r) {
   // The root body's axes are the root link's; only its origin is offset (centre of mass).
   const Vec3& c = r.model->bodies()[0].pose_in_root.position_m;
   double o[3];
-  for (int i = 0; i < 3; ++i) o[i] = p[i] - (rot[i * 4 + 0] * c.x + rot[i * 4 + 1] * c.y + rot[i * 4 + 2] * c.z);
+  for (int i = 0; i < 3; ++i)
+    o[i] = p[i] - (rot[i * 4 + 0] * c.x + rot[i * 4 + 1] * c.y + rot[i * 4 + 2] * c.z);
   s.x_m = o[0];
   s.y_m = o[1];
   s.yaw_rad = std::atan2(rot[4], rot[0]);

@@ -39,8 +39,9 @@ class Parser {
     if (root.IsNull()) return c;  // an empty file means all defaults
     map_keys(root, "", {"physics", "contact", "drive", "arena", "robots"});
     if (auto n = root["physics"]) {
-      map_keys(n, "physics",
-               {"rate_hz", "control_rate_hz", "solver", "solver_iterations", "gravity_mps2", "seed"});
+      map_keys(
+          n, "physics",
+          {"rate_hz", "control_rate_hz", "solver", "solver_iterations", "gravity_mps2", "seed"});
       if (auto sv = n["solver"]) {
         const std::string v = as<std::string>(sv, "physics.solver", "string");
         if (v == "exact") {
@@ -79,12 +80,14 @@ class Parser {
       map_keys(n, "drive", {"command_timeout_s", "reject_factor"});
       positive(n, "drive", "command_timeout_s", &c.drive.command_timeout_s);
       positive(n, "drive", "reject_factor", &c.drive.reject_factor);
-      if (c.drive.reject_factor < 1.0) fail(n["reject_factor"], "drive.reject_factor", "must be >= 1");
+      if (c.drive.reject_factor < 1.0)
+        fail(n["reject_factor"], "drive.reject_factor", "must be >= 1");
     }
     if (auto n = root["arena"]) parse_arena(n, &c.arena);
     if (auto n = root["robots"]) {
       map_keys(n, "robots", {"default_model", "models"});
-      if (auto d = n["default_model"]) c.default_model = as<std::string>(d, "robots.default_model", "string");
+      if (auto d = n["default_model"])
+        c.default_model = as<std::string>(d, "robots.default_model", "string");
       if (auto m = n["models"]) {
         if (!m.IsMap()) fail(m, "robots.models", "expected a map of model name to model");
         for (const auto& kv : m) {
@@ -95,8 +98,10 @@ class Parser {
           ModelConfig mc;
           if (!v["urdf"]) fail(v, key + ".urdf", "missing (path of the URDF file)");
           mc.urdf_path = resolve(as<std::string>(v["urdf"], key + ".urdf", "path"));
-          if (auto l = v["left_wheel_joint"]) mc.wheels.left = as<std::string>(l, key + ".left_wheel_joint", "string");
-          if (auto r = v["right_wheel_joint"]) mc.wheels.right = as<std::string>(r, key + ".right_wheel_joint", "string");
+          if (auto l = v["left_wheel_joint"])
+            mc.wheels.left = as<std::string>(l, key + ".left_wheel_joint", "string");
+          if (auto r = v["right_wheel_joint"])
+            mc.wheels.right = as<std::string>(r, key + ".right_wheel_joint", "string");
           if (mc.wheels.left.empty() != mc.wheels.right.empty()) {
             fail(v, key, "give both left_wheel_joint and right_wheel_joint or neither");
           }
@@ -116,7 +121,8 @@ class Parser {
     return source_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
   }
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& what) const {
     throw ConfigError(where(n.Mark()) + "key '" + key + "': " + what);
   }
 
@@ -130,19 +136,22 @@ class Parser {
     }
   }
 
-  void map_keys(const YAML::Node& n, const std::string& key, const std::set<std::string>& allowed) const {
+  void map_keys(const YAML::Node& n, const std::string& key,
+                const std::set<std::string>& allowed) const {
     if (!n.IsMap()) fail(n, key.empty() ? "<root>" : key, "expected a map");
     for (const auto& kv : n) {
       const std::string k = as<std::string>(kv.first, key, "key");
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list + ")");
+        fail(kv.first, key.empty() ? k : key + "." + k,
+             "unknown key (expected one of: " + list + ")");
       }
     }
   }
 
-  void number(const YAML::Node& parent, const std::string& section, const char* name, double* out) const {
+  void number(const YAML::Node& parent, const std::string& section, const char* name,
+              double* out) const {
     if (auto n = parent[name]) {
       const std::string key = section + "." + name;
       const double v = as<double>(n, key, "number");
@@ -150,26 +159,29 @@ class Parser {
       *out = v;
     }
   }
-  void positive(const YAML::Node& parent, const std::string& section, const char* name, double* out) const {
-    const double before = *out;
+  void positive(const YAML::Node& parent, const std::string& section, const char* name,
+                double* out) const {
     number(parent, section, name, out);
     if (!(*out > 0.0)) fail(parent[name], section + "." + name, "must be > 0");
-    (void)before;
   }
-  void non_negative(const YAML::Node& parent, const std::string& section, const char* name, double* out) const {
+  void non_negative(const YAML::Node& parent, const std::string& section, const char* name,
+                    double* out) const {
     number(parent, section, name, out);
     if (!(*out >= 0.0)) fail(parent[name], section + "." + name, "must be >= 0");
   }
-  void integer(const YAML::Node& parent, const std::string& section, const char* name, int lo, int hi, int* out) const {
+  void integer(const YAML::Node& parent, const std::string& section, const char* name, int lo,
+               int hi, int* out) const {
     if (auto n = parent[name]) {
       const std::string key = section + "." + name;
       const int v = as<int>(n, key, "integer");
-      if (v < lo || v > hi) fail(n, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      if (v < lo || v > hi)
+        fail(n, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       *out = v;
     }
   }
 
-  Circle circle(const YAML::Node& n, const std::string& key, const std::set<std::string>& extra) const {
+  Circle circle(const YAML::Node& n, const std::string& key,
+                const std::set<std::string>& extra) const {
     std::set<std::string> allowed{"x_m", "y_m", "radius_m"};
     allowed.insert(extra.begin(), extra.end());
     map_keys(n, key, allowed);
@@ -184,8 +196,9 @@ class Parser {
   }
 
   void parse_arena(const YAML::Node& n, ArenaConfig* a) const {
-    map_keys(n, "arena", {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_height_m",
-                          "wall_thickness_m", "corner_triangle_m", "safety_zone", "obstacles"});
+    map_keys(n, "arena",
+             {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_height_m", "wall_thickness_m",
+              "corner_triangle_m", "safety_zone", "obstacles"});
     number(n, "arena", "x_min_m", &a->x_min_m);
     number(n, "arena", "x_max_m", &a->x_max_m);
     number(n, "arena", "y_min_m", &a->y_min_m);

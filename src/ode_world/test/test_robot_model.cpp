@@ -68,8 +68,10 @@ TEST(RobotModel, ShippedRobotMassesComeFromUrdf) {
   const double d2 = 0.0505 - c.z;
   const double dx1 = -0.006 - c.x;
   const double dx2 = 0.0 - c.x;
-  EXPECT_NEAR(m.bodies()[0].inertia_kgm2[0], 3.53e-4 + 4.7e-6 + 0.43 * d1 * d1 + 0.01 * d2 * d2, 1e-12);
-  EXPECT_NEAR(m.bodies()[0].inertia_kgm2[2], 4.03e-4 + 9.4e-6 + 0.43 * dx1 * dx1 + 0.01 * dx2 * dx2, 1e-12);
+  EXPECT_NEAR(m.bodies()[0].inertia_kgm2[0], 3.53e-4 + 4.7e-6 + 0.43 * d1 * d1 + 0.01 * d2 * d2,
+              1e-12);
+  EXPECT_NEAR(m.bodies()[0].inertia_kgm2[2], 4.03e-4 + 9.4e-6 + 0.43 * dx1 * dx1 + 0.01 * dx2 * dx2,
+              1e-12);
   EXPECT_NEAR(m.bodies()[1].mass_kg, 0.03, 1e-12);
   EXPECT_NEAR(m.bodies()[1].inertia_kgm2[1], 7.59e-6, 1e-15);
 }
@@ -173,8 +175,9 @@ TEST(RobotModelErrors, NanLength) {
   const std::string e = error_of(
       "nan.urdf", replace(read(kMiroSot), "<origin xyz=\"0 0.0325 0\"", "<origin xyz=\"0 nan 0\""));
   EXPECT_NE(e.find("left_wheel_joint"), std::string::npos) << e;
-  const std::string e2 = error_of(
-      "nan_box.urdf", replace(read(kMiroSot), "size=\"0.075 0.075 0.065\"", "size=\"0.075 NaN 0.065\""));
+  const std::string e2 =
+      error_of("nan_box.urdf",
+               replace(read(kMiroSot), "size=\"0.075 0.075 0.065\"", "size=\"0.075 NaN 0.065\""));
   EXPECT_NE(e2.find("base_link"), std::string::npos) << e2;
   const std::string e3 = error_of(
       "nan_mass.urdf", replace(read(kMiroSot), "<mass value=\"0.43\"/>", "<mass value=\"nan\"/>"));
@@ -184,8 +187,10 @@ TEST(RobotModelErrors, NanLength) {
 // Tests that a model without wheel joints is an error saying so.
 TEST(RobotModelErrors, NoWheels) {
   std::string text = read(kMiroSot);
-  text = replace(text, "name=\"left_wheel_joint\" type=\"continuous\"", "name=\"left_wheel_joint\" type=\"fixed\"");
-  text = replace(text, "name=\"right_wheel_joint\" type=\"continuous\"", "name=\"right_wheel_joint\" type=\"fixed\"");
+  text = replace(text, "name=\"left_wheel_joint\" type=\"continuous\"",
+                 "name=\"left_wheel_joint\" type=\"fixed\"");
+  text = replace(text, "name=\"right_wheel_joint\" type=\"continuous\"",
+                 "name=\"right_wheel_joint\" type=\"fixed\"");
   const std::string e = error_of("no_wheels.urdf", text);
   EXPECT_NE(e.find("no wheels"), std::string::npos) << e;
   EXPECT_NE(e.find("mirosot_robot"), std::string::npos) << e;
@@ -203,7 +208,8 @@ TEST(RobotModelErrors, WheelWithoutLimits) {
 TEST(RobotModelErrors, BadInertia) {
   const std::string e = error_of(
       "bad_inertia.urdf",
-      replace(read(kMiroSot), "ixx=\"3.53e-4\" ixy=\"0\" ixz=\"0\" iyy=\"3.53e-4\" iyz=\"0\" izz=\"4.03e-4\"",
+      replace(read(kMiroSot),
+              "ixx=\"3.53e-4\" ixy=\"0\" ixz=\"0\" iyy=\"3.53e-4\" iyz=\"0\" izz=\"4.03e-4\"",
               "ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" iyy=\"1e-5\" iyz=\"0\" izz=\"4.03e-4\""));
   EXPECT_NE(e.find("base_link"), std::string::npos) << e;
   EXPECT_NE(e.find("triangle"), std::string::npos) << e;
@@ -214,19 +220,23 @@ TEST(RobotModelErrors, BadInertia) {
 
 // Tests that garbage, empty and mesh-only files are errors, not crashes.
 TEST(RobotModelErrors, MalformedXmlAndUnsupportedGeometry) {
-  EXPECT_NE(error_of("garbage.urdf", "<robot name=\"x\"><link name=").find("garbage.urdf"), std::string::npos);
+  EXPECT_NE(error_of("garbage.urdf", "<robot name=\"x\"><link name=").find("garbage.urdf"),
+            std::string::npos);
   EXPECT_FALSE(error_of("empty.urdf", "").empty());
-  EXPECT_FALSE(error_of("number.urdf", replace(read(kMiroSot), "0.0325 0\"", "0.03x25 0\"")).empty());
-  const std::string e = error_of(
-      "mesh.urdf", replace(read(kMiroSot), "<box size=\"0.075 0.075 0.065\"/>", "<mesh filename=\"chassis.stl\"/>"));
+  EXPECT_FALSE(
+      error_of("number.urdf", replace(read(kMiroSot), "0.0325 0\"", "0.03x25 0\"")).empty());
+  const std::string e =
+      error_of("mesh.urdf", replace(read(kMiroSot), "<box size=\"0.075 0.075 0.065\"/>",
+                                    "<mesh filename=\"chassis.stl\"/>"));
   EXPECT_NE(e.find("mesh"), std::string::npos) << e;
   EXPECT_NE(e.find("base_link"), std::string::npos) << e;
 }
 
 // Tests that a floating joint is refused naming the joint.
 TEST(RobotModelErrors, UnsupportedJointType) {
-  const std::string e = error_of(
-      "floating.urdf", replace(read(kMiroSot), "name=\"id_plate_joint\" type=\"fixed\"", "name=\"id_plate_joint\" type=\"floating\""));
+  const std::string e =
+      error_of("floating.urdf", replace(read(kMiroSot), "name=\"id_plate_joint\" type=\"fixed\"",
+                                        "name=\"id_plate_joint\" type=\"floating\""));
   EXPECT_NE(e.find("id_plate_joint"), std::string::npos) << e;
 }
 

@@ -116,7 +116,7 @@ TEST(World, Rep103Frames) {
   EXPECT_NEAR(s.yaw_rad, kPi / 2, 1e-3);
   drive(w, 1, 0.2, 0.0, 1.0);
   s = *w.robot_state(1);
-  EXPECT_GT(s.y_m, 0.0);            // forward is +y at yaw = pi/2
+  EXPECT_GT(s.y_m, 0.0);  // forward is +y at yaw = pi/2
   EXPECT_NEAR(s.x_m, 0.2, 0.01);
   drive(w, 1, 0.0, 1.0, 0.5);
   EXPECT_GT(w.robot_state(1)->yaw_rad, kPi / 2 + 0.2);  // CCW
@@ -224,8 +224,8 @@ TEST(World, SpawnAndDespawnWhileRunning) {
   EXPECT_EQ(states[2].id, 3u);
   EXPECT_NEAR(states[1].x_m, 0.5, 1e-3);
   EXPECT_GT(states[2].x_m, 0.05);
-  EXPECT_THROW(w.spawn(1, Role::kDog, 0, 0, 0), WorldError);        // duplicate
-  EXPECT_THROW(w.spawn(4, Role::kDog, 3.0, 0, 0), WorldError);      // outside
+  EXPECT_THROW(w.spawn(1, Role::kDog, 0, 0, 0), WorldError);    // duplicate
+  EXPECT_THROW(w.spawn(4, Role::kDog, 3.0, 0, 0), WorldError);  // outside
   EXPECT_THROW(w.spawn(4, Role::kDog, NAN, 0, 0), WorldError);
   EXPECT_THROW(w.spawn(4, Role::kDog, 0, 0, 0, "nope"), WorldError);
   EXPECT_THROW(w.spawn(4, Role::kDog, 0.51, -0.49, 0), WorldError);  // on top of robot 2

@@ -54,8 +54,8 @@ struct Shape {
 
 // One rigid body: a URDF link plus every link merged into it through fixed joints.
 struct BodySpec {
-  std::string name;                 // the link that heads the merged group
-  std::vector<std::string> links;   // all merged links, head first
+  std::string name;                // the link that heads the merged group
+  std::vector<std::string> links;  // all merged links, head first
   double mass_kg = 0.0;
   // Inertia about the centre of mass in body axes: ixx, iyy, izz, ixy, ixz, iyz (kg m^2).
   std::array<double, 6> inertia_kgm2{};

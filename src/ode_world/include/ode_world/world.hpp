@@ -25,9 +25,9 @@ enum class Role : std::uint8_t { kDog, kSheep };
 const char* to_string(Role role);
 
 enum class DriveState : std::uint8_t {
-  kDriving,   // following the last accepted command
-  kBraking,   // no command yet, command timed out, or last command rejected
-  kFailed,    // marked failed: wheels locked, commands ignored, still a physical obstacle
+  kDriving,  // following the last accepted command
+  kBraking,  // no command yet, command timed out, or last command rejected
+  kFailed,   // marked failed: wheels locked, commands ignored, still a physical obstacle
 };
 const char* to_string(DriveState state);
 
@@ -44,9 +44,9 @@ struct RobotState {
   Role role = Role::kSheep;
   double x_m = 0.0;
   double y_m = 0.0;
-  double yaw_rad = 0.0;         // counter-clockwise from +x, in (-pi, pi]
-  double linear_mps = 0.0;      // along the robot's heading
-  double angular_radps = 0.0;   // about +z
+  double yaw_rad = 0.0;        // counter-clockwise from +x, in (-pi, pi]
+  double linear_mps = 0.0;     // along the robot's heading
+  double angular_radps = 0.0;  // about +z
   DriveState drive = DriveState::kBraking;
   bool failed() const { return drive == DriveState::kFailed; }
   std::uint64_t commands_rejected = 0;
@@ -102,9 +102,9 @@ class World {
   // Advances one control period: physics_rate / control_rate physics steps.
   void step_control_period();
 
-  std::uint64_t tick() const;            // control periods stepped so far
-  std::uint64_t physics_steps() const;   // physics steps so far
-  double time_s() const;                 // simulated time
+  std::uint64_t tick() const;           // control periods stepped so far
+  std::uint64_t physics_steps() const;  // physics steps so far
+  double time_s() const;                // simulated time
   double physics_dt_s() const;
   double control_period_s() const;
 

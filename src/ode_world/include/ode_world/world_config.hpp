@@ -24,20 +24,20 @@ class ConfigError : public std::runtime_error {
 enum class Solver { kExact, kQuick };
 
 struct PhysicsConfig {
-  double rate_hz = 1000.0;         // physics steps per simulated second
-  double control_rate_hz = 50.0;   // control ticks per simulated second (rate_hz / this: integer)
+  double rate_hz = 1000.0;        // physics steps per simulated second
+  double control_rate_hz = 50.0;  // control ticks per simulated second (rate_hz / this: integer)
   Solver solver = Solver::kExact;
-  int solver_iterations = 10;      // dWorldQuickStep iterations (kQuick only)
+  int solver_iterations = 10;  // dWorldQuickStep iterations (kQuick only)
   double gravity_mps2 = 9.81;
-  std::uint64_t seed = 1;          // seeds ODE's constraint-reordering RNG
+  std::uint64_t seed = 1;  // seeds ODE's constraint-reordering RNG
 };
 
 // Contact softness as a spring-damper, converted to ERP/CFM for the step size so that it does
 // not change with the physics rate. Friction of a pair is the smaller of the two coefficients.
 struct ContactConfig {
-  double wheel_mu = 1.0;    // rubber tyre
-  double caster_mu = 0.0;   // skid: frictionless (saves 2 solver rows per robot, see docs)
-  double body_mu = 0.3;     // chassis plastic
+  double wheel_mu = 1.0;   // rubber tyre
+  double caster_mu = 0.0;  // skid: frictionless (saves 2 solver rows per robot, see docs)
+  double body_mu = 0.3;    // chassis plastic
   double floor_mu = 1.0;
   double wall_mu = 0.3;
   double stiffness_npm = 5.0e4;  // N/m per contact
