@@ -44,22 +44,29 @@ std::int32_t angle_cell(double a, double size) {
 }  // namespace
 
 std::vector<std::int32_t> Antigen::quantise(const AntigenQuantisation& q) const {
+  // Each polar code becomes the cell of its offset vector (world frame): cells of equal size
+  // everywhere, so a far robot moving does not hide in a wide azimuth cell. The azimuth cell
+  // refines near robots: it is used when finer than the distance cell at that range.
   std::vector<std::int32_t> out;
-  out.reserve(3 + 3 * (dogs.size() + sheep.size()) + 6);
-  out.push_back(angle_cell(zone.azimuth_rad, q.azimuth_cell_rad));
-  out.push_back(cell(zone.distance_m, q.distance_cell_m));
+  out.reserve(4 + 4 * (dogs.size() + sheep.size()) + 6);
+  auto code = [&out, &q](const PolarCode& c) {
+    out.push_back(cell(c.distance_m * std::cos(c.azimuth_rad), q.distance_cell_m));
+    out.push_back(cell(c.distance_m * std::sin(c.azimuth_rad), q.distance_cell_m));
+    out.push_back(c.distance_m * q.azimuth_cell_rad < q.distance_cell_m
+                      ? angle_cell(c.azimuth_rad, q.azimuth_cell_rad)
+                      : -1);
+  };
+  code(zone);
   out.push_back(cell(zone_radius_m, q.distance_cell_m));
   out.push_back(static_cast<std::int32_t>(dogs.size()));
   for (const auto& d : dogs) {
     out.push_back(static_cast<std::int32_t>(d.id));
-    out.push_back(angle_cell(d.azimuth_rad, q.azimuth_cell_rad));
-    out.push_back(cell(d.distance_m, q.distance_cell_m));
+    code(d);
   }
   out.push_back(static_cast<std::int32_t>(sheep.size()));
   for (const auto& s : sheep) {
     out.push_back(static_cast<std::int32_t>(s.id));
-    out.push_back(angle_cell(s.azimuth_rad, q.azimuth_cell_rad));
-    out.push_back(cell(s.distance_m, q.distance_cell_m));
+    code(s);
   }
   for (double b : border_distance_m) out.push_back(cell(b, q.border_cell_m));
   return out;

@@ -79,7 +79,11 @@ void ImmuneDog::build_scene(const Observation& obs, const Eigen::Vector2d& sheep
 
 double ImmuneDog::chase_affinity(const Observation& obs, const Eigen::Vector2d& X,
                                  const Eigen::Vector2d& sheep_m, std::uint32_t sheep_id) const {
-  build_scene(obs, sheep_m, sheep_id, &scene_);
+  // The allocation affinity measures how well placed the dog is to drive this sheep: the
+  // target's own repulsion (which only shapes the path round it) is left out, otherwise a dog
+  // touching its sheep would look like the worst placed of all.
+  (void)sheep_id;
+  make_drive_scene(field_, obs, sheep_m, &scene_, /*target_repels=*/false);
   return field_.affinity(field_.evaluate(X, scene_).magnitude);
 }
 

@@ -129,6 +129,10 @@ FieldSample PotentialField::evaluate(const Eigen::Vector2d& X, const FieldScene&
   for (const auto& c : scene.circle_obstacles) F += repulsive_force_circle(X, c);
   if (scene.walls) F += repulsive_force_walls(X, scene.arena);
   FieldSample out;
+  // F_max is "the maximum force acting to dog": the composite force saturates there, so a
+  // dog touching an obstacle does not produce an unbounded (and peer-dominating) affinity.
+  const double F_norm = F.norm();
+  if (F_norm > params_.F_max) F *= params_.F_max / F_norm;
   out.force = F;
   out.magnitude = F.norm();
   double y = 0.0;
@@ -146,7 +150,7 @@ FieldSample PotentialField::evaluate(const Eigen::Vector2d& X, const FieldScene&
 }
 
 void make_drive_scene(const PotentialField& field, const Observation& obs,
-                      const Eigen::Vector2d& sheep_m, FieldScene* scene) {
+                      const Eigen::Vector2d& sheep_m, FieldScene* scene, bool target_repels) {
   scene->goal_m = field.driving_point(obs.position_m, sheep_m, obs.zone.centre_m, obs.arena);
   scene->use_band = !field.cornered(sheep_m, obs.zone.centre_m, obs.arena);
   scene->band_sheep_m = sheep_m;
@@ -156,6 +160,9 @@ void make_drive_scene(const PotentialField& field, const Observation& obs,
   scene->circle_obstacles = obs.obstacles;
   const double w = field.drive_weight(obs.position_m, sheep_m, obs.zone.centre_m, obs.arena);
   for (const auto& s : obs.sheep) {
+    // Sheep in the zone are behind the pen's fence, not in the dog's way.
+    if (s.position_m != sheep_m && obs.zone.contains(s.position_m)) continue;
+    if (!target_repels && s.position_m == sheep_m) continue;
     if (w < 1.0 && s.position_m == sheep_m) {
       // Off the driving cone the target repels as a disc, shrinking to a point on the cone.
       scene->circle_obstacles.push_back({sheep_m, (1.0 - w) * field.params().sheep_clearance_m});

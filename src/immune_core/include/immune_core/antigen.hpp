@@ -31,8 +31,9 @@ class Antigen {
   /// mean the same thing whatever the dog's yaw was.
   static Antigen encode(const Observation& observation);
 
-  /// Integer pattern for memory keys: zone, then dogs and sheep sorted by id (id, azimuth cell,
-  /// distance cell), then the four border distances. Nearby scenes give equal patterns.
+  /// Integer pattern for memory keys: zone, then dogs and sheep sorted by id (id, cells of the
+  /// world-frame offset x and y, azimuth cell when finer), then the four border distances.
+  /// Nearby scenes give equal patterns.
   std::vector<std::int32_t> quantise(const AntigenQuantisation& q) const;
 
   std::vector<PolarCode> dogs;   ///< sorted by id

@@ -99,7 +99,8 @@ class PotentialField {
                                 const Eigen::Vector2d& zone_centre,
                                 const ArenaBounds& arena) const;
 
-  /// F_new at X in `scene`.
+  /// F_new at X in `scene`; |F| is saturated at F_max before the band correction, so
+  /// g = F_max - |F_new| lies in [-F_max/2, F_max].
   FieldSample evaluate(const Eigen::Vector2d& X, const FieldScene& scene) const;
 
   /// g = F_max - F.
@@ -111,8 +112,10 @@ class PotentialField {
 
 /// The scene for driving sheep `sheep_id` at `sheep_m` from `obs`: X_goal is its driving
 /// point, the band runs from it to the zone centre, every other robot seen (dogs and sheep,
-/// the target included, so the dog goes round it) and every obstacle repels, and so do walls.
+/// the target included when target_repels, so the dog goes round it) and every obstacle
+/// repels, and so do walls. Sheep inside the zone do not repel (they are behind the pen).
 void make_drive_scene(const PotentialField& field, const Observation& obs,
-                      const Eigen::Vector2d& sheep_m, FieldScene* scene);
+                      const Eigen::Vector2d& sheep_m, FieldScene* scene,
+                      bool target_repels = true);
 
 }  // namespace immune_core

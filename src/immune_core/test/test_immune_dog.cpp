@@ -1,0 +1,355 @@
+// Behaviour of the immune dog on the point-robot harness: the paper's reported behaviour
+// (Section 4.4, Figs. 8-9), re-allocation, the memory's secondary response and the dynamic
+// variant's stability.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "immune_core/immune_dog.hpp"
+#include "immune_core/paper_sheep.hpp"
+#include "immune_core/point_robot_harness.hpp"
+
+namespace immune_core {
+namespace {
+
+constexpr std::uint32_t kD1 = 1, kD2 = 2, kS1 = 11, kS2 = 12;
+
+ImmuneDogParams params_without_memory(bool dynamic = false) {
+  ImmuneDogParams p;
+  p.memory_enabled = false;
+  p.network.dynamic = dynamic;
+  return p;
+}
+
+// The Fig. 8/9 setting on our arena: D2 is close behind S2, D1 is between the sheep and
+// (slightly) nearer S2 than S1.
+void add_fig8(PointRobotHarness* h, const ImmuneDogParams& p, bool with_d2 = true) {
+  h->add_dog(kD1, {-0.3, 0.0}, std::make_unique<ImmuneDog>(p));
+  if (with_d2) h->add_dog(kD2, {0.05, -0.78}, std::make_unique<ImmuneDog>(p));
+  h->add_sheep(kS1, {-0.8, 0.4}, std::make_unique<PaperSheep>());
+  h->add_sheep(kS2, {0.1, -0.4}, std::make_unique<PaperSheep>());
+}
+
+// Tests that one dog brings one sheep into the zone from every start on a grid of sheep and
+// dog positions covering the arena (corners and walls included).
+TEST(ImmuneDog, OneDogBringsOneSheepInFromEveryGridStart) {
+  int runs = 0;
+  for (double sx = -0.9; sx <= 0.95; sx += 0.45) {
+    for (double sy = -0.7; sy <= 0.75; sy += 0.35) {
+      for (double dx = -1.0; dx <= 1.05; dx += 0.5) {
+        for (double dy = -0.8; dy <= 0.85; dy += 0.8) {
+          const Eigen::Vector2d s(sx, sy), d(dx, dy);
+          HarnessConfig c;
+          if (c.zone.contains(s) || (s - d).norm() < 0.1) continue;
+          PointRobotHarness h(c);
+          h.add_dog(kD1, d, std::make_unique<ImmuneDog>());
+          h.add_sheep(kS1, s, std::make_unique<PaperSheep>());
+          EXPECT_TRUE(h.run_until_all_in_zone(60.0))
+              << "sheep from (" << sx << ", " << sy << "), dog from (" << dx << ", " << dy
+              << ") ends at (" << h.sheep_position(kS1).transpose() << ")";
+          ++runs;
+        }
+      }
+    }
+  }
+  EXPECT_GT(runs, 100);
+}
+
+// Tests the Fig. 8/9 episode: during T1 D2 takes S2 and D1 takes S1 although S2 is nearer to
+// D1; S2 reaches the zone first; then both dogs cooperate at the motion level on S1 and bring
+// it in.
+TEST(ImmuneDog, Fig8AllocationThenCooperation) {
+  PointRobotHarness h;
+  add_fig8(&h, ImmuneDogParams{});
+  const Eigen::Vector2d d1 = h.dog_position(kD1);
+  ASSERT_LT((d1 - h.sheep_position(kS2)).norm(), (d1 - h.sheep_position(kS1)).norm());
+
+  int t1_ticks = 0, t1_right = 0, t2_ticks = 0, t2_coop = 0;
+  h.set_decision_hook([&](std::uint32_t id, const Observation& obs, const Decision& d) {
+    if (obs.tick < 2) return;  // peers' first signals arrive at tick 1
+    const bool s2_in = h.sheep_in_zone(kS2);
+    if (!s2_in) {
+      ++t1_ticks;
+      const std::uint32_t expected = id == kD1 ? kS1 : kS2;
+      if (d.target_sheep_id == expected && d.level == SignalLevel::kAllocation) ++t1_right;
+    } else if (!h.sheep_in_zone(kS1)) {
+      ++t2_ticks;
+      if (d.target_sheep_id == kS1 && d.level == SignalLevel::kMotion) ++t2_coop;
+    }
+  });
+  ASSERT_TRUE(h.run_until_all_in_zone(60.0));
+  EXPECT_LT(h.sheep_in_zone_time_s(kS2), h.sheep_in_zone_time_s(kS1));
+  ASSERT_GT(t1_ticks, 50);
+  ASSERT_GT(t2_ticks, 50);
+  EXPECT_GT(double(t1_right) / t1_ticks, 0.95) << t1_right << " of " << t1_ticks;
+  EXPECT_GT(double(t2_coop) / t2_ticks, 0.95) << t2_coop << " of " << t2_ticks;
+}
+
+// Tests that the allocation comes from the coupling: without D2's signals D1 would chase S2
+// (it is nearer), with them it chases S1.
+TEST(ImmuneDog, SuppressionByPeerChangesTheAllocation) {
+  PointRobotHarness h;
+  add_fig8(&h, params_without_memory());
+  ImmuneDog alone(params_without_memory());
+  const Observation o1 = h.observe_dog(kD1);
+  EXPECT_EQ(alone.decide(o1, {}).target_sheep_id, kS2);
+  h.step();
+  h.step();
+  EXPECT_EQ(h.last_decision(kD1).target_sheep_id, kS1);
+  EXPECT_EQ(h.last_decision(kD2).target_sheep_id, kS2);
+}
+
+// Tests that removing a dog mid-run makes the remaining dog re-allocate: D1, suppressed off
+// S2 by D2, takes S2 within a few ticks once D2 is gone, and still brings both sheep in.
+TEST(ImmuneDog, RemovingADogMakesTheOtherReallocate) {
+  PointRobotHarness h;
+  add_fig8(&h, params_without_memory());
+  for (int i = 0; i < 3; ++i) h.step();
+  ASSERT_EQ(h.last_decision(kD1).target_sheep_id, kS1);
+  h.remove_dog(kD2);
+  for (int i = 0; i < 3; ++i) h.step();
+  EXPECT_EQ(h.last_decision(kD1).target_sheep_id, kS2);
+  EXPECT_TRUE(h.run_until_all_in_zone(90.0));
+}
+
+// Tests that a peer whose signal is older than peer_timeout_ticks no longer couples: a dog
+// that vanished without a word stops suppressing the others.
+TEST(ImmuneDog, StalePeerSignalsAreIgnored) {
+  PointRobotHarness h;
+  add_fig8(&h, params_without_memory());
+  h.step();
+  const Observation o2 = h.observe_dog(kD2);
+  ImmuneDog d2(params_without_memory());
+  const PeerSignal sig = d2.decide(o2, {}).signals.at(0);
+  Observation o1 = h.observe_dog(kD1);
+  ImmuneDog d1(params_without_memory());
+  o1.tick = sig.tick + 1;
+  EXPECT_EQ(d1.decide(o1, {sig}).target_sheep_id, kS1);
+  d1.reset();
+  o1.tick = sig.tick + static_cast<std::uint64_t>(d1.params().peer_timeout_ticks) + 1;
+  EXPECT_EQ(d1.decide(o1, {sig}).target_sheep_id, kS2);
+}
+
+// Tests that a dog goes to the motion level, with both signals, exactly when a peer's
+// allocation signal chose the same sheep.
+TEST(ImmuneDog, MotionLevelWhenAPeerWorksTheSameSheep) {
+  Observation o;
+  o.tick = 10;
+  o.self_id = kD1;
+  o.position_m = {-0.5, -0.3};
+  o.sheep = {{kS1, {-0.2, 0.0}}};
+  o.dogs = {{kD2, {-0.5, 0.2}}};
+  ImmuneDog dog(params_without_memory());
+  Decision alone = dog.decide(o, {});
+  EXPECT_EQ(alone.level, SignalLevel::kAllocation);
+  ASSERT_EQ(alone.signals.size(), 1u);
+  PeerSignal peer;
+  peer.sender = kD2;
+  peer.tick = 10;
+  peer.level = SignalLevel::kAllocation;
+  peer.antibody_ids = {static_cast<std::int32_t>(kS1)};
+  peer.affinities = {3.0};
+  peer.chosen_antibody = static_cast<std::int32_t>(kS1);
+  Decision coop = dog.decide(o, {peer});
+  EXPECT_EQ(coop.level, SignalLevel::kMotion);
+  ASSERT_EQ(coop.signals.size(), 2u);
+  EXPECT_EQ(coop.signals[1].level, SignalLevel::kMotion);
+  EXPECT_EQ(coop.signals[1].antibody_ids.size(), 9u);
+  EXPECT_EQ(coop.signals[1].target_sheep_id, kS1);
+  EXPECT_EQ(coop.signals[1].chosen_antibody, coop.chosen_antibody);
+  // The command is the chosen motion at top speed (or standstill).
+  EXPECT_NEAR(coop.velocity_mps.norm(),
+              coop.chosen_antibody == kStandstill ? 0.0 : dog.params().max_speed_mps, 1e-12);
+}
+
+// Tests that the flank coupling sends two dogs working one sheep to opposite sides of the
+// sheep-to-zone line: with a peer on the left, a dog near the line picks a right-hand motion.
+TEST(ImmuneDog, FlankCouplingSplitsTheDogs) {
+  Observation o;
+  o.tick = 10;
+  o.self_id = kD1;
+  o.sheep = {{kS1, {0.0, 0.0}}};
+  o.zone.centre_m = {0.8, 0.0};  // line along +x; "behind" is -x
+  o.position_m = {-0.3, 0.0};    // on the line, behind the sheep
+  o.dogs = {{kD2, {-0.3, 0.25}}};  // peer on the left flank
+  ImmuneDog dog(params_without_memory());
+  PeerSignal alloc;
+  alloc.sender = kD2;
+  alloc.tick = 10;
+  alloc.antibody_ids = {static_cast<std::int32_t>(kS1)};
+  alloc.affinities = {3.0};
+  alloc.chosen_antibody = static_cast<std::int32_t>(kS1);
+  PeerSignal motion;
+  motion.sender = kD2;
+  motion.tick = 10;
+  motion.level = SignalLevel::kMotion;
+  motion.target_sheep_id = kS1;
+  motion.antibody_ids = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  motion.affinities.assign(9, 3.5);
+  const Decision d = dog.decide(o, {alloc, motion});
+  ASSERT_EQ(d.level, SignalLevel::kMotion);
+  EXPECT_LT(d.velocity_mps.y(), 0.0) << "chosen motion " << d.chosen_antibody;
+  // Without the peer's motion signal the same dog has no reason to leave the line sideways.
+  ImmuneDog lone(params_without_memory());
+  const Decision d0 = lone.decide(o, {alloc});
+  EXPECT_NEAR(d0.velocity_mps.y(), 0.0, 1e-9) << "chosen motion " << d0.chosen_antibody;
+}
+
+struct MemoryFixture {
+  Observation o;
+  PeerSignal peer;
+  MemoryFixture() {
+    o.tick = 100;
+    o.time_s = 2.0;
+    o.self_id = kD1;
+    // Offsets from D1 sit in the middle of 5 cm memory cells, so a few mm do not change them.
+    o.position_m = {-0.3, 0.0};
+    o.dogs = {{kD2, {0.075, -0.775}}};
+    o.sheep = {{kS1, {-0.775, 0.425}}, {kS2, {0.125, -0.375}}};
+    ImmuneDog d2(params_without_memory());
+    Observation o2 = o;
+    o2.self_id = kD2;
+    o2.position_m = o.dogs[0].position_m;
+    o2.dogs = {{kD1, o.position_m}};
+    peer = d2.decide(o2, {}).signals.at(0);
+  }
+  // The same scene `dt_s` later with sheep `id` moved by `shift_m`.
+  Observation later(double dt_s, std::uint32_t id, const Eigen::Vector2d& shift_m) const {
+    Observation l = o;
+    l.time_s += dt_s;
+    l.tick += static_cast<std::uint64_t>(dt_s * 50);
+    for (auto& s : l.sheep) {
+      if (s.id == id) s.position_m += shift_m;
+    }
+    return l;
+  }
+};
+
+// Tests the secondary response: once an antibody has worked for an antigen, a hit returns
+// that antibody, it is the one the network computation would have made (for the same and for
+// a nearby antigen in the same cell), the computation is skipped, and a far antigen misses.
+TEST(ImmuneDog, MemoryHitReturnsWhatTheComputationWouldHaveMade) {
+  MemoryFixture f;
+  ImmuneDog dog;  // memory on by default
+  ImmuneDog twin(params_without_memory());
+  const Decision first = dog.decide(f.o, {f.peer});
+  ASSERT_FALSE(first.from_memory);
+  ASSERT_EQ(first.target_sheep_id, kS1);
+  // 0.6 s later the target sheep is nearer the zone: the decision worked and is stored.
+  const Eigen::Vector2d towards_zone = (f.o.zone.centre_m - f.o.sheep[0].position_m).normalized();
+  dog.decide(f.later(0.6, kS1, 0.05 * towards_zone), {f.peer});
+  ASSERT_GE(dog.memory().size(), 1u);
+
+  Observation again = f.o;
+  again.tick += 40;
+  again.time_s += 0.8;
+  f.peer.tick = again.tick;  // a fresh peer signal, as the twin needs one
+  const std::uint64_t evaluations = dog.network_evaluations();
+  const Decision hit = dog.decide(again, {f.peer});
+  EXPECT_TRUE(hit.from_memory);
+  EXPECT_EQ(dog.network_evaluations(), evaluations);
+  EXPECT_EQ(hit.target_sheep_id, twin.decide(again, {f.peer}).target_sheep_id);
+  EXPECT_EQ(hit.chosen_antibody, first.chosen_antibody);
+  EXPECT_EQ(hit.velocity_mps, first.velocity_mps);
+
+  Observation nearby = again;
+  nearby.sheep[1].position_m += Eigen::Vector2d(-0.004, 0.003);
+  nearby.dogs[0].position_m += Eigen::Vector2d(0.003, 0.004);
+  ASSERT_EQ(Antigen::encode(nearby).quantise(dog.params().quantisation),
+            Antigen::encode(again).quantise(dog.params().quantisation));
+  const Decision near_hit = dog.decide(nearby, {f.peer});
+  EXPECT_TRUE(near_hit.from_memory);
+  EXPECT_EQ(near_hit.target_sheep_id, twin.decide(nearby, {f.peer}).target_sheep_id);
+
+  Observation far = again;
+  far.position_m += Eigen::Vector2d(0.3, 0.2);
+  EXPECT_FALSE(dog.decide(far, {f.peer}).from_memory);
+}
+
+// Tests that an entry whose antibody did not bring the sheep nearer is weakened and finally
+// evicted, after which the network decides again.
+TEST(ImmuneDog, MemoryEntryThatFailsIsEvicted) {
+  MemoryFixture f;
+  ImmuneDogParams p;
+  p.memory.initial_strength = 1.0;
+  p.memory.weaken_step = 1.0;
+  ImmuneDog dog(p);
+  const Eigen::Vector2d towards = (f.o.zone.centre_m - f.o.sheep[0].position_m).normalized();
+  dog.decide(f.o, {f.peer});
+  dog.decide(f.later(0.6, kS1, 0.05 * towards), {f.peer});
+  Observation again = f.o;
+  again.time_s += 1.2;
+  again.tick += 60;
+  ASSERT_TRUE(dog.decide(again, {f.peer}).from_memory);
+  const std::size_t stored = dog.memory().size();
+  // 0.6 s after the hit the sheep has moved away from the zone: weakened to 0, evicted.
+  Observation worse = f.later(1.8, kS1, -0.05 * towards);
+  dog.decide(worse, {f.peer});
+  EXPECT_LT(dog.memory().size(), stored + 1);
+  Observation once_more = again;
+  once_more.time_s += 1.0;
+  once_more.tick += 50;
+  EXPECT_FALSE(dog.decide(once_more, {f.peer}).from_memory);
+}
+
+// Tests that memory carries over between episodes: saved after one, loaded into a fresh dog,
+// it answers the first antigen of the next episode from memory.
+TEST(ImmuneDog, MemoryCarriesOverThroughAFile) {
+  MemoryFixture f;
+  ImmuneDog dog;
+  const Eigen::Vector2d towards = (f.o.zone.centre_m - f.o.sheep[0].position_m).normalized();
+  const Decision first = dog.decide(f.o, {f.peer});
+  dog.decide(f.later(0.6, kS1, 0.05 * towards), {f.peer});
+  const std::string path = ::testing::TempDir() + "/immune_dog_memory.txt";
+  dog.memory().save(path);
+  ImmuneDog next;
+  next.memory().load(path);
+  const Decision d = next.decide(f.o, {f.peer});
+  EXPECT_TRUE(d.from_memory);
+  EXPECT_EQ(d.target_sheep_id, first.target_sheep_id);
+  std::remove(path.c_str());
+}
+
+int count_switches(bool dynamic, double duration_s) {
+  PointRobotHarness h;
+  add_fig8(&h, params_without_memory(dynamic));
+  std::map<std::uint32_t, std::pair<int, int>> last;
+  int switches = 0;
+  h.set_decision_hook([&](std::uint32_t id, const Observation&, const Decision& d) {
+    const std::pair<int, int> now{static_cast<int>(d.level), d.chosen_antibody};
+    auto it = last.find(id);
+    if (it != last.end() && it->second != now) ++switches;
+    last[id] = now;
+  });
+  while (h.time_s() < duration_s && !h.all_sheep_in_zone()) h.step();
+  return switches;
+}
+
+// Tests that the dynamic (Farmer/Ishiguro) variant keeps its choice: on the same run it
+// switches antibodies far less often than the static eq. 1.
+TEST(ImmuneDog, DynamicVariantSwitchesLessOften) {
+  const int static_switches = count_switches(false, 20.0);
+  const int dynamic_switches = count_switches(true, 20.0);
+  EXPECT_GT(static_switches, 50);
+  EXPECT_LT(dynamic_switches, static_switches / 2)
+      << "static " << static_switches << ", dynamic " << dynamic_switches;
+}
+
+// Tests that a dog with nothing left to chase stands still and says so (chosen -1).
+TEST(ImmuneDog, NothingToChaseMeansStandstill) {
+  Observation o;
+  o.sheep = {{kS1, o.zone.centre_m}};
+  ImmuneDog dog;
+  const Decision d = dog.decide(o, {});
+  EXPECT_EQ(d.velocity_mps, Eigen::Vector2d::Zero());
+  EXPECT_EQ(d.target_sheep_id, kNoSheep);
+  ASSERT_EQ(d.signals.size(), 1u);
+  EXPECT_EQ(d.signals[0].chosen_antibody, -1);
+  EXPECT_TRUE(d.signals[0].antibody_ids.empty());
+}
+
+}  // namespace
+}  // namespace immune_core
