@@ -1,6 +1,7 @@
 #include "ode_world/robot_model.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -92,6 +93,46 @@ std::string joint_type_name(int type) {
     default:
       return "unknown";
   }
+}
+
+// urdfdom reports a joint loop as "no root link"; walk the joints ourselves to name it.
+std::string diagnose_tree(const std::string& xml) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return "";
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> parent, joint
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    if (!name || !p || !c || !p->Attribute("link") || !c->Attribute("link")) continue;
+    const std::string child = c->Attribute("link");
+    auto [it, fresh] = parent_of.emplace(child, std::make_pair(p->Attribute("link"), name));
+    if (!fresh) {
+      return "<joint name=\"" + std::string(name) + "\">: link '" + child +
+             "' is already the child of joint '" + it->second.second + "' (a link has one parent)";
+    }
+  }
+  for (const auto& start : parent_of) {
+    std::vector<std::string> path{start.first};
+    std::set<std::string> seen{start.first};
+    std::string link = start.first;
+    for (auto it = parent_of.find(link); it != parent_of.end(); it = parent_of.find(link)) {
+      link = it->second.first;
+      path.push_back(it->second.second);
+      if (!seen.insert(link).second) {
+        std::string text = "joint loop (each link followed by its parent joint and link): ";
+        for (std::size_t i = 0; i + 1 < path.size(); i += 2) {
+          text += "link '" + path[i] + "' <- joint '" + path[i + 1] + "' <- ";
+        }
+        return text + "link '" + link + "'";
+      }
+      path.push_back(link);
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -528,6 +569,10 @@ RobotModel RobotModel::load_file(const std::string& path, const WheelJointNames&
 
 RobotModel RobotModel::load_string(const std::string& urdf_xml, const std::string& source_name,
                                    const WheelJointNames& wheels) {
+  // urdfdom either misreports tree errors (a loop is "no root link") or silently keeps the
+  // last of two parents: check the joint graph first.
+  const std::string tree = diagnose_tree(urdf_xml);
+  if (!tree.empty()) throw ModelError(source_name + ": invalid URDF: " + tree);
   urdf::ModelInterfaceSharedPtr urdf;
   std::string messages;
   {

@@ -121,14 +121,22 @@ TEST(RobotModel, OtherDiffDriveUrdfNeedsNoCodeChange) {
   EXPECT_EQ(m.right_wheel_sign(), 1);  // rolled +90 with axis -z is +y as well
   EXPECT_NEAR(m.wheel_radius_m(), 0.033, 1e-12);
   EXPECT_NEAR(m.wheel_separation_m(), 0.16, 1e-12);
-  ASSERT_EQ(m.bodies().size(), 4u);  // footprint+base, two wheels, lidar
+  ASSERT_EQ(m.bodies().size(), 5u);  // footprint+base, two wheels, lidar, flap
   EXPECT_EQ(m.bodies()[0].name, "base_footprint");
   EXPECT_NEAR(m.bodies()[0].mass_kg, 1.0, 1e-12);
   EXPECT_NEAR(m.bodies()[0].pose_in_root.position_m.z, 0.05, 1e-12);
   EXPECT_NEAR(m.rest_height_m(), 0.0, 1e-9);  // wheels and skid reach z = 0 of the footprint
   bool damped = false;
-  for (const JointSpec& j : m.joints()) damped |= (j.name == "lidar_joint" && j.damping == 0.001);
+  bool limited = false;
+  for (const JointSpec& j : m.joints()) {
+    damped |= (j.name == "lidar_joint" && j.damping == 0.001);
+    if (j.name == "flap_joint") {
+      limited = j.limited && j.lower == -0.5 && j.upper == 0.25 && j.friction == 0.001;
+      EXPECT_NEAR(j.anchor_in_root_m.z, 0.09, 1e-12);  // 0.01 footprint offset + 0.08
+    }
+  }
   EXPECT_TRUE(damped);
+  EXPECT_TRUE(limited);
 }
 
 // Tests that wheel joints named in the configuration are used, and a wrong name is an error
@@ -166,8 +174,17 @@ TEST(RobotModelErrors, JointLoop) {
                  "<joint name=\"loop_joint\" type=\"fixed\"><parent link=\"left_wheel\"/>"
                  "<child link=\"base_link\"/></joint>\n</robot>");
   const std::string e = error_of("loop.urdf", text);
-  EXPECT_FALSE(e.empty());
-  EXPECT_TRUE(e.find("base_link") != std::string::npos || e.find("loop") != std::string::npos) << e;
+  EXPECT_NE(e.find("joint loop"), std::string::npos) << e;
+  EXPECT_NE(e.find("'loop_joint'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'left_wheel_joint'"), std::string::npos) << e;
+  // A second parent for a link names both joints.
+  std::string two =
+      replace(read(kMiroSot), "</robot>",
+              "<joint name=\"second_parent\" type=\"fixed\"><parent link=\"right_wheel\"/>"
+              "<child link=\"left_wheel\"/></joint>\n</robot>");
+  const std::string e2 = error_of("two_parents.urdf", two);
+  EXPECT_NE(e2.find("second_parent"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("left_wheel_joint"), std::string::npos) << e2;
 }
 
 // Tests that a NaN length is an error naming the element that holds it.
@@ -230,6 +247,22 @@ TEST(RobotModelErrors, MalformedXmlAndUnsupportedGeometry) {
                                     "<mesh filename=\"chassis.stl\"/>"));
   EXPECT_NE(e.find("mesh"), std::string::npos) << e;
   EXPECT_NE(e.find("base_link"), std::string::npos) << e;
+}
+
+// Tests that a moving link without <inertial> and duplicate names are errors naming them.
+TEST(RobotModelErrors, MissingInertialAndDuplicates) {
+  std::string text = read(kMiroSot);
+  const auto start = text.find("<link name=\"left_wheel\">");
+  const auto from = text.find("<inertial>", start);
+  const auto to = text.find("</inertial>", from) + std::string("</inertial>").size();
+  text.erase(from, to - from);
+  const std::string e = error_of("no_inertial.urdf", text);
+  EXPECT_NE(e.find("left_wheel"), std::string::npos) << e;
+  EXPECT_NE(e.find("inertial"), std::string::npos) << e;
+  const std::string dup =
+      replace(read(kMiroSot), "<link name=\"right_wheel\">", "<link name=\"left_wheel\">");
+  const std::string e2 = error_of("duplicate.urdf", dup);
+  EXPECT_NE(e2.find("left_wheel"), std::string::npos) << e2;
 }
 
 // Tests that a floating joint is refused naming the joint.

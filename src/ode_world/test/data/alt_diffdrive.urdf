@@ -77,4 +77,19 @@
     <axis xyz="0 0 1"/>
     <dynamics damping="0.001" friction="0.0"/>
   </joint>
+  <link name="flap">
+    <inertial>
+      <origin xyz="0.01 0 0"/>
+      <mass value="0.02"/>
+      <inertia ixx="2e-6" ixy="0" ixz="0" iyy="2e-6" iyz="0" izz="2e-6"/>
+    </inertial>
+  </link>
+  <joint name="flap_joint" type="revolute">
+    <parent link="base_link"/>
+    <child link="flap"/>
+    <origin xyz="0.04 0 0.08" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.5" upper="0.25" effort="1.0" velocity="2.0"/>
+    <dynamics damping="0.0005" friction="0.001"/>
+  </joint>
 </robot>
