@@ -86,3 +86,8 @@ if(BUILD_TESTING)
   herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
 endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  herding_add_benchmark(bench_episode SOURCES bench/bench_episode.cpp LIBRARIES experiment_runner)
+endif()

@@ -9,12 +9,17 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
+  <depend>immune_core</depend>
+  <depend>ode_world</depend>
+  <!-- dog_agent / sheep_agent are started as processes (DDS episodes) -->
+  <exec_depend>herding_agents</exec_depend>
   <depend>libyaml-cpp-dev</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>libcli11-dev</depend>
   <depend>zlib1g-dev</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>libgtest-dev</test_depend>
+  <test_depend>libbenchmark-dev</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   run->add_flag("--inproc", inproc, "one process: ode_world library + immune_core, no DDS");
   run->add_option("--engine", engine, "in-process engine: ode (physics) or point (kinematic)")
       ->check(CLI::IsMember({"ode", "point"}));
+  double jitter_m = -1.0;
+  run->add_option("--start-jitter-m", jitter_m, "override episode.start_jitter_m (random shift of fixed start poses per seed)")
+      ->check(CLI::Range(0.0, 1.0));
   run->add_flag("--quiet", quiet, "no summary on stdout (batch children)");
   run->add_flag("--no-figures", no_figures, "skip tools/plot_episode.py");
   run->add_flag("--no-trajectories", no_traj, "in-process: write summary.json only");
@@ -61,6 +64,9 @@ int main(int argc, char** argv) {
   std::uint64_t b_seeds = 10, b_first = 1;
   int b_jobs = 1;
   bool b_dds = false, b_no_fig = false;
+  double b_jitter_m = -1.0;
+  batch->add_option("--start-jitter-m", b_jitter_m, "override episode.start_jitter_m")
+      ->check(CLI::Range(0.0, 1.0));
   batch->add_option("scenario", b_scenario, "scenario YAML")->required();
   batch->add_option("--seeds", b_seeds, "number of seeds per strategy")->required();
   batch->add_option("--first-seed", b_first, "first seed (default 1)");
@@ -85,7 +91,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      const er::Scenario s = er::load_scenario(scenario_path);  // throws before anything starts
+      er::Scenario s = er::load_scenario(scenario_path);  // throws before anything starts
+      if (jitter_m >= 0) s.start_jitter_m = jitter_m;
       if (out_dir.empty()) out_dir = "results/" + s.name;
       er::EpisodeResult r;
       const std::uint64_t the_seed = run->count("--seed") ? seed : s.seed;
@@ -143,6 +150,7 @@ int main(int argc, char** argv) {
       }
       o.inproc = !b_dds;
       o.engine = b_engine;
+      o.start_jitter_m = b_jitter_m;
       o.self_exe = self_exe();
       o.interrupted = interrupted;
       const auto rep = er::run_batch(o);

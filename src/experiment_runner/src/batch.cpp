@@ -103,6 +103,10 @@ BatchReport run_batch(const BatchOptions& o) {
       std::vector<std::string> argv = {o.self_exe, "run", o.scenario_path, "--seed",
                                        std::to_string(it.seed), "--strategy", it.strategy,
                                        "--out", it.dir, "--quiet", "--no-figures"};
+      if (o.start_jitter_m >= 0) {
+        argv.push_back("--start-jitter-m");
+        argv.push_back(std::to_string(o.start_jitter_m));
+      }
       if (o.inproc) {
         argv.push_back("--inproc");
         argv.push_back("--no-trajectories");

@@ -43,6 +43,7 @@ void emit_faults(YAML::Emitter& y, const Scenario& s) {
 std::string agent_yaml(const Scenario& s, const TeamSpec& team, const BehaviourSpec& behaviour,
                        bool dogs, std::uint64_t seed) {
   YAML::Emitter y;
+  y.SetDoublePrecision(10);
   y << YAML::BeginMap;
   y << YAML::Key << "format_version" << YAML::Value << 1;
   y << YAML::Key << "seed" << YAML::Value << seed;
@@ -76,6 +77,7 @@ ProcessConfigs ProcessConfigs::make(const Scenario& s, const EpisodeOptions& o,
   ProcessConfigs c;
   {
     YAML::Emitter y;
+    y.SetDoublePrecision(10);
     y << YAML::BeginMap;
     y << YAML::Key << "physics" << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "rate_hz" << YAML::Value << s.physics_rate_hz;
@@ -114,6 +116,7 @@ ProcessConfigs ProcessConfigs::make(const Scenario& s, const EpisodeOptions& o,
   }
   {
     YAML::Emitter y;
+    y.SetDoublePrecision(10);
     y << YAML::BeginMap;
     y << YAML::Key << "world" << YAML::Value << "world_model.yaml";
     y << YAML::Key << "clock" << YAML::Value << YAML::BeginMap;

@@ -385,6 +385,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       er.fail(er.get("engine", false), "episode.engine", "expected 'ode' or 'point'");
     }
     s.pen_sheep = er.boolean("pen_sheep", false);
+    s.start_jitter_m = er.real("start_jitter_m", false, 0.0, 0.0, 1.0);
     er.finish();
   }
   if (const YAML::Node ev = r.get("events", false)) {
@@ -472,8 +473,26 @@ std::vector<Placement> place_robots(const Scenario& s, std::uint64_t seed) {
     }
     return true;
   };
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const auto& r : s.robots) {
-    if (r.pose) out.push_back({r.id, r.role, *r.pose});
+    if (!r.pose) continue;
+    Pose p = *r.pose;
+    if (s.start_jitter_m > 0) {
+      for (int attempt = 0; attempt < 1000; ++attempt) {
+        const double rad = s.start_jitter_m * std::sqrt(unit(rng));
+        const double ang = 2 * M_PI * unit(rng);
+        const double x = r.pose->x_m + rad * std::cos(ang), y = r.pose->y_m + rad * std::sin(ang);
+        const bool in_zone =
+            std::hypot(x - s.zone.x_m, y - s.zone.y_m) <= s.zone.radius_m + s.robot_radius_m;
+        if (!inside_arena(s, x, y, s.robot_radius_m) || (r.role == Role::kSheep && in_zone) ||
+            !free_at(x, y)) {
+          continue;
+        }
+        p = {x, y, -M_PI + 2 * M_PI * unit(rng)};
+        break;
+      }
+    }
+    out.push_back({r.id, r.role, p});
   }
   for (const auto& r : s.robots) {
     if (r.pose) continue;

@@ -118,6 +118,9 @@ struct Scenario {
   double border_margin_m = 0.02;   // a robot this close to a wall counts as a border contact
   std::string engine = "ode";      // in-process engine: "ode" (physics) or "point" (kinematic)
   bool pen_sheep = false;          // point engine: freeze sheep on entering the zone
+  // Fixed start poses shifted by up to this much (uniform in a disc) and given a random yaw,
+  // per seed: Monte Carlo around the paper's positions. 0: exactly as written.
+  double start_jitter_m = 0.0;
   std::vector<EventSpec> events;   // sorted by at_s
 
   std::vector<const RobotSpec*> dogs_list() const;

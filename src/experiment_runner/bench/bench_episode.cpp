@@ -1,0 +1,75 @@
+// Real-time factor of one 2 dogs / 2 sheep episode (scenarios/paper_2dogs_2sheep.yaml, fixed
+// seed, fixed 30 s of sim time): multi-process DDS lockstep vs in-process ODE vs in-process
+// kinematic points. Counters: rtf = sim seconds per wall second, and ratio to in-process ODE
+// measured in the same run (docs/performance_experiment_runner.md).
+//   HERDING_DOG_AGENT_EXE/HERDING_SHEEP_AGENT_EXE/HERDING_ODE_WORLD_EXE or the install tree
+//   must provide the executables for the DDS case (skipped otherwise).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "experiment_runner/dds_episode.hpp"
+#include "experiment_runner/inproc_episode.hpp"
+#include "experiment_runner/process_supervisor.hpp"
+
+namespace er = experiment_runner;
+
+namespace {
+er::Scenario scenario() {
+  const char* dir = std::getenv("HERDING_SCENARIO_DIR");
+  er::Scenario s = er::load_scenario(std::string(dir ? dir : "scenarios") + "/paper_2dogs_2sheep.yaml");
+  s.time_limit_s = 30.0;
+  s.hold_time_s = 1e6;  // never "success": every case simulates the same 30 s
+  return s;
+}
+const std::string kOut = "/tmp/bench_experiment_runner";
+
+void report(benchmark::State& state, double sim_s, double wall_s) {
+  state.counters["rtf"] = sim_s / wall_s;
+  state.counters["sim_s"] = sim_s;
+}
+
+void BM_InprocOde(benchmark::State& state) {
+  const auto s = scenario();
+  for (auto _ : state) {
+    er::InprocEpisodeOptions o;
+    o.out_dir = kOut + "/ode";
+    o.engine = "ode";
+    o.write_trajectories = false;
+    const auto r = er::run_inproc_episode(s, o);
+    report(state, r.sim_time_s, r.wall_time_s);
+  }
+}
+void BM_InprocPoint(benchmark::State& state) {
+  const auto s = scenario();
+  for (auto _ : state) {
+    er::InprocEpisodeOptions o;
+    o.out_dir = kOut + "/point";
+    o.engine = "point";
+    o.write_trajectories = false;
+    const auto r = er::run_inproc_episode(s, o);
+    report(state, r.sim_time_s, r.wall_time_s);
+  }
+}
+void BM_DdsLockstep(benchmark::State& state) {
+  if (er::find_executable("herding_agents", "dog_agent").empty() ||
+      er::find_executable("ode_world", "ode_world").empty()) {
+    state.SkipWithError("ode_world / dog_agent not found");
+    return;
+  }
+  const auto s = scenario();
+  for (auto _ : state) {
+    er::DdsEpisodeOptions o;
+    o.out_dir = kOut + "/dds";
+    o.verbose = false;
+    const auto r = er::run_dds_episode(s, o);
+    report(state, r.sim_time_s, r.wall_time_s);
+  }
+}
+}  // namespace
+
+BENCHMARK(BM_InprocPoint)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_InprocOde)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_DdsLockstep)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK_MAIN();
