@@ -91,6 +91,10 @@ struct Robot {
   std::uint64_t rejected = 0;
   std::uint64_t timeouts = 0;
   double last_warning_s = -1e9;
+  double good_x_m = 0.0;  // last pose with a finite, sane state (explosion recovery)
+  double good_y_m = 0.0;
+  double good_yaw_rad = 0.0;
+  std::uint64_t resets = 0;
 };
 
 RobotState state_of(const Robot& r);
@@ -259,6 +263,46 @@ struct World::Impl {
     return *it->second;
   }
 
+  void build(Robot& r, double x_m, double y_m, double yaw_rad);
+
+  // Recreates a robot at rest at (x, y, yaw), keeping its id, role, counters and drive state
+  // (a driving robot brakes until its next command).
+  void rebuild(Robot& r, double x_m, double y_m, double yaw_rad) {
+    destroy(r);
+    build(r, x_m, y_m, yaw_rad);
+    if (r.state == DriveState::kDriving) r.state = DriveState::kBraking;
+    brake(r);
+    r.good_x_m = x_m;
+    r.good_y_m = y_m;
+    r.good_yaw_rad = yaw_rad;
+  }
+
+  // ODE can blow up (NaN or absurd speeds) on pathological input; a robot whose state is not
+  // sane is put back at rest at its last sane pose instead of spreading NaN to every agent.
+  void guard(Robot& r) {
+    const dReal* p = dBodyGetPosition(r.bodies[0]);
+    const dReal* v = dBodyGetLinearVel(r.bodies[0]);
+    const dReal* a = dBodyGetAngularVel(r.bodies[0]);
+    bool sane = true;
+    for (int i = 0; i < 3; ++i) {
+      sane = sane && std::isfinite(p[i]) && std::isfinite(v[i]) && std::isfinite(a[i]) &&
+             std::abs(v[i]) < 50.0 && std::abs(a[i]) < 1000.0;
+    }
+    sane = sane && std::abs(p[2]) < 10.0;
+    if (sane) {
+      const RobotState s = state_of(r);
+      r.good_x_m = s.x_m;
+      r.good_y_m = s.y_m;
+      r.good_yaw_rad = s.yaw_rad;
+      return;
+    }
+    ++r.resets;
+    log(LogLevel::kError, "robot " + std::to_string(r.id) +
+                              ": physics state diverged (NaN or > 50 m/s); reset at rest at (" +
+                              std::to_string(r.good_x_m) + ", " + std::to_string(r.good_y_m) + ")");
+    rebuild(r, r.good_x_m, r.good_y_m, r.good_yaw_rad);
+  }
+
   void destroy(Robot& r) {
     for (dJointID j : r.joints) dJointDestroy(j);
     for (dGeomID g : r.geoms) dGeomDestroy(g);
@@ -266,6 +310,8 @@ struct World::Impl {
     r.joints.clear();
     r.geoms.clear();
     r.bodies.clear();
+    r.tags.clear();
+    r.damped.clear();
   }
 };
 
@@ -353,42 +399,10 @@ const RobotModel& World::model(const std::string& name) const {
   return *it->second;
 }
 
-void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double yaw_rad,
-                  const std::string& model_name) {
-  Impl& w = *impl_;
-  const std::string what = "spawn robot " + std::to_string(id);
-  if (w.robots.count(id)) throw WorldError(what + ": id already in use");
-  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
-    throw WorldError(what + ": pose is not finite");
-  }
-  const std::string& n = model_name.empty() ? w.default_model : model_name;
-  auto mit = w.models.find(n);
-  if (mit == w.models.end()) throw WorldError(what + ": unknown robot model '" + n + "'");
-  // Reject only what cannot be resolved: a centre outside the field or in an obstacle, or a
-  // centre inside another robot's footprint (ODE would throw the two apart). Shallower
-  // overlaps are pushed apart gently (contact max correcting velocity 1 m/s).
-  const std::string at = " at (" + std::to_string(x_m) + ", " + std::to_string(y_m) + ")";
-  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
-    throw WorldError(what + at + ": outside the field or inside an obstacle");
-  }
-  for (const auto& [other_id, other] : w.robots) {
-    const RobotState s = state_of(*other);
-    const double limit =
-        std::max(mit->second->footprint_radius_m(), other->model->footprint_radius_m());
-    if (std::hypot(s.x_m - x_m, s.y_m - y_m) < limit) {
-      throw WorldError(what + at + ": overlaps robot " + std::to_string(other_id));
-    }
-  }
-
-  auto robot = std::make_unique<Robot>();
-  Robot& r = *robot;
-  r.id = id;
-  r.role = role;
-  r.model = mit->second;
+// Creates the robot's bodies, geoms and joints with its root link at (x, y, yaw) on the floor.
+void World::Impl::build(Robot& r, double x_m, double y_m, double yaw_rad) {
+  Impl& w = *this;
   const RobotModel& m = *r.model;
-  r.drive = DiffDrive(m.wheel_radius_m(), m.wheel_separation_m(), m.max_wheel_speed_radps(),
-                      w.config.drive.reject_factor);
-
   // Root link frame in the world: yaw about z, resting on the floor.
   dMatrix3 base_r;
   dRFromAxisAndAngle(base_r, 0, 0, 1, yaw_rad);
@@ -510,9 +524,64 @@ void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double ya
   // joint's own friction, which the motor replaces).
   dJointSetHingeParam(r.left, dParamFMax, m.joints()[m.left_wheel_joint()].effort_limit);
   dJointSetHingeParam(r.right, dParamFMax, m.joints()[m.right_wheel_joint()].effort_limit);
+}
+
+void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double yaw_rad,
+                  const std::string& model_name) {
+  Impl& w = *impl_;
+  const std::string what = "spawn robot " + std::to_string(id);
+  if (w.robots.count(id)) throw WorldError(what + ": id already in use");
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
+    throw WorldError(what + ": pose is not finite");
+  }
+  const std::string& n = model_name.empty() ? w.default_model : model_name;
+  auto mit = w.models.find(n);
+  if (mit == w.models.end()) throw WorldError(what + ": unknown robot model '" + n + "'");
+  // Reject only what cannot be resolved: a centre outside the field or in an obstacle, or a
+  // centre inside another robot's footprint (ODE would throw the two apart). Shallower
+  // overlaps are pushed apart gently (contact max correcting velocity 1 m/s).
+  const std::string at = " at (" + std::to_string(x_m) + ", " + std::to_string(y_m) + ")";
+  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
+    throw WorldError(what + at + ": outside the field or inside an obstacle");
+  }
+  for (const auto& [other_id, other] : w.robots) {
+    const RobotState s = state_of(*other);
+    const double limit =
+        std::max(mit->second->footprint_radius_m(), other->model->footprint_radius_m());
+    if (std::hypot(s.x_m - x_m, s.y_m - y_m) < limit) {
+      throw WorldError(what + at + ": overlaps robot " + std::to_string(other_id));
+    }
+  }
+
+  auto robot = std::make_unique<Robot>();
+  Robot& r = *robot;
+  r.id = id;
+  r.role = role;
+  r.model = mit->second;
+  const RobotModel& m = *r.model;
+  r.drive = DiffDrive(m.wheel_radius_m(), m.wheel_separation_m(), m.max_wheel_speed_radps(),
+                      w.config.drive.reject_factor);
+
+  w.build(r, x_m, y_m, yaw_rad);
+  r.good_x_m = x_m;
+  r.good_y_m = y_m;
+  r.good_yaw_rad = yaw_rad;
   w.brake(r);
   r.last_command_step = w.steps;
   w.robots[id] = std::move(robot);
+}
+
+void World::place(std::uint32_t id, double x_m, double y_m, double yaw_rad) {
+  Impl& w = *impl_;
+  Robot& r = w.find(id, "place");
+  const std::string what = "place robot " + std::to_string(id);
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
+    throw WorldError(what + ": pose is not finite");
+  }
+  if (!w.arena.inside(x_m, y_m) || w.arena.hits_obstacle(x_m, y_m)) {
+    throw WorldError(what + ": outside the field or inside an obstacle");
+  }
+  w.rebuild(r, x_m, y_m, yaw_rad);
 }
 
 void World::despawn(std::uint32_t id) {
@@ -573,6 +642,7 @@ void World::step_control_period() {
     }
   }
   for (std::uint64_t i = 0; i < w.substeps; ++i) w.physics_step();
+  for (auto& [id, r] : w.robots) w.guard(*r);
   ++w.ticks;
 }
 
@@ -592,6 +662,7 @@ RobotState state_of(const Robot& r) {
   s.drive = r.state;
   s.commands_rejected = r.rejected;
   s.command_timeouts = r.timeouts;
+  s.physics_resets = r.resets;
   dBodyID body = r.bodies[0];
   const dReal* p = dBodyGetPosition(body);
   const dReal* rot = dBodyGetRotation(body);

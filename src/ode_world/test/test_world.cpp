@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -122,9 +126,10 @@ TEST(World, Rep103Frames) {
   EXPECT_GT(w.robot_state(1)->yaw_rad, kPi / 2 + 0.2);  // CCW
 }
 
-std::vector<RobotState> run_scenario(std::uint64_t seed) {
+std::vector<RobotState> run_scenario(std::uint64_t seed, Solver solver = Solver::kExact) {
   WorldConfig c;
   c.physics.seed = seed;
+  c.physics.solver = solver;
   c.arena.obstacles.push_back({{0.3, 0.4, 0.05}, 0.05});
   World w(c);
   for (std::uint32_t i = 0; i < 6; ++i) {
@@ -153,15 +158,57 @@ bool bit_identical(const RobotState& a, const RobotState& b) {
 // Tests that the same seed and commands give bit-identical trajectories, collisions,
 // spawns and despawns included, even with another world stepped in between.
 TEST(World, DeterministicForSameSeed) {
-  const auto a = run_scenario(42);
-  WorldConfig other;
-  World noise(other);  // steps ODE (and its RNG) between the two runs
-  noise.spawn(1, Role::kDog, 0, 0, 0);
-  drive(noise, 1, 0.3, 1.0, 1.0);
-  const auto b = run_scenario(42);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_TRUE(bit_identical(a[i], b[i])) << "sample " << i << " robot " << a[i].id;
+  for (Solver solver : {Solver::kExact, Solver::kQuick}) {
+    const auto a = run_scenario(42, solver);
+    WorldConfig other;
+    other.physics.solver = Solver::kQuick;
+    World noise(other);  // steps ODE (and its global RNG) between the two runs
+    noise.spawn(1, Role::kDog, 0, 0, 0);
+    drive(noise, 1, 0.3, 1.0, 1.0);
+    const auto b = run_scenario(42, solver);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(bit_identical(a[i], b[i]))
+          << "solver " << static_cast<int>(solver) << " sample " << i << " robot " << a[i].id;
+    }
+  }
+}
+
+std::uint64_t trace_hash(const std::vector<RobotState>& trace) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the raw bytes
+  auto mix = [&](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= static_cast<const unsigned char*>(p)[i];
+      h *= 1099511628211ull;
+    }
+  };
+  for (const RobotState& s : trace) {
+    const double d[] = {s.x_m, s.y_m, s.yaw_rad, s.linear_mps, s.angular_radps};
+    mix(&s.id, sizeof s.id);
+    mix(d, sizeof d);
+  }
+  return h;
+}
+
+// Tests that trajectories are bit-identical across processes, whose heap addresses differ
+// (address-space randomisation plus a pid-sized allocation in the child).
+TEST(World, DeterministicAcrossProcesses) {
+  if (const char* out = std::getenv("ODE_WORLD_HASH_OUT")) {
+    std::unique_ptr<char[]> shift(new char[1000 + 37 * (getpid() % 1000)]);
+    std::ofstream(out) << trace_hash(run_scenario(42)) << '\n';
+    return;
+  }
+  char self[4096] = {};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof self - 1), 0);
+  const std::uint64_t here = trace_hash(run_scenario(42));
+  for (int i = 0; i < 2; ++i) {
+    const std::string file = testing::TempDir() + "ode_world_hash_" + std::to_string(i);
+    const std::string cmd = "ODE_WORLD_HASH_OUT=" + file + " '" + self +
+                            "' --gtest_filter=World.DeterministicAcrossProcesses >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::uint64_t there = 0;
+    std::ifstream(file) >> there;
+    EXPECT_EQ(there, here) << "process " << i;
   }
 }
 
@@ -231,6 +278,30 @@ TEST(World, SpawnAndDespawnWhileRunning) {
   EXPECT_THROW(w.spawn(4, Role::kDog, 0.51, -0.49, 0), WorldError);  // on top of robot 2
   EXPECT_THROW(w.despawn(99), WorldError);
   EXPECT_EQ(w.robot_count(), 3u);
+}
+
+// Tests that place() moves a robot to rest at the new pose, keeping its id and failed state.
+TEST(World, PlaceMovesRobotToRest) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, -0.5, 0.0, 0.0);
+  drive(w, 1, 0.4, 0.0, 0.5);
+  w.place(1, 0.3, 0.2, kPi / 2);
+  RobotState s = *w.robot_state(1);
+  EXPECT_NEAR(s.x_m, 0.3, 1e-9);
+  EXPECT_NEAR(s.y_m, 0.2, 1e-9);
+  EXPECT_NEAR(s.yaw_rad, kPi / 2, 1e-9);
+  EXPECT_EQ(s.linear_mps, 0.0);
+  EXPECT_EQ(s.drive, DriveState::kBraking);
+  for (int i = 0; i < 10; ++i) w.step_control_period();
+  s = *w.robot_state(1);
+  EXPECT_NEAR(s.x_m, 0.3, 1e-3);
+  EXPECT_NEAR(s.y_m, 0.2, 1e-3);
+  EXPECT_EQ(s.physics_resets, 0u);
+  w.set_failed(1);
+  w.place(1, 0.0, 0.0, 0.0);
+  EXPECT_TRUE(w.robot_state(1)->failed());
+  EXPECT_THROW(w.place(1, 5.0, 0.0, 0.0), WorldError);
+  EXPECT_THROW(w.place(2, 0.0, 0.0, 0.0), WorldError);
 }
 
 // Tests that a failed robot stops, ignores commands and still blocks others as an obstacle.

@@ -51,6 +51,7 @@ struct RobotState {
   bool failed() const { return drive == DriveState::kFailed; }
   std::uint64_t commands_rejected = 0;
   std::uint64_t command_timeouts = 0;
+  std::uint64_t physics_resets = 0;  // times the state diverged and the robot was reset
 };
 
 // Mass properties of a spawned robot as ODE holds them (read back from the bodies).
@@ -89,6 +90,9 @@ class World {
   // first command. model: a configured model name; empty uses the default.
   void spawn(std::uint32_t id, Role role, double x_m, double y_m, double yaw_rad,
              const std::string& model = "");
+  // Moves a robot to (x, y, yaw) at rest, keeping id, role, counters and failed state; a
+  // driving robot brakes until its next command. Same checks as spawn except overlap.
+  void place(std::uint32_t id, double x_m, double y_m, double yaw_rad);
   void despawn(std::uint32_t id);
   // The robot stops (wheels locked) and stays as an obstacle; commands are then rejected.
   void set_failed(std::uint32_t id);
