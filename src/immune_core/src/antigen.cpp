@@ -23,17 +23,14 @@ Antigen Antigen::encode(const Observation& obs) {
   std::sort(a.sheep.begin(), a.sheep.end(), by_id);
   a.zone = polar_code(0, obs.position_m, obs.zone.centre_m);
   a.zone_radius_m = obs.zone.radius_m;
-  a.border_distance_m = {obs.arena.x_max_m - obs.position_m.x(),
-                         obs.position_m.x() - obs.arena.x_min_m,
-                         obs.arena.y_max_m - obs.position_m.y(),
-                         obs.position_m.y() - obs.arena.y_min_m};
+  a.border_distance_m = {
+      obs.arena.x_max_m - obs.position_m.x(), obs.position_m.x() - obs.arena.x_min_m,
+      obs.arena.y_max_m - obs.position_m.y(), obs.position_m.y() - obs.arena.y_min_m};
   return a;
 }
 
 namespace {
-std::int32_t cell(double v, double size) {
-  return static_cast<std::int32_t>(std::floor(v / size));
-}
+std::int32_t cell(double v, double size) { return static_cast<std::int32_t>(std::floor(v / size)); }
 // Azimuth cells are taken of the angle in [0, 2 pi) so that the -pi/pi seam is one cell edge.
 std::int32_t angle_cell(double a, double size) {
   const double two_pi = 2.0 * M_PI;

@@ -20,13 +20,15 @@ void IdiotypicCoupling::allocation_stimulation(const std::vector<std::int32_t>& 
     const std::size_t m = std::min(p->antibody_ids.size(), p->affinities.size());
     for (std::size_t i = 0; i < own_ids.size(); ++i) {
       double s = 0.0;
-      for (std::size_t j = 0; j < m; ++j) s += allocation_m(own_ids[i], p->antibody_ids[j]) * p->affinities[j];
+      for (std::size_t j = 0; j < m; ++j)
+        s += allocation_m(own_ids[i], p->antibody_ids[j]) * p->affinities[j];
       (*S)[i] += s;
     }
   }
 }
 
-void IdiotypicCoupling::motion_stimulation(const std::vector<int>& own_sides, const PeerSignal& peer,
+void IdiotypicCoupling::motion_stimulation(const std::vector<int>& own_sides,
+                                           const PeerSignal& peer,
                                            const Eigen::Vector2d& peer_position_m, double step_m,
                                            const Eigen::Vector2d& sheep,
                                            const Eigen::Vector2d& zone_centre,

@@ -120,7 +120,8 @@ void ImmuneDog::remember(const Observation& obs, MemoryKey key, std::int32_t ant
     if (s.id == target) distance_m = (s.position_m - obs.zone.centre_m).norm();
   }
   if (distance_m < 0.0) return;
-  pending_.push_back(Pending{std::move(key), antibody, target, distance_m, obs.time_s, from_memory});
+  pending_.push_back(
+      Pending{std::move(key), antibody, target, distance_m, obs.time_s, from_memory});
   while (pending_.size() > static_cast<std::size_t>(params_.memory_pending_limit)) {
     pending_.pop_front();
   }
@@ -204,8 +205,7 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
     // Secondary response: no network; the broadcast concentrations are the antigen term only.
     alloc.concentrations.resize(g_.size());
     for (std::size_t i = 0; i < g_.size(); ++i) {
-      alloc.concentrations[i] =
-          params_.network.alpha * g_[i] - params_.network.natural_death_rate;
+      alloc.concentrations[i] = params_.network.alpha * g_[i] - params_.network.natural_death_rate;
     }
   } else {
     S_.assign(ids_.size(), 0.0);
@@ -258,8 +258,8 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
   std::vector<double> g = motion_affinities(obs, target);
   std::vector<int> sides(kMotionCount);
   for (int k = 0; k < kMotionCount; ++k) {
-    sides[k] = IdiotypicCoupling::flank_side(X + step_m * motion_direction(k), sheep_m,
-                                             obs.zone.centre_m);
+    sides[k] =
+        IdiotypicCoupling::flank_side(X + step_m * motion_direction(k), sheep_m, obs.zone.centre_m);
   }
   PeerSignal motion;
   motion.sender = obs.self_id;

@@ -51,7 +51,8 @@ void ImmuneMemory::store(const MemoryKey& key, std::int32_t antibody, std::uint6
 bool ImmuneMemory::reinforce(const MemoryKey& key, std::int32_t antibody) {
   auto it = entries_.find(key);
   if (it == entries_.end() || it->second.antibody != antibody) return false;
-  it->second.strength = std::min(params_.max_strength, it->second.strength + params_.reinforce_step);
+  it->second.strength =
+      std::min(params_.max_strength, it->second.strength + params_.reinforce_step);
   return true;
 }
 

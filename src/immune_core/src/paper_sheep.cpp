@@ -70,7 +70,8 @@ Eigen::Vector2d PaperSheep::desired_velocity(const SheepObservation& obs) {
   if (nearest != nullptr && nearest_m < params_.detection_range_m) {
     graze_until_s_ = -1.0;
     const Eigen::Vector2d away = obs.position_m - nearest->position_m;
-    Eigen::Vector2d f = nearest_m < 1e-9 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(away / nearest_m);
+    Eigen::Vector2d f =
+        nearest_m < 1e-9 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(away / nearest_m);
     const double w = params_.wall_avoidance_m;
     if (obs.time_s < bolt_until_s_) return params_.max_speed_mps * bolt_direction_;
     if (w > 0.0) {

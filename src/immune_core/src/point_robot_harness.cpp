@@ -11,8 +11,10 @@ PointRobotHarness::PointRobotHarness(const HarnessConfig& config) : config_(conf
 
 void PointRobotHarness::add_dog(std::uint32_t id, const Eigen::Vector2d& position_m,
                                 std::unique_ptr<DogStrategy> strategy) {
-  if (!strategy) throw std::invalid_argument("add_dog: null strategy for dog " + std::to_string(id));
-  if (find_dog(id) != nullptr) throw std::invalid_argument("add_dog: duplicate dog id " + std::to_string(id));
+  if (!strategy)
+    throw std::invalid_argument("add_dog: null strategy for dog " + std::to_string(id));
+  if (find_dog(id) != nullptr)
+    throw std::invalid_argument("add_dog: duplicate dog id " + std::to_string(id));
   Dog d{id, position_m, Eigen::Vector2d::Zero(), std::move(strategy), Decision{}};
   clamp(&d.position_m);
   dogs_.push_back(std::move(d));
@@ -21,7 +23,8 @@ void PointRobotHarness::add_dog(std::uint32_t id, const Eigen::Vector2d& positio
 void PointRobotHarness::add_sheep(std::uint32_t id, const Eigen::Vector2d& position_m,
                                   std::unique_ptr<SheepModel> model) {
   if (!model) throw std::invalid_argument("add_sheep: null model for sheep " + std::to_string(id));
-  if (find_sheep(id) != nullptr) throw std::invalid_argument("add_sheep: duplicate sheep id " + std::to_string(id));
+  if (find_sheep(id) != nullptr)
+    throw std::invalid_argument("add_sheep: duplicate sheep id " + std::to_string(id));
   Sheep s{id, position_m, Eigen::Vector2d::Zero(), std::move(model), false, -1.0};
   clamp(&s.position_m);
   sheep_.push_back(std::move(s));
@@ -201,7 +204,8 @@ bool PointRobotHarness::sheep_in_zone(std::uint32_t id) const {
 
 double PointRobotHarness::sheep_in_zone_time_s(std::uint32_t id) const {
   const Sheep* s = find_sheep(id);
-  if (s == nullptr) throw std::invalid_argument("sheep_in_zone_time_s: no sheep " + std::to_string(id));
+  if (s == nullptr)
+    throw std::invalid_argument("sheep_in_zone_time_s: no sheep " + std::to_string(id));
   return s->penned_time_s;
 }
 

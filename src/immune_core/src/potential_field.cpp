@@ -32,10 +32,9 @@ Eigen::Vector2d PotentialField::repulsive_force_point(const Eigen::Vector2d& X,
 
 Eigen::Vector2d PotentialField::repulsive_force_walls(const Eigen::Vector2d& X,
                                                       const ArenaBounds& a) const {
-  return Eigen::Vector2d(repulsive_magnitude(X.x() - a.x_min_m) -
-                             repulsive_magnitude(a.x_max_m - X.x()),
-                         repulsive_magnitude(X.y() - a.y_min_m) -
-                             repulsive_magnitude(a.y_max_m - X.y()));
+  return Eigen::Vector2d(
+      repulsive_magnitude(X.x() - a.x_min_m) - repulsive_magnitude(a.x_max_m - X.x()),
+      repulsive_magnitude(X.y() - a.y_min_m) - repulsive_magnitude(a.y_max_m - X.y()));
 }
 
 Eigen::Vector2d PotentialField::repulsive_force_circle(const Eigen::Vector2d& X,

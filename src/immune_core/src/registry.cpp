@@ -50,13 +50,15 @@ StrategyRegistry& StrategyRegistry::instance() {
 }
 
 void StrategyRegistry::register_dog_strategy(const std::string& name, DogStrategyFactory factory) {
-  if (name.empty() || !factory) throw std::invalid_argument("register_dog_strategy: empty name or factory");
+  if (name.empty() || !factory)
+    throw std::invalid_argument("register_dog_strategy: empty name or factory");
   std::lock_guard<std::mutex> lock(mutex_);
   dogs_[name] = std::move(factory);
 }
 
 void StrategyRegistry::register_sheep_model(const std::string& name, SheepModelFactory factory) {
-  if (name.empty() || !factory) throw std::invalid_argument("register_sheep_model: empty name or factory");
+  if (name.empty() || !factory)
+    throw std::invalid_argument("register_sheep_model: empty name or factory");
   std::lock_guard<std::mutex> lock(mutex_);
   sheep_[name] = std::move(factory);
 }
@@ -68,8 +70,8 @@ std::unique_ptr<DogStrategy> StrategyRegistry::make_dog_strategy(const std::stri
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = dogs_.find(name);
     if (it == dogs_.end()) {
-      throw UnknownStrategyError("unknown dog strategy '" + name + "'; known: " +
-                                 known_names(dogs_));
+      throw UnknownStrategyError("unknown dog strategy '" + name +
+                                 "'; known: " + known_names(dogs_));
     }
     factory = it->second;
   }
@@ -83,8 +85,8 @@ std::unique_ptr<SheepModel> StrategyRegistry::make_sheep_model(const std::string
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = sheep_.find(name);
     if (it == sheep_.end()) {
-      throw UnknownStrategyError("unknown sheep model '" + name + "'; known: " +
-                                 known_names(sheep_));
+      throw UnknownStrategyError("unknown sheep model '" + name +
+                                 "'; known: " + known_names(sheep_));
     }
     factory = it->second;
   }

@@ -86,7 +86,8 @@ Decision StrombomDog::decide(const Observation& obs, const std::vector<PeerSigna
   }
   Eigen::Vector2d to_goal = goal - obs.position_m;
   const double r = to_goal.norm();
-  if (r > 1e-9) d.velocity_mps = std::min(params_.max_speed_mps, r / params_.lookahead_s) * to_goal / r;
+  if (r > 1e-9)
+    d.velocity_mps = std::min(params_.max_speed_mps, r / params_.lookahead_s) * to_goal / r;
   return d;
 }
 

@@ -172,8 +172,8 @@ TEST(ImmuneDog, FlankCouplingSplitsTheDogs) {
   o.tick = 10;
   o.self_id = kD1;
   o.sheep = {{kS1, {0.0, 0.0}}};
-  o.zone.centre_m = {0.8, 0.0};  // line along +x; "behind" is -x
-  o.position_m = {-0.3, 0.0};    // on the line, behind the sheep
+  o.zone.centre_m = {0.8, 0.0};    // line along +x; "behind" is -x
+  o.position_m = {-0.3, 0.0};      // on the line, behind the sheep
   o.dogs = {{kD2, {-0.3, 0.25}}};  // peer on the left flank
   ImmuneDog dog(params_without_memory());
   PeerSignal alloc;

@@ -36,13 +36,13 @@ struct ImmuneDogParams {
   CouplingParams coupling;
   MemoryParams memory;
   AntigenQuantisation quantisation;
-  double max_speed_mps = 0.5;         ///< dog top speed
-  double lookahead_s = 0.1;           ///< motion antibodies are judged this far ahead
-  int peer_timeout_ticks = 25;        ///< signals older than this are ignored (0.5 s at 50 Hz)
+  double max_speed_mps = 0.5;   ///< dog top speed
+  double lookahead_s = 0.1;     ///< motion antibodies are judged this far ahead
+  int peer_timeout_ticks = 25;  ///< signals older than this are ignored (0.5 s at 50 Hz)
   bool memory_enabled = true;
-  double memory_horizon_s = 0.5;      ///< a decision is judged this long after it was made
-  double memory_progress_m = 0.01;    ///< "nearer the zone" means by at least this much
-  int memory_pending_limit = 128;     ///< decisions awaiting judgement (oldest dropped)
+  double memory_horizon_s = 0.5;    ///< a decision is judged this long after it was made
+  double memory_progress_m = 0.01;  ///< "nearer the zone" means by at least this much
+  int memory_pending_limit = 128;   ///< decisions awaiting judgement (oldest dropped)
 
   /// Binds every name; `owner` is used in error messages.
   static ParameterBinder binder(ImmuneDogParams* p, const std::string& owner);
@@ -57,7 +57,9 @@ class ImmuneDog : public DogStrategy {
 
   Decision decide(const Observation& observation, const std::vector<PeerSignal>& peers) override;
   void reset() override;
-  std::string name() const override { return params_.network.dynamic ? "immune-dynamic" : "immune"; }
+  std::string name() const override {
+    return params_.network.dynamic ? "immune-dynamic" : "immune";
+  }
 
   const ImmuneDogParams& params() const { return params_; }
   ImmuneMemory& memory() { return memory_; }
@@ -81,12 +83,12 @@ class ImmuneDog : public DogStrategy {
     bool from_memory;
   };
   Eigen::Vector2d drive_velocity(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
-  void build_scene(const Observation& obs, const Eigen::Vector2d& sheep_m,
-                   std::uint32_t sheep_id, FieldScene* scene) const;
+  void build_scene(const Observation& obs, const Eigen::Vector2d& sheep_m, std::uint32_t sheep_id,
+                   FieldScene* scene) const;
   void judge_pending(const Observation& obs);
   MemoryKey make_key(const Observation& obs, SignalLevel level, std::uint32_t target) const;
-  void remember(const Observation& obs, MemoryKey key, std::int32_t antibody,
-                std::uint32_t target, bool from_memory);
+  void remember(const Observation& obs, MemoryKey key, std::int32_t antibody, std::uint32_t target,
+                bool from_memory);
 
   ImmuneDogParams params_;
   PotentialField field_;

@@ -19,10 +19,10 @@ struct ImmuneNetworkParams {
   double beta = 1.0;
   double natural_death_rate = 0.0;  ///< K_i, the same for every antibody unless given per call
   bool dynamic = false;
-  double dynamic_decay_per_s = 2.0;       ///< lambda
-  double dynamic_max_dt_s = 0.1;          ///< a longer gap between calls is clipped to this
-  double initial_concentration = 0.0;     ///< A of an antibody seen for the first time
-  double concentration_limit = 1e3;       ///< |A| is clipped to this (guards against blow-up)
+  double dynamic_decay_per_s = 2.0;    ///< lambda
+  double dynamic_max_dt_s = 0.1;       ///< a longer gap between calls is clipped to this
+  double initial_concentration = 0.0;  ///< A of an antibody seen for the first time
+  double concentration_limit = 1e3;    ///< |A| is clipped to this (guards against blow-up)
 };
 
 /// Ishiguro's squashing function.

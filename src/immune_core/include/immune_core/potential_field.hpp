@@ -1,9 +1,9 @@
 // Potential-field path planning and affinity (Sections 4.2 and 4.3).
 //
 //   U_at = 1/2 k_a |X - X_goal|^2                    F_at = -k_a (X - X_goal)
-//   U_rep = 1/2 k_r (1/rho - 1/rho_0)^2 (rho <= rho_0) F_rep = k_r (1/rho - 1/rho_0) grad(rho)/rho^2
-//   inside the banded fixed force field: |F_new| = |F| + F_max/2 - sqrt(|y|) F_max/2, fixed
-//   direction; outside F_new = F.        Affinity g = F_max - |F_new|.
+//   U_rep = 1/2 k_r (1/rho - 1/rho_0)^2 (rho <= rho_0) F_rep = k_r (1/rho - 1/rho_0)
+//   grad(rho)/rho^2 inside the banded fixed force field: |F_new| = |F| + F_max/2 - sqrt(|y|)
+//   F_max/2, fixed direction; outside F_new = F.        Affinity g = F_max - |F_new|.
 //
 // Readings (derived in docs/immune_model.md): X_goal is the driving point drive_offset_m
 // behind the sheep on the far side from the zone; the band is the strip of half-width
@@ -21,13 +21,13 @@
 namespace immune_core {
 
 struct PotentialFieldParams {
-  double k_a = 1.0;                 ///< attractive gain, 1/s (F in m/s-equivalent)
-  double k_r = 0.002;               ///< repulsive gain, m^3/s
-  double rho_0_m = 0.15;            ///< repulsion cut-off distance
-  double F_max = 4.0;               ///< maximum force; > k_a * arena diagonal so g discriminates
-  double band_half_width_m = 0.1;   ///< half-width of the banded fixed force field
-  double drive_offset_m = 0.1;      ///< X_goal distance behind the sheep (0: the sheep itself)
-  double wall_margin_m = 0.05;      ///< X_goal is kept this far inside the arena
+  double k_a = 1.0;                ///< attractive gain, 1/s (F in m/s-equivalent)
+  double k_r = 0.002;              ///< repulsive gain, m^3/s
+  double rho_0_m = 0.15;           ///< repulsion cut-off distance
+  double F_max = 4.0;              ///< maximum force; > k_a * arena diagonal so g discriminates
+  double band_half_width_m = 0.1;  ///< half-width of the banded fixed force field
+  double drive_offset_m = 0.1;     ///< X_goal distance behind the sheep (0: the sheep itself)
+  double wall_margin_m = 0.05;     ///< X_goal is kept this far inside the arena
   /// Outside the driving cone (angle between sheep->dog and the behind direction larger than
   /// drive_cone_rad, blended over drive_cone_blend_rad) X_goal is the stand-off point
   /// standoff_m behind the sheep and the sheep repels as a disc of radius sheep_clearance_m,
@@ -96,8 +96,7 @@ class PotentialField {
   /// sheep inside the driving cone, standoff_m behind it outside (blended by drive_weight);
   /// kept inside the arena.
   Eigen::Vector2d driving_point(const Eigen::Vector2d& X, const Eigen::Vector2d& sheep,
-                                const Eigen::Vector2d& zone_centre,
-                                const ArenaBounds& arena) const;
+                                const Eigen::Vector2d& zone_centre, const ArenaBounds& arena) const;
 
   /// F_new at X in `scene`; |F| is saturated at F_max before the band correction, so
   /// g = F_max - |F_new| lies in [-F_max/2, F_max].
@@ -115,7 +114,6 @@ class PotentialField {
 /// the target included when target_repels, so the dog goes round it) and every obstacle
 /// repels, and so do walls. Sheep inside the zone do not repel (they are behind the pen).
 void make_drive_scene(const PotentialField& field, const Observation& obs,
-                      const Eigen::Vector2d& sheep_m, FieldScene* scene,
-                      bool target_repels = true);
+                      const Eigen::Vector2d& sheep_m, FieldScene* scene, bool target_repels = true);
 
 }  // namespace immune_core

@@ -15,8 +15,7 @@ namespace immune_core {
 class DogStrategy {
  public:
   virtual ~DogStrategy() = default;
-  virtual Decision decide(const Observation& observation,
-                          const std::vector<PeerSignal>& peers) = 0;
+  virtual Decision decide(const Observation& observation, const std::vector<PeerSignal>& peers) = 0;
   /// Forgets per-episode state (dynamic concentrations, pending evaluations). Implementations
   /// with long-term state (the immune memory) keep it: it is meant to carry over.
   virtual void reset() {}

@@ -19,8 +19,8 @@
 namespace immune_core {
 
 struct StrombomDogParams {
-  double r_a_m = 0.1;               ///< sheep-sheep interaction distance (2 m of 150 m, scaled)
-  double stop_factor = 3.0;         ///< stop while a sheep is within stop_factor * r_a
+  double r_a_m = 0.1;        ///< sheep-sheep interaction distance (2 m of 150 m, scaled)
+  double stop_factor = 3.0;  ///< stop while a sheep is within stop_factor * r_a
   double max_speed_mps = 0.5;
   double lateral_spacing_m = 0.15;  ///< spacing between driving dogs
   double lookahead_s = 0.1;

@@ -15,14 +15,14 @@
 namespace immune_core {
 
 struct StrombomSheepParams {
-  double r_s_m = 0.4;     ///< dog detection distance (65 m of 150 m, scaled to the arena)
-  double r_a_m = 0.1;     ///< sheep-sheep repulsion distance
-  double h = 0.5;         ///< inertia
-  double c = 1.05;        ///< attraction to the local centre
-  double rho_a = 2.0;     ///< sheep repulsion
-  double rho_s = 1.0;     ///< dog repulsion
-  double e = 0.3;         ///< noise
-  int n_neighbours = 3;   ///< n nearest sheep of the local centre (clipped to those seen)
+  double r_s_m = 0.4;    ///< dog detection distance (65 m of 150 m, scaled to the arena)
+  double r_a_m = 0.1;    ///< sheep-sheep repulsion distance
+  double h = 0.5;        ///< inertia
+  double c = 1.05;       ///< attraction to the local centre
+  double rho_a = 2.0;    ///< sheep repulsion
+  double rho_s = 1.0;    ///< dog repulsion
+  double e = 0.3;        ///< noise
+  int n_neighbours = 3;  ///< n nearest sheep of the local centre (clipped to those seen)
   double max_speed_mps = 0.35;
   double graze_probability = 0.05;  ///< per tick, without a dog near
   double graze_speed_mps = 0.05;

@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "immune_core/point_robot_harness.hpp"
+#include "immune_core/strombom_dog.hpp"
+#include "immune_core/strombom_sheep.hpp"
+
+namespace immune_core {
+namespace {
+
+Observation base() {
+  Observation o;
+  o.self_id = 1;
+  o.position_m = {-1.0, -0.8};
+  o.zone.centre_m = {0.8, 0.0};
+  return o;
+}
+
+// Tests the drive rule: with the flock within f(N) = r_a N^(2/3) of its centre G, the dog
+// heads for r_a sqrt(N) behind G, on the far side from the zone.
+TEST(StrombomDog, DrivesFromBehindACohesiveFlock) {
+  StrombomDog dog;
+  Observation o = base();
+  o.sheep = {{10, {0.0, 0.05}}, {11, {0.0, -0.05}}};  // G = (0, 0), spread 0.05 < f(2)
+  dog.decide(o, {});
+  EXPECT_EQ(dog.last_mode(), StrombomDog::Mode::kDrive);
+  EXPECT_NEAR(dog.last_goal_m().x(), -0.1 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(dog.last_goal_m().y(), 0.0, 1e-12);
+}
+
+// Tests the collect rule: with a sheep beyond f(N), the dog heads for r_a behind the sheep
+// furthest from G (away from G).
+TEST(StrombomDog, CollectsTheFurthestSheep) {
+  StrombomDog dog;
+  Observation o = base();
+  o.sheep = {{10, {0.0, 0.0}}, {11, {0.0, 0.1}}, {12, {0.0, -0.6}}};
+  const Decision d = dog.decide(o, {});
+  EXPECT_EQ(dog.last_mode(), StrombomDog::Mode::kCollect);
+  EXPECT_EQ(d.target_sheep_id, 12u);
+  const Eigen::Vector2d G(0.0, -0.5 / 3.0);
+  const Eigen::Vector2d expected =
+      Eigen::Vector2d(0.0, -0.6) + 0.1 * (Eigen::Vector2d(0.0, -0.6) - G).normalized();
+  EXPECT_NEAR((dog.last_goal_m() - expected).norm(), 0.0, 1e-12);
+}
+
+// Tests the stop rule: a sheep within 3 r_a stops the dog.
+TEST(StrombomDog, StopsNearASheep) {
+  StrombomDog dog;
+  Observation o = base();
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.25, 0.0)}};
+  EXPECT_EQ(dog.decide(o, {}).velocity_mps, Eigen::Vector2d::Zero());
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.35, 0.0)}};
+  EXPECT_GT(dog.decide(o, {}).velocity_mps.norm(), 0.0);
+}
+
+// Tests the multi-dog extension: two dogs take different outliers when collecting and
+// different lateral places when driving.
+TEST(StrombomDog, SeveralDogsSplitTheWork) {
+  StrombomDog a, b;
+  Observation oa = base();
+  oa.sheep = {{10, {0.0, 0.0}}, {11, {0.0, 0.7}}, {12, {0.0, -0.6}}};
+  Observation ob = oa;
+  ob.self_id = 2;
+  ob.position_m = {-1.0, 0.8};
+  oa.dogs = {{2, ob.position_m}};
+  ob.dogs = {{1, oa.position_m}};
+  EXPECT_NE(a.decide(oa, {}).target_sheep_id, b.decide(ob, {}).target_sheep_id);
+  oa.sheep = ob.sheep = {{10, {0.0, 0.05}}, {11, {0.0, -0.05}}};
+  a.decide(oa, {});
+  b.decide(ob, {});
+  EXPECT_EQ(a.last_mode(), StrombomDog::Mode::kDrive);
+  EXPECT_GT((a.last_goal_m() - b.last_goal_m()).norm(), 0.1);
+}
+
+// Tests that the Stroembom shepherd pens a small Stroembom flock on the harness.
+TEST(StrombomDog, PensAStrombomFlock) {
+  PointRobotHarness h;
+  h.add_dog(1, {-1.0, -0.8}, std::make_unique<StrombomDog>());
+  StrombomSheepParams sp;
+  sp.seed = 3;
+  h.add_sheep(10, {-0.3, -0.1}, std::make_unique<StrombomSheep>(sp));
+  sp.seed = 4;
+  h.add_sheep(11, {-0.2, -0.2}, std::make_unique<StrombomSheep>(sp));
+  EXPECT_TRUE(h.run_until_all_in_zone(120.0));
+}
+
+}  // namespace
+}  // namespace immune_core
