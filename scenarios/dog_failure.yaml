@@ -5,7 +5,7 @@ name: dog_failure
 description: "D2 fails at 8 s and comes back at 30 s"
 seed: 1
 arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}
-safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}
+safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}
 robots:
   - {id: 1, role: dog, name: D1, pose: {x_m: -0.9, y_m: 0.0, yaw_rad: 0.0}}
   - {id: 2, role: dog, name: D2, pose: {x_m: -0.6, y_m: 0.6, yaw_rad: 0.0}}

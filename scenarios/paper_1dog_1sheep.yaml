@@ -5,7 +5,7 @@ name: paper_1dog_1sheep
 description: "One dog herds one sheep (paper Sec. 4.2)"
 seed: 1
 arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}
-safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}
+safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}
 robots:
   - {id: 1, role: dog, name: D1, pose: {x_m: -0.8, y_m: -0.5, yaw_rad: 0.0}}
   - {id: 11, role: sheep, name: S1, pose: {x_m: -0.2, y_m: -0.1, yaw_rad: 0.0}}

@@ -1,13 +1,15 @@
 # The paper's simulation of Section 4.4 (Figs. 8 and 9): two dogs, two sheep that escape from
 # the nearest dog, a circular safety zone. At the start D1 is nearer to S2 than to S1 (and D2
 # nearer still), the situation in which the paper's D1 chases S1 anyway (period T1); once S2 is
-# in the zone both dogs cooperate on S1 (period T2).
+# in the zone both dogs cooperate on S1 (period T2). The zone keeps 0.35 m from the walls: with
+# differential-drive physics a zone near a corner let the sheep slide along the walls where no
+# dog gets behind them (measured at (0.75, 0.5): time limit for every strategy).
 format_version: 1
 name: paper_2dogs_2sheep
 description: "Two dogs herd two sheep (paper Sec. 4.4, Figs. 8-9)"
 seed: 1
 arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}
-safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}
+safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}
 robots:
   - {id: 1, role: dog, name: D1, pose: {x_m: -0.9, y_m: 0.0, yaw_rad: 0.0}}
   - {id: 2, role: dog, name: D2, pose: {x_m: -0.6, y_m: 0.6, yaw_rad: 0.0}}
