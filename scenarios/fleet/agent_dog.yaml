@@ -12,3 +12,9 @@ control:
   max_angular_radps: 6.0
   default_dt_s: 0.02
   robot_radius_m: 0.0375
+comm:
+  # Real time (robot_bridge publishes a WorldState every 20 ms whatever the agents do): the
+  # lockstep wait for a peer's previous-tick signal must end before the next tick arrives.
+  # With the default 0.05 s the two dogs can keep waiting for each other's skipped ticks (the
+  # wait restarts with every newer WorldState), answer almost nothing and let the robots brake.
+  peer_wait_timeout_s: 0.008

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     bridge.start();
     const auto start = std::chrono::steady_clock::now();
     auto last_stats = start;
-    while (!shutdown.requested()) {
+    while (!shutdown.requested() && !bridge.failed()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const auto now = std::chrono::steady_clock::now();
       if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
@@ -95,7 +95,9 @@ int main(int argc, char** argv) {
                      s.estop_engaged ? "ENGAGED" : "clear");
       }
     }
+    const bool failed = bridge.failed();
     bridge.stop();
+    if (failed) return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "robot_bridge: %s\n", e.what());
     return 1;

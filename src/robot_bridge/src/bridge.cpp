@@ -146,6 +146,18 @@ struct Bridge::Impl {
     }
   }
 
+  // A thread that fails (a DDS or socket error) stops the bridge instead of terminating the
+  // process; the robots are stopped by stop() and by their firmware's radio timeout.
+  template <typename Loop>
+  void guarded(const char* name, Loop loop) {
+    try {
+      loop();
+    } catch (const std::exception& e) {
+      options.log(std::string(name) + " thread failed: " + e.what());
+      failed.store(true);
+    }
+  }
+
   void camera_loop() {
     while (running.load()) {
       const VisionFrame* frame = link->receive(0.05);
@@ -243,6 +255,7 @@ struct Bridge::Impl {
   LinkCounters link_rx;
 
   std::atomic<bool> running{false};
+  std::atomic<bool> failed{false};
   std::thread camera_thread;
   std::thread control_thread;
 };
@@ -254,8 +267,12 @@ Bridge::~Bridge() { stop(); }
 
 void Bridge::start() {
   if (impl_->running.exchange(true)) return;
-  if (impl_->link) impl_->camera_thread = std::thread([this] { impl_->camera_loop(); });
-  impl_->control_thread = std::thread([this] { impl_->control_loop(); });
+  if (impl_->link) {
+    impl_->camera_thread =
+        std::thread([this] { impl_->guarded("camera", [this] { impl_->camera_loop(); }); });
+  }
+  impl_->control_thread =
+      std::thread([this] { impl_->guarded("control", [this] { impl_->control_loop(); }); });
 }
 
 void Bridge::stop() {
@@ -266,7 +283,11 @@ void Bridge::stop() {
   // Leave every robot commanded to zero.
   const std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->safety.set_estop(true, impl_->now());
-  impl_->send_outputs(impl_->safety.update(impl_->now()));
+  try {
+    impl_->send_outputs(impl_->safety.update(impl_->now()));
+  } catch (const std::exception& e) {
+    impl_->options.log(std::string("final stop frame failed: ") + e.what());
+  }
 }
 
 BridgeStats Bridge::stats() const {
@@ -298,5 +319,7 @@ std::uint16_t Bridge::vision_port() const {
 }
 
 double Bridge::now_s() const { return impl_->now(); }
+
+bool Bridge::failed() const { return impl_->failed.load(); }
 
 }  // namespace robot_bridge

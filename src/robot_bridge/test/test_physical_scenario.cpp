@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -95,6 +96,10 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
     GTEST_SKIP() << "herding_agents executables not installed (" << dog << ", " << sheep
                  << "): build herding_agents first";
   }
+  const std::string bridge_exe = env_or("ROBOT_BRIDGE_EXE", "");
+  const std::string emulator_exe = env_or("ROBOT_BRIDGE_EMULATOR_EXE", "");
+  ASSERT_TRUE(executable(bridge_exe) && executable(emulator_exe))
+      << "set ROBOT_BRIDGE_EXE and ROBOT_BRIDGE_EMULATOR_EXE (ctest does)";
   const std::string scenarios = std::string(ROBOT_BRIDGE_SOURCE_DIR) + "/../../scenarios/fleet";
   // The shipped fleet file with test ports (between DDS domains' port ranges), so a demo on
   // the default ports does not disturb the test.
@@ -117,8 +122,8 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   herding_dds::Reader<herding_msgs::WorldState> world(
       participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
 
-  Child emulator({env_or("ROBOT_BRIDGE_EMULATOR_EXE", ""), "--fleet", fleet_path}, dir + "/emulator.log");
-  Child bridge({env_or("ROBOT_BRIDGE_EXE", ""), "--fleet", fleet_path, "--stats-period-s", "5"},
+  Child emulator({emulator_exe, "--fleet", fleet_path}, dir + "/emulator.log");
+  Child bridge({bridge_exe, "--fleet", fleet_path, "--stats-period-s", "5"},
                dir + "/bridge.log");
   Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1"}, dir + "/dog1.log");
   Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2"}, dir + "/dog2.log");
@@ -130,6 +135,9 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   double inside_since = -1.0, sheep_x = NAN, sheep_y = NAN, stamp = 0.0;
   bool success = false;
   std::uint64_t states = 0;
+  double sheep_start_distance_m = NAN;
+  double dog_moved_m[2] = {0.0, 0.0};  // farthest from the start pose (noise-free measure)
+  double dog_start[2][2] = {{NAN, NAN}, {NAN, NAN}};
   while (!success &&
          std::chrono::steady_clock::now() - start < std::chrono::duration<double>(limit_s)) {
     world.take_valid([&](const herding_msgs::WorldState& ws) {
@@ -137,7 +145,19 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
       stamp = herding_msgs::to_seconds(ws.stamp);
       for (std::uint32_t i = 0; i < ws.robots._length; ++i) {
         const auto& r = ws.robots._buffer[i];
+        if ((r.robot_id == 1 || r.robot_id == 2) && r.alive) {
+          double* s0 = dog_start[r.robot_id - 1];
+          if (std::isnan(s0[0])) {
+            s0[0] = r.x;
+            s0[1] = r.y;
+          }
+          double& moved = dog_moved_m[r.robot_id - 1];
+          moved = std::max(moved, std::hypot(r.x - s0[0], r.y - s0[1]));
+        }
         if (r.robot_id != 11 || !r.alive) continue;
+        if (std::isnan(sheep_start_distance_m)) {
+          sheep_start_distance_m = std::hypot(r.x - zone_x, r.y - zone_y);
+        }
         sheep_x = r.x;
         sheep_y = r.y;
         const bool inside = std::hypot(r.x - zone_x, r.y - zone_y) <= zone_r;
@@ -158,8 +178,14 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   const bool processes_ok = emulator.running() && bridge.running() && dog1.running() &&
                             dog2.running() && sheep11.running();
   RecordProperty("episode_s", std::to_string(took_s));
-  std::printf("scenario: success %d after %.1f s wall, %llu world states, sheep at (%.3f, %.3f)\n",
-              success, took_s, static_cast<unsigned long long>(states), sheep_x, sheep_y);
+  std::printf(
+      "scenario: success %d after %.1f s wall, %llu world states, sheep from %.3f m off the "
+      "zone centre to (%.3f, %.3f), dogs went %.2f m and %.2f m from their starts\n",
+      success, took_s, static_cast<unsigned long long>(states), sheep_start_distance_m, sheep_x,
+      sheep_y, dog_moved_m[0], dog_moved_m[1]);
+  // The sheep started well outside the zone and the dogs really drove: a success is herding.
+  EXPECT_GT(sheep_start_distance_m, zone_r + 0.2);
+  EXPECT_GT(std::max(dog_moved_m[0], dog_moved_m[1]), 0.2);
   EXPECT_TRUE(processes_ok) << "bridge:\n" << bridge.log_tail() << "\nemulator:\n"
                             << emulator.log_tail() << "\ndog1:\n" << dog1.log_tail();
   EXPECT_GT(states, 50u);

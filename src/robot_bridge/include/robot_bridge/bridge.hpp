@@ -62,6 +62,8 @@ class Bridge {
   std::vector<TrackedRobot> tracked() const;
   std::uint16_t vision_port() const;  // the bound port (useful with port 0 in tests)
   double now_s() const;               // seconds since construction (the WorldState clock)
+  // True once a thread stopped on an error (logged); the process should stop and exit non-zero.
+  bool failed() const;
 
  private:
   struct Impl;
