@@ -106,7 +106,7 @@ if(BUILD_TESTING)
     LIBRARIES robot_bridge DOMAIN_ID 103 TIMEOUT 100
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
-        "HERDING_AGENTS_BIN_DIR=${_install_root}/herding_agents/lib/herding_agents")
+        "ROBOT_BRIDGE_DEFAULT_AGENTS_DIR=${_install_root}/herding_agents/lib/herding_agents")
   foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
              test_physical_scenario)
     target_compile_options(${_t} PRIVATE ${_warn})

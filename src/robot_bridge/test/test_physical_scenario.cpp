@@ -89,7 +89,9 @@ class Child {
 // Tests that the unchanged agents herd the emulated sheep into the circular zone through the
 // bridge in real time (2 dogs, 1 sheep: the paper's physical experiment).
 TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
-  const std::string agents = env_or("HERDING_AGENTS_BIN_DIR", "");
+  // HERDING_AGENTS_BIN_DIR (set by hand) wins over the workspace's install (set by ctest).
+  const std::string agents =
+      env_or("HERDING_AGENTS_BIN_DIR", env_or("ROBOT_BRIDGE_DEFAULT_AGENTS_DIR", ""));
   const std::string dog = env_or("HERDING_DOG_AGENT_EXE", agents + "/dog_agent");
   const std::string sheep = env_or("HERDING_SHEEP_AGENT_EXE", agents + "/sheep_agent");
   if (!executable(dog) || !executable(sheep)) {
