@@ -132,7 +132,10 @@ void BM_Reference(benchmark::State& state) {
 }
 
 // ---------------------------------------------------------------- ode_world
-void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver) {
+// moving_every: 1 = every robot drives; 10 = every tenth drives, the rest are sent (0, 0)
+// each tick like grazing sheep (they come to rest and are auto-disabled).
+void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver,
+               int moving_every = 1) {
   const int n = static_cast<int>(state.range(0));
   ode_world::WorldConfig c;
   c.physics.rate_hz = rate_hz;
@@ -150,10 +153,13 @@ void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver
             grid_coord(i / side, side), 0.0);
   }
   auto tick = [&] {
-    for (int i = 0; i < n; ++i) w.set_command(static_cast<std::uint32_t>(i), kLinear, kAngular);
+    for (int i = 0; i < n; ++i) {
+      const bool moving = i % moving_every == 0;
+      w.set_command(static_cast<std::uint32_t>(i), moving ? kLinear : 0.0, moving ? kAngular : 0.0);
+    }
     w.step_control_period();
   };
-  for (int i = 0; i < 5; ++i) tick();
+  for (int i = 0; i < 25; ++i) tick();  // 0.5 s: resting robots fall asleep
   const double t0 = w.time_s();
   const std::uint64_t s0 = w.physics_steps();
   for (auto _ : state) tick();
@@ -167,6 +173,9 @@ void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver
 void BM_World_Exact_200Hz(benchmark::State& s) { run_world(s, 200, ode_world::Solver::kExact); }
 void BM_World_Exact_1kHz(benchmark::State& s) { run_world(s, 1000, ode_world::Solver::kExact); }
 void BM_World_Quick10_200Hz(benchmark::State& s) { run_world(s, 200, ode_world::Solver::kQuick); }
+void BM_World_Exact_200Hz_10pctMoving(benchmark::State& s) {
+  run_world(s, 200, ode_world::Solver::kExact, 10);
+}
 
 }  // namespace
 
@@ -174,5 +183,7 @@ BENCHMARK(BM_Reference)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_World_Exact_200Hz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_World_Exact_1kHz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_World_Quick10_200Hz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_World_Exact_200Hz_10pctMoving)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

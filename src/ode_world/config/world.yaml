@@ -6,7 +6,9 @@ physics:
   solver: exact          # exact (dWorldStep) or quick (dWorldQuickStep)
   solver_iterations: 10  # dWorldQuickStep iterations, quick only
   gravity_mps2: 9.81
-  seed: 1
+  seed: 1                # ODE RNG seed, used by the quick solver only
+  auto_disable: true     # resting robots leave the step until a command or a hit wakes them
+  auto_disable_time_s: 0.25
 contact:
   wheel_mu: 1.0
   caster_mu: 0.0

@@ -213,12 +213,28 @@ struct World::Impl {
     const auto* tb = static_cast<const GeomTag*>(dGeomGetData(b));
     // Arena pieces never move; a robot never collides with itself (its joints hold it).
     if (ta->robot == tb->robot) return;
+    dBodyID ba = dGeomGetBody(a);
+    dBodyID bb = dGeomGetBody(b);
+    const bool awake_a = ba && dBodyIsEnabled(ba);
+    const bool awake_b = bb && dBodyIsEnabled(bb);
+    if (!awake_a && !awake_b) return;  // resting against each other or against the arena
+    // A moving robot touching a resting one wakes it before the floor contacts are made.
+    if (ta->robot && !awake_a) wake(*ta->robot);
+    if (tb->robot && !awake_b) wake(*tb->robot);
     self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->config.contact.max_contacts);
   }
 
+  static void wake(Robot& r) {
+    for (dBodyID b : r.bodies) dBodyEnable(b);
+  }
+
   void physics_step() {
+    // Robot-robot and robot-arena first: it wakes resting robots that are hit, which then
+    // need their floor contacts in this same step.
+    dSpaceCollide(space, this, &near_callback);
     const double floor_mu = config.contact.floor_mu;
     for (auto& [id, r] : robots) {
+      if (!dBodyIsEnabled(r->bodies[0])) continue;  // resting: ODE skips its island
       for (std::size_t i = 0; i < r->geoms.size(); ++i) {
         dGeomID g = r->geoms[i];
         if (dBodyGetPosition(dGeomGetBody(g))[2] > r->tags[i].reach_m) continue;
@@ -232,7 +248,6 @@ struct World::Impl {
         }
       }
     }
-    dSpaceCollide(space, this, &near_callback);
     // QuickStep reorders constraints with ODE's global RNG: keep one stream per world.
     dRandSetSeed(rng_seed);
     if (config.physics.solver == Solver::kExact) {
@@ -327,6 +342,7 @@ World::World(const WorldConfig& config) {
     throw WorldError("physics.rate_hz must be an integer multiple of physics.control_rate_hz");
   }
   if (p.solver_iterations < 1) throw WorldError("physics.solver_iterations must be >= 1");
+  if (!(p.auto_disable_time_s > 0)) throw WorldError("physics.auto_disable_time_s must be > 0");
   const ContactConfig& k = config.contact;
   if (!(k.stiffness_npm > 0) || !(k.damping_nspm >= 0) || k.max_contacts < 1) {
     throw WorldError("contact: stiffness_npm > 0, damping_nspm >= 0, max_contacts >= 1 expected");
@@ -366,6 +382,12 @@ World::World(const WorldConfig& config) {
   dWorldSetCFM(w.world, 1e-9);
   dWorldSetContactSurfaceLayer(w.world, 1e-4);
   dWorldSetContactMaxCorrectingVel(w.world, 1.0);
+  dWorldSetAutoDisableFlag(w.world, p.auto_disable ? 1 : 0);
+  dWorldSetAutoDisableLinearThreshold(w.world, 0.002);
+  dWorldSetAutoDisableAngularThreshold(w.world, 0.02);
+  dWorldSetAutoDisableSteps(
+      w.world, std::max(1, static_cast<int>(std::ceil(p.auto_disable_time_s * p.rate_hz))));
+  dWorldSetAutoDisableTime(w.world, 0);
   // Sweep-and-prune over x, y: measured cheaper than dHashSpace and dQuadTreeSpace here, and
   // its order depends only on the boxes, not on addresses.
   w.space = dSweepAndPruneSpaceCreate(nullptr, dSAP_AXES_XYZ);
@@ -623,6 +645,11 @@ CommandStatus World::set_command(std::uint32_t id, double linear_mps, double ang
     }
     return status;
   }
+  // Only a changed command wakes a resting robot: a controller that keeps sending (0, 0)
+  // lets it sleep.
+  if (rates.left_radps != r.target.left_radps || rates.right_radps != r.target.right_radps) {
+    Impl::wake(r);
+  }
   r.target = rates;
   r.state = DriveState::kDriving;
   r.last_command_step = w.steps;
@@ -663,6 +690,7 @@ RobotState state_of(const Robot& r) {
   s.commands_rejected = r.rejected;
   s.command_timeouts = r.timeouts;
   s.physics_resets = r.resets;
+  s.asleep = !dBodyIsEnabled(r.bodies[0]);
   dBodyID body = r.bodies[0];
   const dReal* p = dBodyGetPosition(body);
   const dReal* rot = dBodyGetRotation(body);

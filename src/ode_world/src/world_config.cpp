@@ -39,9 +39,13 @@ class Parser {
     if (root.IsNull()) return c;  // an empty file means all defaults
     map_keys(root, "", {"physics", "contact", "drive", "arena", "robots"});
     if (auto n = root["physics"]) {
-      map_keys(
-          n, "physics",
-          {"rate_hz", "control_rate_hz", "solver", "solver_iterations", "gravity_mps2", "seed"});
+      map_keys(n, "physics",
+               {"rate_hz", "control_rate_hz", "solver", "solver_iterations", "gravity_mps2", "seed",
+                "auto_disable", "auto_disable_time_s"});
+      if (auto ad = n["auto_disable"]) {
+        c.physics.auto_disable = as<bool>(ad, "physics.auto_disable", "true or false");
+      }
+      positive(n, "physics", "auto_disable_time_s", &c.physics.auto_disable_time_s);
       if (auto sv = n["solver"]) {
         const std::string v = as<std::string>(sv, "physics.solver", "string");
         if (v == "exact") {

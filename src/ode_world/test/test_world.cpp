@@ -304,6 +304,37 @@ TEST(World, PlaceMovesRobotToRest) {
   EXPECT_THROW(w.place(2, 0.0, 0.0, 0.0), WorldError);
 }
 
+// Tests that a resting robot falls asleep, a repeated zero command keeps it asleep, a new
+// command wakes it, and a moving robot that hits a sleeping one wakes and pushes it.
+TEST(World, RestingRobotsSleepAndWake) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, -0.5, 0.0, 0.0);
+  w.spawn(2, Role::kSheep, 0.0, 0.0, 0.0);
+  drive(w, 2, 0.0, 0.0, 0.6);
+  EXPECT_TRUE(w.robot_state(2)->asleep);
+  const double x2 = w.robot_state(2)->x_m;
+  drive(w, 1, 0.3, 0.0, 0.2);
+  EXPECT_FALSE(w.robot_state(1)->asleep);
+  for (int i = 0; i < 150; ++i) {
+    w.set_command(1, 0.3, 0.0);
+    w.set_command(2, 0.0, 0.0);
+    w.step_control_period();
+    const RobotState a = *w.robot_state(1);
+    const RobotState b = *w.robot_state(2);
+    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
+  }
+  EXPECT_GT(w.robot_state(2)->x_m, x2 + 0.05);  // woken by the contact and pushed
+  drive(w, 1, 0.0, 0.0, 0.6);
+  drive(w, 2, 0.0, 0.0, 0.6);
+  EXPECT_TRUE(w.robot_state(2)->asleep);
+  const RobotState before = *w.robot_state(2);
+  drive(w, 2, 0.2, 0.0, 0.5);  // a new command wakes it (robot 1 is behind it)
+  const RobotState after = *w.robot_state(2);
+  EXPECT_FALSE(after.asleep);
+  EXPECT_NEAR(after.linear_mps, 0.2, 0.01);
+  EXPECT_GT(std::hypot(after.x_m - before.x_m, after.y_m - before.y_m), 0.05);
+}
+
 // Tests that a failed robot stops, ignores commands and still blocks others as an obstacle.
 TEST(World, FailedRobotStaysAsObstacle) {
   World w(WorldConfig{});

@@ -36,7 +36,7 @@ TEST(WorldConfig, ShippedConfigMatchesDefaults) {
 // Tests that values, obstacles and named wheel joints are read.
 TEST(WorldConfig, ReadsValues) {
   const WorldConfig c = parse_world_config(R"(
-physics: {rate_hz: 250, control_rate_hz: 50, seed: 7, solver: quick}
+physics: {rate_hz: 250, control_rate_hz: 50, seed: 7, solver: quick, auto_disable: false}
 arena:
   safety_zone: {x_m: -0.5, y_m: 0.1, radius_m: 0.3}
   obstacles:
@@ -51,6 +51,7 @@ robots:
   EXPECT_EQ(c.physics.rate_hz, 250);
   EXPECT_EQ(c.physics.seed, 7u);
   EXPECT_EQ(c.physics.solver, Solver::kQuick);
+  EXPECT_FALSE(c.physics.auto_disable);
   EXPECT_EQ(c.arena.safety_zone.x_m, -0.5);
   ASSERT_EQ(c.arena.obstacles.size(), 2u);
   EXPECT_EQ(c.arena.obstacles[1].height_m, 0.1);
@@ -77,6 +78,8 @@ TEST(WorldConfig, BadValuesNameKey) {
   EXPECT_NE(e.find("control_rate_hz"), std::string::npos) << e;
   e = error_of("arena:\n  obstacles:\n    - {x_m: 0, y_m: 0}\n");
   EXPECT_NE(e.find("arena.obstacles[0].radius_m"), std::string::npos) << e;
+  e = error_of("physics: {auto_disable: maybe}\n");
+  EXPECT_NE(e.find("physics.auto_disable"), std::string::npos) << e;
   e = error_of("physics: {solver: fastest}\n");
   EXPECT_NE(e.find("physics.solver"), std::string::npos) << e;
   e = error_of("contact: {wheel_mu: .nan}\n");

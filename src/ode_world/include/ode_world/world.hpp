@@ -52,6 +52,7 @@ struct RobotState {
   std::uint64_t commands_rejected = 0;
   std::uint64_t command_timeouts = 0;
   std::uint64_t physics_resets = 0;  // times the state diverged and the robot was reset
+  bool asleep = false;               // at rest and auto-disabled (not simulated until woken)
 };
 
 // Mass properties of a spawned robot as ODE holds them (read back from the bodies).

@@ -29,7 +29,11 @@ struct PhysicsConfig {
   Solver solver = Solver::kExact;
   int solver_iterations = 10;  // dWorldQuickStep iterations (kQuick only)
   double gravity_mps2 = 9.81;
-  std::uint64_t seed = 1;  // seeds ODE's constraint-reordering RNG
+  std::uint64_t seed = 1;  // seeds ODE's constraint-reordering RNG (kQuick only)
+  // Robots at rest (speed < 2 mm/s, 0.02 rad/s) for auto_disable_time_s are taken out of the
+  // step until a new command or a contact with a moving robot wakes them.
+  bool auto_disable = true;
+  double auto_disable_time_s = 0.25;
 };
 
 // Contact softness as a spring-damper, converted to ERP/CFM for the step size so that it does
