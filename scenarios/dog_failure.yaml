@@ -1,8 +1,9 @@
-# Robustness: the 2 dogs / 2 sheep scene, D2 fails at t = 8 s (stops, stays as an obstacle) and
-# is revived at t = 30 s. D1 must notice (no more signals from D2) and take over.
+# Robustness: the 2 dogs / 2 sheep scene, D2 fails at t = 2 s (stops, stays as an obstacle) and
+# is revived at t = 20 s (unfailed episodes herd in ~5 s, so D1 is alone on both sheep). D1
+# must notice (no more signals from D2) and take over.
 format_version: 1
 name: dog_failure
-description: "D2 fails at 8 s and comes back at 30 s"
+description: "D2 fails at 2 s and comes back at 20 s"
 seed: 1
 arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}
 safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}
@@ -21,5 +22,5 @@ sheep:
   control: {max_linear_mps: 0.35}
 episode: {time_limit_s: 120, hold_time_s: 1.0}
 events:
-  - {at_s: 8.0, action: fail, robot: 2}
-  - {at_s: 30.0, action: revive, robot: 2}
+  - {at_s: 2.0, action: fail, robot: 2}
+  - {at_s: 20.0, action: revive, robot: 2}

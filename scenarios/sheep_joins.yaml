@@ -1,8 +1,8 @@
-# Flexibility: two dogs start on two sheep; a third sheep joins at t = 10 s in the far corner
-# and a communication-loss window (half the immune signals lost) follows at 15-20 s.
+# Flexibility: two dogs start on two sheep; a third sheep joins at t = 3 s in the lower left
+# (before the first two are in, ~5 s) and half the immune signals are lost at 3.5-8.5 s.
 format_version: 1
 name: sheep_joins
-description: "A third sheep appears at 10 s; signal loss 15-20 s"
+description: "A third sheep appears at 3 s; signal loss 3.5-8.5 s"
 seed: 1
 arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}
 safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}
@@ -11,7 +11,7 @@ robots:
   - {id: 2, role: dog, name: D2, pose: {x_m: -0.6, y_m: 0.6, yaw_rad: 0.0}}
   - {id: 11, role: sheep, name: S1, pose: {x_m: 0.0, y_m: -0.4, yaw_rad: 0.0}}
   - {id: 12, role: sheep, name: S2, pose: {x_m: -0.4, y_m: 0.2, yaw_rad: 0.0}}
-  - {id: 13, role: sheep, name: S3, joins_later: true, pose: {x_m: -0.7, y_m: -0.7, yaw_rad: 0.0}}
+  - {id: 13, role: sheep, name: S3, joins_later: true, pose: {x_m: -0.3, y_m: -0.6, yaw_rad: 0.0}}
 dogs:
   strategy: immune
   perception: {detection_range_m: 3.0}
@@ -22,5 +22,5 @@ sheep:
   control: {max_linear_mps: 0.35}
 episode: {time_limit_s: 120, hold_time_s: 1.0}
 events:
-  - {at_s: 10.0, action: spawn, robot: 13}
-  - {at_s: 15.0, action: comm_loss, duration_s: 5.0, drop_rate: 0.5}
+  - {at_s: 3.0, action: spawn, robot: 13}
+  - {at_s: 3.5, action: comm_loss, duration_s: 5.0, drop_rate: 0.5}
