@@ -24,8 +24,7 @@ int main(int argc, char** argv) {
   std::string world_path;
   double duration_s = 0.0;
   long long seed = -1;
-  app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")
-      ->required();
+  app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--world", world_path,
                  "ode_world YAML (default: the fleet file's emulator.world_config, else "
                  "ode_world's defaults with the fleet's arena)");
@@ -57,7 +56,8 @@ int main(int argc, char** argv) {
                                  fleet.arena.safety_zone.radius_m};
     }
     robot_bridge::FleetEmulator emulator(fleet, world);
-    std::fprintf(stderr, "fleet_emulator: %zu robots, camera %.0f Hz, vision -> %s:%u, radio <- %s:%u\n",
+    std::fprintf(stderr,
+                 "fleet_emulator: %zu robots, camera %.0f Hz, vision -> %s:%u, radio <- %s:%u\n",
                  fleet.robots.size(), 1.0 / emulator.control_period_s(),
                  fleet.udp.vision_bind.address.c_str(), fleet.udp.vision_bind.port,
                  fleet.udp.radio_target.address.c_str(), fleet.udp.radio_target.port);

@@ -40,8 +40,7 @@ int main(int argc, char** argv) {
   bool check_only = false;
   double duration_s = 0.0;
   double stats_period_s = 10.0;
-  app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")
-      ->required();
+  app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--domain-id", domain_id, "DDS domain id (default: ROS_DOMAIN_ID)")
       ->check(CLI::Range(0, 232));
   app.add_flag("--check", check_only, "validate the fleet file, print a summary and exit");

@@ -275,13 +275,29 @@ void BM_SafetyAndEncode(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_VisionToWorldState)->Arg(3)->Arg(20)->Iterations(2000)->UseManualTime()
+BENCHMARK(BM_VisionToWorldState)
+    ->Arg(3)
+    ->Arg(20)
+    ->Iterations(2000)
+    ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_VisionReference)->Arg(3)->Arg(20)->Iterations(2000)->UseManualTime()
+BENCHMARK(BM_VisionReference)
+    ->Arg(3)
+    ->Arg(20)
+    ->Iterations(2000)
+    ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CommandToRadio)->Arg(3)->Arg(20)->Iterations(2000)->UseManualTime()
+BENCHMARK(BM_CommandToRadio)
+    ->Arg(3)
+    ->Arg(20)
+    ->Iterations(2000)
+    ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CommandReference)->Arg(3)->Arg(20)->Iterations(2000)->UseManualTime()
+BENCHMARK(BM_CommandReference)
+    ->Arg(3)
+    ->Arg(20)
+    ->Iterations(2000)
+    ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecodeAndTrack)->Arg(3)->Arg(20);
 BENCHMARK(BM_SafetyAndEncode)->Arg(3)->Arg(20);

@@ -45,7 +45,9 @@ struct Bridge::Impl {
                 static_cast<double>(c.safety.stale_frames) / c.udp.camera_rate_hz),
         safety(c.safety, c.robots) {
     if (!options.log) {
-      options.log = [](const std::string& m) { std::fprintf(stderr, "robot_bridge: %s\n", m.c_str()); };
+      options.log = [](const std::string& m) {
+        std::fprintf(stderr, "robot_bridge: %s\n", m.c_str());
+      };
     }
     if (c.has_transport(Transport::kUdp)) link = std::make_unique<UdpFleetLink>(c.udp);
     if (c.has_transport(Transport::kRos2)) {
@@ -69,11 +71,14 @@ struct Bridge::Impl {
   void publish_arena() {
     const ArenaConfig& a = config.arena;
     const double h = 0.5 * a.wall_thickness_m;
-    std::vector<herding_msgs::Wall> walls = {
-        {a.x_min_m - h, a.y_min_m - h, a.x_max_m + h, a.y_min_m - h, a.wall_thickness_m, a.wall_height_m},
-        {a.x_max_m + h, a.y_min_m - h, a.x_max_m + h, a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
-        {a.x_max_m + h, a.y_max_m + h, a.x_min_m - h, a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
-        {a.x_min_m - h, a.y_max_m + h, a.x_min_m - h, a.y_min_m - h, a.wall_thickness_m, a.wall_height_m}};
+    std::vector<herding_msgs::Wall> walls = {{a.x_min_m - h, a.y_min_m - h, a.x_max_m + h,
+                                              a.y_min_m - h, a.wall_thickness_m, a.wall_height_m},
+                                             {a.x_max_m + h, a.y_min_m - h, a.x_max_m + h,
+                                              a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
+                                             {a.x_max_m + h, a.y_max_m + h, a.x_min_m - h,
+                                              a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
+                                             {a.x_min_m - h, a.y_max_m + h, a.x_min_m - h,
+                                              a.y_min_m - h, a.wall_thickness_m, a.wall_height_m}};
     std::vector<herding_msgs::Circle> obstacles;
     herding_msgs::ArenaInfo info{};
     info.x_min = a.x_min_m;
@@ -314,9 +319,7 @@ std::vector<TrackedRobot> Bridge::tracked() const {
   return impl_->tracker.robots();
 }
 
-std::uint16_t Bridge::vision_port() const {
-  return impl_->link ? impl_->link->vision_port() : 0;
-}
+std::uint16_t Bridge::vision_port() const { return impl_->link ? impl_->link->vision_port() : 0; }
 
 double Bridge::now_s() const { return impl_->now(); }
 

@@ -177,8 +177,7 @@ void parse_limits(const Parser& p, const YAML::Node& node, const std::string& ke
   p.get(node, key, "max_linear_mps", &limits->max_linear_mps, 0.0, big, true);
   p.get(node, key, "max_angular_radps", &limits->max_angular_radps, 0.0, big, true);
   p.get(node, key, "max_linear_accel_mps2", &limits->max_linear_accel_mps2, 0.0, big, true);
-  p.get(node, key, "max_angular_accel_radps2", &limits->max_angular_accel_radps2, 0.0, 1e4,
-        true);
+  p.get(node, key, "max_angular_accel_radps2", &limits->max_angular_accel_radps2, 0.0, 1e4, true);
 }
 
 }  // namespace
@@ -236,8 +235,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       p.get(n, "bridge", "rate_hz", &c.bridge.rate_hz, 1.0, 1000.0);
     }
     if (const YAML::Node n = root["arena"]) {
-      p.expect_map(n, "arena", {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_thickness_m",
-                                "wall_height_m", "safety_zone"});
+      p.expect_map(n, "arena",
+                   {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_thickness_m", "wall_height_m",
+                    "safety_zone"});
       const double big = 1e4;
       p.get(n, "arena", "x_min_m", &c.arena.x_min_m, -big, big);
       p.get(n, "arena", "x_max_m", &c.arena.x_max_m, -big, big);
@@ -254,8 +254,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     }
 
     if (const YAML::Node n = root["safety"]) {
-      p.expect_map(n, "safety", {"command_timeout_s", "reject_factor", "stale_frames",
-                                 "geofence", "geofence_margin_m"});
+      p.expect_map(
+          n, "safety",
+          {"command_timeout_s", "reject_factor", "stale_frames", "geofence", "geofence_margin_m"});
       p.get(n, "safety", "command_timeout_s", &c.safety.command_timeout_s, 0.0, 10.0, true);
       p.get(n, "safety", "reject_factor", &c.safety.reject_factor, 1.0, 100.0);
       if (const YAML::Node s = n["stale_frames"]) {
@@ -278,8 +279,8 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     }
 
     if (const YAML::Node n = root["udp"]) {
-      p.expect_map(n, "udp", {"vision_bind", "radio_target", "camera_rate_hz",
-                              "allow_non_loopback"});
+      p.expect_map(n, "udp",
+                   {"vision_bind", "radio_target", "camera_rate_hz", "allow_non_loopback"});
       if (n["vision_bind"]) c.udp.vision_bind = p.endpoint(n["vision_bind"], "udp.vision_bind");
       if (n["radio_target"]) {
         c.udp.radio_target = p.endpoint(n["radio_target"], "udp.radio_target");
@@ -299,8 +300,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const YAML::Node r = robots[i];
       const std::string key = "robots[" + std::to_string(i) + "]";
-      p.expect_map(r, key, {"id", "role", "transport", "namespace", "pose_source",
-                            "wheel_separation_m", "limits"});
+      p.expect_map(
+          r, key,
+          {"id", "role", "transport", "namespace", "pose_source", "wheel_separation_m", "limits"});
       RobotConfig rc;
       if (!r["id"]) p.fail(r, key + ".id", "missing");
       rc.id = static_cast<std::uint32_t>(p.integer(r["id"], key + ".id", 0, 0xffffffffLL));
@@ -323,8 +325,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       } else if (transport == "udp") {
         rc.transport = Transport::kUdp;
       } else {
-        p.fail(r["transport"], key + ".transport",
-               "expected ros2 or udp, got '" + transport + "'");
+        p.fail(r["transport"], key + ".transport", "expected ros2 or udp, got '" + transport + "'");
       }
       if (rc.transport == Transport::kRos2) {
         if (!r["namespace"]) p.fail(r, key + ".namespace", "missing (required for ros2 robots)");
@@ -358,8 +359,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
         p.get(r, key, "wheel_separation_m", &rc.wheel_separation_m, 0.0, 10.0, true);
       }
       if (const YAML::Node l = r["limits"]) {
-        p.expect_map(l, key + ".limits", {"max_linear_mps", "max_angular_radps",
-                                          "max_linear_accel_mps2", "max_angular_accel_radps2"});
+        p.expect_map(l, key + ".limits",
+                     {"max_linear_mps", "max_angular_radps", "max_linear_accel_mps2",
+                      "max_angular_accel_radps2"});
         parse_limits(p, l, key + ".limits", &rc.limits);
       }
       c.robots.push_back(rc);
@@ -368,9 +370,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
               [](const RobotConfig& a, const RobotConfig& b) { return a.id < b.id; });
 
     if (const YAML::Node n = root["emulator"]) {
-      p.expect_map(n, "emulator", {"world_config", "noise_xy_m", "noise_yaw_rad", "latency_s",
-                                   "drop_probability", "frame_drop_probability", "seed",
-                                   "firmware_timeout_s", "start_poses"});
+      p.expect_map(n, "emulator",
+                   {"world_config", "noise_xy_m", "noise_yaw_rad", "latency_s", "drop_probability",
+                    "frame_drop_probability", "seed", "firmware_timeout_s", "start_poses"});
       EmulatorConfig& e = c.emulator;
       if (n["world_config"]) {
         e.world_config = p.string(n["world_config"], "emulator.world_config");
@@ -385,15 +387,13 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       p.get(n, "emulator", "frame_drop_probability", &e.frame_drop_probability, 0.0, 1.0);
       p.get(n, "emulator", "firmware_timeout_s", &e.firmware_timeout_s, 0.0, 10.0, true);
       if (n["seed"]) {
-        e.seed = static_cast<std::uint64_t>(
-            p.integer(n["seed"], "emulator.seed", 0, (1LL << 53)));
+        e.seed = static_cast<std::uint64_t>(p.integer(n["seed"], "emulator.seed", 0, (1LL << 53)));
       }
       if (const YAML::Node sp = n["start_poses"]) {
         if (!sp.IsMap()) p.fail(sp, "emulator.start_poses", "expected a mapping id: [x, y, yaw]");
         for (const auto& kv : sp) {
           const std::string k = "emulator.start_poses." + kv.first.Scalar();
-          const auto id =
-              static_cast<std::uint32_t>(p.integer(kv.first, k, 0, 0xffffffffLL));
+          const auto id = static_cast<std::uint32_t>(p.integer(kv.first, k, 0, 0xffffffffLL));
           if (!ids.count(id)) p.fail(kv.first, k, "no robot with this id in 'robots'");
           if (!kv.second.IsSequence() || kv.second.size() != 3) {
             p.fail(kv.second, k, "expected [x_m, y_m, yaw_rad]");

@@ -14,7 +14,8 @@ namespace robot_bridge {
 FleetEmulator::FleetEmulator(const FleetConfig& fleet, const ode_world::WorldConfig& world)
     : fleet_(fleet), world_(std::make_unique<ode_world::World>(world)), rng_(fleet.emulator.seed) {
   world_->set_log_sink([](ode_world::LogLevel level, const std::string& m) {
-    if (level != ode_world::LogLevel::kInfo) std::fprintf(stderr, "fleet_emulator: %s\n", m.c_str());
+    if (level != ode_world::LogLevel::kInfo)
+      std::fprintf(stderr, "fleet_emulator: %s\n", m.c_str());
   });
   double line_x = fleet.arena.x_min_m + 0.15;
   for (const RobotConfig& r : fleet.robots) {

@@ -41,8 +41,7 @@ void FleetTracker::mark_stale(TrackedRobot* r) {
   r->angular_radps = 0.0;
 }
 
-void FleetTracker::on_vision_frame(const VisionFrame& frame, double capture_time_s,
-                                   double now_s) {
+void FleetTracker::on_vision_frame(const VisionFrame& frame, double capture_time_s, double now_s) {
   seen_in_frame_.clear();
   for (const Detection& d : frame.detections) {
     TrackedRobot* r = find(d.robot_id);
@@ -88,16 +87,16 @@ void FleetTracker::on_vision_frame(const VisionFrame& frame, double capture_time
   }
   for (TrackedRobot& r : robots_) {
     if (r.transport != Transport::kUdp || !r.alive) continue;
-    const auto missed = static_cast<std::int64_t>(
-        static_cast<std::int32_t>(frame.frame_number - r.last_frame));
+    const auto missed =
+        static_cast<std::int64_t>(static_cast<std::int32_t>(frame.frame_number - r.last_frame));
     if (missed >= stale_frames_) mark_stale(&r);
   }
   refresh(now_s);
 }
 
 void FleetTracker::on_pose(std::uint32_t robot_id, double x_m, double y_m, double yaw_rad,
-                           std::optional<double> linear_mps,
-                           std::optional<double> angular_radps, double now_s) {
+                           std::optional<double> linear_mps, std::optional<double> angular_radps,
+                           double now_s) {
   TrackedRobot* r = find(robot_id);
   if (!r) {
     ++counters_.unknown_id;

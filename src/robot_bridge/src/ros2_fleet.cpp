@@ -71,8 +71,8 @@ Ros2Fleet::Ros2Fleet(const herding_dds::Participant& participant,
     r->id = rc.id;
     r->source = rc.pose_source;
     if (rc.pose_source == PoseSource::kOdometry) {
-      r->odom = std::make_unique<BestEffortReader<Odometry>>(
-          participant, ros2_topic(rc.ros_namespace, "odom"));
+      r->odom = std::make_unique<BestEffortReader<Odometry>>(participant,
+                                                             ros2_topic(rc.ros_namespace, "odom"));
     } else {
       r->pose = std::make_unique<BestEffortReader<PoseStamped>>(
           participant, ros2_topic(rc.ros_namespace, "pose"));

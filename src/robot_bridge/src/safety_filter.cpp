@@ -7,24 +7,36 @@ namespace robot_bridge {
 
 const char* to_string(CommandVerdict verdict) {
   switch (verdict) {
-    case CommandVerdict::kAccepted: return "accepted";
-    case CommandVerdict::kClamped: return "clamped";
-    case CommandVerdict::kUnknownRobot: return "unknown robot";
-    case CommandVerdict::kNotFinite: return "not finite";
-    case CommandVerdict::kOutOfRange: return "out of range";
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kClamped:
+      return "clamped";
+    case CommandVerdict::kUnknownRobot:
+      return "unknown robot";
+    case CommandVerdict::kNotFinite:
+      return "not finite";
+    case CommandVerdict::kOutOfRange:
+      return "out of range";
   }
   return "unknown";
 }
 
 const char* to_string(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "driving";
-    case StopReason::kNoCommand: return "no command";
-    case StopReason::kWatchdog: return "watchdog";
-    case StopReason::kRejected: return "rejected command";
-    case StopReason::kEStop: return "e-stop";
-    case StopReason::kGeofence: return "geofence";
-    case StopReason::kNoMeasurement: return "no measurement";
+    case StopReason::kNone:
+      return "driving";
+    case StopReason::kNoCommand:
+      return "no command";
+    case StopReason::kWatchdog:
+      return "watchdog";
+    case StopReason::kRejected:
+      return "rejected command";
+    case StopReason::kEStop:
+      return "e-stop";
+    case StopReason::kGeofence:
+      return "geofence";
+    case StopReason::kNoMeasurement:
+      return "no measurement";
   }
   return "unknown";
 }
@@ -43,14 +55,14 @@ SafetyFilter::SafetyFilter(const SafetyConfig& config, const std::vector<RobotCo
 }
 
 SafetyFilter::Slot* SafetyFilter::find(std::uint32_t robot_id) {
-  const auto it = std::lower_bound(
-      slots_.begin(), slots_.end(), robot_id,
-      [](const Slot& s, std::uint32_t id) { return s.config.id < id; });
+  const auto it =
+      std::lower_bound(slots_.begin(), slots_.end(), robot_id,
+                       [](const Slot& s, std::uint32_t id) { return s.config.id < id; });
   return it != slots_.end() && it->config.id == robot_id ? &*it : nullptr;
 }
 
-CommandVerdict SafetyFilter::submit(std::uint32_t robot_id, double linear_mps,
-                                    double angular_radps, double now_s) {
+CommandVerdict SafetyFilter::submit(std::uint32_t robot_id, double linear_mps, double angular_radps,
+                                    double now_s) {
   Slot* s = find(robot_id);
   if (!s) {
     ++counters_.unknown_robot;
@@ -95,8 +107,7 @@ void SafetyFilter::set_estop(bool engaged, double now_s) {
 }
 
 const std::vector<SafeCommand>& SafetyFilter::update(double now_s) {
-  const double dt_s =
-      last_update_s_ ? std::clamp(now_s - *last_update_s_, 0.0, kMaxDtS) : 0.0;
+  const double dt_s = last_update_s_ ? std::clamp(now_s - *last_update_s_, 0.0, kMaxDtS) : 0.0;
   last_update_s_ = now_s;
   const Geofence& fence = config_.geofence;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
@@ -120,7 +131,8 @@ const std::vector<SafeCommand>& SafetyFilter::update(double now_s) {
       // Outside: keep only motion towards the fence (turning in place is allowed).
       const double to_x = std::clamp(s.pose->x_m, fence.x_min_m, fence.x_max_m) - s.pose->x_m;
       const double to_y = std::clamp(s.pose->y_m, fence.y_min_m, fence.y_max_m) - s.pose->y_m;
-      const double along = v * (std::cos(s.pose->yaw_rad) * to_x + std::sin(s.pose->yaw_rad) * to_y);
+      const double along =
+          v * (std::cos(s.pose->yaw_rad) * to_x + std::sin(s.pose->yaw_rad) * to_y);
       if (along <= 0.0) {
         v = 0.0;
         reason = StopReason::kGeofence;

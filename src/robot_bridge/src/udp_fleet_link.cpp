@@ -16,18 +16,36 @@ const VisionFrame* UdpFleetLink::receive(double timeout_s) {
     return nullptr;
   }
   switch (decode(buffer_.data(), static_cast<std::size_t>(n), &frame_)) {
-    case DecodeError::kNone: break;
-    case DecodeError::kTooShort: ++counters_.too_short; return nullptr;
-    case DecodeError::kBadMagic: ++counters_.bad_magic; return nullptr;
-    case DecodeError::kBadVersion: ++counters_.bad_version; return nullptr;
-    case DecodeError::kBadLength: ++counters_.bad_length; return nullptr;
-    case DecodeError::kBadChecksum: ++counters_.bad_checksum; return nullptr;
-    case DecodeError::kNotFinite: ++counters_.not_finite; return nullptr;
+    case DecodeError::kNone:
+      break;
+    case DecodeError::kTooShort:
+      ++counters_.too_short;
+      return nullptr;
+    case DecodeError::kBadMagic:
+      ++counters_.bad_magic;
+      return nullptr;
+    case DecodeError::kBadVersion:
+      ++counters_.bad_version;
+      return nullptr;
+    case DecodeError::kBadLength:
+      ++counters_.bad_length;
+      return nullptr;
+    case DecodeError::kBadChecksum:
+      ++counters_.bad_checksum;
+      return nullptr;
+    case DecodeError::kNotFinite:
+      ++counters_.not_finite;
+      return nullptr;
   }
   switch (sequence_.check(frame_.sequence)) {
-    case SequenceTracker::Verdict::kFresh: break;
-    case SequenceTracker::Verdict::kReplayed: ++counters_.replayed; return nullptr;
-    case SequenceTracker::Verdict::kOld: ++counters_.old; return nullptr;
+    case SequenceTracker::Verdict::kFresh:
+      break;
+    case SequenceTracker::Verdict::kReplayed:
+      ++counters_.replayed;
+      return nullptr;
+    case SequenceTracker::Verdict::kOld:
+      ++counters_.old;
+      return nullptr;
   }
   ++counters_.accepted;
   return &frame_;
@@ -56,8 +74,7 @@ WheelCommand to_wheels(std::uint32_t robot_id, double linear_mps, double angular
 void from_wheels(const WheelCommand& wheels, double wheel_separation_m, double* linear_mps,
                  double* angular_radps) {
   *linear_mps = 0.5 * (static_cast<double>(wheels.left_mps) + wheels.right_mps);
-  *angular_radps =
-      (static_cast<double>(wheels.right_mps) - wheels.left_mps) / wheel_separation_m;
+  *angular_radps = (static_cast<double>(wheels.right_mps) - wheels.left_mps) / wheel_separation_m;
 }
 
 }  // namespace robot_bridge

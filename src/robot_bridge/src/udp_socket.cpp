@@ -32,8 +32,8 @@ UdpSocket::UdpSocket(const Endpoint& local) {
     const std::string why = std::strerror(errno);
     ::close(fd_);
     fd_ = -1;
-    throw UdpError("cannot bind UDP " + local.address + ":" + std::to_string(local.port) +
-                   ": " + why);
+    throw UdpError("cannot bind UDP " + local.address + ":" + std::to_string(local.port) + ": " +
+                   why);
   }
   sockaddr_in bound{};
   socklen_t len = sizeof(bound);
@@ -47,8 +47,8 @@ UdpSocket::~UdpSocket() {
 
 bool UdpSocket::send_to(const Endpoint& target, const std::uint8_t* data, std::size_t size) {
   const sockaddr_in addr = to_sockaddr(target);
-  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&addr),
-                             sizeof(addr));
+  const ssize_t n =
+      ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr));
   if (n < 0 || static_cast<std::size_t>(n) != size) {
     last_error_ = std::string("sendto(): ") + std::strerror(errno);
     return false;

@@ -10,13 +10,20 @@ namespace robot_bridge {
 
 const char* to_string(DecodeError error) {
   switch (error) {
-    case DecodeError::kNone: return "ok";
-    case DecodeError::kTooShort: return "too short";
-    case DecodeError::kBadMagic: return "bad magic";
-    case DecodeError::kBadVersion: return "bad version";
-    case DecodeError::kBadLength: return "bad length";
-    case DecodeError::kBadChecksum: return "bad checksum";
-    case DecodeError::kNotFinite: return "not finite";
+    case DecodeError::kNone:
+      return "ok";
+    case DecodeError::kTooShort:
+      return "too short";
+    case DecodeError::kBadMagic:
+      return "bad magic";
+    case DecodeError::kBadVersion:
+      return "bad version";
+    case DecodeError::kBadLength:
+      return "bad length";
+    case DecodeError::kBadChecksum:
+      return "bad checksum";
+    case DecodeError::kNotFinite:
+      return "not finite";
   }
   return "unknown";
 }

@@ -77,7 +77,8 @@ class BridgeTest : public ::testing::Test {
     const auto deadline = Clock::now() + std::chrono::seconds(1);
     while (Clock::now() < deadline) {
       const long n = radio_.receive(buf, sizeof(buf), 0.2);
-      if (n > 0 && decode(buf, static_cast<std::size_t>(n), frame) == DecodeError::kNone) return true;
+      if (n > 0 && decode(buf, static_cast<std::size_t>(n), frame) == DecodeError::kNone)
+        return true;
     }
     return false;
   }
@@ -216,14 +217,13 @@ TEST_F(BridgeTest, EStopLatchesUntilCleared) {
   EXPECT_EQ(find(f, 1)->left_mps, 0.0f);
   EXPECT_TRUE(bridge_->stats().estop_engaged);
   estop_.write(Bool{false});
-  ASSERT_GT(wait_radio([](const RadioFrame& fr) { return !(fr.flags & RadioFrame::kFlagEStop); },
-                       2.0),
-            0);
+  ASSERT_GT(
+      wait_radio([](const RadioFrame& fr) { return !(fr.flags & RadioFrame::kFlagEStop); }, 2.0),
+      0);
   ASSERT_TRUE(next_radio(&f));
   EXPECT_EQ(find(f, 1)->left_mps, 0.0f);  // the command sent while engaged does not count
   command(1, 0.2, 0.0);
-  EXPECT_GT(wait_radio([](const RadioFrame& fr) { return find(fr, 1)->left_mps > 0.19f; }, 2.0),
-            0);
+  EXPECT_GT(wait_radio([](const RadioFrame& fr) { return find(fr, 1)->left_mps > 0.19f; }, 2.0), 0);
 }
 
 // Tests that a robot leaving the geofence is stopped.
@@ -296,4 +296,94 @@ TEST_F(BridgeTest, SurvivesGarbage) {
   EXPECT_GE(s.safety.not_finite + s.safety.out_of_range + s.safety.unknown_robot, 1u);
   command(1, 0.25, 0.0);
   EXPECT_GT(wait_radio([](const RadioFrame& f) { return find(f, 1)->left_mps > 0.24f; }, 2.0), 0);
+}
+
+// Tests that a ROS 2 robot is driven through the whole bridge: its odom becomes WorldState, an
+// agent's VelocityCommand becomes a Twist on rt/<ns>/cmd_vel (clamped to its limits), and when
+// its odom stops it is published as not alive and commanded to zero.
+TEST(BridgeRos2, DrivesRosRobotThroughBridge) {
+  FleetConfig config;
+  config.robots.resize(1);
+  config.robots[0].id = 5;
+  config.robots[0].transport = Transport::kRos2;
+  config.robots[0].ros_namespace = "sheep5";
+  config.robots[0].limits = {0.2, 2.0, 1000.0, 1000.0};
+  config.safety.geofence = {-1.0, 1.0, -0.8, 0.8};
+  Bridge bridge(config);
+  bridge.start();
+  herding_dds::Participant participant;
+  herding_dds::Writer<Odometry> odom(participant, "rt/sheep5/odom",
+                                     herding_dds::QosProfile::kState);
+  herding_dds::Reader<Twist> cmd_vel(participant, "rt/sheep5/cmd_vel",
+                                     herding_dds::QosProfile::kCommands);
+  herding_dds::Writer<herding_msgs::VelocityCommand> commands(
+      participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands);
+  herding_dds::Reader<herding_msgs::WorldState> world(
+      participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
+  ASSERT_TRUE(odom.wait_for_readers(1, 5.0));
+  ASSERT_TRUE(commands.wait_for_readers(1, 5.0));
+  ASSERT_TRUE(cmd_vel.wait_for_writers(1, 5.0));
+  ASSERT_TRUE(world.wait_for_writers(1, 5.0));
+
+  std::atomic<bool> odom_on{true};
+  std::atomic<bool> stop{false};
+  std::thread robot([&] {
+    while (!stop.load()) {
+      if (odom_on.load()) {
+        Odometry o{};
+        char frame[] = "odom";
+        o.header.frame_id = frame;
+        o.child_frame_id = frame;
+        o.pose.pose.position.x = 0.3;
+        o.pose.pose.position.y = 0.1;
+        quaternion_of_yaw(0.5, &o.pose.pose.orientation.x, &o.pose.pose.orientation.y,
+                          &o.pose.pose.orientation.z, &o.pose.pose.orientation.w);
+        odom.write(o);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  auto wait_state = [&](bool alive) {
+    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    bool seen = false;
+    while (!seen && Clock::now() < deadline) {
+      world.take_valid([&](const herding_msgs::WorldState& ws) {
+        if (ws.robots._length == 1 && ws.robots._buffer[0].alive == alive) {
+          if (alive) {
+            EXPECT_NEAR(ws.robots._buffer[0].x, 0.3, 1e-12);
+            EXPECT_NEAR(ws.robots._buffer[0].yaw, 0.5, 1e-12);
+          }
+          seen = true;
+        }
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return seen;
+  };
+  auto wait_twist = [&](double linear) {
+    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    bool seen = false;
+    while (!seen && Clock::now() < deadline) {
+      cmd_vel.take_valid([&](const Twist& t) { seen = seen || std::fabs(t.linear.x - linear) < 1e-9; });
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return seen;
+  };
+  EXPECT_TRUE(wait_state(true));
+  herding_msgs::VelocityCommand c{};
+  c.robot_id = 5;
+  c.linear = 0.25;  // above the 0.2 m/s limit, below the rejection bound: clamped
+  commands.write(c);
+  EXPECT_TRUE(wait_twist(0.2));
+  odom_on = false;
+  for (int i = 0; i < 10; ++i) {  // keep commanding: only staleness may stop it
+    commands.write(c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(wait_state(false));
+  EXPECT_TRUE(wait_twist(0.0));
+  stop = true;
+  robot.join();
+  bridge.stop();
+  EXPECT_GE(bridge.stats().ros2_measurements, 1u);
 }

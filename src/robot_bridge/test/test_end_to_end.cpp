@@ -72,7 +72,8 @@ TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
         herding_msgs::VelocityCommand c{};
         c.robot_id = 1;
         c.tick = ws.tick;
-        c.linear = reached ? 0.0 : std::min(0.3, 1.5 * dist) * std::max(0.0, std::cos(heading_error));
+        c.linear =
+            reached ? 0.0 : std::min(0.3, 1.5 * dist) * std::max(0.0, std::cos(heading_error));
         c.angular = reached ? 0.0 : 4.0 * heading_error;
         commands.write(c);
       }
@@ -87,10 +88,10 @@ TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
   EXPECT_NEAR(sheep_x, 0.5, 0.02);
   EXPECT_NEAR(sheep_y, 0.4, 0.02);
   EXPECT_GT(s.link.accepted, 20u);
-  EXPECT_EQ(s.link.dropped(), 0u)
-      << "short " << s.link.too_short << " oversized " << s.link.oversized << " magic "
-      << s.link.bad_magic << " length " << s.link.bad_length << " checksum " << s.link.bad_checksum
-      << " replayed " << s.link.replayed << " old " << s.link.old;
+  EXPECT_EQ(s.link.dropped(), 0u) << "short " << s.link.too_short << " oversized "
+                                  << s.link.oversized << " magic " << s.link.bad_magic << " length "
+                                  << s.link.bad_length << " checksum " << s.link.bad_checksum
+                                  << " replayed " << s.link.replayed << " old " << s.link.old;
   EXPECT_GT(emulator.counters().radio_frames, 20u);
   EXPECT_EQ(emulator.counters().radio_rejected, 0u);
 }

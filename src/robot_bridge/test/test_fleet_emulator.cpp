@@ -55,7 +55,7 @@ TEST(FleetEmulator, ObeysRadioFrames) {
   double t = 0.0;
   std::uint32_t seq = 1;
   drive(&e, &t, 1.0, &seq, {to_wheels(1, 0.2, 0.0, 0.06)});
-  EXPECT_GT(x_of(e, 1), -0.5 + 0.1);                  // moved forward (+x)
+  EXPECT_GT(x_of(e, 1), -0.5 + 0.1);                      // moved forward (+x)
   EXPECT_NEAR(e.world().robot_state(2)->x_m, 0.3, 0.01);  // missing from the frame: stays
   EXPECT_EQ(e.counters().radio_frames, 50u);
 }

@@ -86,7 +86,8 @@ TEST(FleetTracker, EstimatesBodyVelocity) {
   EXPECT_NEAR(t.robot(1)->angular_radps, 0.5, 1e-3);
 }
 
-// Tests that unknown ids, duplicates and ROS 2 robots' ids in vision frames are counted and ignored.
+// Tests that unknown ids, duplicates and ROS 2 robots' ids in vision frames are counted and
+// ignored.
 TEST(FleetTracker, CountsBadDetections) {
   FleetTracker t(robots(), 3, 10.0);
   t.on_vision_frame(frame(1, {{77, 0, 0, 0}, {1, 0.5f, 0, 0}, {1, -0.5f, 0, 0}, {3, 0, 0, 0}}),

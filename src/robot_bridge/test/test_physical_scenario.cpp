@@ -10,8 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -110,7 +110,8 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   std::stringstream text;
   text << in.rdbuf();
   std::string fleet = text.str();
-  for (auto [from, to] : {std::pair<std::string, std::string>{"10120", "10096"}, {"10121", "10097"}}) {
+  for (auto [from, to] :
+       {std::pair<std::string, std::string>{"10120", "10096"}, {"10121", "10097"}}) {
     const auto at = fleet.find(from);
     ASSERT_NE(at, std::string::npos);
     fleet.replace(at, from.size(), to);
@@ -125,10 +126,11 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
       participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
 
   Child emulator({emulator_exe, "--fleet", fleet_path}, dir + "/emulator.log");
-  Child bridge({bridge_exe, "--fleet", fleet_path, "--stats-period-s", "5"},
-               dir + "/bridge.log");
-  Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1"}, dir + "/dog1.log");
-  Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2"}, dir + "/dog2.log");
+  Child bridge({bridge_exe, "--fleet", fleet_path, "--stats-period-s", "5"}, dir + "/bridge.log");
+  Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1"},
+             dir + "/dog1.log");
+  Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2"},
+             dir + "/dog2.log");
   Child sheep11({sheep, "--config", scenarios + "/agent_sheep.yaml", "--robot-ids", "11"},
                 dir + "/sheep.log");
 
@@ -188,10 +190,14 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   // The sheep started well outside the zone and the dogs really drove: a success is herding.
   EXPECT_GT(sheep_start_distance_m, zone_r + 0.2);
   EXPECT_GT(std::max(dog_moved_m[0], dog_moved_m[1]), 0.2);
-  EXPECT_TRUE(processes_ok) << "bridge:\n" << bridge.log_tail() << "\nemulator:\n"
-                            << emulator.log_tail() << "\ndog1:\n" << dog1.log_tail();
+  EXPECT_TRUE(processes_ok) << "bridge:\n"
+                            << bridge.log_tail() << "\nemulator:\n"
+                            << emulator.log_tail() << "\ndog1:\n"
+                            << dog1.log_tail();
   EXPECT_GT(states, 50u);
   EXPECT_TRUE(success) << "sheep at (" << sheep_x << ", " << sheep_y << ") after " << took_s
-                       << " s\nbridge:\n" << bridge.log_tail() << "\ndog1:\n" << dog1.log_tail()
-                       << "\nsheep:\n" << sheep11.log_tail();
+                       << " s\nbridge:\n"
+                       << bridge.log_tail() << "\ndog1:\n"
+                       << dog1.log_tail() << "\nsheep:\n"
+                       << sheep11.log_tail();
 }

@@ -143,7 +143,8 @@ TEST(SafetyFilter, StopsWithoutMeasurement) {
   EXPECT_EQ(out(f, 1, 0.01).linear_mps, 0.0);
 }
 
-// Tests that the e-stop halts every robot at once, latches, and needs fresh commands after clearing.
+// Tests that the e-stop halts every robot at once, latches, and needs fresh commands after
+// clearing.
 TEST(SafetyFilter, EStopLatchesUntilCleared) {
   SafetyFilter f = make_filter();
   f.update(0.0);

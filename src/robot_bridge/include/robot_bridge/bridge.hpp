@@ -34,11 +34,11 @@ struct BridgeOptions {
 
 struct BridgeStats {
   std::uint64_t world_states = 0;
-  std::uint64_t commands = 0;       // VelocityCommand samples received
+  std::uint64_t commands = 0;  // VelocityCommand samples received
   std::uint64_t estop_messages = 0;
   std::uint64_t ros2_measurements = 0;
   std::uint64_t twists_sent = 0;
-  LinkCounters link;                // zero when the fleet has no udp robots
+  LinkCounters link;  // zero when the fleet has no udp robots
   TrackerCounters tracker;
   SafetyCounters safety;
   bool estop_engaged = false;

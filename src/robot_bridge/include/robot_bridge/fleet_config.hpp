@@ -25,9 +25,9 @@ const char* to_string(Role role);
 const char* to_string(Transport transport);
 
 struct RobotLimits {
-  double max_linear_mps = 0.5;            // |linear| is clamped to this
-  double max_angular_radps = 8.0;         // |angular| is clamped to this
-  double max_linear_accel_mps2 = 3.0;     // rate limit on the output's linear part
+  double max_linear_mps = 0.5;             // |linear| is clamped to this
+  double max_angular_radps = 8.0;          // |angular| is clamped to this
+  double max_linear_accel_mps2 = 3.0;      // rate limit on the output's linear part
   double max_angular_accel_radps2 = 60.0;  // rate limit on the output's angular part
 };
 
@@ -107,14 +107,15 @@ struct StartPose {
 };
 
 struct EmulatorConfig {
-  std::string world_config;        // ode_world YAML (resolved against the fleet file); empty: defaults
-  double noise_xy_m = 0.002;       // std dev of Gaussian position noise per detection
-  double noise_yaw_rad = 0.01;     // std dev of Gaussian orientation noise
-  double latency_s = 0.01;         // capture -> packet sent
-  double drop_probability = 0.0;   // per detection
+  std::string world_config;     // ode_world YAML (resolved against the fleet file); empty: defaults
+  double noise_xy_m = 0.002;    // std dev of Gaussian position noise per detection
+  double noise_yaw_rad = 0.01;  // std dev of Gaussian orientation noise
+  double latency_s = 0.01;      // capture -> packet sent
+  double drop_probability = 0.0;        // per detection
   double frame_drop_probability = 0.0;  // per whole frame
   std::uint64_t seed = 1;
-  double firmware_timeout_s = 0.25;  // robot firmware zeroes its wheels this long after the last radio frame
+  double firmware_timeout_s =
+      0.25;  // robot firmware zeroes its wheels this long after the last radio frame
   std::map<std::uint32_t, StartPose> start_poses;  // robots without one start on a line
 };
 

@@ -17,15 +17,15 @@ struct TrackedRobot {
   std::uint32_t id = 0;
   Role role = Role::kSheep;
   Transport transport = Transport::kUdp;
-  bool seen = false;     // ever measured
-  bool alive = false;    // measured recently enough
+  bool seen = false;   // ever measured
+  bool alive = false;  // measured recently enough
   double x_m = 0.0;
   double y_m = 0.0;
   double yaw_rad = 0.0;
   double linear_mps = 0.0;
   double angular_radps = 0.0;
-  double stamp_s = 0.0;         // measurement time (capture time for vision), bridge clock
-  double received_s = 0.0;      // when the bridge received it
+  double stamp_s = 0.0;          // measurement time (capture time for vision), bridge clock
+  double received_s = 0.0;       // when the bridge received it
   std::uint32_t last_frame = 0;  // camera frame of the last detection
 };
 
@@ -46,8 +46,7 @@ class FleetTracker {
   void on_vision_frame(const VisionFrame& frame, double capture_time_s, double now_s);
   // One ROS 2 pose measurement; velocities when the source gives them (Odometry).
   void on_pose(std::uint32_t robot_id, double x_m, double y_m, double yaw_rad,
-               std::optional<double> linear_mps, std::optional<double> angular_radps,
-               double now_s);
+               std::optional<double> linear_mps, std::optional<double> angular_radps, double now_s);
   // Applies the time-based staleness bound.
   void refresh(double now_s);
 

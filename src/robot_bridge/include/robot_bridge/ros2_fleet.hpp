@@ -22,7 +22,7 @@ struct Ros2Measurement {
   double x_m = 0.0;
   double y_m = 0.0;
   double yaw_rad = 0.0;
-  std::optional<double> linear_mps;     // Odometry's twist (child frame = body)
+  std::optional<double> linear_mps;  // Odometry's twist (child frame = body)
   std::optional<double> angular_radps;
 };
 

@@ -37,7 +37,7 @@ struct VisionFrame {
 
 struct WheelCommand {
   std::uint32_t robot_id = 0;
-  float left_mps = 0.0f;   // wheel surface speed, forward positive
+  float left_mps = 0.0f;  // wheel surface speed, forward positive
   float right_mps = 0.0f;
 };
 
@@ -51,12 +51,12 @@ struct RadioFrame {
 
 enum class DecodeError : std::uint8_t {
   kNone,
-  kTooShort,      // shorter than the header + checksum
-  kBadMagic,      // not a frame of this kind
+  kTooShort,  // shorter than the header + checksum
+  kBadMagic,  // not a frame of this kind
   kBadVersion,
-  kBadLength,     // size disagrees with the entry count, or too many entries
+  kBadLength,  // size disagrees with the entry count, or too many entries
   kBadChecksum,
-  kNotFinite,     // a NaN or infinite float inside a frame with a valid checksum
+  kNotFinite,  // a NaN or infinite float inside a frame with a valid checksum
 };
 const char* to_string(DecodeError error);
 
