@@ -61,8 +61,12 @@ def plot_trajectories(summary, tracks, folder):
                            a["y_max_m"] - a["y_min_m"], fill=False, lw=2, color="black"))
     ax.add_patch(Circle((z["x_m"], z["y_m"]), z["radius_m"], color="tab:green", alpha=0.2,
                         label="safety zone"))
-    dog_colors = plt.cm.Reds([0.55 + 0.4 * i / max(1, len(tracks)) for i in range(len(tracks))])
-    sheep_colors = plt.cm.Blues([0.5 + 0.45 * i / max(1, len(tracks)) for i in range(len(tracks))])
+    n = max(1, len(tracks))
+    # Distinct warm colours for dogs, cool ones for sheep (many sheep: a blue ramp).
+    warm = ["tab:red", "tab:orange", "tab:brown", "tab:pink", "gold", "darkred", "coral", "olive"]
+    cool = ["tab:blue", "tab:cyan", "tab:green", "tab:purple", "navy", "teal"]
+    dog_colors = [warm[i % len(warm)] for i in range(n)]
+    sheep_colors = (cool * n)[:n] if n <= 12 else list(plt.cm.Blues([0.4 + 0.55 * i / n for i in range(n)]))
     many = sum(1 for t in tracks.values() if t["role"] == "sheep") > 8
     di = si = 0
     for name, t in sorted(tracks.items()):
@@ -82,7 +86,7 @@ def plot_trajectories(summary, tracks, folder):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title("Trajectories (open marker: start, filled: end)\n" + title(summary), fontsize=10)
-    ax.legend(loc="upper left", fontsize=8, ncol=2)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0)
     ax.grid(alpha=0.3)
     save(fig, folder, "trajectories")
 
