@@ -1,6 +1,7 @@
 #include "ode_world/world.hpp"
 
 #include <ode/ode.h>
+#include <ode/threading_impl.h>
 
 #include <algorithm>
 #include <atomic>
@@ -115,6 +116,9 @@ struct World::Impl {
   };
 
   dWorldID world = nullptr;
+  // ODE's default step threading object is shared by every world of the process and is not
+  // safe to use from two threads; each world gets its own (self-threaded, no extra threads).
+  dThreadingImplementationID threading = nullptr;
   dSpaceID space = nullptr;  // robot bodies (except wheels), walls, obstacles
   dGeomID floor = nullptr;   // in no space: each robot's geoms are tested against it directly
   dJointGroupID contacts = nullptr;
@@ -140,7 +144,11 @@ struct World::Impl {
     if (floor) dGeomDestroy(floor);
     if (contacts) dJointGroupDestroy(contacts);
     if (space) dSpaceDestroy(space);
-    if (world) dWorldDestroy(world);
+    if (world) {
+      dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
+      dWorldDestroy(world);
+    }
+    if (threading) dThreadingFreeImplementation(threading);
   }
 
   void warn(const std::string& text) { log(LogLevel::kWarning, text); }
@@ -376,6 +384,9 @@ World::World(const WorldConfig& config) {
   }
 
   w.world = dWorldCreate();
+  w.threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading),
+                                       w.threading);
   dWorldSetGravity(w.world, 0, 0, -p.gravity_mps2);
   dWorldSetQuickStepNumIterations(w.world, p.solver_iterations);
   dWorldSetERP(w.world, 0.2);
@@ -659,6 +670,8 @@ CommandStatus World::set_command(std::uint32_t id, double linear_mps, double ang
 
 void World::step_control_period() {
   Impl& w = *impl_;
+  // Per-thread collision data: a world may be stepped from a thread other than its creator's.
+  dAllocateODEDataForThread(dAllocateMaskAll);
   for (auto& [id, r] : w.robots) {
     if (r->state == DriveState::kDriving && w.steps - r->last_command_step >= w.timeout_steps) {
       r->state = DriveState::kBraking;

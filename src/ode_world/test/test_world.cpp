@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ode_world {
@@ -210,6 +211,21 @@ TEST(World, DeterministicAcrossProcesses) {
     std::ifstream(file) >> there;
     EXPECT_EQ(there, here) << "process " << i;
   }
+}
+
+// Tests that worlds stepped concurrently in two threads (exact solver) give the same
+// trajectories as one world stepped alone, as experiment runners running episodes in parallel
+// need.
+TEST(World, ParallelWorldsInThreadsAreDeterministic) {
+  const std::uint64_t alone = trace_hash(run_scenario(42));
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  std::thread ta([&] { a = trace_hash(run_scenario(42)); });
+  std::thread tb([&] { b = trace_hash(run_scenario(42)); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, alone);
+  EXPECT_EQ(b, alone);
 }
 
 // Tests that a robot stops when its commands stop for longer than the 0.5 s timeout.
