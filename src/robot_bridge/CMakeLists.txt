@@ -38,7 +38,8 @@ set(_warn -Wall -Wextra -Wpedantic -Werror)
 # The bridge library: configuration, wire frames, safety, tracking, transports, the bridge.
 add_library(robot_bridge SHARED ${_generated}
   src/fleet_config.cpp src/wire_frames.cpp src/sequence_tracker.cpp src/safety_filter.cpp
-  src/fleet_tracker.cpp src/udp_socket.cpp src/udp_fleet_link.cpp src/ros2_types.cpp
+  src/fleet_tracker.cpp src/udp_socket.cpp src/radio_link.cpp
+  src/udp_fleet_link.cpp src/ros2_types.cpp
   src/ros2_fleet.cpp src/bridge.cpp)
 add_dependencies(robot_bridge robot_bridge_idl_generate)
 target_include_directories(robot_bridge PUBLIC
@@ -82,7 +83,7 @@ install(DIRECTORY config/ DESTINATION share/${PROJECT_NAME}/config)
 if(BUILD_TESTING)
   set(_src ${CMAKE_CURRENT_SOURCE_DIR})
   foreach(_t test_fleet_config test_wire_frames test_sequence_tracker test_safety_filter
-             test_fleet_tracker)
+             test_fleet_tracker test_radio_link)
     herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES robot_bridge)
     target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")

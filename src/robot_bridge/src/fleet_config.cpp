@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "robot_bridge/radio_link.hpp"
+
 namespace robot_bridge {
 
 const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
@@ -280,7 +282,23 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
 
     if (const YAML::Node n = root["udp"]) {
       p.expect_map(n, "udp",
-                   {"vision_bind", "radio_target", "camera_rate_hz", "allow_non_loopback"});
+                   {"vision_bind", "radio_target", "camera_rate_hz", "allow_non_loopback",
+                    "radio_serial_device", "radio_serial_baud"});
+      if (n["radio_serial_device"]) {
+        c.udp.radio_serial_device = p.string(n["radio_serial_device"], "udp.radio_serial_device");
+        if (c.udp.radio_serial_device.empty() || c.udp.radio_serial_device.front() != '/') {
+          p.fail(n["radio_serial_device"], "udp.radio_serial_device",
+                 "expected an absolute device path, e.g. /dev/ttyUSB0");
+        }
+      }
+      if (const YAML::Node b = n["radio_serial_baud"]) {
+        c.udp.radio_serial_baud =
+            static_cast<int>(p.integer(b, "udp.radio_serial_baud", 1, 4000000));
+        if (!valid_serial_baud(c.udp.radio_serial_baud)) {
+          p.fail(b, "udp.radio_serial_baud",
+                 "expected one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600");
+        }
+      }
       if (n["vision_bind"]) c.udp.vision_bind = p.endpoint(n["vision_bind"], "udp.vision_bind");
       if (n["radio_target"]) {
         c.udp.radio_target = p.endpoint(n["radio_target"], "udp.radio_target");

@@ -5,7 +5,9 @@ namespace robot_bridge {
 UdpFleetLink::UdpFleetLink(const UdpLinkConfig& config)
     : config_(config),
       vision_socket_(config.vision_bind),
-      radio_socket_(Endpoint{config.vision_bind.address, 0}) {}
+      radio_(config.radio_serial_device.empty()
+                 ? make_udp_radio(config.vision_bind.address, config.radio_target)
+                 : make_serial_radio(config.radio_serial_device, config.radio_serial_baud)) {}
 
 const VisionFrame* UdpFleetLink::receive(double timeout_s) {
   const long n = vision_socket_.receive(buffer_.data(), buffer_.size(), timeout_s);
@@ -54,7 +56,7 @@ const VisionFrame* UdpFleetLink::receive(double timeout_s) {
 bool UdpFleetLink::send(RadioFrame* frame) {
   frame->sequence = ++radio_sequence_;
   encode(*frame, &radio_bytes_);
-  if (radio_socket_.send_to(config_.radio_target, radio_bytes_.data(), radio_bytes_.size())) {
+  if (radio_->write(radio_bytes_.data(), radio_bytes_.size())) {
     ++counters_.radio_sent;
     return true;
   }

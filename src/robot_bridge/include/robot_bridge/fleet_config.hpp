@@ -93,6 +93,9 @@ struct UdpLinkConfig {
   Endpoint vision_bind{"127.0.0.1", 10120};   // bridge receives vision frames here
   Endpoint radio_target{"127.0.0.1", 10121};  // bridge sends radio frames here
   double camera_rate_hz = 50.0;               // nominal; for the time-based staleness bound
+  // Non-empty: radio frames go to this serial device (raw 8N1) instead of radio_target.
+  std::string radio_serial_device;
+  int radio_serial_baud = 115200;
   bool allow_non_loopback = false;            // addresses other than 127.0.0.0/8 need this
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot_bridge/fleet_config.hpp"
+#include "robot_bridge/radio_link.hpp"
 #include "robot_bridge/sequence_tracker.hpp"
 #include "robot_bridge/udp_socket.hpp"
 #include "robot_bridge/wire_frames.hpp"
@@ -43,17 +44,18 @@ class UdpFleetLink {
   // frame (valid until the next call), nullptr otherwise (timeout or dropped).
   const VisionFrame* receive(double timeout_s);
   // Sends a radio frame, stamping the next sequence number into it.
+  // (UDP, or the serial device when udp.radio_serial_device is set.)
   bool send(RadioFrame* frame);
+  std::string radio_description() const { return radio_->describe(); }
 
   const LinkCounters& counters() const { return counters_; }
   std::uint16_t vision_port() const { return vision_socket_.local_port(); }
-  std::uint16_t radio_source_port() const { return radio_socket_.local_port(); }
   const std::vector<std::uint8_t>& last_radio_bytes() const { return radio_bytes_; }
 
  private:
   UdpLinkConfig config_;
   UdpSocket vision_socket_;
-  UdpSocket radio_socket_;
+  std::unique_ptr<RadioLink> radio_;
   SequenceTracker sequence_;
   std::uint32_t radio_sequence_ = 0;
   std::array<std::uint8_t, 8192> buffer_{};
