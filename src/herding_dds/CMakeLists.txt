@@ -42,6 +42,8 @@ if(BUILD_TESTING)
     LIBRARIES herding_dds_test_support DOMAIN_ID 4 ENV ${_peer})
   herding_add_gtest(test_liveliness SOURCES test/test_liveliness.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 5 ENV ${_peer})
+  herding_add_gtest(test_multi_host SOURCES test/test_multi_host.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 7 ENV ${_peer} TIMEOUT 90)
   herding_add_gtest(test_waitset SOURCES test/test_waitset.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 6)
 endif()

@@ -2,6 +2,8 @@
 //   dds_test_peer latched TOPIC TEXT     write one latched sample, then idle until killed
 //   dds_test_peer alive TOPIC LEASE_S    write one sample with that liveliness lease, idle
 //   dds_test_peer echo IN OUT COUNT      return COUNT samples from IN on OUT, then exit
+//   dds_test_peer ping OUT IN COUNT      send COUNT samples on OUT, each awaiting its echo on IN;
+//                                        exit 0 when all came back within 30 s
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -62,6 +64,39 @@ int main(int argc, char** argv) {
       }
       idle(0.5);  // let the last reply reach the reader before the writer goes away
       return remaining == 0 ? 0 : 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_test_peer: %s\n", e.what());
+    return 1;
+  }
+  try {
+    if (std::string(argv[1]) == "ping" && argc >= 5) {
+      herding_dds::Participant participant;
+      herding_dds::Writer<Sample> out(participant, argv[2], herding_dds::QosProfile::kCommands);
+      herding_dds::Reader<Sample> in(participant, argv[3], herding_dds::QosProfile::kCommands);
+      if (!out.wait_for_readers(1, 30.0) || !in.wait_for_writers(1, 30.0)) {
+        std::fprintf(stderr, "dds_test_peer: no echo peer matched within 30 s\n");
+        return 1;
+      }
+      herding_dds::WaitSet waitset(participant);
+      waitset.attach_reader(in.handle(), 1);
+      const long count = std::atol(argv[4]);
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      for (long i = 0; i < count; ++i) {
+        Sample s{};
+        s.id = 1;
+        s.seq = static_cast<uint64_t>(i);
+        s.text = const_cast<char*>("ping");
+        out.write(s);
+        bool back = false;
+        while (!back) {
+          if (std::chrono::steady_clock::now() > give_up) return 1;
+          waitset.wait(1.0);
+          in.take_valid([&](const Sample& r) { back = back || r.seq == static_cast<uint64_t>(i); });
+        }
+      }
+      std::printf("%ld round trips\n", count);
+      return 0;
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_test_peer: %s\n", e.what());
