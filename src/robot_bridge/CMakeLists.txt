@@ -100,7 +100,7 @@ if(BUILD_TESTING)
     LIBRARIES robot_bridge_emulator DOMAIN_ID 102 TIMEOUT 90
     ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world"
         "ROBOT_BRIDGE_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
-  # herding_agents is found at run time only (a test skips without it), so that its state does
+  # herding_agents is found at run time only (a test fails without it; package.xml orders the build), so that its state does
   # not decide whether this package builds.
   get_filename_component(_install_root ${CMAKE_INSTALL_PREFIX} DIRECTORY)
   herding_add_gtest(test_physical_scenario SOURCES test/test_physical_scenario.cpp

@@ -16,6 +16,7 @@
   <build_depend>cyclonedds-tools</build_depend>
   <build_depend>libcli11-dev</build_depend>
   <test_depend>libgtest-dev</test_depend>
+  <test_depend>herding_agents</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -2,7 +2,7 @@
 // fleet emulator in real time, every part its own process as on the real field:
 //   fleet_emulator <-UDP-> robot_bridge <-DDS-> dog_agent x2, sheep_agent
 // The test only watches WorldState and judges the episode like the scenario does (sheep inside
-// the zone for hold_time_s). Skipped when herding_agents' executables are not installed.
+// the zone for hold_time_s). Fails when herding_agents' executables are not installed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -95,8 +95,8 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   const std::string dog = env_or("HERDING_DOG_AGENT_EXE", agents + "/dog_agent");
   const std::string sheep = env_or("HERDING_SHEEP_AGENT_EXE", agents + "/sheep_agent");
   if (!executable(dog) || !executable(sheep)) {
-    GTEST_SKIP() << "herding_agents executables not installed (" << dog << ", " << sheep
-                 << "): build herding_agents first";
+    FAIL() << "herding_agents executables not installed (" << dog << ", " << sheep
+           << "): build herding_agents first (it is a test dependency of robot_bridge)";
   }
   const std::string bridge_exe = env_or("ROBOT_BRIDGE_EXE", "");
   const std::string emulator_exe = env_or("ROBOT_BRIDGE_EMULATOR_EXE", "");
