@@ -193,8 +193,10 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
   }
   last_tick_ = w.tick;
   last_time_s_ = w.time_s;
+  // The peer wait counts from the oldest unanswered state: a real-time world that publishes
+  // faster than the peers answer must not restart the wait forever.
+  if (!pending_) pending_since_ = now;
   pending_ = w;
-  pending_since_ = now;
 }
 
 bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
