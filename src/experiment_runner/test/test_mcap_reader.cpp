@@ -56,7 +56,7 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
   const auto f = er::McapReader::read(path);
   EXPECT_TRUE(f.complete);
   EXPECT_TRUE(f.has_summary);
-  EXPECT_EQ(f.profile, "ros2");
+  EXPECT_EQ(f.profile, "");  // omgidl schemas are outside the ros2 profile
   ASSERT_EQ(f.schemas.size(), 2u);
   ASSERT_EQ(f.channels.size(), 3u);
   EXPECT_EQ(f.channels.at(1).topic, "/a");

@@ -19,7 +19,9 @@
 namespace experiment_runner {
 
 struct McapWriterOptions {
-  std::string profile = "ros2";  // Foxglove/rosbag2 use "ros2" for DDS-recorded data
+  // No profile: the "ros2" profile implies ros2msg/ros2idl schemas, and ours are omgidl (which
+  // Foxglove reads with cdr messages under any profile).
+  std::string profile;
   std::string library = "experiment_runner";
   std::size_t chunk_size_bytes = 256 * 1024;
   std::uint64_t flush_interval_ns = 500'000'000;  // 0.5 s of log time
