@@ -9,6 +9,7 @@ physics:
   seed: 1                # ODE RNG seed, used by the quick solver only
   auto_disable: true     # resting robots leave the step until a command or a hit wakes them
   auto_disable_time_s: 0.25
+  exact_island_max_robots: 2  # bigger islands (piles) use QuickStep: exact cost is cubic
 contact:
   wheel_mu: 1.0
   caster_mu: 0.0

@@ -96,6 +96,8 @@ struct Robot {
   double good_y_m = 0.0;
   double good_yaw_rad = 0.0;
   std::uint64_t resets = 0;
+  std::size_t index = 0;           // position in World::Impl::order this step
+  std::uint64_t idle_periods = 0;  // control periods at rest with a zero target
 };
 
 RobotState state_of(const Robot& r);
@@ -125,6 +127,12 @@ struct World::Impl {
   std::vector<dGeomID> static_geoms;
   std::vector<GeomTag> static_tags;
   std::map<std::uint32_t, std::unique_ptr<Robot>> robots;  // ordered: deterministic iteration
+  // Islands of robots linked by robot-robot contacts this step (union-find over Robot::index).
+  std::vector<Robot*> order;
+  std::vector<std::size_t> island;
+  std::vector<std::size_t> island_size;
+  std::uint64_t idle_periods_to_sleep = 13;
+  std::uint64_t split_steps = 0;  // physics steps that needed the exact + quick split
   std::vector<dContactGeom> scratch;
 
   double dt_s = 0.001;
@@ -199,10 +207,10 @@ struct World::Impl {
     }
   }
 
-  void add_contacts(dGeomID a, dGeomID b, double mu, int max) {
+  int add_contacts(dGeomID a, dGeomID b, double mu, int max) {
     if (scratch.size() < static_cast<std::size_t>(max)) scratch.resize(max);
     const int n = dCollide(a, b, max, scratch.data(), sizeof(dContactGeom));
-    if (n == 0) return;
+    if (n == 0) return 0;
     dContact c;
     c.surface = surface;
     c.surface.mu = mu;
@@ -213,6 +221,7 @@ struct World::Impl {
       dJointID j = dJointCreateContact(world, contacts, &c);
       dJointAttach(j, ba, bb);
     }
+    return n;
   }
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
@@ -229,14 +238,96 @@ struct World::Impl {
     // A moving robot touching a resting one wakes it before the floor contacts are made.
     if (ta->robot && !awake_a) wake(*ta->robot);
     if (tb->robot && !awake_b) wake(*tb->robot);
-    self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->config.contact.max_contacts);
+    const int n =
+        self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->config.contact.max_contacts);
+    if (n > 0 && ta->robot && tb->robot) self->join(ta->robot->index, tb->robot->index);
+  }
+
+  std::size_t root(std::size_t i) {
+    while (island[i] != i) i = island[i] = island[island[i]];
+    return i;
+  }
+  void join(std::size_t a, std::size_t b) {
+    a = root(a);
+    b = root(b);
+    if (a != b) island[std::max(a, b)] = std::min(a, b);  // deterministic: smaller index wins
+  }
+
+  static void set_enabled(Robot& r, bool on) {
+    for (dBodyID b : r.bodies) on ? dBodyEnable(b) : dBodyDisable(b);
+  }
+
+  // ODE's exact solver (Dantzig) costs the cube of an island's rows: two touching robots are
+  // cheap, a pile of eight costs ~5 ms a step. Islands of more than exact_island_max_robots
+  // robots are stepped with QuickStep in a second pass while the others are switched off,
+  // then the small islands are stepped exactly while the big ones are switched off.
+  void solve(double h) {
+    if (config.physics.solver == Solver::kQuick) {
+      dWorldQuickStep(world, h);
+      return;
+    }
+    const std::size_t limit = static_cast<std::size_t>(config.physics.exact_island_max_robots);
+    island_size.assign(order.size(), 0);
+    bool split = false;
+    for (Robot* r : order) {
+      if (!dBodyIsEnabled(r->bodies[0])) continue;
+      split |= ++island_size[root(r->index)] > limit;
+    }
+    if (!split) {
+      dWorldStep(world, h);
+      return;
+    }
+    ++split_steps;
+    std::vector<Robot*> big;
+    std::vector<Robot*> small;
+    for (Robot* r : order) {
+      if (!dBodyIsEnabled(r->bodies[0])) continue;
+      (island_size[root(r->index)] > limit ? big : small).push_back(r);
+    }
+    for (Robot* r : big) set_enabled(*r, false);
+    dWorldStep(world, h);
+    for (Robot* r : big) set_enabled(*r, true);
+    for (Robot* r : small) set_enabled(*r, false);
+    dWorldQuickStep(world, h);
+    for (Robot* r : small) set_enabled(*r, true);
   }
 
   static void wake(Robot& r) {
     for (dBodyID b : r.bodies) dBodyEnable(b);
+    r.idle_periods = 0;
+  }
+
+  // Our own sleeping (ODE's auto-disable is off: the island split above toggles bodies, which
+  // would reset ODE's idle counters): a robot with a zero wheel target whose bodies all stay
+  // below 2 mm/s and 0.02 rad/s for auto_disable_time_s is switched off until woken. A robot
+  // with a non-zero target never sleeps, even if blocked, so it drives off once freed.
+  void update_sleep(Robot& r) {
+    if (!config.physics.auto_disable || !dBodyIsEnabled(r.bodies[0])) return;
+    bool rest = r.target.left_radps == 0.0 && r.target.right_radps == 0.0;
+    for (dBodyID b : r.bodies) {
+      const dReal* v = dBodyGetLinearVel(b);
+      const dReal* a = dBodyGetAngularVel(b);
+      rest = rest && v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < 0.002 * 0.002 &&
+             a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < 0.02 * 0.02;
+    }
+    r.idle_periods = rest ? r.idle_periods + 1 : 0;
+    if (r.idle_periods >= idle_periods_to_sleep) {
+      for (dBodyID b : r.bodies) {
+        dBodySetLinearVel(b, 0, 0, 0);
+        dBodySetAngularVel(b, 0, 0, 0);
+        dBodyDisable(b);
+      }
+    }
   }
 
   void physics_step() {
+    order.clear();
+    for (auto& [id, r] : robots) {
+      r->index = order.size();
+      order.push_back(r.get());
+    }
+    island.resize(order.size());
+    for (std::size_t i = 0; i < island.size(); ++i) island[i] = i;
     // Robot-robot and robot-arena first: it wakes resting robots that are hit, which then
     // need their floor contacts in this same step.
     dSpaceCollide(space, this, &near_callback);
@@ -258,11 +349,7 @@ struct World::Impl {
     }
     // QuickStep reorders constraints with ODE's global RNG: keep one stream per world.
     dRandSetSeed(rng_seed);
-    if (config.physics.solver == Solver::kExact) {
-      dWorldStep(world, dt_s);
-    } else {
-      dWorldQuickStep(world, dt_s);
-    }
+    solve(dt_s);
     rng_seed = dRandGetSeed();
     dJointGroupEmpty(contacts);
     ++steps;
@@ -351,6 +438,9 @@ World::World(const WorldConfig& config) {
   }
   if (p.solver_iterations < 1) throw WorldError("physics.solver_iterations must be >= 1");
   if (!(p.auto_disable_time_s > 0)) throw WorldError("physics.auto_disable_time_s must be > 0");
+  if (p.exact_island_max_robots < 1) {
+    throw WorldError("physics.exact_island_max_robots must be >= 1");
+  }
   const ContactConfig& k = config.contact;
   if (!(k.stiffness_npm > 0) || !(k.damping_nspm >= 0) || k.max_contacts < 1) {
     throw WorldError("contact: stiffness_npm > 0, damping_nspm >= 0, max_contacts >= 1 expected");
@@ -393,12 +483,9 @@ World::World(const WorldConfig& config) {
   dWorldSetCFM(w.world, 1e-9);
   dWorldSetContactSurfaceLayer(w.world, 1e-4);
   dWorldSetContactMaxCorrectingVel(w.world, 1.0);
-  dWorldSetAutoDisableFlag(w.world, p.auto_disable ? 1 : 0);
-  dWorldSetAutoDisableLinearThreshold(w.world, 0.002);
-  dWorldSetAutoDisableAngularThreshold(w.world, 0.02);
-  dWorldSetAutoDisableSteps(
-      w.world, std::max(1, static_cast<int>(std::ceil(p.auto_disable_time_s * p.rate_hz))));
-  dWorldSetAutoDisableTime(w.world, 0);
+  dWorldSetAutoDisableFlag(w.world, 0);  // see Impl::update_sleep
+  w.idle_periods_to_sleep = static_cast<std::uint64_t>(
+      std::max(1.0, std::ceil(p.auto_disable_time_s * p.control_rate_hz - 1e-9)));
   // Sweep-and-prune over x, y: measured cheaper than dHashSpace and dQuadTreeSpace here, and
   // its order depends only on the boxes, not on addresses.
   w.space = dSweepAndPruneSpaceCreate(nullptr, dSAP_AXES_XYZ);
@@ -682,7 +769,10 @@ void World::step_control_period() {
     }
   }
   for (std::uint64_t i = 0; i < w.substeps; ++i) w.physics_step();
-  for (auto& [id, r] : w.robots) w.guard(*r);
+  for (auto& [id, r] : w.robots) {
+    w.guard(*r);
+    w.update_sleep(*r);
+  }
   ++w.ticks;
 }
 

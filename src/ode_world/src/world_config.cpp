@@ -41,7 +41,9 @@ class Parser {
     if (auto n = root["physics"]) {
       map_keys(n, "physics",
                {"rate_hz", "control_rate_hz", "solver", "solver_iterations", "gravity_mps2", "seed",
-                "auto_disable", "auto_disable_time_s"});
+                "auto_disable", "auto_disable_time_s", "exact_island_max_robots"});
+      integer(n, "physics", "exact_island_max_robots", 1, 1000000,
+              &c.physics.exact_island_max_robots);
       if (auto ad = n["auto_disable"]) {
         c.physics.auto_disable = as<bool>(ad, "physics.auto_disable", "true or false");
       }

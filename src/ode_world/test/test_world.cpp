@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -226,6 +227,40 @@ TEST(World, ParallelWorldsInThreadsAreDeterministic) {
   tb.join();
   EXPECT_EQ(a, alone);
   EXPECT_EQ(b, alone);
+}
+
+// Tests that a pile of robots pushing into each other stays cheap and sane: with the exact
+// solver alone 16 piled robots cost ~60 ms a physics step (minutes for this test); islands of
+// more than two robots are handed to QuickStep.
+TEST(World, PileOfRobotsStaysCheap) {
+  WorldConfig c;
+  c.physics.rate_hz = 200;
+  World w(c);
+  const int n = 16;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    w.spawn(i, Role::kSheep, 0.3 * std::cos(a), 0.3 * std::sin(a), a + kPi);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < 150; ++k) {  // 3 s: they meet after about 0.8 s
+    for (int i = 0; i < n; ++i) w.set_command(i, 0.3, 0.0);
+    w.step_control_period();
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(wall_s, 10.0);
+  const auto states = w.robot_states();
+  int in_pile = 0;
+  for (const RobotState& s : states) {
+    ASSERT_TRUE(std::isfinite(s.x_m) && std::isfinite(s.y_m)) << s.id;
+    EXPECT_EQ(s.physics_resets, 0u) << s.id;
+    in_pile += std::hypot(s.x_m, s.y_m) < 0.2;
+    for (const RobotState& o : states) {
+      if (o.id <= s.id) continue;
+      EXPECT_GT(std::hypot(s.x_m - o.x_m, s.y_m - o.y_m), 0.06) << s.id << " " << o.id;
+    }
+  }
+  EXPECT_GE(in_pile, n / 2);  // they did drive into one pile
 }
 
 // Tests that a robot stops when its commands stop for longer than the 0.5 s timeout.

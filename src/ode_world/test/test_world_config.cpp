@@ -36,7 +36,8 @@ TEST(WorldConfig, ShippedConfigMatchesDefaults) {
 // Tests that values, obstacles and named wheel joints are read.
 TEST(WorldConfig, ReadsValues) {
   const WorldConfig c = parse_world_config(R"(
-physics: {rate_hz: 250, control_rate_hz: 50, seed: 7, solver: quick, auto_disable: false}
+physics: {rate_hz: 250, control_rate_hz: 50, seed: 7, solver: quick, auto_disable: false,
+          exact_island_max_robots: 3}
 arena:
   safety_zone: {x_m: -0.5, y_m: 0.1, radius_m: 0.3}
   obstacles:
@@ -52,6 +53,7 @@ robots:
   EXPECT_EQ(c.physics.seed, 7u);
   EXPECT_EQ(c.physics.solver, Solver::kQuick);
   EXPECT_FALSE(c.physics.auto_disable);
+  EXPECT_EQ(c.physics.exact_island_max_robots, 3);
   EXPECT_EQ(c.arena.safety_zone.x_m, -0.5);
   ASSERT_EQ(c.arena.obstacles.size(), 2u);
   EXPECT_EQ(c.arena.obstacles[1].height_m, 0.1);

@@ -18,9 +18,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// kExact: dWorldStep (direct LCP per island: exact, symmetric, cost grows with the cube of an
-// island's constraint rows, so large touching clusters get expensive). kQuick: dWorldQuickStep
-// (iterative SOR: cost linear in rows x iterations, approximate).
+// kExact: dWorldStep (direct LCP per island: exact, symmetric) for islands of up to
+// exact_island_max_robots robots, dWorldQuickStep for bigger piles (the direct solver's cost
+// grows with the cube of an island's rows). kQuick: dWorldQuickStep everywhere (iterative SOR:
+// cost linear in rows x iterations, approximate).
 enum class Solver { kExact, kQuick };
 
 struct PhysicsConfig {
@@ -34,6 +35,9 @@ struct PhysicsConfig {
   // step until a new command or a contact with a moving robot wakes them.
   bool auto_disable = true;
   double auto_disable_time_s = 0.25;
+  // kExact only: islands (robots linked by contacts) of more robots than this are stepped with
+  // QuickStep, because the exact solver's cost grows with the cube of an island's rows.
+  int exact_island_max_robots = 2;
 };
 
 // Contact softness as a spring-damper, converted to ERP/CFM for the step size so that it does
