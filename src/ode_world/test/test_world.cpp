@@ -386,6 +386,18 @@ TEST(World, RestingRobotsSleepAndWake) {
   EXPECT_GT(std::hypot(after.x_m - before.x_m, after.y_m - before.y_m), 0.05);
 }
 
+// Tests that a robot blocked by a wall while commanded to drive never falls asleep, so it
+// drives off as soon as its command turns it away.
+TEST(World, BlockedCommandedRobotStaysAwake) {
+  World w(WorldConfig{});
+  w.spawn(1, Role::kDog, 0.9, 0.0, 0.0);
+  drive(w, 1, 0.3, 0.0, 2.0);  // pressed against the x = 1.1 wall
+  EXPECT_FALSE(w.robot_state(1)->asleep);
+  EXPECT_GT(w.robot_state(1)->x_m, 1.1 - 0.045);
+  drive(w, 1, -0.3, 0.0, 0.5);
+  EXPECT_LT(w.robot_state(1)->x_m, 1.0);
+}
+
 // Tests that a failed robot stops, ignores commands and still blocks others as an obstacle.
 TEST(World, FailedRobotStaysAsObstacle) {
   World w(WorldConfig{});
