@@ -33,6 +33,10 @@ namespace {
 
 std::atomic<std::uint64_t> g_lcp_warnings{0};
 
+// QuickStep draws from ODE's process-wide RNG; worlds in different threads take turns so each
+// keeps its own stream (saved and restored around the step) and stays deterministic.
+std::mutex g_rng_mutex;
+
 // Dantzig's "LCP internal error, s <= 0" is a degenerate pivot (a wheel motor switching
 // between its torque limit and velocity tracking against a friction row); ODE recovers and
 // the result stays within tolerance. Count it instead of printing thousands of lines; every
@@ -257,13 +261,20 @@ struct World::Impl {
     for (dBodyID b : r.bodies) on ? dBodyEnable(b) : dBodyDisable(b);
   }
 
+  void quick_step(double h) {
+    std::lock_guard<std::mutex> lock(g_rng_mutex);
+    dRandSetSeed(rng_seed);
+    dWorldQuickStep(world, h);
+    rng_seed = dRandGetSeed();
+  }
+
   // ODE's exact solver (Dantzig) costs the cube of an island's rows: two touching robots are
   // cheap, a pile of eight costs ~5 ms a step. Islands of more than exact_island_max_robots
   // robots are stepped with QuickStep in a second pass while the others are switched off,
   // then the small islands are stepped exactly while the big ones are switched off.
   void solve(double h) {
     if (config.physics.solver == Solver::kQuick) {
-      dWorldQuickStep(world, h);
+      quick_step(h);
       return;
     }
     const std::size_t limit = static_cast<std::size_t>(config.physics.exact_island_max_robots);
@@ -288,7 +299,7 @@ struct World::Impl {
     dWorldStep(world, h);
     for (Robot* r : big) set_enabled(*r, true);
     for (Robot* r : small) set_enabled(*r, false);
-    dWorldQuickStep(world, h);
+    quick_step(h);
     for (Robot* r : small) set_enabled(*r, true);
   }
 
@@ -347,10 +358,7 @@ struct World::Impl {
         }
       }
     }
-    // QuickStep reorders constraints with ODE's global RNG: keep one stream per world.
-    dRandSetSeed(rng_seed);
     solve(dt_s);
-    rng_seed = dRandGetSeed();
     dJointGroupEmpty(contacts);
     ++steps;
   }

@@ -214,19 +214,21 @@ TEST(World, DeterministicAcrossProcesses) {
   }
 }
 
-// Tests that worlds stepped concurrently in two threads (exact solver) give the same
+// Tests that worlds stepped concurrently in two threads (both solvers) give the same
 // trajectories as one world stepped alone, as experiment runners running episodes in parallel
 // need.
 TEST(World, ParallelWorldsInThreadsAreDeterministic) {
-  const std::uint64_t alone = trace_hash(run_scenario(42));
-  std::uint64_t a = 0;
-  std::uint64_t b = 0;
-  std::thread ta([&] { a = trace_hash(run_scenario(42)); });
-  std::thread tb([&] { b = trace_hash(run_scenario(42)); });
-  ta.join();
-  tb.join();
-  EXPECT_EQ(a, alone);
-  EXPECT_EQ(b, alone);
+  for (Solver solver : {Solver::kExact, Solver::kQuick}) {
+    const std::uint64_t alone = trace_hash(run_scenario(42, solver));
+    std::uint64_t a = 0;
+    std::uint64_t b = 0;
+    std::thread ta([&] { a = trace_hash(run_scenario(42, solver)); });
+    std::thread tb([&] { b = trace_hash(run_scenario(42, solver)); });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(a, alone) << static_cast<int>(solver);
+    EXPECT_EQ(b, alone) << static_cast<int>(solver);
+  }
 }
 
 // Tests that a pile of robots pushing into each other stays cheap and sane: with the exact
