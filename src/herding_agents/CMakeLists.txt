@@ -67,4 +67,14 @@ if(BUILD_TESTING)
     LIBRARIES ${_libs} DOMAIN_ID 42 TIMEOUT 120 ENV ${_env})
   herding_add_gtest(test_agents_cli SOURCES test/test_agents_cli.cpp
     LIBRARIES ${_libs} DOMAIN_ID 43 TIMEOUT 60 ENV ${_env})
+
+  # The same agents against the real ode_world executable (ODE physics) over DDS.
+  find_package(ode_world REQUIRED)
+  find_program(ODE_WORLD_EXE ode_world HINTS ${ode_world_DIR}/../../../bin NO_DEFAULT_PATH)
+  if(NOT ODE_WORLD_EXE)
+    message(FATAL_ERROR "ode_world executable not found next to ${ode_world_DIR}")
+  endif()
+  herding_add_gtest(test_agents_ode_world SOURCES test/test_agents_ode_world.cpp
+    LIBRARIES ${_libs} DOMAIN_ID 44 TIMEOUT 180
+    ENV ${_env} "HERDING_ODE_WORLD=${ODE_WORLD_EXE}")
 endif()

@@ -45,6 +45,7 @@ inline pid_t spawn(const std::vector<std::string>& args, const std::string& out_
 
 // Exit code, or -1 if still running after timeout_s (then it is killed), -2 if signalled.
 inline int wait_exit(pid_t pid, double timeout_s) {
+  if (pid <= 0) return -2;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
     int status = 0;
@@ -59,7 +60,9 @@ inline int wait_exit(pid_t pid, double timeout_s) {
   }
 }
 
+// pid <= 0 is ignored: kill(0 or -1, ...) would signal the process group or every process.
 inline void stop(pid_t pid) {
+  if (pid <= 0) return;
   kill(pid, SIGTERM);
   if (wait_exit(pid, 5.0) == -1) kill(pid, SIGKILL);
 }
