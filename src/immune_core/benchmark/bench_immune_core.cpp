@@ -36,8 +36,7 @@ Scene make_scene(int D, int S, bool motion) {
   }
   ImmuneDogParams p;
   p.memory_enabled = false;
-  ImmuneDog self(p);
-  const std::int32_t own = self.decide(s.obs, {}).chosen_antibody;
+  std::vector<Observation> peer_obs;
   for (const auto& dog : s.obs.dogs) {
     Observation o = s.obs;
     o.self_id = dog.id;
@@ -47,21 +46,26 @@ Scene make_scene(int D, int S, bool motion) {
       if (other.id != dog.id) o.dogs.push_back(other);
     }
     ImmuneDog peer(p);
-    Decision d = peer.decide(o, {});
-    if (motion && dog.id == 2) {
-      d.signals[0].chosen_antibody = own;
-      PeerSignal m;
-      m.sender = dog.id;
-      m.tick = o.tick;
-      m.level = SignalLevel::kMotion;
-      m.target_sheep_id = static_cast<std::uint32_t>(own);
-      m.antibody_ids = {0, 1, 2, 3, 4, 5, 6, 7, 8};
-      m.affinities = peer.motion_affinities(o, static_cast<std::uint32_t>(own));
-      m.concentrations = m.affinities;
-      m.chosen_antibody = 0;
-      d.signals.push_back(m);
-    }
-    for (auto& sig : d.signals) s.peers.push_back(sig);
+    s.peers.push_back(peer.decide(o, {}).signals.at(0));
+    peer_obs.push_back(o);
+  }
+  if (motion && !s.peers.empty()) {
+    // The peers' choices do not enter eq. 2 (only their affinities do), so the dog's own
+    // choice with these signals stays the same once peer 2 is made to share it.
+    ImmuneDog self(p);
+    const std::int32_t own = self.decide(s.obs, s.peers).signals.at(0).chosen_antibody;
+    s.peers[0].chosen_antibody = own;
+    PeerSignal m;
+    m.sender = s.peers[0].sender;
+    m.tick = s.obs.tick;
+    m.level = SignalLevel::kMotion;
+    m.target_sheep_id = static_cast<std::uint32_t>(own);
+    m.antibody_ids = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    ImmuneDog peer(p);
+    m.affinities = peer.motion_affinities(peer_obs[0], static_cast<std::uint32_t>(own));
+    m.concentrations = m.affinities;
+    m.chosen_antibody = 0;
+    s.peers.push_back(m);
   }
   return s;
 }

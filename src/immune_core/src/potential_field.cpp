@@ -32,9 +32,14 @@ Eigen::Vector2d PotentialField::repulsive_force_point(const Eigen::Vector2d& X,
 
 Eigen::Vector2d PotentialField::repulsive_force_walls(const Eigen::Vector2d& X,
                                                       const ArenaBounds& a) const {
-  return Eigen::Vector2d(
-      repulsive_magnitude(X.x() - a.x_min_m) - repulsive_magnitude(a.x_max_m - X.x()),
-      repulsive_magnitude(X.y() - a.y_min_m) - repulsive_magnitude(a.y_max_m - X.y()));
+  // Walls repel with the same law but their own cut-off, so goals near a wall stay reachable.
+  auto U = [this](double rho_m) {
+    if (rho_m > params_.wall_rho_0_m) return 0.0;
+    const double rho = std::max(rho_m, kMinRho_m);
+    return params_.k_r * (1.0 / rho - 1.0 / params_.wall_rho_0_m) / (rho * rho);
+  };
+  return Eigen::Vector2d(U(X.x() - a.x_min_m) - U(a.x_max_m - X.x()),
+                         U(X.y() - a.y_min_m) - U(a.y_max_m - X.y()));
 }
 
 Eigen::Vector2d PotentialField::repulsive_force_circle(const Eigen::Vector2d& X,
@@ -161,7 +166,8 @@ void make_drive_scene(const PotentialField& field, const Observation& obs,
   for (const auto& s : obs.sheep) {
     // Sheep in the zone are behind the pen's fence, not in the dog's way.
     if (s.position_m != sheep_m && obs.zone.contains(s.position_m)) continue;
-    if (!target_repels && s.position_m == sheep_m) continue;
+    // A cornered sheep is squeezed out: the dog may touch it.
+    if ((!target_repels || !scene->use_band) && s.position_m == sheep_m) continue;
     if (w < 1.0 && s.position_m == sheep_m) {
       // Off the driving cone the target repels as a disc, shrinking to a point on the cone.
       scene->circle_obstacles.push_back({sheep_m, (1.0 - w) * field.params().sheep_clearance_m});

@@ -23,7 +23,8 @@ namespace immune_core {
 struct PotentialFieldParams {
   double k_a = 1.0;                ///< attractive gain, 1/s (F in m/s-equivalent)
   double k_r = 0.002;              ///< repulsive gain, m^3/s
-  double rho_0_m = 0.15;           ///< repulsion cut-off distance
+  double rho_0_m = 0.15;           ///< repulsion cut-off distance (robots, obstacles)
+  double wall_rho_0_m = 0.08;      ///< repulsion cut-off of the walls
   double F_max = 4.0;              ///< maximum force; > k_a * arena diagonal so g discriminates
   double band_half_width_m = 0.1;  ///< half-width of the banded fixed force field
   double drive_offset_m = 0.1;     ///< X_goal distance behind the sheep (0: the sheep itself)
