@@ -1,6 +1,6 @@
-// Real-time factor of one 2 dogs / 2 sheep episode (scenarios/paper_2dogs_2sheep.yaml, fixed
-// seed, fixed 30 s of sim time): multi-process DDS lockstep vs in-process ODE vs in-process
-// kinematic points. Counters: rtf = sim seconds per wall second, and ratio to in-process ODE
+// Real-time factor of one 2 dogs / 2 sheep episode (scenarios/paper_2dogs_2sheep.yaml, seed 1,
+// run as the scenario says: to success or the time limit): multi-process DDS lockstep vs
+// in-process ODE vs in-process kinematic points. Counters: rtf = sim seconds per wall second, and ratio to in-process ODE
 // measured in the same run (docs/performance_experiment_runner.md).
 //   HERDING_DOG_AGENT_EXE/HERDING_SHEEP_AGENT_EXE/HERDING_ODE_WORLD_EXE or the install tree
 //   must provide the executables for the DDS case (skipped otherwise).
@@ -19,8 +19,6 @@ namespace {
 er::Scenario scenario() {
   const char* dir = std::getenv("HERDING_SCENARIO_DIR");
   er::Scenario s = er::load_scenario(std::string(dir ? dir : "scenarios") + "/paper_2dogs_2sheep.yaml");
-  s.time_limit_s = 30.0;
-  s.hold_time_s = 1e6;  // never "success": every case simulates the same 30 s
   return s;
 }
 const std::string kOut = "/tmp/bench_experiment_runner";
