@@ -56,7 +56,7 @@ TEST(Batch, WilsonIntervalAndQuantiles) {
 // Tests that a batch interrupted by Ctrl-C resumes: the second run skips finished episodes,
 // runs only the missing ones, and merge counts every (strategy, seed) once, also across shards.
 TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
-  if (!er::inproc_available()) GTEST_SKIP() << "built without the in-process engine";
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = ::testing::TempDir() + "/batch_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
@@ -74,7 +74,7 @@ TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
   waitpid(pid, &status, 0);
   const int partial = count_summaries(out);
   ASSERT_GE(partial, 4);
-  if (partial == 60) GTEST_SKIP() << "batch finished before the interruption";
+  ASSERT_LT(partial, 60) << "batch finished before the interruption: nothing to resume";
   EXPECT_EQ(WEXITSTATUS(status), 130);
   // Remember one finished episode: resuming must not redo it.
   fs::path kept;

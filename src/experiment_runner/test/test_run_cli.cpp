@@ -132,7 +132,7 @@ TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
 
 // Tests that Ctrl-C during an in-process run keeps readable partial results.
 TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
-  if (!er::inproc_available()) GTEST_SKIP() << "built without the in-process engine";
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = tmp("ctrlc_inproc");
   const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",
                            "--inproc", "--out", out, "--no-figures"});
@@ -152,7 +152,7 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   const auto dog = er::find_executable("herding_agents", "dog_agent");
   const auto sheep = er::find_executable("herding_agents", "sheep_agent");
   if (world.empty() || dog.empty() || sheep.empty()) {
-    GTEST_SKIP() << "ode_world / dog_agent / sheep_agent not built yet";
+    FAIL() << "ode_world / dog_agent / sheep_agent not installed: they are dependencies of experiment_runner";
   }
   const std::string out = tmp("paper_dds");
   const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
