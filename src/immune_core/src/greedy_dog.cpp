@@ -16,6 +16,11 @@ GreedyDogParams GreedyDogParams::from_parameters(const Parameters& params,
       .bind("band_half_width_m", &p.field.band_half_width_m, 0.0, 100.0)
       .bind("drive_offset_m", &p.field.drive_offset_m, 0.0, 100.0)
       .bind("wall_margin_m", &p.field.wall_margin_m, 0.0, 100.0)
+      .bind("wall_rho_0_m", &p.field.wall_rho_0_m, 1e-6, 100.0)
+      .bind("drive_cone_rad", &p.field.drive_cone_rad, 0.0, 3.14159)
+      .bind("drive_cone_blend_rad", &p.field.drive_cone_blend_rad, 0.0, 3.14159)
+      .bind("standoff_m", &p.field.standoff_m, 0.0, 100.0)
+      .bind("sheep_clearance_m", &p.field.sheep_clearance_m, 0.0, 100.0)
       .bind("max_speed_mps", &p.max_speed_mps, 1e-6, 100.0)
       .bind("lookahead_s", &p.lookahead_s, 1e-6, 100.0)
       .apply(params);

@@ -57,7 +57,8 @@ TEST(Registry, ParametersReachTheStrategy) {
                                         {"k_a", 1.5},
                                         {"rho_0_m", 0.2},
                                         {"F_max", 5.0},
-                                        {"band_half_width_m", 0.05}});
+                                        {"band_half_width_m", 0.05}, {"standoff_m", 0.5},
+                                        {"wall_rho_0_m", 0.1}, {"memory_capacity", 17}});
   auto* dog = dynamic_cast<ImmuneDog*>(s.get());
   ASSERT_NE(dog, nullptr);
   EXPECT_EQ(dog->params().network.alpha, 2.0);
@@ -67,6 +68,9 @@ TEST(Registry, ParametersReachTheStrategy) {
   EXPECT_EQ(dog->params().field.rho_0_m, 0.2);
   EXPECT_EQ(dog->params().field.F_max, 5.0);
   EXPECT_EQ(dog->params().field.band_half_width_m, 0.05);
+  EXPECT_EQ(dog->params().field.standoff_m, 0.5);
+  EXPECT_EQ(dog->params().field.wall_rho_0_m, 0.1);
+  EXPECT_EQ(dog->memory().capacity(), 17);
   EXPECT_FALSE(dog->params().network.dynamic);
   auto dyn = make_dog_strategy("immune-dynamic");
   EXPECT_TRUE(dynamic_cast<ImmuneDog*>(dyn.get())->params().network.dynamic);
