@@ -1,6 +1,8 @@
 #pragma once
 #include <dds/dds.h>
 
+#include <chrono>
+#include <thread>
 #include <utility>
 
 namespace herding_dds {
@@ -32,5 +34,17 @@ class Entity {
  private:
   dds_entity_t handle_ = 0;
 };
+
+// Polls `done` every 2 ms until it holds or `timeout_s` passed; returns its last value. For
+// matching, which Cyclone reports as a status without a blocking wait.
+template <typename Done>
+bool poll_until(Done&& done, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
 
 }  // namespace herding_dds

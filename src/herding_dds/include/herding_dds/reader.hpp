@@ -2,10 +2,8 @@
 #include <dds/dds.h>
 
 #include <array>
-#include <chrono>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "herding_dds/entity.hpp"
 #include "herding_dds/error.hpp"
@@ -72,13 +70,7 @@ class Reader {
     return status.current_count;
   }
   bool wait_for_writers(uint32_t count, double timeout_s) const {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (matched_writers() < count) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return true;
+    return poll_until([&] { return matched_writers() >= count; }, timeout_s);
   }
   dds_entity_t handle() const { return reader_.handle(); }
   const std::string& topic_name() const { return topic_.name(); }

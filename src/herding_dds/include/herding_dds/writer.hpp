@@ -1,10 +1,8 @@
 #pragma once
 #include <dds/dds.h>
 
-#include <chrono>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "herding_dds/entity.hpp"
 #include "herding_dds/error.hpp"
@@ -47,13 +45,7 @@ class Writer {
   }
   // Waits until at least `count` readers matched, instead of sleeping and hoping.
   bool wait_for_readers(uint32_t count, double timeout_s) const {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (matched_readers() < count) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return true;
+    return poll_until([&] { return matched_readers() >= count; }, timeout_s);
   }
   dds_entity_t handle() const { return writer_.handle(); }
   const std::string& topic_name() const { return topic_.name(); }
