@@ -226,6 +226,16 @@ std::size_t AgentRuntime::live_peer_writers() const {
 void AgentRuntime::answer(SteadyClock::time_point now) {
   const WorldSnapshot w = std::move(*pending_);
   pending_.reset();
+  if (!arena_) {
+    // No answer at all, not even a zero command: a lockstep world takes any command stamped
+    // with tick k as the answer and steps on, so a placeholder would let the episode depend on
+    // when the latched ArenaInfo happened to arrive (measured against ode_world: a dog stood
+    // still for 103 ticks). The world republishes tick k; it is decided once the arena is
+    // known. A real-time world brakes the robots after its command timeout meanwhile.
+    diag_->drop("arena_info.missing", "no valid ArenaInfo yet: tick " + std::to_string(w.tick) +
+                                          " not answered");
+    return;
+  }
   std::vector<immune_core::PeerSignal> peers;
   if (controller_->exchanges_signals()) {
     if (w.tick > 0 && have_answered_) {
@@ -247,24 +257,13 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   }
   std::vector<RobotCommand> commands;
   std::vector<immune_core::PeerSignal> signals;
-  if (!arena_) {
-    diag_->drop("arena_info.missing", "no valid ArenaInfo yet: robots told to stand still");
+  try {
+    commands = controller_->decide(w, *arena_, peers, &signals);
+  } catch (const std::exception& e) {
+    diag_->drop("strategy.exception", e.what());
+    commands.clear();
+    signals.clear();
     for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
-    if (controller_->exchanges_signals()) {
-      immune_core::PeerSignal heartbeat;
-      heartbeat.sender = self_id_;
-      heartbeat.tick = w.tick;
-      signals.push_back(heartbeat);
-    }
-  } else {
-    try {
-      commands = controller_->decide(w, *arena_, peers, &signals);
-    } catch (const std::exception& e) {
-      diag_->drop("strategy.exception", e.what());
-      commands.clear();
-      signals.clear();
-      for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
-    }
   }
   // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2).
   for (immune_core::PeerSignal& s : signals) {
@@ -273,11 +272,6 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   }
   publish_signals(&signals);
   publish(commands, w.tick);
-  if (!arena_) {
-    // Not a real answer: decide this tick again when it is republished and the arena is known,
-    // so the decision never depends on when the latched ArenaInfo happened to arrive.
-    return;
-  }
   have_answered_ = true;
   answered_tick_ = w.tick;
   answered_commands_ = std::move(commands);

@@ -24,14 +24,8 @@ struct Bus {
       p, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
       herding_dds::QosOptions{-1.0, -1.0, 64}};
   std::vector<herding_msgs::RobotState> robots;
-  Bus() {
-    herding_msgs::ArenaInfo a{};
-    a.x_min = -1.1;
-    a.x_max = 1.1;
-    a.y_min = -0.9;
-    a.y_max = 0.9;
-    a.safety_zone = {0.8, 0.5, 0.25};
-    arena.write(a);
+  explicit Bus(bool with_arena = true) {
+    if (with_arena) write_arena();
     herding_msgs::RobotState dog{};
     dog.robot_id = 1;
     dog.role = herding_msgs::kRoleDog;
@@ -42,6 +36,15 @@ struct Bus {
     sheep.role = herding_msgs::kRoleSheep;
     sheep.alive = true;
     robots = {dog, sheep};
+  }
+  void write_arena() {
+    herding_msgs::ArenaInfo a{};
+    a.x_min = -1.1;
+    a.x_max = 1.1;
+    a.y_min = -0.9;
+    a.y_max = 0.9;
+    a.safety_zone = {0.8, 0.5, 0.25};
+    arena.write(a);
   }
   void publish(std::uint64_t tick, std::uint32_t session = 1) {
     herding_msgs::WorldState w{};
@@ -67,7 +70,7 @@ struct Fixture {
   BusDiagnostics diag{3600.0, [](const std::string&) {}};
   AgentConfig config;
   std::unique_ptr<AgentRuntime> runtime;
-  Fixture() {
+  explicit Fixture(bool with_arena = true) : bus(with_arena) {
     config.comm.peer_wait_timeout_s = 0.05;
     runtime = std::make_unique<AgentRuntime>(
         agent_participant, config,
@@ -100,6 +103,26 @@ TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
   EXPECT_EQ(f.runtime->stats().resends, 1u);
   EXPECT_EQ(ticks, (std::vector<std::uint64_t>{0, 1, 1}));
   EXPECT_EQ(f.diag.count("world_state.out_of_order"), 1u);
+}
+
+// Tests that a WorldState seen before any ArenaInfo is not answered at all (no placeholder
+// command stamped with its tick, which a lockstep world would step on), and that the same tick,
+// republished once the arena is known, is decided and answered.
+TEST(AgentRuntime, NoAnswerBeforeArenaInfo) {
+  Fixture f(false);
+  f.bus.publish(0);
+  f.spin(0.2);
+  f.bus.publish(0);  // the world republishes while it waits
+  f.spin(0.2);
+  EXPECT_TRUE(f.bus.command_ticks().empty());
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 0u);
+  EXPECT_GE(f.diag.count("arena_info.missing"), 1u);
+  f.bus.write_arena();
+  f.spin(0.3);
+  f.bus.publish(0);
+  f.spin(0.2);
+  EXPECT_EQ(f.bus.command_ticks(), (std::vector<std::uint64_t>{0}));
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 1u);
 }
 
 // Tests that NaN poses, malformed and nonsense ImmuneSignals from the bus are dropped and

@@ -46,7 +46,7 @@ std::string server_yaml(const std::string& world_path, std::uint64_t max_ticks) 
     << "robots:\n"
     << "  - {id: 1, role: dog, x_m: -0.9, y_m: -0.3, yaw_rad: 0.0}\n"
     << "  - {id: 2, role: dog, x_m: -0.9, y_m: 0.3, yaw_rad: 0.0}\n"
-    << "  - {id: 11, role: sheep, x_m: -0.3, y_m: 0.0, yaw_rad: 0.0}\n";
+    << "  - {id: 11, role: sheep, x_m: -0.5, y_m: 0.6, yaw_rad: 0.0}\n";
   return s.str();
 }
 
@@ -57,7 +57,7 @@ seed: 1
 strategy: {name: immune}
 perception: {detection_range_m: 3.0}
 control: {max_linear_mps: 0.5, default_dt_s: 0.02}
-comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05}
+comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2}
 )";
 const char* kSheep = R"(
 format_version: 1
@@ -73,12 +73,12 @@ double wall_s() {
 }
 
 struct Outcome {
-  bool penned = false;          // every sheep in the zone for the hold time
-  double penned_at_s = -1.0;    // sim time the hold began
-  double last_time_s = 0.0;     // sim time of the last WorldState seen
+  bool penned = false;        // every sheep in the zone for the hold time
+  double penned_at_s = -1.0;  // sim time the hold began
+  double last_time_s = 0.0;   // sim time of the last WorldState seen
   std::uint64_t last_tick = 0;
-  double wall_s = 0.0;          // from the first WorldState to the verdict
-  std::string trajectory;       // every 0.5 s of sim time: t, then id:x,y per robot
+  double wall_s = 0.0;     // from the first WorldState to the verdict
+  std::string trajectory;  // every 0.5 s of sim time: t, then id:x,y per robot
   std::map<std::uint32_t, herding_msgs::RobotState> last;
   std::uint64_t deadline_misses = 0;
   std::map<std::uint32_t, double> controller_lost_wall_s;  // robot id -> when the test heard it
@@ -105,13 +105,13 @@ class OdeWorldEpisode {
                             dog_logs_.back()));
     }
     sheep_log_ = tmp(tag + "_sheep.err");
-    sheep_ = spawn({env("HERDING_SHEEP_AGENT"), "--config", sheep, "--robot-ids", "11"}, "",
-                   sheep_log_);
+    sheep_ =
+        spawn({env("HERDING_SHEEP_AGENT"), "--config", sheep, "--robot-ids", "11"}, "", sheep_log_);
   }
   ~OdeWorldEpisode() { stop_all(); }
 
   // Runs until every sheep held in the zone for hold_s, the sim-time limit, or a wall limit.
-  // on_state(time_s) is called for every WorldState seen (e.g. to kill a process).
+  // on_state(time_s, robots by id) is called for every WorldState seen (e.g. to kill a process).
   template <typename OnState>
   Outcome run(double hold_s, double wall_limit_s, OnState&& on_state) {
     Outcome o;
@@ -158,7 +158,7 @@ class OdeWorldEpisode {
           o.trajectory += "\n";
           next_trace_s = t + 0.5;
         }
-        on_state(t);
+        on_state(t, o.last);
         if (sheep > 0 && all_in) {
           if (hold_start_s < 0) hold_start_s = t;
           if (t - hold_start_s >= hold_s) {
@@ -212,8 +212,7 @@ class OdeWorldEpisode {
   double time_limit_s_;
   herding_dds::Participant participant_;
   herding_dds::Reader<herding_msgs::WorldState> states_{
-      participant_, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState,
-      [] {
+      participant_, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState, [] {
         herding_dds::QosOptions o;
         o.depth = 512;  // the world may run ahead of this reader: keep every tick
         return o;
@@ -235,24 +234,34 @@ constexpr double kWallLimit_s = 50.0;
 
 // Tests that two dog processes and one sheep process, against the real ode_world executable
 // in lockstep, hold the sheep inside the safety zone for 1 s of sim time within the time limit,
-// with no command deadline missed and no peer-wait timeout.
-TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZone) {
+// with no command deadline missed and no peer-wait timeout, and that a second run with fresh
+// processes follows the same trajectory (lockstep with physics is deterministic: no decision
+// depends on when a sample happened to arrive).
+TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZoneDeterministically) {
   ASSERT_FALSE(env("HERDING_ODE_WORLD").empty()) << "HERDING_ODE_WORLD unset: run through ctest";
-  OdeWorldEpisode episode("pen", kTimeLimit_s);
-  const Outcome o = episode.run(kHold_s, kWallLimit_s, [](double) {});
-  episode.stop_all();
-  std::printf("[ode_world episode] penned=%d at sim %.2f s, last tick %llu, wall %.2f s\n",
-              o.penned ? 1 : 0, o.penned_at_s, (unsigned long long)o.last_tick, o.wall_s);
-  EXPECT_TRUE(o.penned) << "sheep not held in the zone by sim t=" << o.last_time_s
-                        << " s; trajectory:\n" << o.trajectory << episode.logs();
-  EXPECT_EQ(o.deadline_misses, 0u) << episode.logs();
-  EXPECT_TRUE(o.controller_lost_wall_s.empty()) << episode.logs();
-  for (std::size_t i = 0; i < 2; ++i) {
-    const std::string log = episode.dog_log(i);
-    EXPECT_NE(log.find(i == 0 ? "peer dog 2 joined" : "peer dog 1 joined"), std::string::npos)
-        << log;
-    EXPECT_NE(log.find("peer_wait_timeouts=0"), std::string::npos) << log;
+  Outcome runs[2];
+  for (int run = 0; run < 2; ++run) {
+    OdeWorldEpisode episode("pen" + std::to_string(run), kTimeLimit_s);
+    const Outcome o = episode.run(kHold_s, kWallLimit_s, [](double, const auto&) {});
+    episode.stop_all();
+    std::printf("[ode_world episode %d] penned=%d at sim %.2f s, last tick %llu, wall %.2f s\n",
+                run, o.penned ? 1 : 0, o.penned_at_s, (unsigned long long)o.last_tick, o.wall_s);
+    EXPECT_TRUE(o.penned) << "sheep not held in the zone by sim t=" << o.last_time_s
+                          << " s; trajectory:\n"
+                          << o.trajectory << episode.logs();
+    EXPECT_EQ(o.deadline_misses, 0u) << episode.logs();
+    EXPECT_TRUE(o.controller_lost_wall_s.empty()) << episode.logs();
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string log = episode.dog_log(i);
+      EXPECT_NE(log.find(i == 0 ? "peer dog 2 joined" : "peer dog 1 joined"), std::string::npos)
+          << log;
+      EXPECT_NE(log.find("peer_wait_timeouts=0"), std::string::npos) << log;
+    }
+    runs[run] = o;
   }
+  EXPECT_EQ(runs[0].penned_at_s, runs[1].penned_at_s);
+  EXPECT_EQ(runs[0].trajectory, runs[1].trajectory)
+      << "two lockstep runs of the same episode differ";
 }
 
 // Tests that SIGKILLing one dog process mid-run is noticed within the liveliness lease (plus a
@@ -261,27 +270,36 @@ TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZone) {
 // surviving dog alone brings the sheep into the zone.
 TEST(AgentsOdeWorld, KilledDogDetectedWithinLeaseSurvivorPens) {
   ASSERT_FALSE(env("HERDING_ODE_WORLD").empty()) << "HERDING_ODE_WORLD unset: run through ctest";
-  constexpr double kKillAt_s = 2.0;  // sim time: both dogs are working, the sheep is not in yet
+  // Sim time: both dogs are at work, the sheep is still ~0.7 m from the zone's edge (two dogs
+  // hold it from 3.2 s; the survivor alone from ~6 s).
+  constexpr double kKillAt_s = 1.0;
   OdeWorldEpisode episode("kill", kTimeLimit_s);
-  double killed_wall_s = -1.0, killed_sim_s = -1.0;
-  const Outcome o = episode.run(kHold_s, kWallLimit_s, [&](double t) {
+  double killed_wall_s = -1.0, killed_sim_s = -1.0, sheep_to_zone_at_kill_m = -1.0;
+  const Outcome o = episode.run(kHold_s, kWallLimit_s, [&](double t, const auto& robots) {
     if (killed_wall_s < 0 && t >= kKillAt_s) {
       killed_wall_s = wall_s();
       killed_sim_s = t;
+      const herding_msgs::RobotState& sheep = robots.at(11);
+      sheep_to_zone_at_kill_m = std::hypot(sheep.x - kZoneX_m, sheep.y - kZoneY_m) - kZoneR_m;
       episode.kill_dog(1);  // dog 2
     }
   });
   const std::string log1 = episode.dog_log(0);
   episode.stop_all();
-  std::printf("[ode_world episode, dog 2 killed at sim %.2f s] penned=%d at sim %.2f s, "
-              "last tick %llu, wall %.2f s\n",
-              killed_sim_s, o.penned ? 1 : 0, o.penned_at_s, (unsigned long long)o.last_tick,
-              o.wall_s);
+  std::printf(
+      "[ode_world episode, dog 2 killed at sim %.2f s, sheep %.2f m from the zone] "
+      "penned=%d at sim %.2f s, last tick %llu, wall %.2f s\n",
+      killed_sim_s, sheep_to_zone_at_kill_m, o.penned ? 1 : 0, o.penned_at_s,
+      (unsigned long long)o.last_tick, o.wall_s);
   ASSERT_GT(killed_wall_s, 0.0) << "the episode ended before the kill at sim " << kKillAt_s
-                                << " s; trajectory:\n" << o.trajectory << episode.logs();
+                                << " s; trajectory:\n"
+                                << o.trajectory << episode.logs();
+  // The survivor did the job: the sheep was still far from the zone when its peer died.
+  EXPECT_GT(sheep_to_zone_at_kill_m, 0.4) << o.trajectory;
   EXPECT_GT(o.penned_at_s, killed_sim_s) << "the sheep was penned before the kill";
   EXPECT_TRUE(o.penned) << "the surviving dog did not pen the sheep by sim t=" << o.last_time_s
-                        << " s; trajectory:\n" << o.trajectory << episode.logs();
+                        << " s; trajectory:\n"
+                        << o.trajectory << episode.logs();
   // The world noticed.
   ASSERT_EQ(o.controller_lost_wall_s.count(2), 1u) << "no CONTROLLER_LOST for robot 2\n"
                                                    << episode.logs();
@@ -299,7 +317,8 @@ TEST(AgentsOdeWorld, KilledDogDetectedWithinLeaseSurvivorPens) {
   const double dog_after_s = std::stod(m[1]) - killed_wall_s;
   EXPECT_GT(dog_after_s, 0.0) << "peer dropped before it was killed:\n" << log1;
   EXPECT_LE(dog_after_s, kLease_s + kLeaseMargin_s) << log1;
-  std::printf("[ode_world episode] CONTROLLER_LOST heard %.3f s after the kill, dog 1 dropped "
-              "its peer %.3f s after\n",
-              world_after_s, dog_after_s);
+  std::printf(
+      "[ode_world episode] CONTROLLER_LOST heard %.3f s after the kill, dog 1 dropped "
+      "its peer %.3f s after\n",
+      world_after_s, dog_after_s);
 }
