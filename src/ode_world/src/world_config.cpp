@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_reader.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -23,18 +25,12 @@ std::string default_robot_urdf_path() {
 
 namespace {
 
-class Parser {
+class Parser : public YamlReader {
  public:
-  Parser(std::string source, std::string base_dir)
-      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+  using YamlReader::YamlReader;
 
   WorldConfig parse(const std::string& text) {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(where(e.mark) + e.msg);
-    }
+    const YAML::Node root = load(text);
     WorldConfig c;
     if (root.IsNull()) return c;  // an empty file means all defaults
     map_keys(root, "", {"physics", "contact", "drive", "arena", "robots"});
@@ -122,70 +118,6 @@ class Parser {
   }
 
  private:
-  std::string where(const YAML::Mark& m) const {
-    if (m.is_null()) return source_ + ": ";
-    return source_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
-  }
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
-                         const std::string& what) const {
-    throw ConfigError(where(n.Mark()) + "key '" + key + "': " + what);
-  }
-
-  template <typename T>
-  T as(const YAML::Node& n, const std::string& key, const std::string& expected) const {
-    if (!n.IsScalar()) fail(n, key, "expected " + expected);
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "expected " + expected + ", got '" + n.Scalar() + "'");
-    }
-  }
-
-  void map_keys(const YAML::Node& n, const std::string& key,
-                const std::set<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, key.empty() ? "<root>" : key, "expected a map");
-    for (const auto& kv : n) {
-      const std::string k = as<std::string>(kv.first, key, "key");
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, key.empty() ? k : key + "." + k,
-             "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  void number(const YAML::Node& parent, const std::string& section, const char* name,
-              double* out) const {
-    if (auto n = parent[name]) {
-      const std::string key = section + "." + name;
-      const double v = as<double>(n, key, "number");
-      if (!std::isfinite(v)) fail(n, key, "must be finite");
-      *out = v;
-    }
-  }
-  void positive(const YAML::Node& parent, const std::string& section, const char* name,
-                double* out) const {
-    number(parent, section, name, out);
-    if (!(*out > 0.0)) fail(parent[name], section + "." + name, "must be > 0");
-  }
-  void non_negative(const YAML::Node& parent, const std::string& section, const char* name,
-                    double* out) const {
-    number(parent, section, name, out);
-    if (!(*out >= 0.0)) fail(parent[name], section + "." + name, "must be >= 0");
-  }
-  void integer(const YAML::Node& parent, const std::string& section, const char* name, int lo,
-               int hi, int* out) const {
-    if (auto n = parent[name]) {
-      const std::string key = section + "." + name;
-      const int v = as<int>(n, key, "integer");
-      if (v < lo || v > hi)
-        fail(n, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      *out = v;
-    }
-  }
-
   Circle circle(const YAML::Node& n, const std::string& key,
                 const std::set<std::string>& extra) const {
     std::set<std::string> allowed{"x_m", "y_m", "radius_m"};
@@ -233,13 +165,6 @@ class Parser {
     }
   }
 
-  std::string resolve(const std::string& path) const {
-    if (path.empty() || path[0] == '/' || base_dir_.empty()) return path;
-    return base_dir_ + "/" + path;
-  }
-
-  std::string source_;
-  std::string base_dir_;
 };
 
 }  // namespace
@@ -250,13 +175,8 @@ WorldConfig parse_world_config(const std::string& yaml_text, const std::string& 
 }
 
 WorldConfig load_world_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open world configuration");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  return parse_world_config(text.str(), path, dir);
+  const TextFile file = read_text_file(path, "world configuration");
+  return parse_world_config(file.text, path, file.dir);
 }
 
 }  // namespace ode_world
