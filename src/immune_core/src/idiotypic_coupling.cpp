@@ -15,15 +15,26 @@ int IdiotypicCoupling::flank_side(const Eigen::Vector2d& p, const Eigen::Vector2
 void IdiotypicCoupling::allocation_stimulation(const std::vector<std::int32_t>& own_ids,
                                                const std::vector<const PeerSignal*>& peers,
                                                std::vector<double>* S) const {
+  // S_i = sum_j m_ij g_j with m_ij = m_other + (m_same - m_other) [id_i == id_j]
+  //     = m_other * sum_j g_j + (m_same - m_other) * g_p(id_i):  O(S log S) per peer.
+  std::vector<std::pair<std::int32_t, std::size_t>> index(own_ids.size());
+  for (std::size_t i = 0; i < own_ids.size(); ++i) index[i] = {own_ids[i], i};
+  std::sort(index.begin(), index.end());
+  const double m_other = params_.m_other_target;
+  const double m_delta = params_.m_same_target - params_.m_other_target;
   for (const PeerSignal* p : peers) {
     if (p->level != SignalLevel::kAllocation) continue;
     const std::size_t m = std::min(p->antibody_ids.size(), p->affinities.size());
-    for (std::size_t i = 0; i < own_ids.size(); ++i) {
-      double s = 0.0;
-      for (std::size_t j = 0; j < m; ++j)
-        s += allocation_m(own_ids[i], p->antibody_ids[j]) * p->affinities[j];
-      (*S)[i] += s;
+    double total = 0.0;
+    for (std::size_t j = 0; j < m; ++j) {
+      total += p->affinities[j];
+      auto it = std::lower_bound(index.begin(), index.end(),
+                                 std::make_pair(p->antibody_ids[j], std::size_t{0}));
+      for (; it != index.end() && it->first == p->antibody_ids[j]; ++it) {
+        (*S)[it->second] += m_delta * p->affinities[j];
+      }
     }
+    for (std::size_t i = 0; i < own_ids.size(); ++i) (*S)[i] += m_other * total;
   }
 }
 

@@ -170,12 +170,31 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
   if (params_.memory_enabled) judge_pending(obs);
 
   // --- Allocation level: one antibody "chase sheep s" per sheep outside the zone.
+  // Every antibody is judged at the same X and its scene differs from the others' only in
+  // goal, band and the target's own (left out) repulsion: the repulsion of everything seen
+  // is summed once and each target's share taken out again, O(dogs + sheep) in all. The
+  // result equals chase_affinity() (test DecisionAffinitiesEqualChaseAffinity).
+  Eigen::Vector2d R_all = field_.repulsive_force_walls(X, obs.arena);
+  for (const auto& dog : obs.dogs) R_all += field_.repulsive_force_point(X, dog.position_m);
+  for (const auto& c : obs.obstacles) R_all += field_.repulsive_force_circle(X, c);
+  for (const auto& s : obs.sheep) {
+    if (!obs.zone.contains(s.position_m)) R_all += field_.repulsive_force_point(X, s.position_m);
+  }
   ids_.clear();
   g_.clear();
+  scene_.point_obstacles_m.clear();
+  scene_.circle_obstacles.clear();
+  scene_.walls = false;
+  scene_.zone_centre_m = obs.zone.centre_m;
   for (const auto& s : obs.sheep) {
     if (obs.zone.contains(s.position_m)) continue;
+    scene_.goal_m = field_.driving_point(X, s.position_m, obs.zone.centre_m, obs.arena);
+    scene_.use_band = !field_.cornered(s.position_m, obs.zone.centre_m, obs.arena);
+    scene_.band_sheep_m = s.position_m;
+    const Eigen::Vector2d F = field_.attractive_force(X, scene_.goal_m) + R_all -
+                              field_.repulsive_force_point(X, s.position_m);
     ids_.push_back(static_cast<std::int32_t>(s.id));
-    g_.push_back(chase_affinity(obs, X, s.position_m, s.id));
+    g_.push_back(field_.affinity(field_.finish(X, F, scene_).magnitude));
   }
   PeerSignal alloc;
   alloc.sender = obs.self_id;

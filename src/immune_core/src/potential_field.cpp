@@ -132,6 +132,11 @@ FieldSample PotentialField::evaluate(const Eigen::Vector2d& X, const FieldScene&
   for (const auto& p : scene.point_obstacles_m) F += repulsive_force_point(X, p);
   for (const auto& c : scene.circle_obstacles) F += repulsive_force_circle(X, c);
   if (scene.walls) F += repulsive_force_walls(X, scene.arena);
+  return finish(X, F, scene);
+}
+
+FieldSample PotentialField::finish(const Eigen::Vector2d& X, Eigen::Vector2d F,
+                                   const FieldScene& scene) const {
   FieldSample out;
   // F_max is "the maximum force acting to dog": the composite force saturates there, so a
   // dog touching an obstacle does not produce an unbounded (and peer-dominating) affinity.

@@ -338,6 +338,32 @@ TEST(ImmuneDog, DynamicVariantSwitchesLessOften) {
       << "static " << static_switches << ", dynamic " << dynamic_switches;
 }
 
+// Tests that the affinities decide() broadcasts (computed with the shared repulsion sum) are
+// exactly the reference chase_affinity() of each sheep, band and cornered cases included.
+TEST(ImmuneDog, DecisionAffinitiesEqualChaseAffinity) {
+  Observation o;
+  o.self_id = kD1;
+  o.position_m = {0.3, 0.2};
+  o.dogs = {{kD2, {0.4, 0.3}}, {3, {-0.5, 0.5}}};
+  o.sheep = {{kS1, {0.2, 0.15}},                                       // dog in its band
+             {kS2, {o.arena.x_min_m + 0.04, o.arena.y_min_m + 0.04}},  // cornered
+             {13, {0.35, 0.1}},                                        // within rho_0
+             {14, o.zone.centre_m}};                                   // penned: no antibody
+  o.obstacles = {{{0.25, 0.3}, 0.05}};
+  ImmuneDog dog(params_without_memory());
+  const Decision d = dog.decide(o, {});
+  const PeerSignal& a = d.signals.at(0);
+  ASSERT_EQ(a.antibody_ids, (std::vector<std::int32_t>{kS1, kS2, 13}));
+  for (std::size_t i = 0; i < a.antibody_ids.size(); ++i) {
+    const auto id = static_cast<std::uint32_t>(a.antibody_ids[i]);
+    Eigen::Vector2d p;
+    for (const auto& s : o.sheep) {
+      if (s.id == id) p = s.position_m;
+    }
+    EXPECT_NEAR(a.affinities[i], dog.chase_affinity(o, o.position_m, p, id), 1e-9) << id;
+  }
+}
+
 // Tests that a dog with nothing left to chase stands still and says so (chosen -1).
 TEST(ImmuneDog, NothingToChaseMeansStandstill) {
   Observation o;

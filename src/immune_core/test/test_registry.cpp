@@ -57,8 +57,10 @@ TEST(Registry, ParametersReachTheStrategy) {
                                         {"k_a", 1.5},
                                         {"rho_0_m", 0.2},
                                         {"F_max", 5.0},
-                                        {"band_half_width_m", 0.05}, {"standoff_m", 0.5},
-                                        {"wall_rho_0_m", 0.1}, {"memory_capacity", 17}});
+                                        {"band_half_width_m", 0.05},
+                                        {"standoff_m", 0.5},
+                                        {"wall_rho_0_m", 0.1},
+                                        {"memory_capacity", 17}});
   auto* dog = dynamic_cast<ImmuneDog*>(s.get());
   ASSERT_NE(dog, nullptr);
   EXPECT_EQ(dog->params().network.alpha, 2.0);

@@ -102,6 +102,9 @@ class PotentialField {
   /// F_new at X in `scene`; |F| is saturated at F_max before the band correction, so
   /// g = F_max - |F_new| lies in [-F_max/2, F_max].
   FieldSample evaluate(const Eigen::Vector2d& X, const FieldScene& scene) const;
+  /// The last steps of evaluate(): saturation at F_max and the band, for a composite force F
+  /// at X already summed by the caller (only goal_m is unused, the band fields are used).
+  FieldSample finish(const Eigen::Vector2d& X, Eigen::Vector2d F, const FieldScene& scene) const;
 
   /// g = F_max - F.
   double affinity(double F) const { return params_.F_max - F; }
