@@ -49,6 +49,11 @@ Scene make_scene(int D, int S, bool motion) {
     s.peers.push_back(peer.decide(o, {}).signals.at(0));
     peer_obs.push_back(o);
   }
+  if (!motion) {
+    // Peers' choices do not enter eq. 2; clearing them keeps the dog at the allocation level
+    // (a peer that chose the dog's sheep would start the cooperation).
+    for (auto& sig : s.peers) sig.chosen_antibody = -1;
+  }
   if (motion && !s.peers.empty()) {
     // The peers' choices do not enter eq. 2 (only their affinities do), so the dog's own
     // choice with these signals stays the same once peer 2 is made to share it.
@@ -93,6 +98,7 @@ void BM_ImmuneAllocation(benchmark::State& state) { run_immune(state, false, fal
 void BM_ImmuneMotion(benchmark::State& state) { run_immune(state, true, false, false); }
 void BM_ImmuneAllocationMemory(benchmark::State& state) { run_immune(state, false, true, false); }
 void BM_ImmuneMotionDynamic(benchmark::State& state) { run_immune(state, true, false, true); }
+void BM_ImmuneMotionMemory(benchmark::State& state) { run_immune(state, true, true, false); }
 
 void BM_Greedy(benchmark::State& state) {
   const Scene s =
@@ -112,6 +118,7 @@ BENCHMARK(BM_ImmuneAllocation)->Apply(sizes);
 BENCHMARK(BM_ImmuneMotion)->Apply(sizes);
 BENCHMARK(BM_ImmuneAllocationMemory)->Apply(sizes);
 BENCHMARK(BM_ImmuneMotionDynamic)->Apply(sizes);
+BENCHMARK(BM_ImmuneMotionMemory)->Apply(sizes);
 
 }  // namespace
 }  // namespace immune_core

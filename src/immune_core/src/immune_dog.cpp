@@ -248,7 +248,7 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
   alloc.target_sheep_id = target;
   d.target_sheep_id = target;
   if (params_.memory_enabled) {
-    remember(obs, std::move(alloc_key), ids_[chosen], target, alloc_from_memory);
+    remember(obs, alloc_key, ids_[chosen], target, alloc_from_memory);
   }
 
   // --- Cooperation: does a peer work the same sheep?
@@ -297,7 +297,10 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
   bool motion_from_memory = false;
   MemoryKey motion_key;
   if (params_.memory_enabled) {
-    motion_key = make_key(obs, SignalLevel::kMotion, target);
+    // Same antigen as the allocation key: reuse its pattern instead of encoding again.
+    motion_key = alloc_key;
+    motion_key.level = static_cast<std::uint8_t>(SignalLevel::kMotion);
+    motion_key.target = target;
     if (auto hit = memory_.recall(motion_key, obs.tick)) {
       if (*hit >= 0 && *hit < kMotionCount) {
         k_chosen = *hit;

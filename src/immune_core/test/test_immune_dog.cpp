@@ -269,6 +269,51 @@ TEST(ImmuneDog, MemoryHitReturnsWhatTheComputationWouldHaveMade) {
   EXPECT_FALSE(dog.decide(far, {f.peer}).from_memory);
 }
 
+// Tests the secondary response at the motion level: a motion that worked for an antigen comes
+// back from memory, equal to what the network computes for that antigen with the same peers.
+TEST(ImmuneDog, MotionLevelMemoryHitEqualsTheComputation) {
+  Observation o;
+  o.tick = 10;
+  o.time_s = 0.2;
+  o.self_id = kD1;
+  o.position_m = {-0.525, -0.325};
+  o.sheep = {{kS1, {-0.175, 0.025}}};
+  o.dogs = {{kD2, {-0.475, 0.225}}};
+  auto peers_at = [&](std::uint64_t tick) {
+    PeerSignal a;
+    a.sender = kD2;
+    a.tick = tick;
+    a.antibody_ids = {static_cast<std::int32_t>(kS1)};
+    a.affinities = {3.0};
+    a.chosen_antibody = static_cast<std::int32_t>(kS1);
+    PeerSignal m = a;
+    m.level = SignalLevel::kMotion;
+    m.target_sheep_id = kS1;
+    m.antibody_ids = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    m.affinities = {3.1, 3.4, 3.6, 3.2, 3.0, 2.9, 2.8, 3.0, 3.5};
+    m.chosen_antibody = 2;
+    return std::vector<PeerSignal>{a, m};
+  };
+  ImmuneDog dog;
+  ImmuneDog twin(params_without_memory());
+  const Decision first = dog.decide(o, peers_at(o.tick));
+  ASSERT_EQ(first.level, SignalLevel::kMotion);
+  ASSERT_FALSE(first.from_memory);
+  Observation later = o;
+  later.time_s += 0.6;
+  later.tick += 30;
+  later.sheep[0].position_m += 0.05 * (o.zone.centre_m - o.sheep[0].position_m).normalized();
+  dog.decide(later, peers_at(later.tick));
+  Observation again = o;
+  again.time_s += 1.0;
+  again.tick += 50;
+  const Decision hit = dog.decide(again, peers_at(again.tick));
+  EXPECT_TRUE(hit.from_memory);
+  EXPECT_EQ(hit.level, SignalLevel::kMotion);
+  EXPECT_EQ(hit.chosen_antibody, first.chosen_antibody);
+  EXPECT_EQ(hit.chosen_antibody, twin.decide(again, peers_at(again.tick)).chosen_antibody);
+}
+
 // Tests that an entry whose antibody did not bring the sheep nearer is weakened and finally
 // evicted, after which the network decides again.
 TEST(ImmuneDog, MemoryEntryThatFailsIsEvicted) {
