@@ -8,6 +8,15 @@ bool PeerTracker::add(const immune_core::PeerSignal& signal, bool delivered) {
   if (signal.sender == self_id_) return false;
   auto [it, joined] = peers_.try_emplace(signal.sender);
   auto& history = it->second;
+  // A tick older than the whole kept history means the peer already runs a restarted world:
+  // its first signal of the new session can arrive before this dog has seen the new
+  // WorldState. Forget the old session's later ticks rather than prune the new signal as too
+  // old (measured against ode_world: the other dogs then waited out the peer timeout at tick 1
+  // of the new session). A tick a little older is normal: one take() returns the (sender,
+  // level) instances in instance order, not in the order they were written.
+  if (!history.empty() && signal.tick + history_ticks_ < history.rbegin()->first.first) {
+    history.erase(history.lower_bound(Key{signal.tick + 1, 0}), history.end());
+  }
   const Key key{signal.tick, static_cast<std::uint8_t>(signal.level)};
   history[key] = Entry{signal, delivered};
   // Bounded memory: keep the last history_ticks_ ticks of this peer.

@@ -30,6 +30,27 @@ TEST(PeerTracker, JoinAndMissing) {
   EXPECT_EQ(t.count_at(1), 1u);
 }
 
+// Tests that a peer whose ticks go back (its world restarted and its first signal of the new
+// session arrives before this dog has seen the restart) is recorded at the new tick instead of
+// being pruned as too old, and that its old session's later ticks are forgotten.
+TEST(PeerTracker, TickGoingBackKeepsTheNewSessionSignal) {
+  PeerTracker t(1);
+  for (std::uint64_t k = 100; k < 200; ++k) t.add(sig(2, k), true);
+  EXPECT_FALSE(t.add(sig(2, 0), true));
+  EXPECT_TRUE(t.has_all(0));
+  EXPECT_FALSE(t.has_all(150));
+  const auto s = t.signals_for(1);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].tick, 0u);
+  // Within the history a tick arriving late (levels of one take come in instance order) keeps
+  // the newer ticks.
+  PeerTracker u(1);
+  u.add(sig(2, 10, SignalLevel::kAllocation), true);
+  u.add(sig(2, 9, SignalLevel::kMotion), true);
+  EXPECT_TRUE(u.has_all(10));
+  EXPECT_TRUE(u.has_all(9));
+}
+
 // Tests that a peer whose writer is gone is forgotten at once: no wait and no signal depend on it.
 TEST(PeerTracker, RemovedPeerIsNeverWaitedFor) {
   PeerTracker t(1);

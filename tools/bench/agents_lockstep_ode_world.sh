@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Lockstep control-loop cost with the REAL ode_world executable (ODE physics) and the same
+# 4 agent processes as tools/bench/agents_lockstep.sh (3 dog_agent + 1 sheep_agent running
+# 2 sheep), next to ode_world stepping the same 5 robots alone (no controller to wait for:
+# physics + publishing only) and ddsperf's round trip, all in one invocation with the
+# loopback-only configuration (tools/ddsperf-local).
+# ode_world prints no per-round latency, so the per-tick cost is measured from the outside:
+# wall time of a run of SHORT+TICKS ticks minus a run of SHORT ticks, divided by TICKS
+# (start-up, discovery and the start barrier cancel out). Mean only, no percentiles.
+# The "alone" run has every robot at rest (auto-disabled by ODE), so it measures publishing and
+# resting physics only; driving robots cost more (docs/performance_ode_world.md).
+# Usage: tools/bench/agents_lockstep_ode_world.sh [TICKS] [STRATEGY]
+# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), ODE_WORLD (ode_world path),
+#      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz).
+set -euo pipefail
+top="$(cd "$(dirname "$0")/../.." && pwd)"
+ticks=${1:-3000}
+strategy=${2:-immune}
+short=200
+physics_hz=${PHYSICS_HZ:-1000}
+bin=${AGENTS_BIN:-$top/install/herding_agents/lib/herding_agents}
+world_exe=${ODE_WORLD:-$top/install/ode_world/bin/ode_world}
+[ -x "$bin/dog_agent" ] && [ -x "$world_exe" ] || { echo "build herding_agents and ode_world first" >&2; exit 1; }
+export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-68}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+ddsperf_rtt() {
+  "$top/tools/ddsperf-local" -D7 pong "$1" >/dev/null 2>&1 &
+  local pong_pid=$!
+  sleep 0.5
+  local out
+  out=$("$top/tools/ddsperf-local" -D5 ping "$1" 2>&1)
+  wait $pong_pid || true
+  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
+}
+read -r dl50 dl99 < <(ddsperf_rtt listener)
+read -r dw50 dw99 < <(ddsperf_rtt waitset)
+
+cat > "$work/world_model.yaml" <<YAML
+physics: {rate_hz: $physics_hz, control_rate_hz: 50, seed: 1}
+arena: {safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}}
+YAML
+server() {  # $1: expected controllers (flow list), $2: start-up timeout [s]
+  cat <<YAML
+world: world_model.yaml
+clock: {mode: lockstep, command_deadline_s: 1.0, startup_timeout_s: $2}
+expected_controllers: $1
+robots:
+  - {id: 1, role: dog, x_m: -0.9, y_m: -0.4, yaw_rad: 0.0}
+  - {id: 2, role: dog, x_m: -0.9, y_m: 0.0, yaw_rad: 0.0}
+  - {id: 3, role: dog, x_m: -0.9, y_m: 0.4, yaw_rad: 0.0}
+  - {id: 10, role: sheep, x_m: -0.3, y_m: -0.5}
+  - {id: 11, role: sheep, x_m: -0.3, y_m: 0.3}
+YAML
+}
+server "[1, 2, 3, 10, 11]" 30.0 > "$work/lockstep.yaml"
+# Nobody to wait for; ode_world still waits startup_timeout_s at tick 0 when no controller is
+# expected, so keep that short (it cancels out in the difference anyway).
+server "[]" 0.01 > "$work/alone.yaml"
+cat > "$work/agent.yaml" <<YAML
+seed: 1
+strategy: {name: $strategy}
+perception: {detection_range_m: 3.0}
+comm: {peer_wait_timeout_s: 0.2}
+YAML
+
+now() { date +%s.%N; }
+# Wall seconds of one ode_world run of $2 ticks with server file $1 (agents running or not).
+world_run() {
+  local t0 t1
+  t0=$(now)
+  "$world_exe" --config "$1" --max-ticks "$2" 2>"$work/world_$2.err"
+  t1=$(now)
+  awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.6f", b-a}'
+}
+per_tick_us() { awk -v l="$1" -v s="$2" -v n="$ticks" 'BEGIN{printf "%.1f", (l-s)/n*1e6}'; }
+
+alone_short=$(world_run "$work/alone.yaml" $short)
+alone_long=$(world_run "$work/alone.yaml" $((short + ticks)))
+alone=$(per_tick_us "$alone_long" "$alone_short")
+
+pids=()
+for id in 1 2 3; do
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
+done
+"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 2>"$work/sheep.err" & pids+=($!)
+lock_short=$(world_run "$work/lockstep.yaml" $short)
+lock_long=$(world_run "$work/lockstep.yaml" $((short + ticks)))
+lock=$(per_tick_us "$lock_long" "$lock_short")
+for p in "${pids[@]}"; do kill -TERM "$p"; done
+wait "${pids[@]}" 2>/dev/null || true
+
+timeouts=$(grep -ho 'peer_wait_timeouts=[0-9]*' "$work"/dog*.err | tr '\n' ' ')
+sessions=$(grep -ho 'sessions=[0-9]*' "$work"/dog1.err)
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
+bus=$(awk -v a="$lock" -v b="$alone" 'BEGIN{printf "%.1f", a-b}')
+echo "physics ${physics_hz} Hz; world (lockstep, $((short + ticks)) ticks): $(tail -n1 "$work/world_$((short + ticks)).err")"
+echo "agents: $timeouts $sessions"
+printf '%-52s %10s %10s %14s %14s\n' "measurement" "p50 [us]" "mean [us]" "/ddsperf-ws" "/ddsperf-li"
+printf '%-52s %10s %10s %14s %14s\n' "ddsperf ping/pong listener (12 B)" "$dl50" "-" "$(ratio "$dl50" "$dw50")" "1.00"
+printf '%-52s %10s %10s %14s %14s\n' "ddsperf ping/pong waitset (12 B)" "$dw50" "-" "1.00" "$(ratio "$dw50" "$dl50")"
+printf '%-52s %10s %10s %14s %14s\n' "ode_world alone, 5 robots at rest, per tick" "-" "$alone" "-" "-"
+printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, 4 agent procs ($strategy), per tick" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
+printf '%-52s %10s %10s %14s %14s\n' "  of which bus + agents (lockstep - alone)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"
