@@ -258,6 +258,9 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
       cooperate = true;
     }
   }
+  // A cornered sheep has no flanks to share out: each dog then drives it as if alone (the nine
+  // motions' standstill held two dogs pinching a wall sheep at force balance).
+  if (cooperate && field_.cornered(sheep_m, obs.zone.centre_m, obs.arena)) cooperate = false;
   if (!cooperate) {
     motion_target_ = kNoSheep;
     motion_network_.reset();
@@ -315,12 +318,7 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
     }
   } else {
     S_.assign(kMotionCount, 0.0);
-    // A cornered sheep (no room behind it, e.g. against a wall with the zone on the far side)
-    // has no flanks to take: coupling by flank there makes the dogs pinch it from both sides
-    // along the wall, so m_ij = 0 and each dog follows its own affinities.
-    const bool flanks = !field_.cornered(sheep_m, obs.zone.centre_m, obs.arena);
     for (const PeerSignal* p : fresh_) {
-      if (!flanks) break;
       if (p->level != SignalLevel::kMotion || p->target_sheep_id != target) continue;
       for (const auto& dog : obs.dogs) {
         if (dog.id == p->sender) {

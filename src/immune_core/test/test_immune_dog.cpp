@@ -59,33 +59,38 @@ TEST(ImmuneDog, OneDogBringsOneSheepInFromEveryGridStart) {
 }
 
 // Tests the Fig. 8/9 episode: during T1 D2 takes S2 and D1 takes S1 although S2 is nearer to
-// D1; S2 reaches the zone first; then both dogs cooperate at the motion level on S1 and bring
-// it in.
+// D1; S2 reaches the zone first; then both dogs work S1, cooperating at the motion level
+// whenever S1 has flanks (it is not cornered), and bring it in.
 TEST(ImmuneDog, Fig8AllocationThenCooperation) {
   PointRobotHarness h;
   add_fig8(&h, ImmuneDogParams{});
   const Eigen::Vector2d d1 = h.dog_position(kD1);
   ASSERT_LT((d1 - h.sheep_position(kS2)).norm(), (d1 - h.sheep_position(kS1)).norm());
 
-  int t1_ticks = 0, t1_right = 0, t2_ticks = 0, t2_coop = 0;
+  const PotentialField field;
+  int t1_ticks = 0, t1_right = 0, t2_ticks = 0, t2_on_s1 = 0, t2_flanked = 0, t2_coop = 0;
   h.set_decision_hook([&](std::uint32_t id, const Observation& obs, const Decision& d) {
     if (obs.tick < 2) return;  // peers' first signals arrive at tick 1
-    const bool s2_in = h.sheep_in_zone(kS2);
-    if (!s2_in) {
+    if (!h.sheep_in_zone(kS2)) {
       ++t1_ticks;
       const std::uint32_t expected = id == kD1 ? kS1 : kS2;
       if (d.target_sheep_id == expected && d.level == SignalLevel::kAllocation) ++t1_right;
     } else if (!h.sheep_in_zone(kS1)) {
       ++t2_ticks;
-      if (d.target_sheep_id == kS1 && d.level == SignalLevel::kMotion) ++t2_coop;
+      if (d.target_sheep_id == kS1) ++t2_on_s1;
+      if (!field.cornered(h.sheep_position(kS1), obs.zone.centre_m, obs.arena)) {
+        ++t2_flanked;
+        if (d.target_sheep_id == kS1 && d.level == SignalLevel::kMotion) ++t2_coop;
+      }
     }
   });
   ASSERT_TRUE(h.run_until_all_in_zone(60.0));
   EXPECT_LT(h.sheep_in_zone_time_s(kS2), h.sheep_in_zone_time_s(kS1));
   ASSERT_GT(t1_ticks, 50);
-  ASSERT_GT(t2_ticks, 50);
+  ASSERT_GT(t2_flanked, 50);
   EXPECT_GT(double(t1_right) / t1_ticks, 0.95) << t1_right << " of " << t1_ticks;
-  EXPECT_GT(double(t2_coop) / t2_ticks, 0.95) << t2_coop << " of " << t2_ticks;
+  EXPECT_GT(double(t2_on_s1) / t2_ticks, 0.99) << t2_on_s1 << " of " << t2_ticks;
+  EXPECT_GT(double(t2_coop) / t2_flanked, 0.95) << t2_coop << " of " << t2_flanked;
 }
 
 // Tests that the allocation comes from the coupling: without D2's signals D1 would chase S2
