@@ -2,6 +2,10 @@
 // 2.2 m x 1.8 m field) over DDS on loopback, in lockstep: two dog_agent processes and one
 // sheep_agent process. The test watches WorldState and EpisodeEvent itself and judges the
 // episode: every sheep inside the safety zone for a hold time, within a sim-time limit.
+// Scene (found by trying, 2026-12-12): zone of scenarios/paper_*.yaml, (0.5, 0.3) r 0.25 m; dogs
+// at (-0.9, -+0.3) facing +x, the sheep at (-0.5, 0.6) near the top wall. Two dogs hold it from
+// sim 3.2 s (210 ticks, ~0.2 s of wall time); with dog 2 killed at 1.0 s the survivor alone holds
+// it from ~6 s. The 40 s limit leaves a wide margin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +54,7 @@ std::string server_yaml(const std::string& world_path, std::uint64_t max_ticks) 
   return s.str();
 }
 
-// As experiment_runner writes them for scenarios/paper_*.yaml.
+// Perception and speeds as in scenarios/paper_*.yaml; the dogs share one lease (docs/agents.md).
 const char* kDogs = R"(
 format_version: 1
 seed: 1
@@ -266,8 +270,8 @@ TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZoneDeterministically) {
 
 // Tests that SIGKILLing one dog process mid-run is noticed within the liveliness lease (plus a
 // margin) by ode_world (EpisodeEvent CONTROLLER_LOST for that robot) and by the other dog (peer
-// left), that the world then steps on without waiting for the dead controller, and that the
-// surviving dog alone brings the sheep into the zone.
+// left), that the world then steps on without waiting for the dead controller and brakes its
+// robot, and that the surviving dog alone brings the sheep into the zone.
 TEST(AgentsOdeWorld, KilledDogDetectedWithinLeaseSurvivorPens) {
   ASSERT_FALSE(env("HERDING_ODE_WORLD").empty()) << "HERDING_ODE_WORLD unset: run through ctest";
   // Sim time: both dogs are at work, the sheep is still ~0.7 m from the zone's edge (two dogs
@@ -307,6 +311,9 @@ TEST(AgentsOdeWorld, KilledDogDetectedWithinLeaseSurvivorPens) {
   const double world_after_s = o.controller_lost_wall_s.at(2) - killed_wall_s;
   EXPECT_GT(world_after_s, 0.0);
   EXPECT_LE(world_after_s, kLease_s + kLeaseMargin_s) << episode.logs();
+  // The dead dog's robot braked after the world's command timeout (0.5 s of sim time).
+  ASSERT_EQ(o.last.count(2), 1u);
+  EXPECT_LT(std::fabs(o.last.at(2).linear_velocity), 0.05) << o.trajectory;
   // While the lease runs the world waits for the dead dog (deadline 1 s > lease): at most the
   // one tick in flight may miss its deadline, never a tick after the loss.
   EXPECT_LE(o.deadline_misses, 1u) << episode.logs();
