@@ -26,5 +26,5 @@ sheep:
   model: paper
   perception: {detection_range_m: 0.5}
   control: {max_linear_mps: 0.35, max_angular_radps: 6.0}
-clock: {physics_rate_hz: 1000, control_rate_hz: 50}
+clock: {physics_rate_hz: 200, control_rate_hz: 50}
 episode: {time_limit_s: 90, hold_time_s: 1.0}

@@ -111,7 +111,9 @@ struct Scenario {
   double robot_radius_m = 0.0375;
   std::vector<RobotSpec> robots;  // sorted by id
   TeamSpec dogs, sheep;
-  double physics_rate_hz = 1000.0;
+  // 200 Hz with ode_world's exact solver drives like 1 kHz (ode_world's driving tests pass at 1 kHz
+  // and 250 Hz) at about 7x the speed: docs/performance.md, ode_world.
+  double physics_rate_hz = 200.0;
   double control_rate_hz = 50.0;
   double time_limit_s = 60.0;
   double hold_time_s = 1.0;
