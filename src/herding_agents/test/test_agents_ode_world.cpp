@@ -83,6 +83,8 @@ struct Outcome {
   std::uint64_t last_tick = 0;
   double wall_s = 0.0;     // from the first WorldState to the verdict
   std::string trajectory;  // every 0.5 s of sim time: t, then id:x,y per robot
+  // Every 25th tick (when this reader saw it): id:x,y per robot to 0.1 mm, for comparing runs.
+  std::map<std::uint64_t, std::string> samples;
   std::map<std::uint32_t, herding_msgs::RobotState> last;
   std::uint64_t deadline_misses = 0;
   std::map<std::uint32_t, double> controller_lost_wall_s;  // robot id -> when the test heard it
@@ -150,6 +152,15 @@ class OdeWorldEpisode {
           if (r.role != herding_msgs::kRoleSheep) continue;
           ++sheep;
           if (std::hypot(r.x - kZoneX_m, r.y - kZoneY_m) > kZoneR_m) all_in = false;
+        }
+        if (ws.tick % 25 == 0) {
+          std::string line;  // a republished tick overwrites its identical line
+          for (const auto& [id, r] : o.last) {
+            char item[64];
+            std::snprintf(item, sizeof item, " %u:(%.4f,%.4f)", id, r.x, r.y);
+            line += item;
+          }
+          o.samples[ws.tick] = line;
         }
         if (t >= next_trace_s) {
           char line[64];
@@ -264,8 +275,18 @@ TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZoneDeterministically) {
     runs[run] = o;
   }
   EXPECT_EQ(runs[0].penned_at_s, runs[1].penned_at_s);
-  EXPECT_EQ(runs[0].trajectory, runs[1].trajectory)
-      << "two lockstep runs of the same episode differ";
+  // Compared where both readers saw the tick: the world's WorldState writer keeps only its
+  // last 4 samples, so a reader that falls behind may miss one (that is not the world's state
+  // being different).
+  std::size_t compared = 0;
+  for (const auto& [tick, line] : runs[0].samples) {
+    auto other = runs[1].samples.find(tick);
+    if (other == runs[1].samples.end()) continue;
+    ++compared;
+    EXPECT_EQ(line, other->second)
+        << "two lockstep runs of the same episode differ at tick " << tick;
+  }
+  EXPECT_GE(compared, 5u) << "too few common samples";
 }
 
 // Tests that SIGKILLing one dog process mid-run is noticed within the liveliness lease (plus a
