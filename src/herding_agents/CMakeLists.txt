@@ -54,12 +54,12 @@ if(BUILD_TESTING)
   herding_add_gtest(test_agent_runtime SOURCES test/test_agent_runtime.cpp
     LIBRARIES ${_libs} DOMAIN_ID 40 TIMEOUT 60)
 
-  # Test-only lockstep world stand-in (point kinematics) for the multi-process tests.
-  add_executable(lockstep_world_stub test/lockstep_world_stub.cpp)
-  target_link_libraries(lockstep_world_stub PRIVATE herding_agents)
+  # Test-only lockstep test world (point kinematics) for the multi-process tests.
+  add_executable(lockstep_test_world test/lockstep_test_world.cpp)
+  target_link_libraries(lockstep_test_world PRIVATE herding_agents)
   set(_env "HERDING_DOG_AGENT=$<TARGET_FILE:dog_agent>"
            "HERDING_SHEEP_AGENT=$<TARGET_FILE:sheep_agent>"
-           "HERDING_WORLD_STUB=$<TARGET_FILE:lockstep_world_stub>"
+           "HERDING_TEST_WORLD=$<TARGET_FILE:lockstep_test_world>"
            "HERDING_AGENTS_TEST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/test")
   herding_add_gtest(test_agents_lockstep SOURCES test/test_agents_lockstep.cpp
     LIBRARIES ${_libs} DOMAIN_ID 41 TIMEOUT 120 ENV ${_env})

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # Lockstep control-loop overhead of the bus for 4 agent processes (3 dog_agent + 1 sheep_agent
-# running 2 sheep) against the world stand-in, next to ddsperf's ping/pong round trip measured
+# running 2 sheep) against the test world, next to ddsperf's ping/pong round trip measured
 # in the same invocation with the same loopback-only configuration (tools/ddsperf-local).
 # One lockstep round = world publishes WorldState k -> every agent takes it, decides, publishes
 # its ImmuneSignals and VelocityCommands of k -> world holds all 5 commands of k.
 # Usage: tools/bench/agents_lockstep.sh [TICKS] [STRATEGY]
-# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), STUB (lockstep_world_stub path).
+# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), TEST_WORLD (lockstep_test_world path).
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 ticks=${1:-3000}
 strategy=${2:-immune}
 bin=${AGENTS_BIN:-$top/install/herding_agents/lib/herding_agents}
-stub=${STUB:-$top/build/herding_agents/lockstep_world_stub}
-[ -x "$bin/dog_agent" ] && [ -x "$stub" ] || { echo "build herding_agents (with tests) first" >&2; exit 1; }
+test_world=${TEST_WORLD:-$top/build/herding_agents/lockstep_test_world}
+[ -x "$bin/dog_agent" ] && [ -x "$test_world" ] || { echo "build herding_agents (with tests) first" >&2; exit 1; }
 export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-69}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -42,7 +42,7 @@ for id in 1 2 3; do
   "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
 done
 "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 2>"$work/sheep.err" & pids+=($!)
-"$stub" --dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0 \
+"$test_world" --dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0 \
         --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for 5 --run-on \
         --max-ticks "$ticks" --stats > "$work/world.out" || true
 for p in "${pids[@]}"; do kill -TERM "$p"; done

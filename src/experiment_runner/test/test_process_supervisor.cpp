@@ -46,7 +46,7 @@ TEST(ProcessSupervisor, ReportsExitCodesSignalsAndLogs) {
 TEST(ProcessSupervisor, StopAllNeverHangs) {
   er::ProcessSupervisor s;
   const std::string log = ::testing::TempDir() + "/sup_stop_" + std::to_string(::getpid()) + ".log";
-  s.start("stubborn", {"/bin/sh", "-c", "trap '' INT; sleep 60"}, log);
+  s.start("unkillable-by-sigint", {"/bin/sh", "-c", "trap '' INT; sleep 60"}, log);
   s.start("polite", {"/bin/sleep", "60"}, log + "2");
   const auto t0 = std::chrono::steady_clock::now();
   const auto exits = s.stop_all(0.5);

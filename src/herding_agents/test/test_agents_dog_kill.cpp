@@ -23,7 +23,7 @@ comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05}
   const std::string out = tmp("kill_world.out"), log1 = tmp("kill_dog1.err"),
                     log2 = tmp("kill_dog2.err");
   // 10 ms of wall time per tick so the kill lands mid-episode; sheep far from the zone.
-  const pid_t world = spawn({env("HERDING_WORLD_STUB"), "--dog", "1,-0.9,-0.3,0", "--dog",
+  const pid_t world = spawn({env("HERDING_TEST_WORLD"), "--dog", "1,-0.9,-0.3,0", "--dog",
                              "2,-0.9,0.3,0", "--sheep", "10,-0.5,-0.5,0", "--wait-for", "3",
                              "--max-ticks", "6000", "--min-tick-wall", "0.01", "--deadline", "0.3"},
                             out);

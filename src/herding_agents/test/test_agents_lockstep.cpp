@@ -1,5 +1,5 @@
-// Real agent processes over real DDS against the test-only lockstep world stand-in
-// (lockstep_world_stub, point kinematics): two dog_agents and one sheep_agent.
+// Real agent processes over real DDS against the test-only lockstep test world
+// (lockstep_test_world, point kinematics): two dog_agents and one sheep_agent.
 #include <gtest/gtest.h>
 
 #include "process_util.hpp"
@@ -17,7 +17,7 @@ comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2}
 
 std::vector<std::string> world_args(const std::string& trace, std::uint32_t session,
                                     std::uint64_t max_ticks) {
-  return {env("HERDING_WORLD_STUB"), "--dog", "1,-0.5,-0.3,0", "--dog", "2,-0.5,0.3,0",
+  return {env("HERDING_TEST_WORLD"), "--dog", "1,-0.5,-0.3,0", "--dog", "2,-0.5,0.3,0",
           "--sheep", "10,0.0,0.0,0", "--wait-for", "3", "--max-ticks", std::to_string(max_ticks),
           "--session", std::to_string(session), "--trace", trace, "--deadline", "2.0"};
 }

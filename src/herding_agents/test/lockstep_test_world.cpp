@@ -1,4 +1,4 @@
-// Test-only lockstep world stand-in (point kinematics, no physics): publishes ArenaInfo and
+// Test-only lockstep test world (point kinematics, no physics): publishes ArenaInfo and
 // WorldState tick k, waits until every robot with a live controller has answered tick k (or a
 // deadline), applies unicycle kinematics, pens sheep that reach the zone, repeats. It follows
 // docs/architecture.md's lockstep protocol so agent processes can be tested over real DDS
@@ -51,7 +51,7 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
 
 int main(int argc, char** argv) {
   herding_dds::ShutdownSignal shutdown;
-  CLI::App app{"lockstep_world_stub: test-only point-kinematics lockstep world"};
+  CLI::App app{"lockstep_test_world: test-only point-kinematics lockstep world"};
   std::vector<std::string> dogs, sheep;
   std::string zone_text = "0.8,0.5,0.25", arena_text = "-1.1,1.1,-0.9,0.9", trace_path;
   double dt_s = 0.02, deadline_s = 1.0, min_tick_wall_s = 0.0, dog_speed = 0.5, sheep_speed = 0.35;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "lockstep_world_stub: %s\n", e.what());
+    std::fprintf(stderr, "lockstep_test_world: %s\n", e.what());
     return 2;
   }
   const auto zone = parse_numbers(zone_text, 3, "--zone");
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
     for (auto& kv : robots) live += kv.second.live ? 1 : 0;
     if (live >= wait_for) break;
     if (shutdown.requested() || SteadyClock::now() > start_give_up) {
-      std::fprintf(stderr, "lockstep_world_stub: only %zu of %zu controllers live\n", live, wait_for);
+      std::fprintf(stderr, "lockstep_test_world: only %zu of %zu controllers live\n", live, wait_for);
       return 3;
     }
     publish();  // tick 0, so agents can answer it and become live
