@@ -17,17 +17,7 @@ export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-69}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# ddsperf ping/pong of its 12-byte sample, waitset mode (an application thread wakes and
-# takes, as the agents do) and its default listener mode; p50/p99 of the last second.
-ddsperf_rtt() {
-  "$top/tools/ddsperf-local" -D7 pong "$1" >/dev/null 2>&1 &
-  local pong_pid=$!
-  sleep 0.5
-  local out
-  out=$("$top/tools/ddsperf-local" -D5 ping "$1" 2>&1)
-  wait $pong_pid || true
-  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
-}
+source "$top/tools/bench/lib.sh"
 read -r dl50 dl99 < <(ddsperf_rtt listener)
 read -r dw50 dw99 < <(ddsperf_rtt waitset)
 

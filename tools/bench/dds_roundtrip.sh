@@ -10,20 +10,9 @@ bench="$top/install/herding_msgs/lib/herding_msgs/bench_roundtrip"
 [ -x "$bench" ] || { echo "build first: colcon build --packages-up-to herding_msgs" >&2; exit 1; }
 export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-12}
 
-# ddsperf: ping/pong of its 12-byte keyed sample; p50/p99 of the last reporting second.
-# MODE listener (ddsperf's default: the reply is sent from the receive thread) or waitset
-# (an application thread wakes and takes, as herding's agents and this layer do).
-ddsperf_rtt() {
-  "$top/tools/ddsperf-local" -D$((secs + 2)) pong "$1" >/dev/null 2>&1 &
-  local pong_pid=$!
-  sleep 0.5
-  local out
-  out=$("$top/tools/ddsperf-local" -D"$secs" ping "$1" 2>&1)
-  wait $pong_pid || true
-  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
-}
-read -r dp50 dp99 < <(ddsperf_rtt listener)
-read -r dw50 dw99 < <(ddsperf_rtt waitset)
+source "$top/tools/bench/lib.sh"
+read -r dp50 dp99 < <(ddsperf_rtt listener "$secs")
+read -r dw50 dw99 < <(ddsperf_rtt waitset "$secs")
 
 # herding_dds layer: the same pattern with our types and QoS profiles
 "$bench" pong &
