@@ -8,7 +8,7 @@
 # wall time of a run of SHORT+TICKS ticks minus a run of SHORT ticks, divided by TICKS
 # (start-up, discovery and the start barrier cancel out). Mean only, no percentiles.
 # The "alone" run has every robot at rest (auto-disabled by ODE), so it measures publishing and
-# resting physics only; driving robots cost more (docs/performance_ode_world.md).
+# resting physics only; driving robots cost more (docs/performance.md).
 # Usage: tools/bench/agents_lockstep_ode_world.sh [TICKS] [STRATEGY]
 # Env: AGENTS_BIN (dir of dog_agent/sheep_agent), ODE_WORLD (ode_world path),
 #      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz).

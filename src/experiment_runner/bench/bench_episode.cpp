@@ -1,7 +1,7 @@
 // Real-time factor of one 2 dogs / 2 sheep episode (scenarios/paper_2dogs_2sheep.yaml, seed 1,
 // run as the scenario says: to success or the time limit): multi-process DDS lockstep vs
 // in-process ODE vs in-process kinematic points. Counters: rtf = sim seconds per wall second, and ratio to in-process ODE
-// measured in the same run (docs/performance_experiment_runner.md).
+// measured in the same run (docs/performance.md).
 //   HERDING_DOG_AGENT_EXE/HERDING_SHEEP_AGENT_EXE/HERDING_ODE_WORLD_EXE or the install tree
 //   must provide the executables for the DDS case (skipped otherwise).
 #include <benchmark/benchmark.h>

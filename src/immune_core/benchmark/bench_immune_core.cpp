@@ -1,5 +1,5 @@
 // One decision of a dog against the number of dogs and sheep it sees.
-//   bench_immune_core --benchmark_filter=... (see docs/performance_immune_core.md)
+//   bench_immune_core --benchmark_filter=... (see docs/performance.md)
 // BM_Greedy is the reference measured in the same run (same field evaluation, no network).
 #include <benchmark/benchmark.h>
 

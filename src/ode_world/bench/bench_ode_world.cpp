@@ -1,5 +1,5 @@
 // Real-time factor of the ODE world against a plain reference ODE loop of the same robots,
-// measured in the same run (docs/performance_ode_world.md):
+// measured in the same run (docs/performance.md):
 //   reference: chassis + 2 hinged wheel cylinders + caster sphere body on a ball joint, every
 //              geom in one dHashSpace with the floor plane, up to 4 contacts per pair,
 //              dWorldQuickStep 20 iterations, 1 ms step;

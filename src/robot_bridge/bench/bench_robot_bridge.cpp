@@ -1,4 +1,4 @@
-// Latency the bridge adds, on loopback (docs/performance_robot_bridge.md):
+// Latency the bridge adds, on loopback (docs/performance.md):
 //   vision:  camera datagram sent -> WorldState taken by a DDS reader
 //   command: VelocityCommand written -> radio datagram received
 // Each end-to-end figure is measured next to its reference in the same run: the same hops
