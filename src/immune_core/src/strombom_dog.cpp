@@ -61,8 +61,14 @@ Decision StrombomDog::decide(const Observation& obs, const std::vector<PeerSigna
   } else {
     // Collect: rank r takes the r-th furthest outlier, from r_a behind it (away from G).
     last_mode_ = Mode::kCollect;
-    std::sort(outliers.begin(), outliers.end(), [&G](const SeenAgent* a, const SeenAgent* b) {
-      const double da = (a->position_m - G).norm(), db = (b->position_m - G).norm();
+    // Distances are compared in whole millimetres, ties broken by id. With two sheep outside
+    // the zone both are exactly as far from their centre G, and an exact comparison let
+    // rounding pick the "furthest" afresh every tick: the dogs swapped sheep almost every tick.
+    const auto mm = [&G](const SeenAgent* s) {
+      return std::llround((s->position_m - G).norm() * 1e3);
+    };
+    std::sort(outliers.begin(), outliers.end(), [&mm](const SeenAgent* a, const SeenAgent* b) {
+      const long long da = mm(a), db = mm(b);
       return da != db ? da > db : a->id < b->id;
     });
     const SeenAgent* s = outliers[static_cast<std::size_t>(rank) % outliers.size()];

@@ -44,14 +44,21 @@ TEST(StrombomDog, CollectsTheFurthestSheep) {
   EXPECT_NEAR((dog.last_goal_m() - expected).norm(), 0.0, 1e-12);
 }
 
-// Tests the stop rule: a sheep within 3 r_a stops the dog.
+// Tests the stop rule: a sheep within stop_factor r_a (default r_a) stops the dog.
 TEST(StrombomDog, StopsNearASheep) {
   StrombomDog dog;
   Observation o = base();
-  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.25, 0.0)}};
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.08, 0.0)}};
   EXPECT_EQ(dog.decide(o, {}).velocity_mps, Eigen::Vector2d::Zero());
-  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.35, 0.0)}};
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.12, 0.0)}};
   EXPECT_GT(dog.decide(o, {}).velocity_mps.norm(), 0.0);
+  StrombomDogParams original;
+  original.stop_factor = 3.0;  // Stroembom et al.: 3 r_a
+  StrombomDog dog3(original);
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.25, 0.0)}};
+  EXPECT_EQ(dog3.decide(o, {}).velocity_mps, Eigen::Vector2d::Zero());
+  o.sheep = {{10, o.position_m + Eigen::Vector2d(0.35, 0.0)}};
+  EXPECT_GT(dog3.decide(o, {}).velocity_mps.norm(), 0.0);
 }
 
 // Tests the multi-dog extension: two dogs take different outliers when collecting and
@@ -71,6 +78,20 @@ TEST(StrombomDog, SeveralDogsSplitTheWork) {
   b.decide(ob, {});
   EXPECT_EQ(a.last_mode(), StrombomDog::Mode::kDrive);
   EXPECT_GT((a.last_goal_m() - b.last_goal_m()).norm(), 0.1);
+}
+
+// Tests that two sheep equally far from their centre (always the case with two) go to the
+// dogs by id, whatever the rounding of their distances: the allocation must not flip per tick.
+TEST(StrombomDog, TiedOutliersGoByIdStably) {
+  Observation o = base();
+  o.dogs = {{2, {-1.0, 0.8}}};
+  for (int k = 0; k < 20; ++k) {
+    const double e = 1e-5 * k;  // sub-millimetre jitter of the pair
+    StrombomDog dog;
+    o.sheep = {{12, {0.3 + e, 0.37}}, {11, {-0.3 + 0.1 * e, -0.41 + e}}};
+    EXPECT_EQ(dog.decide(o, {}).target_sheep_id, 11u);
+    EXPECT_EQ(dog.last_mode(), StrombomDog::Mode::kCollect);
+  }
 }
 
 // Tests that the Stroembom shepherd pens a small Stroembom flock on the harness.

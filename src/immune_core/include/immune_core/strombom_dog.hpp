@@ -4,10 +4,11 @@
 // Single dog: with N sheep outside the zone and their centre G, if every sheep is within
 // f(N) = r_a N^(2/3) of G the dog drives from r_a sqrt(N) behind G (away from the zone);
 // otherwise it collects the sheep furthest from G from r_a behind it (away from G). It stops
-// while any sheep is within 3 r_a. Several dogs, without communication: the dogs seen plus
-// this one are ranked by id; when driving, rank r takes a lateral offset
-// (r - (n-1)/2) * lateral_spacing_m on the driving line; when collecting, rank r takes the
-// r-th furthest sheep outside f(N) (cycling when there are more dogs than such sheep).
+// while any sheep is within stop_factor r_a (the original: 3 r_a; default here: r_a, see
+// below). Several dogs, without communication: the dogs seen plus this one are ranked by id; when
+// driving, rank r takes a lateral offset (r - (n-1)/2) * lateral_spacing_m on the driving line;
+// when collecting, rank r takes the r-th furthest sheep outside f(N) (cycling when there are more
+// dogs than such sheep).
 #pragma once
 
 #include <string>
@@ -19,8 +20,12 @@
 namespace immune_core {
 
 struct StrombomDogParams {
-  double r_a_m = 0.1;        ///< sheep-sheep interaction distance (2 m of 150 m, scaled)
-  double stop_factor = 3.0;  ///< stop while a sheep is within stop_factor * r_a
+  double r_a_m = 0.1;  ///< sheep-sheep interaction distance (2 m of 150 m, scaled)
+  /// Stop while a sheep is within stop_factor * r_a. The original's 3 r_a (6 m) is 1/11 of
+  /// its sheep's 65 m dog range; here sheep feel a dog at 0.35-0.4 m, so 3 r_a = 0.3 m froze
+  /// the dog as soon as a sheep felt it (two sheep: 0 % success). 1/11 of 0.35 m would be
+  /// inside the robots' 7.5 cm contact distance; r_a (0.1 m) is the nearest sensible value.
+  double stop_factor = 1.0;
   double max_speed_mps = 0.5;
   double lateral_spacing_m = 0.15;  ///< spacing between driving dogs
   double lookahead_s = 0.1;
