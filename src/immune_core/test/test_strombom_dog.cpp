@@ -82,13 +82,20 @@ TEST(StrombomDog, SeveralDogsSplitTheWork) {
 
 // Tests that two sheep equally far from their centre (always the case with two) go to the
 // dogs by id, whatever the rounding of their distances: the allocation must not flip per tick.
+// In each pair the rounded |a - G| is below |b - G|, which made the exact comparison give the
+// rank-0 dog sheep 12.
 TEST(StrombomDog, TiedOutliersGoByIdStably) {
+  const double pairs[][4] = {
+      {-0.6473292089215763, -0.6811865051725069, -0.22965810892487448, -0.54047118173809516},
+      {-0.43423230479944769, -0.72826145759463601, -0.3110854174826484, 0.54797816199767846},
+      {-0.78067389960126032, -0.0051956833880667519, -0.37433124609273344, -0.046694372127414119},
+      {-0.67337844552420989, -0.040553328639142516, -0.71526831245132239, 0.62104915478653111},
+      {-0.46498542251452357, 0.19877939426936453, -0.755645686848191, -0.54986072851806744}};
   Observation o = base();
   o.dogs = {{2, {-1.0, 0.8}}};
-  for (int k = 0; k < 20; ++k) {
-    const double e = 1e-5 * k;  // sub-millimetre jitter of the pair
+  for (const auto& p : pairs) {
     StrombomDog dog;
-    o.sheep = {{12, {0.3 + e, 0.37}}, {11, {-0.3 + 0.1 * e, -0.41 + e}}};
+    o.sheep = {{11, {p[0], p[1]}}, {12, {p[2], p[3]}}};
     EXPECT_EQ(dog.decide(o, {}).target_sheep_id, 11u);
     EXPECT_EQ(dog.last_mode(), StrombomDog::Mode::kCollect);
   }
