@@ -205,6 +205,8 @@ TEST_F(WorldServerTest, KilledControllerIsDroppedFromLockstep) {
 TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
   start_world(kOneDogOneSheep);
   ASSERT_TRUE(next_state(20.0, 0));
+  // Controls are volatile: write them only once the world's reader has matched.
+  ASSERT_TRUE(control_.wait_for_readers(1, 20.0)) << "ode_world never subscribed to world_control";
   control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep, 0.5, -0.5, 0});
   control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kFail, 2, 0, 0, 0, 0});
   control_.write(herding_msgs::WorldControl{6, herding_msgs::control::kDespawn, 9, 0, 0, 0, 0});
