@@ -72,6 +72,41 @@ double elapsed_us(Clock::time_point t0) {
 // Pace samples so queues are empty when each one starts (latency, not throughput).
 void pace() { std::this_thread::sleep_for(std::chrono::microseconds(500)); }
 
+// Ends one timed sample that started at t0.
+void record(benchmark::State& state, std::vector<double>& us, Clock::time_point t0) {
+  const double t = elapsed_us(t0);
+  state.SetIterationTime(t * 1e-6);
+  us.push_back(t);
+  pace();
+}
+
+// Takes from `reader` until a sample arrives (true) or a second passes without one (false).
+template <typename T>
+bool await_sample(herding_dds::WaitSet& ws, herding_dds::Reader<T>& reader) {
+  for (;;) {
+    if (ws.wait(1.0).empty()) return false;
+    if (reader.take_valid([](const T&) {}) > 0) return true;
+  }
+}
+
+// A reader of `topic` in its own participant, matched to a writer, with a waitset on it: the
+// DDS hop of the reference measurements.
+template <typename T>
+struct DdsHop {
+  DdsHop(const std::string& topic, herding_dds::QosProfile profile)
+      : participant(static_cast<dds_domainid_t>(domain())),
+        writer(participant, topic, profile),
+        reader(participant, topic, profile),
+        ws(participant) {
+    ws.attach_reader(reader.handle(), 1);
+    reader.wait_for_writers(1, 5.0);
+  }
+  herding_dds::Participant participant;
+  herding_dds::Writer<T> writer;
+  herding_dds::Reader<T> reader;
+  herding_dds::WaitSet ws;
+};
+
 // Vision datagram -> WorldState through the bridge.
 void BM_VisionToWorldState(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
@@ -95,15 +130,8 @@ void BM_VisionToWorldState(benchmark::State& state) {
     encode(frame_of(robots, ++n), &bytes);
     const auto t0 = Clock::now();
     camera.send_to(target, bytes.data(), bytes.size());
-    std::size_t got = 0;
-    while (got == 0) {
-      if (ws.wait(1.0).empty()) break;
-      got = world.take_valid([](const herding_msgs::WorldState&) {});
-    }
-    const double t = elapsed_us(t0);
-    state.SetIterationTime(t * 1e-6);
-    us.push_back(t);
-    pace();
+    await_sample(ws, world);
+    record(state, us, t0);
   }
   bridge.stop();
   report(state, us);
@@ -112,15 +140,8 @@ void BM_VisionToWorldState(benchmark::State& state) {
 // Reference for the above: one UDP datagram hop + one WorldState DDS hop, no bridge.
 void BM_VisionReference(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
-  herding_dds::Participant participant(static_cast<dds_domainid_t>(domain()));
-  const std::string topic = "rt/herding/bench_world_state";
-  herding_dds::Writer<herding_msgs::WorldState> writer(participant, topic,
-                                                       herding_dds::QosProfile::kState);
-  herding_dds::Reader<herding_msgs::WorldState> reader(participant, topic,
-                                                       herding_dds::QosProfile::kState);
-  herding_dds::WaitSet ws(participant);
-  ws.attach_reader(reader.handle(), 1);
-  reader.wait_for_writers(1, 5.0);
+  DdsHop<herding_msgs::WorldState> hop("rt/herding/bench_world_state",
+                                       herding_dds::QosProfile::kState);
   UdpSocket rx(Endpoint{"127.0.0.1", 10132});
   UdpSocket tx(Endpoint{"127.0.0.1", 0});
   std::vector<herding_msgs::RobotState> states(static_cast<std::size_t>(robots));
@@ -134,16 +155,9 @@ void BM_VisionReference(benchmark::State& state) {
     const auto t0 = Clock::now();
     tx.send_to({"127.0.0.1", rx.local_port()}, bytes.data(), bytes.size());
     rx.receive(buf.data(), buf.size(), 1.0);
-    writer.write(sample);
-    std::size_t got = 0;
-    while (got == 0) {
-      if (ws.wait(1.0).empty()) break;
-      got = reader.take_valid([](const herding_msgs::WorldState&) {});
-    }
-    const double t = elapsed_us(t0);
-    state.SetIterationTime(t * 1e-6);
-    us.push_back(t);
-    pace();
+    hop.writer.write(sample);
+    await_sample(hop.ws, hop.reader);
+    record(state, us, t0);
   }
   report(state, us);
 }
@@ -185,10 +199,7 @@ void BM_CommandToRadio(benchmark::State& state) {
         break;
       }
     }
-    const double t = elapsed_us(t0);
-    state.SetIterationTime(t * 1e-6);
-    us.push_back(t);
-    pace();
+    record(state, us, t0);
   }
   bridge.stop();
   report(state, us);
@@ -197,15 +208,8 @@ void BM_CommandToRadio(benchmark::State& state) {
 // Reference for the above: one VelocityCommand DDS hop + one UDP datagram hop, no bridge.
 void BM_CommandReference(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
-  herding_dds::Participant participant(static_cast<dds_domainid_t>(domain()));
-  const std::string topic = "rt/herding/bench_cmd_vel";
-  herding_dds::Writer<herding_msgs::VelocityCommand> writer(participant, topic,
-                                                            herding_dds::QosProfile::kCommands);
-  herding_dds::Reader<herding_msgs::VelocityCommand> reader(participant, topic,
-                                                            herding_dds::QosProfile::kCommands);
-  herding_dds::WaitSet ws(participant);
-  ws.attach_reader(reader.handle(), 1);
-  reader.wait_for_writers(1, 5.0);
+  DdsHop<herding_msgs::VelocityCommand> hop("rt/herding/bench_cmd_vel",
+                                            herding_dds::QosProfile::kCommands);
   UdpSocket rx(Endpoint{"127.0.0.1", 10132});
   UdpSocket tx(Endpoint{"127.0.0.1", 0});
   RadioFrame frame;
@@ -218,18 +222,11 @@ void BM_CommandReference(benchmark::State& state) {
     herding_msgs::VelocityCommand c{};
     c.robot_id = 1;
     const auto t0 = Clock::now();
-    writer.write(c);
-    std::size_t got = 0;
-    while (got == 0) {
-      if (ws.wait(1.0).empty()) break;
-      got = reader.take_valid([](const herding_msgs::VelocityCommand&) {});
-    }
+    hop.writer.write(c);
+    await_sample(hop.ws, hop.reader);
     tx.send_to({"127.0.0.1", rx.local_port()}, bytes.data(), bytes.size());
     rx.receive(buf.data(), buf.size(), 1.0);
-    const double t = elapsed_us(t0);
-    state.SetIterationTime(t * 1e-6);
-    us.push_back(t);
-    pace();
+    record(state, us, t0);
   }
   report(state, us);
 }
