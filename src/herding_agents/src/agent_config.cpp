@@ -106,26 +106,17 @@ constexpr double kBig = 1e9;
 void read_perception(const std::string& file, const YAML::Node& node, const std::string& prefix,
                      PerceptionConfig* p, FaultWindow* window) {
   MapReader r(file, node, prefix);
-  auto mark = [&](bool* flag) {
-    if (window) *flag = true;
+  // Each key sets its field and, inside a fault window, marks the field as overridden.
+  auto field = [&](const char* name, double* out, double hi, bool FaultWindow::*overridden) {
+    r.on(name, [&r, out, hi, window, overridden](const YAML::Node& v, const std::string& k) {
+      *out = r.as_real(v, k, 0.0, hi);
+      if (window) window->*overridden = true;
+    });
   };
-  bool dummy = false;
-  r.on("detection_range_m", [&](const YAML::Node& v, const std::string& k) {
-    p->detection_range_m = r.as_real(v, k, 0.0, kBig);
-    mark(window ? &window->has_detection_range : &dummy);
-  });
-  r.on("bearing_noise_std_rad", [&](const YAML::Node& v, const std::string& k) {
-    p->bearing_noise_std_rad = r.as_real(v, k, 0.0, 10.0);
-    mark(window ? &window->has_bearing_noise : &dummy);
-  });
-  r.on("distance_noise_std_m", [&](const YAML::Node& v, const std::string& k) {
-    p->distance_noise_std_m = r.as_real(v, k, 0.0, kBig);
-    mark(window ? &window->has_distance_noise : &dummy);
-  });
-  r.on("dropout_probability", [&](const YAML::Node& v, const std::string& k) {
-    p->dropout_probability = r.as_real(v, k, 0.0, 1.0);
-    mark(window ? &window->has_dropout : &dummy);
-  });
+  field("detection_range_m", &p->detection_range_m, kBig, &FaultWindow::has_detection_range);
+  field("bearing_noise_std_rad", &p->bearing_noise_std_rad, 10.0, &FaultWindow::has_bearing_noise);
+  field("distance_noise_std_m", &p->distance_noise_std_m, kBig, &FaultWindow::has_distance_noise);
+  field("dropout_probability", &p->dropout_probability, 1.0, &FaultWindow::has_dropout);
   r.run();
 }
 
