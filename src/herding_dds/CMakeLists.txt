@@ -46,4 +46,6 @@ if(BUILD_TESTING)
     LIBRARIES herding_dds_test_support DOMAIN_ID 7 ENV ${_peer} TIMEOUT 90)
   herding_add_gtest(test_waitset SOURCES test/test_waitset.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 6)
+  herding_add_gtest(test_gated_reader SOURCES test/test_gated_reader.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 8)
 endif()

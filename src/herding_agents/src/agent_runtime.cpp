@@ -5,14 +5,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace herding_agents {
 
 namespace {
-constexpr dds_attach_t kWorldToken = 1;
-constexpr dds_attach_t kArenaToken = 2;
-constexpr dds_attach_t kSignalToken = 3;
-
 herding_dds::QosOptions lease(double lease_s) {
   herding_dds::QosOptions o;
   o.liveliness_lease_s = lease_s;
@@ -25,38 +22,37 @@ herding_dds::QosOptions signal_options(double lease_s) {
   // because tick k overwrote it before it was taken. Reader and writer share one topic
   // entity in this participant, so they must ask for the same QoS.
   o.depth = 16;
+  // Our own broadcast is of no use to us, and its local delivery would run our listener on
+  // the writing thread: with another thread inside that listener, Cyclone makes the write
+  // wait for it while it waits for our lock (a deadlock seen in the lockstep benchmark).
+  o.ignore_own_participant = true;
   return o;
 }
 double monotonic_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
 
 AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
-                           std::unique_ptr<RobotController> controller,
-                           BusDiagnostics* diagnostics)
+                           std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics)
     : config_(config),
       controller_(std::move(controller)),
       diag_(diagnostics),
       validator_(diagnostics),
       faults_(config.perception, config.faults,
-              mix_seed(config.seed, controller_->robot_ids().empty()
-                                        ? 0
-                                        : controller_->robot_ids().front(),
-                       2)),
+              mix_seed(config.seed,
+                       controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front(), 2)),
       tracker_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
       self_id_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
       // Readers request no lease (infinite) so they match writers of any lease.
-      world_reader_(participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState),
+      world_reader_(participant, herding_msgs::topics::kWorldState,
+                    herding_dds::QosProfile::kState),
       arena_reader_(participant, herding_msgs::topics::kArenaInfo,
                     herding_dds::QosProfile::kLatched),
       command_writer_(participant, herding_msgs::topics::kVelocityCommand,
                       herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s)),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {
-  waitset_.attach_reader(world_reader_.handle(), kWorldToken);
-  waitset_.attach_reader(arena_reader_.handle(), kArenaToken);
   if (controller_->exchanges_signals()) {
     signal_reader_ = std::make_unique<herding_dds::Reader<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
@@ -64,32 +60,102 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
     signal_writer_ = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
         signal_options(config.comm.liveliness_lease_s));
-    waitset_.attach_reader(signal_reader_->handle(), kSignalToken);
   }
+  // Listeners last: they use every member. Samples that came before are picked up at once.
+  const herding_dds::ReaderCallbacks on_data{[this] { on_bus_data(); }, {}, {}, {}};
+  world_reader_.listen(on_data);
+  arena_reader_.listen(on_data);
+  if (signal_reader_) signal_reader_->listen(on_data);
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    live_ = true;
+  }
+  on_bus_data();
+}
+
+AgentRuntime::~AgentRuntime() {
+  // A listener already waiting for the lock returns at once; deleting the readers (members,
+  // destroyed after this body) waits for it.
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  live_ = false;
 }
 
 void AgentRuntime::stop() {
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    live_ = false;
+  }
   stop_ = true;
   waitset_.wake();
 }
 
+RuntimeStats AgentRuntime::stats() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return stats_;
+}
+
+PeerTracker AgentRuntime::peers() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return tracker_;
+}
+
 void AgentRuntime::run() {
   while (!stop_) spin_once(0.1);
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void AgentRuntime::spin_once(double timeout_s) {
-  if (pending_ && controller_->exchanges_signals()) {
-    const double left_s =
-        config_.comm.peer_wait_timeout_s -
-        std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
-    timeout_s = std::clamp(left_s, 0.0, timeout_s);
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    if (pending_ && controller_->exchanges_signals()) {
+      const double left_s =
+          config_.comm.peer_wait_timeout_s -
+          std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
+      timeout_s = std::clamp(left_s, 0.0, timeout_s);
+    }
   }
   waitset_.wait(timeout_s);
   if (stop_) return;
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (live_) process_locked();
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void AgentRuntime::on_bus_data() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (!live_) return;
+  const bool was_pending = pending_.has_value();
+  process_locked();
+  // Left waiting for a peer's signal: the run() thread must time that wait out.
+  if (pending_ && !was_pending) waitset_.wake();
+}
+
+void AgentRuntime::process_locked() {
+  if (processing_) {  // re-entered from our own write's local delivery
+    again_ = true;
+    return;
+  }
+  processing_ = true;
+  try {
+    do {
+      again_ = false;
+      process(SteadyClock::now());
+    } while (again_);
+  } catch (...) {
+    // Never into Cyclone's thread: run() rethrows it and the process ends with the error.
+    error_ = std::current_exception();
+    stop_ = true;
+    waitset_.wake();
+  }
+  processing_ = false;
+}
+
+void AgentRuntime::process(SteadyClock::time_point now) {
   drain_arena();
   drain_signals();
   drain_world();
-  const auto now = SteadyClock::now();
   if (pending_ && ready_to_answer(now)) answer(now);
 }
 
@@ -101,7 +167,8 @@ void AgentRuntime::drain_arena() {
 }
 
 double AgentRuntime::estimated_time_s(std::uint64_t tick) const {
-  return last_time_s_ + (static_cast<double>(tick) - static_cast<double>(last_tick_)) * dt_estimate_s_;
+  return last_time_s_ +
+         (static_cast<double>(tick) - static_cast<double>(last_tick_)) * dt_estimate_s_;
 }
 
 void AgentRuntime::drain_signals() {
@@ -123,8 +190,8 @@ void AgentRuntime::drain_signals() {
     auto signal = validator_.immune_signal(msg);
     if (!signal) return;
     if (signal->tick > last_tick_ + 1000 && have_session_) {
-      diag_->drop("immune_signal.future_tick", "sender " + std::to_string(msg.sender) + " tick " +
-                                                   std::to_string(msg.tick));
+      diag_->drop("immune_signal.future_tick",
+                  "sender " + std::to_string(msg.sender) + " tick " + std::to_string(msg.tick));
       return;
     }
     const bool delivered = !faults_.drop_signal(signal->sender, msg.level, signal->tick,
@@ -172,7 +239,8 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
       pending_ ? pending_->tick : (have_answered_ ? answered_tick_ : w.tick);
   if (have_answered_ && !pending_ && w.tick == answered_tick_) {
     // The world republishes a tick until it has every command: re-send, never re-decide.
-    if (std::chrono::duration<double>(now - answered_at_).count() >= config_.comm.resend_interval_s) {
+    if (std::chrono::duration<double>(now - answered_at_).count() >=
+        config_.comm.resend_interval_s) {
       // Signals too: a dog that joined after our first answer still gets our tick-k signal.
       publish_signals(&answered_signals_);
       publish(answered_commands_, answered_tick_);
@@ -187,7 +255,7 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
     return;
   }
   if (pending_ && w.tick == pending_->tick) return;  // republished while we wait for peers
-  if (pending_) ++stats_.ticks_skipped;  // real-time world moved on before we answered
+  if (pending_) ++stats_.ticks_skipped;              // real-time world moved on before we answered
   if (w.tick > last_tick_ && w.time_s > last_time_s_) {
     dt_estimate_s_ = (w.time_s - last_time_s_) / static_cast<double>(w.tick - last_tick_);
   }
@@ -219,8 +287,8 @@ std::size_t AgentRuntime::live_peer_writers() const {
       dds_get_liveliness_changed_status(signal_reader_->handle(), &status) != DDS_RETCODE_OK) {
     return 0;
   }
-  // Our own writer matches our reader (same participant) and is always alive.
-  return status.alive_count > 0 ? static_cast<std::size_t>(status.alive_count) - 1 : 0;
+  // Our own writer does not match our reader (ignore_own_participant).
+  return static_cast<std::size_t>(status.alive_count);
 }
 
 void AgentRuntime::answer(SteadyClock::time_point now) {
@@ -232,8 +300,8 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
     // when the latched ArenaInfo happened to arrive (measured against ode_world: a dog stood
     // still for 103 ticks). The world republishes tick k; it is decided once the arena is
     // known. A real-time world brakes the robots after its command timeout meanwhile.
-    diag_->drop("arena_info.missing", "no valid ArenaInfo yet: tick " + std::to_string(w.tick) +
-                                          " not answered");
+    diag_->drop("arena_info.missing",
+                "no valid ArenaInfo yet: tick " + std::to_string(w.tick) + " not answered");
     return;
   }
   std::vector<immune_core::PeerSignal> peers;
@@ -265,7 +333,10 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
     signals.clear();
     for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
   }
-  // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2).
+  // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2):
+  // on loopback they are then in each peer's socket before the world can publish k + 1, so a
+  // peer never decides k + 1 on part of our broadcast. Measured: sending the commands first
+  // did not shorten the round and broke the bit-identical lockstep test.
   for (immune_core::PeerSignal& s : signals) {
     s.sender = self_id_;
     s.tick = w.tick;

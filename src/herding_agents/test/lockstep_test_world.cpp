@@ -14,10 +14,12 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "herding_dds/gated_reader.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/shutdown.hpp"
@@ -43,7 +45,8 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
   std::stringstream s(text);
   std::string item;
   while (std::getline(s, item, ',')) v.push_back(std::stod(item));
-  if (v.size() != count) throw CLI::ValidationError(what, "expected " + std::to_string(count) + " numbers");
+  if (v.size() != count)
+    throw CLI::ValidationError(what, "expected " + std::to_string(count) + " numbers");
   return v;
 }
 
@@ -78,8 +81,8 @@ int main(int argc, char** argv) {
 
   std::map<std::uint32_t, Robot> robots;
   try {
-    for (const auto& [list, role] : {std::pair{&dogs, herding_msgs::kRoleDog},
-                                     std::pair{&sheep, herding_msgs::kRoleSheep}}) {
+    for (const auto& [list, role] :
+         {std::pair{&dogs, herding_msgs::kRoleDog}, std::pair{&sheep, herding_msgs::kRoleSheep}}) {
       for (const auto& text : *list) {
         const auto v = parse_numbers(text, 4, "--dog/--sheep");
         Robot r;
@@ -104,10 +107,11 @@ int main(int argc, char** argv) {
       participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer(
       participant, herding_msgs::topics::kArenaInfo, herding_dds::QosProfile::kLatched);
-  herding_dds::Reader<herding_msgs::VelocityCommand> command_reader(
-      participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands);
   herding_dds::WaitSet waitset(participant);
-  waitset.attach_reader(command_reader.handle(), 1);
+  // As ode_world: the command reader wakes this thread once a tick is complete, not per sample.
+  herding_dds::GatedReader<herding_msgs::VelocityCommand> command_reader(
+      participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
+      waitset);
   shutdown.on_shutdown([&] { waitset.wake(); });
 
   herding_msgs::ArenaInfo arena{};
@@ -121,12 +125,14 @@ int main(int argc, char** argv) {
   std::FILE* trace = trace_path.empty() ? nullptr : std::fopen(trace_path.c_str(), "w");
   std::uint64_t tick = 0;
   auto drain = [&] {
-    command_reader.take([&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+    for (const auto& sample : command_reader.take_collected()) {
+      const herding_msgs::VelocityCommand& c = sample.data;
+      const dds_sample_info_t& info = sample.info;
       auto it = robots.find(c.robot_id);
-      if (it == robots.end()) return;
+      if (it == robots.end()) continue;
       if (!info.valid_data) {
         if (info.instance_state != DDS_IST_ALIVE) it->second.live = false;
-        return;
+        continue;
       }
       it->second.live = true;
       if (c.tick == tick && std::isfinite(c.linear) && std::isfinite(c.angular)) {
@@ -134,7 +140,7 @@ int main(int argc, char** argv) {
         it->second.linear = c.linear;
         it->second.angular = c.angular;
       }
-    });
+    }
   };
   std::vector<herding_msgs::RobotState> states;
   auto publish = [&] {
@@ -155,10 +161,13 @@ int main(int argc, char** argv) {
     for (auto& kv : robots) live += kv.second.live ? 1 : 0;
     if (live >= wait_for) break;
     if (shutdown.requested() || SteadyClock::now() > start_give_up) {
-      std::fprintf(stderr, "lockstep_test_world: only %zu of %zu controllers live\n", live, wait_for);
+      std::fprintf(stderr, "lockstep_test_world: only %zu of %zu controllers live\n", live,
+                   wait_for);
       return 3;
     }
     publish();  // tick 0, so agents can answer it and become live
+    command_reader.arm(
+        [](const herding_msgs::VelocityCommand&, const dds_sample_info_t&) { return true; });
     waitset.wait(0.02);
   }
 
@@ -187,6 +196,16 @@ int main(int argc, char** argv) {
         publish();  // the lockstep protocol: republish tick k until complete
         last_publish = now;
       }
+      std::set<std::uint32_t> missing;
+      for (auto& kv : robots) {
+        if (kv.second.live && !kv.second.has_command) missing.insert(kv.first);
+      }
+      command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
+                                         const dds_sample_info_t& info) mutable {
+        if (!info.valid_data) return true;
+        if (c.tick == tick) missing.erase(c.robot_id);
+        return missing.empty();
+      });
       waitset.wait(0.005);
       if (shutdown.requested()) break;
     }
@@ -205,8 +224,10 @@ int main(int argc, char** argv) {
                      r.state.x, r.state.y, v, w);
       }
       r.state.yaw = std::remainder(r.state.yaw + w * dt_s, 2.0 * M_PI);
-      r.state.x = std::clamp(r.state.x + v * std::cos(r.state.yaw) * dt_s, arena.x_min, arena.x_max);
-      r.state.y = std::clamp(r.state.y + v * std::sin(r.state.yaw) * dt_s, arena.y_min, arena.y_max);
+      r.state.x =
+          std::clamp(r.state.x + v * std::cos(r.state.yaw) * dt_s, arena.x_min, arena.x_max);
+      r.state.y =
+          std::clamp(r.state.y + v * std::sin(r.state.yaw) * dt_s, arena.y_min, arena.y_max);
       r.state.linear_velocity = v;
       r.state.angular_velocity = w;
       if (r.state.role == herding_msgs::kRoleSheep &&

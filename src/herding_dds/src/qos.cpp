@@ -10,14 +10,22 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
   int depth = 1;
   dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
   switch (profile) {
-    case QosProfile::kState: depth = 4; break;
-    case QosProfile::kCommands: depth = 1; break;
-    case QosProfile::kSignals: depth = 1; break;
+    case QosProfile::kState:
+      depth = 4;
+      break;
+    case QosProfile::kCommands:
+      depth = 1;
+      break;
+    case QosProfile::kSignals:
+      depth = 1;
+      break;
     case QosProfile::kLatched:
       depth = 1;
       durability = DDS_DURABILITY_TRANSIENT_LOCAL;
       break;
-    case QosProfile::kEvents: depth = 256; break;
+    case QosProfile::kEvents:
+      depth = 256;
+      break;
   }
   if (options.depth > 0) depth = options.depth;
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
@@ -29,6 +37,7 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
     dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC,
                         static_cast<dds_duration_t>(options.liveliness_lease_s * 1e9));
   }
+  if (options.ignore_own_participant) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);
   if (options.deadline_s >= 0) {
     dds_qset_deadline(q, static_cast<dds_duration_t>(options.deadline_s * 1e9));
   }

@@ -14,3 +14,8 @@ int spawn(const char* const* argv);
 // Path of the peer helper executable (HERDING_DDS_TEST_PEER).
 const char* peer_path();
 }  // namespace herding_dds_test
+
+template <>
+struct herding_dds::TypeSupport<herding_dds_test_Stamp> {
+  static const dds_topic_descriptor_t* descriptor() { return &herding_dds_test_Stamp_desc; }
+};

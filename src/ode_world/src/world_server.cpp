@@ -1,13 +1,14 @@
 #include "ode_world/world_server.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <thread>
-#include <unistd.h>
 
+#include "herding_dds/gated_reader.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
@@ -19,10 +20,11 @@ namespace {
 using herding_dds::QosProfile;
 using SteadyClock = std::chrono::steady_clock;
 
-constexpr dds_attach_t kCommandToken = 1;
 constexpr dds_attach_t kControlToken = 2;
 
-uint8_t to_msg_role(Role r) { return r == Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep; }
+uint8_t to_msg_role(Role r) {
+  return r == Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep;
+}
 
 std::string join_ids(const std::set<std::uint32_t>& ids) {
   std::string s;
@@ -49,10 +51,11 @@ struct WorldServer::Impl {
         clock_writer(p, herding_msgs::topics::kClock, QosProfile::kState),
         arena_writer(p, herding_msgs::topics::kArenaInfo, QosProfile::kLatched),
         event_writer(p, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents),
-        command_reader(p, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands),
-        control_reader(p, herding_msgs::topics::kWorldControl, QosProfile::kEvents),
-        waitset(p) {
-    waitset.attach_reader(command_reader.handle(), kCommandToken);
+        waitset(p),
+        command_reader(p, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands, waitset),
+        control_reader(p, herding_msgs::topics::kWorldControl, QosProfile::kEvents) {
+    // Commands are not attached: the command reader wakes this thread itself, once a tick is
+    // complete (arm_command_gate), instead of once per command.
     waitset.attach_reader(control_reader.handle(), kControlToken);
     for (const auto& r : c.robots) world.spawn(r.id, r.role, r.x_m, r.y_m, r.yaw_rad, r.model);
     // Identifies this run of the world to the agents, so they notice a restart.
@@ -85,7 +88,8 @@ struct WorldServer::Impl {
       walls.push_back({a.x_min_m, a.y_max_m - c, a.x_min_m + c, a.y_max_m, t, h});
     }
     obstacles.clear();
-    for (const auto& o : a.obstacles) obstacles.push_back({o.circle.x_m, o.circle.y_m, o.circle.radius_m});
+    for (const auto& o : a.obstacles)
+      obstacles.push_back({o.circle.x_m, o.circle.y_m, o.circle.radius_m});
     info.walls = herding_dds::borrow_sequence<herding_msgs::WallSeq>(walls);
     info.safety_zone = {a.safety_zone.x_m, a.safety_zone.y_m, a.safety_zone.radius_m};
     info.obstacles = herding_dds::borrow_sequence<herding_msgs::CircleSeq>(obstacles);
@@ -123,7 +127,9 @@ struct WorldServer::Impl {
 
   // Takes every command sample; in lockstep keeps those of `tick`, in real time the latest.
   void drain_commands(std::uint64_t tick, bool lockstep) {
-    command_reader.take([&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+    for (const auto& sample : command_reader.take_collected()) {
+      const herding_msgs::VelocityCommand& c = sample.data;
+      const dds_sample_info_t& info = sample.info;
       Controller& ctl = controllers[c.robot_id];
       if (!info.valid_data) {
         if (info.instance_state != DDS_IST_ALIVE && ctl.alive) {
@@ -132,14 +138,14 @@ struct WorldServer::Impl {
           event(herding_msgs::event::kControllerLost, c.robot_id,
                 "controller of robot " + std::to_string(c.robot_id) + " lost liveliness");
         }
-        return;
+        continue;
       }
       if (!world.has_robot(c.robot_id)) {
         if (++stats.unknown_robot_commands <= 5 || stats.unknown_robot_commands % 1000 == 0) {
           warn("command for unknown robot " + std::to_string(c.robot_id) + " dropped (" +
                std::to_string(stats.unknown_robot_commands) + " so far)");
         }
-        return;
+        continue;
       }
       if (!ctl.alive) {
         ctl.alive = true;
@@ -156,17 +162,34 @@ struct WorldServer::Impl {
       } else {
         ++stats.future_commands;
       }
+    }
+  }
+
+  // Wakes this thread when the last of `want`'s commands of `tick` still missing arrives, or
+  // when a controller goes away (the set of robots waited for changes).
+  void arm_command_gate(const std::set<std::uint32_t>& want, std::uint64_t tick) {
+    std::set<std::uint32_t> missing;
+    for (auto id : want) {
+      if (!pending.count(id)) missing.insert(id);
+    }
+    command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
+                                       const dds_sample_info_t& info) mutable {
+      if (!info.valid_data) return true;
+      if (c.tick == tick) missing.erase(c.robot_id);
+      return missing.empty();
     });
   }
 
   void drain_controls() {
-    control_reader.take_valid([&](const herding_msgs::WorldControl& c) { controls.push_back({c}); });
+    control_reader.take_valid(
+        [&](const herding_msgs::WorldControl& c) { controls.push_back({c}); });
   }
 
   void apply_controls() {
     const std::uint64_t tick = world.tick();
-    auto due = std::stable_partition(controls.begin(), controls.end(),
-                                     [&](const PendingControl& p) { return p.control.tick > tick; });
+    auto due =
+        std::stable_partition(controls.begin(), controls.end(),
+                              [&](const PendingControl& p) { return p.control.tick > tick; });
     for (auto it = due; it != controls.end(); ++it) apply_control(it->control);
     controls.erase(due, controls.end());
   }
@@ -176,7 +199,8 @@ struct WorldServer::Impl {
     try {
       switch (c.action) {
         case herding_msgs::control::kSpawn:
-          world.spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x, c.y, c.yaw);
+          world.spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x,
+                      c.y, c.yaw);
           in_zone[c.robot_id] = false;
           event(herding_msgs::event::kRobotJoined, c.robot_id, who + " spawned");
           break;
@@ -247,7 +271,8 @@ struct WorldServer::Impl {
       const bool now = in_safety_zone(s);
       bool& before = in_zone[s.id];
       if (now != before) {
-        event(now ? herding_msgs::event::kSheepEnteredZone : herding_msgs::event::kSheepLeftZone, s.id,
+        event(now ? herding_msgs::event::kSheepEnteredZone : herding_msgs::event::kSheepLeftZone,
+              s.id,
               "sheep " + std::to_string(s.id) + (now ? " entered" : " left") + " the safety zone");
       }
       before = now;
@@ -283,7 +308,8 @@ struct WorldServer::Impl {
                   " within " + std::to_string(limit_s) + " s");
         if (stats.deadline_misses <= 5 || stats.deadline_misses % 100 == 0) {
           warn("tick " + std::to_string(tick) + ": stepping without commands from robots " +
-               join_ids(missing) + " (" + std::to_string(stats.deadline_misses) + " deadline misses)");
+               join_ids(missing) + " (" + std::to_string(stats.deadline_misses) +
+               " deadline misses)");
         }
         break;
       }
@@ -292,6 +318,7 @@ struct WorldServer::Impl {
         last_publish = now;
       }
       const double remaining_s = std::min(limit_s - waited_s, config.republish_s);
+      arm_command_gate(want, tick);
       waitset.wait(std::max(remaining_s, 1e-4));
     }
     if (starting) awaited_at_start.clear();
@@ -316,8 +343,10 @@ struct WorldServer::Impl {
   ServerStats run() {
     publish_arena();
     event(herding_msgs::event::kStarted, 0,
-          std::string("world started, ") + (config.clock == ClockMode::kLockstep ? "lockstep" : "real time"));
-    const auto period = std::chrono::duration<double>(world.control_period_s() / config.realtime_factor);
+          std::string("world started, ") +
+              (config.clock == ClockMode::kLockstep ? "lockstep" : "real time"));
+    const auto period =
+        std::chrono::duration<double>(world.control_period_s() / config.realtime_factor);
     auto next = SteadyClock::now();
     if (config.clock == ClockMode::kRealtime) publish_state();
     while (!stopping.load() && (config.max_ticks == 0 || world.tick() < config.max_ticks)) {
@@ -344,9 +373,9 @@ struct WorldServer::Impl {
   herding_dds::Writer<herding_msgs::Clock> clock_writer;
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
   herding_dds::Writer<herding_msgs::EpisodeEvent> event_writer;
-  herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
+  herding_dds::WaitSet waitset;  // before command_reader, which wakes it
+  herding_dds::GatedReader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::Reader<herding_msgs::WorldControl> control_reader;
-  herding_dds::WaitSet waitset;
   std::uint32_t session_id = 0;
   std::map<std::uint32_t, Controller> controllers;
   std::set<std::uint32_t> awaited_at_start;

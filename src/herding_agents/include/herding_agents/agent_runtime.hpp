@@ -1,12 +1,19 @@
 // The DDS side of an agent process: joins the domain, reads WorldState and ArenaInfo,
 // exchanges ImmuneSignals (dogs), runs a RobotController once per lockstep tick and publishes
 // one VelocityCommand per robot stamped with the tick. See docs/agents.md, "Lockstep timing".
+//
+// A tick is answered where its last input arrives: in the data-available listener, on
+// Cyclone's receive thread, as ddsperf's pong answers a ping. Waking an application thread
+// per sample instead cost about one ddsperf hop per wake-up on the 2-core reference machine
+// (docs/performance.md). The calling thread of run() only times the peer wait and stops.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -36,22 +43,31 @@ struct RuntimeStats {
 
 class AgentRuntime {
  public:
-  // `participant` must outlive the runtime. `diagnostics` (not null) must too.
+  // `participant` must outlive the runtime. `diagnostics` (not null) must too. Ticks are
+  // answered from the bus listeners as soon as the runtime is constructed.
   AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
                std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics);
+  ~AgentRuntime();
+  AgentRuntime(const AgentRuntime&) = delete;
+  AgentRuntime& operator=(const AgentRuntime&) = delete;
 
-  // Serves ticks until stop() is called (from any thread, e.g. a ShutdownSignal callback).
+  // Runs the peer-wait timeouts until stop() is called (from any thread, e.g. a
+  // ShutdownSignal callback). Rethrows an error met on a bus thread (a failed write).
   void run();
+  // No tick is answered after stop() returns.
   void stop();
-  // One pass: waits at most `timeout_s` for bus input, processes it, answers a tick if due.
+  // One pass of run(): waits at most `timeout_s`, then answers a tick whose peer wait ran out.
   void spin_once(double timeout_s);
 
-  const RuntimeStats& stats() const { return stats_; }
-  const PeerTracker& peers() const { return tracker_; }
-  RobotController& controller() { return *controller_; }
+  // Snapshots (the listeners keep changing the originals).
+  RuntimeStats stats() const;
+  PeerTracker peers() const;
 
  private:
   using SteadyClock = std::chrono::steady_clock;
+  void on_bus_data();
+  void process_locked();
+  void process(SteadyClock::time_point now);
   void drain_arena();
   void drain_signals();
   void drain_world();
@@ -70,6 +86,15 @@ class AgentRuntime {
   FaultSchedule faults_;
   PeerTracker tracker_;
   std::uint32_t self_id_;
+
+  // Guards everything below against the listeners (receive, lease and writer threads).
+  // Recursive: our own signal write is delivered to our own signal reader on the writing
+  // thread. Declared before the readers, whose deletion waits for running listeners.
+  mutable std::recursive_mutex mutex_;
+  bool live_ = false;        // listeners may work (constructed and not stopped)
+  bool processing_ = false;  // a pass is running on this thread: re-entries set again_
+  bool again_ = false;
+  std::exception_ptr error_;  // from a listener, rethrown by run()/spin_once()
 
   herding_dds::Reader<herding_msgs::WorldState> world_reader_;
   herding_dds::Reader<herding_msgs::ArenaInfo> arena_reader_;

@@ -22,6 +22,10 @@ struct QosOptions {
   double deadline_s = -1.0;
   // Overrides the profile's history depth when positive.
   int depth = 0;
+  // Readers and writers of the same participant do not match (a dog does not hear its own
+  // broadcast). Also keeps a write from running this participant's own listeners on the
+  // writing thread, which can deadlock a listener that writes while holding its own lock.
+  bool ignore_own_participant = false;
 };
 
 // An owned dds_qos_t.

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "herding_dds/entity.hpp"
@@ -25,8 +26,8 @@ class Reader {
         topic_(participant, topic_name, Qos(profile, options)) {
     const Qos qos(profile, options);
     dds_listener_t* listener = make_listener(callbacks_.get());
-    const dds_entity_t r = dds_create_reader(participant.handle(), topic_.handle(), qos.get(),
-                                             listener);
+    const dds_entity_t r =
+        dds_create_reader(participant.handle(), topic_.handle(), qos.get(), listener);
     if (listener) dds_delete_listener(listener);
     check(r, ("dds_create_reader(" + topic_name + ")").c_str());
     reader_ = Entity(r);
@@ -61,6 +62,23 @@ class Reader {
       visit(sample);
     });
     return valid;
+  }
+
+  // Installs callbacks on a reader created without any (the constructor's are the usual way;
+  // this one exists for owners that must be fully built before a callback may run). The
+  // callbacks run on Cyclone's threads from then on: samples already waiting raise no
+  // on_data_available, so call the handler once after listen() to pick them up.
+  void listen(ReaderCallbacks callbacks) {
+    if (callbacks_->on_data_available || callbacks_->on_subscription_matched ||
+        callbacks_->on_liveliness_changed || callbacks_->on_requested_deadline_missed) {
+      throw std::logic_error("Reader::listen(" + topic_name() + "): callbacks are already set");
+    }
+    *callbacks_ = std::move(callbacks);
+    dds_listener_t* listener = make_listener(callbacks_.get());
+    if (!listener) return;
+    const dds_return_t rc = dds_set_listener(reader_.handle(), listener);
+    dds_delete_listener(listener);
+    check(rc, ("dds_set_listener(" + topic_name() + ")").c_str());
   }
 
   uint32_t matched_writers() const {

@@ -1,0 +1,112 @@
+#pragma once
+// A reader whose samples are taken on Cyclone's receive thread as they arrive, and whose
+// consumer thread is woken (WaitSet::wake) only when a condition over the arrivals holds.
+//
+// Why: a lockstep world waits for one command per robot of tick k. Attached to a waitset, the
+// command reader wakes the world's thread once per sample; on the 2-core reference VM a
+// thread wake-up costs about as much as the whole ddsperf hop, and one lockstep round was
+// mostly such wake-ups (docs/performance.md, "Where a lockstep round goes"). Here the
+// receive thread does the bookkeeping and the world wakes once, when the tick is complete.
+#include <dds/dds.h>
+
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "herding_dds/reader.hpp"
+#include "herding_dds/waitset.hpp"
+
+namespace herding_dds {
+
+template <typename T>
+class GatedReader {
+  // Samples are copied out of Cyclone's cache, so they must not point into it.
+  static_assert(std::is_trivially_copyable_v<T>, "GatedReader keeps copies of plain-data samples");
+
+ public:
+  struct Sample {
+    T data;
+    dds_sample_info_t info;
+  };
+  // Runs on the receive thread under the reader's lock, once per sample, while armed. Returns
+  // true when the consumer must wake up.
+  using Gate = std::function<bool(const T& data, const dds_sample_info_t& info)>;
+
+  // `waker` (which must outlive this reader) is woken when the armed gate opens.
+  GatedReader(const Participant& participant, const std::string& topic_name, QosProfile profile,
+              WaitSet& waker, const QosOptions& options = {})
+      : waker_(waker), reader_(participant, topic_name, profile, options) {
+    reader_.listen(ReaderCallbacks{[this] { collect(); }, {}, {}, {}});
+    collect();  // samples that arrived before the listener was installed
+  }
+  GatedReader(const GatedReader&) = delete;
+  GatedReader& operator=(const GatedReader&) = delete;
+
+  // From now on wakes the consumer at the first sample for which `gate` returns true, among
+  // those already collected (checked here, oldest first) and those arriving. One wake-up per
+  // arming: re-arm after each wake.
+  void arm(Gate gate) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gate_ = std::move(gate);
+    for (const Sample& s : collected_) {
+      if (gate_(s.data, s.info)) {
+        open_gate();
+        return;
+      }
+    }
+  }
+  // No more wake-ups until the next arm().
+  void disarm() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gate_ = nullptr;
+  }
+  // Moves out every sample collected so far, oldest first (invalid ones too: info.valid_data
+  // false means only the key is set and the instance state says why). Rethrows an error the
+  // receive thread met while taking.
+  std::vector<Sample> take_collected() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    std::vector<Sample> out;
+    out.swap(collected_);
+    return out;
+  }
+
+  dds_entity_t handle() const { return reader_.handle(); }
+  uint32_t matched_writers() const { return reader_.matched_writers(); }
+  bool wait_for_writers(uint32_t count, double timeout_s) const {
+    return reader_.wait_for_writers(count, timeout_s);
+  }
+
+ private:
+  void open_gate() {
+    gate_ = nullptr;
+    waker_.wake();
+  }
+  void collect() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      reader_.take([&](const T& data, const dds_sample_info_t& info) {
+        collected_.push_back({data, info});
+        if (gate_ && gate_(data, info)) open_gate();
+      });
+    } catch (...) {
+      // Never let an exception out into Cyclone's thread: the consumer sees it instead, and
+      // is woken to do so.
+      error_ = std::current_exception();
+      waker_.wake();
+    }
+  }
+
+  WaitSet& waker_;
+  std::mutex mutex_;  // declared before reader_: outlives the callbacks deleting it waits for
+  Gate gate_;
+  std::vector<Sample> collected_;
+  std::exception_ptr error_;
+  Reader<T> reader_;
+};
+
+}  // namespace herding_dds

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "herding_dds/gated_reader.hpp"
+#include "herding_dds/writer.hpp"
+#include "test_sample_support.hpp"
+
+using Tick = herding_dds_test_Stamp;  // {id, tick}
+using herding_dds::GatedReader;
+using herding_dds::QosProfile;
+using herding_dds::WaitSet;
+
+namespace {
+constexpr double kQuiet_s = 0.3;  // long enough for a local sample to have arrived
+
+struct Bus {
+  herding_dds::Participant reader_side;
+  herding_dds::Participant writer_side;
+  WaitSet waitset{reader_side};
+  GatedReader<Tick> reader{reader_side, "rt/test/gated", QosProfile::kEvents, waitset};
+  std::unique_ptr<herding_dds::Writer<Tick>> writer = std::make_unique<herding_dds::Writer<Tick>>(
+      writer_side, "rt/test/gated", QosProfile::kEvents);
+  Bus() { EXPECT_TRUE(writer->wait_for_readers(1, 10.0)); }
+  void write(uint32_t id, uint64_t tick) { writer->write(Tick{id, tick}); }
+  bool woken(double timeout_s) {
+    for (dds_attach_t token : waitset.wait(timeout_s)) {
+      if (token == WaitSet::kWakeToken) return true;
+    }
+    return false;
+  }
+};
+
+// Opens when every id of `ids` has sent tick `tick`.
+GatedReader<Tick>::Gate all_of(std::set<uint32_t> ids, uint64_t tick) {
+  return [ids, tick](const Tick& t, const dds_sample_info_t& info) mutable {
+    if (info.valid_data && t.tick == tick) ids.erase(t.id);
+    return ids.empty();
+  };
+}
+}  // namespace
+
+// Tests that the consumer sleeps through samples that do not complete the gate's condition and
+// is woken once by the one that does, with every sample collected.
+TEST(GatedReader, WakesOnceWhenTheConditionHolds) {
+  Bus bus;
+  bus.reader.arm(all_of({1, 2, 3}, 5));
+  bus.write(1, 5);
+  bus.write(2, 4);  // another tick: does not count
+  bus.write(2, 5);
+  EXPECT_FALSE(bus.woken(kQuiet_s));
+  bus.write(3, 5);
+  EXPECT_TRUE(bus.woken(5.0));
+  const auto samples = bus.reader.take_collected();
+  ASSERT_EQ(samples.size(), 4u);
+  EXPECT_EQ(samples.front().data.id, 1u);
+  EXPECT_EQ(samples.back().data.id, 3u);
+  // One wake-up per arming: later samples wait for the next arm().
+  bus.write(1, 6);
+  EXPECT_FALSE(bus.woken(kQuiet_s));
+  EXPECT_EQ(bus.reader.take_collected().size(), 1u);
+}
+
+// Tests that arming checks what was collected before, so a condition completed between the
+// consumer's last take and its arm() is not slept through.
+TEST(GatedReader, ArmOpensAtOnceOnSamplesAlreadyCollected) {
+  Bus bus;
+  bus.write(7, 1);
+  bus.write(8, 1);
+  EXPECT_FALSE(bus.woken(kQuiet_s));  // not armed: no wake-up
+  bus.reader.arm(all_of({7, 8}, 1));
+  EXPECT_TRUE(bus.woken(1.0));
+  EXPECT_EQ(bus.reader.take_collected().size(), 2u);
+}
+
+// Tests that a writer going away reaches the gate as an invalid sample, so a consumer waiting
+// for a dead peer's data is woken to notice.
+TEST(GatedReader, WriterLossReachesTheGate) {
+  Bus bus;
+  bus.write(4, 1);
+  bus.reader.arm([](const Tick&, const dds_sample_info_t& info) { return !info.valid_data; });
+  EXPECT_FALSE(bus.woken(kQuiet_s));
+  bus.writer.reset();
+  EXPECT_TRUE(bus.woken(5.0));
+  bool saw_gone = false;
+  for (const auto& s : bus.reader.take_collected()) {
+    if (!s.info.valid_data && s.info.instance_state != DDS_IST_ALIVE) saw_gone = s.data.id == 4;
+  }
+  EXPECT_TRUE(saw_gone);
+}
+
+// Tests that a disarmed reader keeps collecting without waking anyone.
+TEST(GatedReader, DisarmedCollectsSilently) {
+  Bus bus;
+  bus.reader.arm(all_of({1}, 1));
+  bus.reader.disarm();
+  bus.write(1, 1);
+  EXPECT_FALSE(bus.woken(kQuiet_s));
+  EXPECT_EQ(bus.reader.take_collected().size(), 1u);
+}
