@@ -8,7 +8,7 @@ find_package(Threads REQUIRED)
 
 add_library(herding_dds SHARED
   src/error.cpp src/domain_config.cpp src/participant.cpp src/qos.cpp src/listeners.cpp
-  src/waitset.cpp src/shutdown.cpp)
+  src/waitset.cpp src/shutdown.cpp src/writer.cpp)
 target_include_directories(herding_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)

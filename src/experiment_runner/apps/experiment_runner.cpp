@@ -117,8 +117,17 @@ int main(int argc, char** argv) {
       }
       if (!quiet) {
         std::cout << r.report;
-        char buf[160];
-        std::snprintf(buf, sizeof(buf), "wall %.2f s, %.1fx real time\n", r.wall_time_s, r.realtime_factor);
+        char buf[240];
+        if (inproc) {
+          std::snprintf(buf, sizeof(buf), "wall %.2f s, %.1fx real time\n", r.wall_time_s,
+                        r.realtime_factor);
+        } else {
+          std::snprintf(buf, sizeof(buf),
+                        "wall %.2f s, %.1fx real time (start-up %.2f s, episode %.2f s = %.0fx, "
+                        "teardown %.2f s)\n",
+                        r.wall_time_s, r.realtime_factor, r.startup_s, r.run_s,
+                        r.run_s > 0 ? r.sim_time_s / r.run_s : 0.0, r.teardown_s);
+        }
         std::cout << buf << "results: " << out_dir << "/ (summary.json, trajectories.csv, events.jsonl"
                   << (inproc ? "" : ", bus.mcap") << (no_figures ? "" : ", figures/") << ")\n";
       }

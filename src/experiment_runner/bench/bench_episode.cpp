@@ -63,6 +63,12 @@ void BM_DdsLockstep(benchmark::State& state) {
     o.verbose = false;
     const auto r = er::run_dds_episode(s, o);
     report(state, r.sim_time_s, r.wall_time_s);
+    // Where the wall time went, and the rate of the episode itself (start-up and teardown
+    // excluded): the lockstep bus and physics alone.
+    state.counters["startup_ms"] = r.startup_s * 1e3;
+    state.counters["run_ms"] = r.run_s * 1e3;
+    state.counters["teardown_ms"] = r.teardown_s * 1e3;
+    state.counters["rtf_run"] = r.run_s > 0 ? r.sim_time_s / r.run_s : 0.0;
   }
 }
 }  // namespace

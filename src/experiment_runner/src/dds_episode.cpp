@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -39,14 +41,25 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   const std::string dog_exe = o.dog_exe.empty() ? find_executable("herding_agents", "dog_agent") : o.dog_exe;
   const std::string sheep_exe = o.sheep_exe.empty() ? find_executable("herding_agents", "sheep_agent") : o.sheep_exe;
   EpisodeResult result;
+  std::optional<Clock::time_point> first_state_at, finished_at;
   auto finish = [&](Outcome forced, const std::string& reason) {
     if (forced != Outcome::kRunning) monitor.abort(forced, reason);
     result.outcome = monitor.outcome();
-    result.wall_time_s = seconds_since(wall_start);
+    const auto now = Clock::now();
+    result.wall_time_s = std::chrono::duration<double>(now - wall_start).count();
     result.sim_time_s = monitor.time_s();
     result.realtime_factor = result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0;
+    const auto run_start = first_state_at.value_or(now);
+    const auto run_end = finished_at.value_or(now);
+    result.startup_s = std::chrono::duration<double>(run_start - wall_start).count();
+    result.run_s = std::chrono::duration<double>(run_end - run_start).count();
+    result.teardown_s = std::chrono::duration<double>(now - run_end).count();
     nlohmann::json extra = {{"wall_time_s", result.wall_time_s},
-                            {"realtime_factor", result.realtime_factor}};
+                            {"realtime_factor", result.realtime_factor},
+                            {"wall_phases_s",
+                             {{"startup", result.startup_s},
+                              {"run", result.run_s},
+                              {"teardown", result.teardown_s}}}};
     results.write_episode(monitor, extra);
     result.report = monitor.text_summary();
     return result;
@@ -65,23 +78,12 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   const std::string cfg_dir = o.out_dir + "/config";
   configs.write(cfg_dir);
 
+  // One participant: the runner reads WorldState and ImmuneSignal through the recorder's
+  // readers (taps), so the world and the dogs send each sample to this process once.
   herding_dds::Participant participant;
-  std::unique_ptr<herding_dds::Participant> recorder_participant;
-  std::unique_ptr<BusRecorder> recorder;
-  if (o.record) {
-    recorder_participant = std::make_unique<herding_dds::Participant>();
-    recorder = std::make_unique<BusRecorder>(*recorder_participant, o.out_dir + "/bus.mcap");
-  }
-  herding_dds::Reader<hm::WorldState> states(participant, hm::topics::kWorldState, QosProfile::kState);
-  herding_dds::QosOptions deep;
-  deep.depth = 64;
-  herding_dds::Reader<hm::ImmuneSignal> signals(participant, hm::topics::kImmuneSignal,
-                                                QosProfile::kSignals, deep);
   herding_dds::Writer<hm::WorldControl> control(participant, hm::topics::kWorldControl, QosProfile::kEvents);
   herding_dds::Writer<hm::EpisodeEvent> events(participant, hm::topics::kEpisodeEvent, QosProfile::kEvents);
-  herding_dds::WaitSet waitset(participant);
-  waitset.attach_reader(states.handle(), 1);
-
+  herding_dds::WaitSet waitset(participant);  // woken by the taps when the episode is over
   ProcessSupervisor sup;
   const std::string seed = std::to_string(o.episode.seed);
   const std::string logs = o.out_dir + "/logs/";
@@ -94,75 +96,15 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     }
     sup.start("dog_agent[" + std::to_string(id) + "]", argv, logs + "dog_" + std::to_string(id) + ".log");
   };
-  try {
-    std::vector<std::string> wargv = {world_exe, "--config", cfg_dir + "/world.yaml", "--seed", seed};
-    if (o.episode.realtime) wargv.push_back("--realtime");
-    sup.start("ode_world", wargv, logs + "ode_world.log");
-    for (const auto* d : s.dogs_list()) if (d->present_at_start) start_dog(d->id);
-    std::string sheep_ids;
-    for (const auto* sh : s.sheep_list()) sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
-    sup.start("sheep_agent", {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids},
-              logs + "sheep_agent.log");
-  } catch (const std::exception& e) {
-    sup.stop_all();
-    if (recorder) recorder->stop();
-    return finish(Outcome::kError, e.what());
-  }
-  if (o.verbose) {
-    std::cerr << "experiment_runner: started " << sup.running() << " processes (logs in " << logs << ")\n";
-  }
-
+  // State shared by the recorder's taps (receive thread) and this thread.
+  std::mutex mutex;
   std::size_t next_event = 0;
   auto last_progress = Clock::now();
   bool got_first = false;
   std::uint64_t tick = 0;
-  Outcome forced = Outcome::kRunning;
-  std::string reason;
-  while (!monitor.finished()) {
-    if (o.interrupted()) {
-      forced = Outcome::kInterrupted;
-      reason = "interrupted (Ctrl-C): every child stopped, partial results kept";
-      break;
-    }
-    for (const auto& exit : sup.poll()) {
-      forced = Outcome::kChildFailed;
-      reason = exit.describe() + " during the episode; last lines of its log:\n" + sup.log_tail(exit.name);
-    }
-    if (forced != Outcome::kRunning) break;
-    const double quiet_s = seconds_since(last_progress);
-    if (!got_first && quiet_s > o.startup_timeout_s) {
-      forced = Outcome::kError;
-      reason = "no WorldState within " + std::to_string(o.startup_timeout_s) + " s of start";
-      break;
-    }
-    if (got_first && quiet_s > o.stall_timeout_s) {
-      forced = Outcome::kError;
-      reason = "world stalled: no new tick for " + std::to_string(o.stall_timeout_s) + " s (last tick " + std::to_string(tick) + ")";
-      break;
-    }
-    waitset.wait(0.05);
-    states.take_valid([&](const hm::WorldState& w) {
-      WorldObs obs;
-      obs.tick = w.tick;
-      obs.time_s = hm::to_seconds(w.stamp);
-      for (uint32_t i = 0; i < w.robots._length; ++i) {
-        const auto& r = w.robots._buffer[i];
-        obs.robots.push_back({r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
-      }
-      if (!got_first || w.tick > tick) last_progress = Clock::now();
-      got_first = true;
-      tick = std::max(tick, static_cast<std::uint64_t>(w.tick));
-      monitor.observe(obs);
-    });
-    signals.take_valid([&](const hm::ImmuneSignal& sig) {
-      if (sig.level == hm::kLevelAllocation) {
-        monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, false);
-      } else if (sig.level == hm::kLevelMotion && sig.chosen_antibody >= 0) {
-        monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, true);
-      }
-    });
-    // Timed population events go out one tick early: the world applies them before it steps
-    // their tick (at once if it has passed).
+  // Timed population events go out one tick early: the world applies them before it steps
+  // their tick (at once if it has passed). Sent from the tap, as the tick is seen.
+  auto dispatch_due_events = [&] {
     while (next_event < s.events.size() && tick + 1 >= tick_at(s, s.events[next_event].at_s)) {
       const EventSpec& e = s.events[next_event++];
       if (e.kind == EventKind::kCommLoss || e.kind == EventKind::kSensorNoise) {
@@ -193,8 +135,113 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       control.write(c);
       monitor.note_event(e.at_s, to_string(e.kind), {{"robot", r ? r->name : std::to_string(e.robot_id)}});
     }
+  };
+  RecorderTaps taps;
+  taps.on_world_state = [&](const hm::WorldState& w) {
+    WorldObs obs;
+    obs.tick = w.tick;
+    obs.time_s = hm::to_seconds(w.stamp);
+    for (uint32_t i = 0; i < w.robots._length; ++i) {
+      const auto& r = w.robots._buffer[i];
+      obs.robots.push_back({r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    if (monitor.finished()) return;
+    if (!got_first || w.tick > tick) last_progress = Clock::now();
+    if (!got_first) first_state_at = last_progress;
+    got_first = true;
+    tick = std::max(tick, static_cast<std::uint64_t>(w.tick));
+    monitor.observe(obs);
+    try {
+      dispatch_due_events();
+    } catch (const std::exception& e) {
+      monitor.abort(Outcome::kError, std::string("timed event: ") + e.what());
+    }
+    if (monitor.finished()) waitset.wake();
+  };
+  taps.on_immune_signal = [&](const hm::ImmuneSignal& sig) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (sig.level == hm::kLevelAllocation) {
+      monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, false);
+    } else if (sig.level == hm::kLevelMotion && sig.chosen_antibody >= 0) {
+      monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, true);
+    }
+  };
+  std::optional<BusRecorder> recorder;
+  try {
+    recorder.emplace(participant, o.record ? o.out_dir + "/bus.mcap" : std::string(), taps);
+  } catch (const std::exception& e) {
+    sup.stop_all();
+    return finish(Outcome::kError, std::string("bus recorder: ") + e.what());
   }
+
+  std::unique_lock<std::mutex> start_lock(mutex);  // a tap may start a dog too
+  try {
+    std::vector<std::string> wargv = {world_exe, "--config", cfg_dir + "/world.yaml", "--seed", seed};
+    if (o.episode.realtime) wargv.push_back("--realtime");
+    sup.start("ode_world", wargv, logs + "ode_world.log");
+    for (const auto* d : s.dogs_list()) if (d->present_at_start) start_dog(d->id);
+    std::string sheep_ids;
+    for (const auto* sh : s.sheep_list()) sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
+    sup.start("sheep_agent", {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids},
+              logs + "sheep_agent.log");
+  } catch (const std::exception& e) {
+    sup.stop_all();
+    start_lock.unlock();  // stop() waits for running taps, which take the lock
+    recorder->stop();
+    start_lock.lock();
+    return finish(Outcome::kError, e.what());
+  }
+  start_lock.unlock();
+  if (o.verbose) {
+    std::cerr << "experiment_runner: started " << sup.running() << " processes (logs in " << logs << ")\n";
+  }
+
+  Outcome forced = Outcome::kRunning;
+  std::string reason;
+  auto last_flush = Clock::now();
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (monitor.finished()) break;
+      if (o.interrupted()) {
+        forced = Outcome::kInterrupted;
+        reason = "interrupted (Ctrl-C): every child stopped, partial results kept";
+        break;
+      }
+      for (const auto& exit : sup.poll()) {
+        forced = Outcome::kChildFailed;
+        reason = exit.describe() + " during the episode; last lines of its log:\n" + sup.log_tail(exit.name);
+      }
+      if (forced != Outcome::kRunning) break;
+      const double quiet_s = seconds_since(last_progress);
+      if (!got_first && quiet_s > o.startup_timeout_s) {
+        forced = Outcome::kError;
+        reason = "no WorldState within " + std::to_string(o.startup_timeout_s) + " s of start";
+        break;
+      }
+      if (got_first && quiet_s > o.stall_timeout_s) {
+        forced = Outcome::kError;
+        reason = "world stalled: no new tick for " + std::to_string(o.stall_timeout_s) + " s (last tick " + std::to_string(tick) + ")";
+        break;
+      }
+    }
+    waitset.wait(0.05);
+    // A killed runner keeps everything up to the last flush: flush twice a second.
+    if (seconds_since(last_flush) > 0.5) {
+      try {
+        recorder->flush();
+      } catch (const std::exception& e) {
+        forced = Outcome::kError;
+        reason = e.what();
+        break;
+      }
+      last_flush = Clock::now();
+    }
+  }
+  finished_at = Clock::now();
   {
+    std::lock_guard<std::mutex> lock(mutex);
     hm::EpisodeEvent ev{};
     ev.tick = tick;
     ev.stamp = hm::to_time(monitor.time_s());
@@ -203,10 +250,22 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     ev.detail = detail.data();
     events.write(ev);
   }
-  // Give the recorder a moment to take the last samples, then stop everything.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const auto exits = sup.stop_all(3.0);
-  if (recorder) recorder->stop();
+  // Every child waits, before it exits, until its last samples are acknowledged (by the
+  // recorder among others), so stopping them at once loses nothing. The world goes first: its
+  // final state and ENDED reach agents that still listen.
+  events.wait_for_acks(0.5);
+  const auto exits = sup.stop_all(3.0, {"ode_world"});
+  std::string recorder_error;
+  try {
+    recorder->stop();
+  } catch (const std::exception& e) {
+    recorder_error = e.what();
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  if (forced == Outcome::kRunning && !recorder_error.empty()) {
+    forced = Outcome::kError;
+    reason = recorder_error;
+  }
   return finish(forced, reason);
 }
 

@@ -13,6 +13,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -116,24 +117,52 @@ std::vector<ChildExit> ProcessSupervisor::poll() {
   return out;
 }
 
-std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
+std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s,
+                                                   const std::vector<std::string>& first) {
   std::vector<ChildExit> out;
+  if (!first.empty()) {
+    out = stop_where(
+        [&](const Child& c) {
+          return std::find(first.begin(), first.end(), c.name) != first.end();
+        },
+        grace_s);
+  }
+  for (auto& e : stop_where([](const Child&) { return true; }, grace_s)) out.push_back(e);
+  return out;
+}
+
+std::vector<ChildExit> ProcessSupervisor::stop_where(const std::function<bool(const Child&)>& which,
+                                                     double grace_s) {
+  std::vector<ChildExit> out;
+  std::set<pid_t> group;
   for (auto& [pid, c] : children_) {
+    if (!which(c)) continue;
     c.stopping = true;
     ::kill(-pid, SIGINT);
+    group.insert(pid);
   }
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
-  while (!children_.empty() && std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  auto in_group = [&] {
+    for (pid_t pid : group) {
+      if (children_.count(pid)) return true;
+    }
+    return false;
+  };
+  // Reaps exits of any child (one outside the group that exits meanwhile is reported too).
+  while (in_group() && std::chrono::steady_clock::now() < deadline) {
     for (auto& e : poll()) out.push_back(e);
-    if (!children_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Children exit within milliseconds of the signal: poll finely (this is episode time).
+    if (in_group()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  for (auto& [pid, c] : children_) ::kill(-pid, SIGKILL);
-  for (auto& [pid, c] : children_) {
+  for (pid_t pid : group) {
+    const auto it = children_.find(pid);
+    if (it == children_.end()) continue;
+    ::kill(-pid, SIGKILL);
     int status = 0;
-    if (::waitpid(pid, &status, 0) == pid) out.push_back(make_exit(c.name, pid, status, true));
+    if (::waitpid(pid, &status, 0) == pid)
+      out.push_back(make_exit(it->second.name, pid, status, true));
+    children_.erase(it);
   }
-  children_.clear();
   return out;
 }
 
@@ -170,7 +199,8 @@ std::string find_executable(const std::string& package, const std::string& exe) 
     if (const char* v = std::getenv(env)) {
       std::stringstream ss(v);
       std::string p;
-      while (std::getline(ss, p, ':')) if (!p.empty()) prefixes.push_back(p);
+      while (std::getline(ss, p, ':'))
+        if (!p.empty()) prefixes.push_back(p);
     }
   }
   // The install tree next to this program (install/experiment_runner/bin/experiment_runner).
@@ -181,7 +211,8 @@ std::string find_executable(const std::string& package, const std::string& exe) 
     prefixes.push_back((install / package).string());
   }
   // The colcon install tree this package was installed into (install/<package>).
-  prefixes.push_back((std::filesystem::path(EXPERIMENT_RUNNER_INSTALL_PREFIX).parent_path() / package).string());
+  prefixes.push_back(
+      (std::filesystem::path(EXPERIMENT_RUNNER_INSTALL_PREFIX).parent_path() / package).string());
   for (const auto& p : prefixes) {
     for (const auto& c : {p + "/lib/" + package + "/" + exe, p + "/bin/" + exe}) {
       if (::access(c.c_str(), X_OK) == 0) return c;

@@ -49,8 +49,11 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
                     herding_dds::QosProfile::kState),
       arena_reader_(participant, herding_msgs::topics::kArenaInfo,
                     herding_dds::QosProfile::kLatched),
+      // Batching: a process controlling several robots sends all their commands of a tick
+      // in one packet per reader (docs/performance.md).
       command_writer_(participant, herding_msgs::topics::kVelocityCommand,
-                      herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s)),
+                      herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s),
+                      herding_dds::WriterCallbacks{}, herding_dds::Batching::kOn),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {
   if (controller_->exchanges_signals()) {
@@ -59,7 +62,8 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
         signal_options(config.comm.liveliness_lease_s));
     signal_writer_ = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
-        signal_options(config.comm.liveliness_lease_s));
+        signal_options(config.comm.liveliness_lease_s), herding_dds::WriterCallbacks{},
+        herding_dds::Batching::kOn);
   }
   // Listeners last: they use every member. Samples that came before are picked up at once.
   const herding_dds::ReaderCallbacks on_data{[this] { on_bus_data(); }, {}, {}, {}};
@@ -101,8 +105,14 @@ PeerTracker AgentRuntime::peers() const {
 
 void AgentRuntime::run() {
   while (!stop_) spin_once(0.1);
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+  // Our last answers reach the world and the recorder before the process goes.
+  constexpr double kFlushTimeout_s = 0.2;
+  command_writer_.wait_for_acks(kFlushTimeout_s);
+  if (signal_writer_) signal_writer_->wait_for_acks(kFlushTimeout_s);
 }
 
 void AgentRuntime::spin_once(double timeout_s) {
@@ -355,8 +365,9 @@ void AgentRuntime::publish_signals(std::vector<immune_core::PeerSignal>* signals
   if (!signal_writer_) return;
   for (immune_core::PeerSignal& s : *signals) {
     const herding_msgs::ImmuneSignal msg = to_message(s);
-    signal_writer_->write(msg);
+    signal_writer_->queue(msg);
   }
+  signal_writer_->flush();  // both levels of this tick in one packet per peer
 }
 
 void AgentRuntime::publish(const std::vector<RobotCommand>& commands, std::uint64_t tick) {
@@ -366,8 +377,9 @@ void AgentRuntime::publish(const std::vector<RobotCommand>& commands, std::uint6
     msg.tick = tick;
     msg.linear = c.twist.linear_mps;
     msg.angular = c.twist.angular_radps;
-    command_writer_.write(msg);
+    command_writer_.queue(msg);
   }
+  command_writer_.flush();
 }
 
 }  // namespace herding_agents

@@ -18,6 +18,11 @@ std::string localhost_config_xml() {
          std::to_string(kMaxAutoParticipantIndex) +
          "</MaxAutoParticipantIndex>"
          "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+         // Heartbeats every 5 ms instead of 100 ms while a reliable writer has unacknowledged
+         // data: dds_wait_for_acks before exit (the world's last state, the agents' last
+         // commands) then returns in ms rather than up to 160 ms, and endpoint discovery
+         // settles sooner. Measured: no change of the lockstep round (docs/performance.md).
+         "<Internal><HeartbeatInterval minsched=\"5ms\">5ms</HeartbeatInterval></Internal>"
          "</Domain></CycloneDDS>";
 }
 
@@ -29,8 +34,8 @@ dds_domainid_t domain_id_from_environment() {
   const long value = std::strtol(text, &end, 10);
   if (errno != 0 || end == text || *end != '\0' || value < 0 || value > kMaxDomainId) {
     throw std::invalid_argument("ROS_DOMAIN_ID='" + std::string(text) +
-                                "': expected an integer in [0, " +
-                                std::to_string(kMaxDomainId) + "]");
+                                "': expected an integer in [0, " + std::to_string(kMaxDomainId) +
+                                "]");
   }
   return static_cast<dds_domainid_t>(value);
 }

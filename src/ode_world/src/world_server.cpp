@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <thread>
 
 #include "herding_dds/gated_reader.hpp"
 #include "herding_dds/reader.hpp"
@@ -361,8 +360,12 @@ struct WorldServer::Impl {
     event(herding_msgs::event::kEnded, 0,
           "world stopped at tick " + std::to_string(world.tick()) + ", " +
               std::to_string(stats.deadline_misses) + " deadline misses");
-    // Give reliable readers a moment to receive the last samples before the writers go away.
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // The last samples reach every reader before the writers go away (the recorder wants the
+    // final state and ENDED); a reader that never acknowledges costs at most the timeout.
+    constexpr double kFlushTimeout_s = 0.5;
+    state_writer.wait_for_acks(kFlushTimeout_s);
+    clock_writer.wait_for_acks(kFlushTimeout_s);
+    event_writer.wait_for_acks(kFlushTimeout_s);
     return stats;
   }
 

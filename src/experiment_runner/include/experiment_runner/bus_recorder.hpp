@@ -1,19 +1,24 @@
 // Records every herding topic to MCAP with the serialized samples exactly as they crossed the
-// wire (CDR with its 4-byte encapsulation header, taken with dds_takecdr), on a thread of its
-// own. Channels use the ROS 2 topic names (the DDS name without "rt/", e.g.
-// "/herding/world_state"), as rosbag2 and Foxglove show them; the DDS name is kept in the
-// channel metadata ("dds_topic"). Schemas are herding_msgs' self-contained omgidl texts.
+// wire (CDR with its 4-byte encapsulation header, taken with dds_takecdr). Channels use the
+// ROS 2 topic names (the DDS name without "rt/", e.g. "/herding/world_state"), as rosbag2 and
+// Foxglove show them; the DDS name is kept in the channel metadata ("dds_topic"). Schemas are
+// herding_msgs' self-contained omgidl texts.
+//
+// Samples are taken and written where they arrive, in the readers' data-available listeners
+// on Cyclone's receive thread: a thread of our own woken per sample cost a thread wake-up per
+// message, which in lockstep is most of a tick's cost (docs/performance.md). The same samples
+// can be handed to the application decoded (taps), so a runner needs no readers of its own.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "herding_dds/participant.hpp"
+#include "herding_msgs/msgs.hpp"
 
 namespace experiment_runner {
 
@@ -27,18 +32,31 @@ struct RecorderStats {
   std::uint64_t bytes = 0;
 };
 
+// Decoded copies of what is recorded, called on the receive thread after the sample is
+// written, outside the recorder's lock (a tap may write to the bus). Valid samples only.
+struct RecorderTaps {
+  std::function<void(const herding_msgs::WorldState&)> on_world_state;
+  std::function<void(const herding_msgs::ImmuneSignal&)> on_immune_signal;
+};
+
 class BusRecorder {
  public:
   // Creates a reader for every topic of herding_msgs on `participant` and writes to
-  // `mcap_path`. Give the recorder a participant of its own: its readers keep a deeper history
-  // than the applications' topics, and Cyclone refuses one topic with two QoS in one
-  // participant. Recording starts at once on a background thread.
-  BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path);
+  // `mcap_path` (empty: no file, taps only). Give the recorder a participant without other
+  // readers or writers of WorldState, VelocityCommand, ImmuneSignal or Clock: its readers keep
+  // a deeper history than the applications' topics, and Cyclone refuses one topic with two
+  // QoS in one participant. Recording starts at once.
+  BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
+              RecorderTaps taps = {});
   ~BusRecorder();  // stop()s
   BusRecorder(const BusRecorder&) = delete;
   BusRecorder& operator=(const BusRecorder&) = delete;
 
-  // Drains what is pending, closes the MCAP file (summary, footer). Idempotent.
+  // Writes what is buffered to the file, so a killed process keeps it (call it now and then:
+  // the runner does, twice a second).
+  void flush();
+  // Takes what is pending, closes the MCAP file (summary, footer); no tap is called after it
+  // returns. Idempotent.
   void stop();
   // Readers currently matched to at least one writer, summed over topics.
   std::uint32_t matched_writers() const;
@@ -49,15 +67,21 @@ class BusRecorder {
   struct Channel;  // one typed reader (implementation detail)
 
  private:
-  void run();
+  void take(Channel& channel);
 
+  RecorderTaps taps_;
   std::unique_ptr<McapWriter> writer_;
-  std::vector<std::unique_ptr<Channel>> channels_;
-  mutable std::mutex mutex_;  // writer_ and stats_
+  // Declared before the readers, whose deletion waits for running listeners.
+  mutable std::mutex mutex_;  // writer_, stats_, open_, error_, bytes_
   RecorderStats stats_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-  dds_entity_t waitset_ = 0;
+  bool open_ = true;
+  std::string error_;  // from a listener: reported by flush() and stop()
+  std::vector<std::uint8_t> bytes_;
+  // Taps run under this one (not mutex_): a tap may write to the bus, and the local delivery
+  // of that sample runs a recorder listener on the same thread.
+  std::recursive_mutex tap_mutex_;
+  bool taps_on_ = true;
+  std::vector<std::unique_ptr<Channel>> channels_;
 };
 
 }  // namespace experiment_runner

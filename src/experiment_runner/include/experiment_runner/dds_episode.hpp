@@ -34,6 +34,11 @@ struct EpisodeResult {
   double wall_time_s = 0.0;
   double sim_time_s = 0.0;
   double realtime_factor = 0.0;  // sim / wall
+  // Where the wall time went: start-up (processes, discovery, the start barrier) until the
+  // first WorldState, the episode itself, and teardown (stopping children, closing files).
+  double startup_s = 0.0;
+  double run_s = 0.0;
+  double teardown_s = 0.0;
 };
 
 // Runs it; writes config/, logs/, bus.mcap and the result files into options.out_dir.

@@ -5,6 +5,7 @@
 
 #include <sys/types.h>
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -15,11 +16,12 @@ namespace experiment_runner {
 struct ChildExit {
   std::string name;
   pid_t pid = 0;
-  int exit_code = 0;    // valid when !signaled
-  int signal = 0;       // valid when signaled
+  int exit_code = 0;  // valid when !signaled
+  int signal = 0;     // valid when signaled
   bool signaled = false;
   bool expected = false;  // we stopped it
-  std::string describe() const;  // "dog_agent[1] (pid 123) exited with code 2" / "killed by SIGSEGV"
+  std::string describe()
+      const;  // "dog_agent[1] (pid 123) exited with code 2" / "killed by SIGSEGV"
   bool clean() const { return !signaled && exit_code == 0; }
 };
 
@@ -37,8 +39,9 @@ class ProcessSupervisor {
   // Reaps children that exited since the last call (non-blocking).
   std::vector<ChildExit> poll();
   // SIGINT to every running child, SIGKILL to those still alive after grace_s. Returns their
-  // exits (marked expected).
-  std::vector<ChildExit> stop_all(double grace_s = 3.0);
+  // exits (marked expected). Children named in `first` are stopped (and waited for) before
+  // the others: a world that flushes its last samples to the agents while they still listen.
+  std::vector<ChildExit> stop_all(double grace_s = 3.0, const std::vector<std::string>& first = {});
   std::size_t running() const { return children_.size(); }
   std::optional<std::string> log_of(const std::string& name) const;
   // Last lines of a child's log (for crash reports).
@@ -49,6 +52,8 @@ class ProcessSupervisor {
     std::string name, log;
     bool stopping = false;
   };
+  std::vector<ChildExit> stop_where(const std::function<bool(const Child&)>& which, double grace_s);
+
   std::map<pid_t, Child> children_;
   std::map<std::string, std::string> logs_;
 };

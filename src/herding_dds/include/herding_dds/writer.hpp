@@ -13,29 +13,54 @@
 
 namespace herding_dds {
 
+// Whether queue() may hold samples back until flush(), so that several samples written in a
+// row (one command per robot of a sheep process, both levels of a dog's signal) leave in one
+// packet per destination instead of one each.
+enum class Batching { kOff, kOn };
+
+namespace detail {
+// Creates a writer with Cyclone's write batching on (dds_write_set_batch is process-wide and
+// read when a writer is created; this holds it on only for that creation).
+dds_entity_t create_batching_writer(dds_entity_t participant, dds_entity_t topic,
+                                    const dds_qos_t* qos, const dds_listener_t* listener);
+}  // namespace detail
+
 // A typed data writer on its own topic entity.
 template <typename T>
 class Writer {
  public:
   Writer(const Participant& participant, const std::string& topic_name, QosProfile profile,
-         const QosOptions& options = {}, WriterCallbacks callbacks = {})
+         const QosOptions& options = {}, WriterCallbacks callbacks = {},
+         Batching batching = Batching::kOff)
       : callbacks_(std::make_unique<WriterCallbacks>(std::move(callbacks))),
         topic_(participant, topic_name, Qos(profile, options)) {
     const Qos qos(profile, options);
     dds_listener_t* listener = make_listener(callbacks_.get());
-    const dds_entity_t w = dds_create_writer(participant.handle(), topic_.handle(), qos.get(),
-                                             listener);
+    const dds_entity_t w =
+        batching == Batching::kOn
+            ? detail::create_batching_writer(participant.handle(), topic_.handle(), qos.get(),
+                                             listener)
+            : dds_create_writer(participant.handle(), topic_.handle(), qos.get(), listener);
     if (listener) dds_delete_listener(listener);
     check(w, ("dds_create_writer(" + topic_name + ")").c_str());
     writer_ = Entity(w);
   }
 
-  void write(const T& sample) { check(dds_write(writer_.handle(), &sample), "dds_write"); }
+  // Writes and sends at once (with anything queue()d before).
+  void write(const T& sample) {
+    queue(sample);
+    flush();
+  }
+  // Writes; a batching writer sends it with the next flush() (or write()).
+  void queue(const T& sample) { check(dds_write(writer_.handle(), &sample), "dds_write"); }
+  void flush() { dds_write_flush(writer_.handle()); }
   // Tells readers the instance of `key_sample` is gone (NOT_ALIVE_DISPOSED).
   void dispose(const T& key_sample) {
     check(dds_dispose(writer_.handle(), &key_sample), "dds_dispose");
   }
-  void assert_liveliness() { check(dds_assert_liveliness(writer_.handle()), "dds_assert_liveliness"); }
+  void assert_liveliness() {
+    check(dds_assert_liveliness(writer_.handle()), "dds_assert_liveliness");
+  }
 
   uint32_t matched_readers() const {
     dds_publication_matched_status_t status;
@@ -46,6 +71,16 @@ class Writer {
   // Waits until at least `count` readers matched, instead of sleeping and hoping.
   bool wait_for_readers(uint32_t count, double timeout_s) const {
     return poll_until([&] { return matched_readers() >= count; }, timeout_s);
+  }
+  // Waits until every matched reliable reader has acknowledged everything written so far
+  // (false on timeout). Before a process exits: its last samples are then delivered, without
+  // a guessed sleep.
+  bool wait_for_acks(double timeout_s) const {
+    const dds_return_t rc =
+        dds_wait_for_acks(writer_.handle(), static_cast<dds_duration_t>(timeout_s * 1e9));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, ("dds_wait_for_acks(" + topic_name() + ")").c_str());
+    return true;
   }
   dds_entity_t handle() const { return writer_.handle(); }
   const std::string& topic_name() const { return topic_.name(); }
