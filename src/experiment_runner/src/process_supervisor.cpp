@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,7 +44,7 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
   if (::access(argv[0].c_str(), X_OK) != 0) {
     throw std::runtime_error(name + ": cannot execute " + argv[0]);
   }
-  // Prepare everything the child needs before fork (no allocation after it).
+  // Everything the child needs, prepared before it starts.
   std::vector<std::string> env_strings;
   for (char** e = environ; *e; ++e) {
     const std::string kv = *e;
@@ -60,24 +61,34 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
   const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(name + ": cannot open log " + log_path);
 
-  const pid_t pid = ::fork();
-  if (pid < 0) {
+  // posix_spawn (vfork-like in glibc) rather than fork: no copy of this multi-threaded
+  // process's page tables, which made the four starts of an episode cost tens of ms.
+  posix_spawn_file_actions_t actions;
+  posix_spawnattr_t attr;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawnattr_init(&attr);
+  posix_spawn_file_actions_adddup2(&actions, fd, STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fd, STDERR_FILENO);
+  // Own group: a terminal Ctrl-C reaches only us; we forward it.
+  posix_spawnattr_setpgroup(&attr, 0);
+  // The parent may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal);
+  // children must start with them unblocked and default.
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, args[0], &actions, &attr, args.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) {
     ::close(fd);
-    throw std::runtime_error(name + ": fork failed");
-  }
-  if (pid == 0) {
-    ::setpgid(0, 0);  // own group: a terminal Ctrl-C reaches only us; we forward it
-    ::dup2(fd, STDOUT_FILENO);
-    ::dup2(fd, STDERR_FILENO);
-    // The parent may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal);
-    // children must start with them unblocked and default.
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::signal(SIGINT, SIG_DFL);
-    ::signal(SIGTERM, SIG_DFL);
-    ::execve(args[0], args.data(), envp.data());
-    _exit(127);
+    throw std::runtime_error(name + ": cannot start " + argv[0] + ": " + std::strerror(rc));
   }
   ::close(fd);
   ::setpgid(pid, pid);

@@ -243,6 +243,7 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
     last_tick_ = w.tick;
     last_time_s_ = w.time_s;
     dt_estimate_s_ = config_.control.default_dt_s;
+    note_missing_arena();
     return;
   }
   const std::uint64_t newest =
@@ -275,9 +276,24 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
   // faster than the peers answer must not restart the wait forever.
   if (!pending_) pending_since_ = now;
   pending_ = w;
+  note_missing_arena();
+}
+
+void AgentRuntime::note_missing_arena() {
+  if (arena_ || !pending_ || pending_->tick == arena_missing_noted_tick_) return;
+  arena_missing_noted_tick_ = pending_->tick;
+  diag_->drop("arena_info.missing",
+              "no valid ArenaInfo yet: tick " + std::to_string(pending_->tick) + " waits for it");
 }
 
 bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
+  // No answer at all before the arena is known, not even a zero command: a lockstep world
+  // takes any command stamped with tick k as the answer and steps on, so a placeholder would
+  // let the episode depend on when the latched ArenaInfo happened to arrive (measured against
+  // ode_world: a dog stood still for 103 ticks). The tick stays pending and is decided the
+  // moment the ArenaInfo arrives, without waiting for the world to republish it. A real-time
+  // world brakes the robots after its command timeout meanwhile.
+  if (!arena_) return false;
   if (!controller_->exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
   // Lockstep determinism: decide tick k on every live peer's signal of tick k - 1. Each peer
   // sent it before its command of k - 1, which the world had before it published k, so it is
@@ -304,16 +320,6 @@ std::size_t AgentRuntime::live_peer_writers() const {
 void AgentRuntime::answer(SteadyClock::time_point now) {
   const WorldSnapshot w = std::move(*pending_);
   pending_.reset();
-  if (!arena_) {
-    // No answer at all, not even a zero command: a lockstep world takes any command stamped
-    // with tick k as the answer and steps on, so a placeholder would let the episode depend on
-    // when the latched ArenaInfo happened to arrive (measured against ode_world: a dog stood
-    // still for 103 ticks). The world republishes tick k; it is decided once the arena is
-    // known. A real-time world brakes the robots after its command timeout meanwhile.
-    diag_->drop("arena_info.missing",
-                "no valid ArenaInfo yet: tick " + std::to_string(w.tick) + " not answered");
-    return;
-  }
   std::vector<immune_core::PeerSignal> peers;
   if (controller_->exchanges_signals()) {
     if (w.tick > 0 && have_answered_) {
@@ -353,6 +359,7 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   }
   publish_signals(&signals);
   publish(commands, w.tick);
+
   have_answered_ = true;
   answered_tick_ = w.tick;
   answered_commands_ = std::move(commands);

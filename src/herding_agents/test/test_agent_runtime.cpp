@@ -106,8 +106,8 @@ TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
 }
 
 // Tests that a WorldState seen before any ArenaInfo is not answered at all (no placeholder
-// command stamped with its tick, which a lockstep world would step on), and that the same tick,
-// republished once the arena is known, is decided and answered.
+// command stamped with its tick, which a lockstep world would step on), and that the waiting
+// tick is decided and answered as soon as the arena arrives, without a republish.
 TEST(AgentRuntime, NoAnswerBeforeArenaInfo) {
   Fixture f(false);
   f.bus.publish(0);
@@ -116,11 +116,9 @@ TEST(AgentRuntime, NoAnswerBeforeArenaInfo) {
   f.spin(0.2);
   EXPECT_TRUE(f.bus.command_ticks().empty());
   EXPECT_EQ(f.runtime->stats().ticks_answered, 0u);
-  EXPECT_GE(f.diag.count("arena_info.missing"), 1u);
+  EXPECT_EQ(f.diag.count("arena_info.missing"), 1u);  // once per tick, not per republish
   f.bus.write_arena();
   f.spin(0.3);
-  f.bus.publish(0);
-  f.spin(0.2);
   EXPECT_EQ(f.bus.command_ticks(), (std::vector<std::uint64_t>{0}));
   EXPECT_EQ(f.runtime->stats().ticks_answered, 1u);
 }

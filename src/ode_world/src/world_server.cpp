@@ -46,11 +46,23 @@ struct WorldServer::Impl {
       : config(c),
         world(c.world),
         participant(p),
-        state_writer(p, herding_msgs::topics::kWorldState, QosProfile::kState),
+        waitset(p),
+        // A reader that matches (an agent that just joined) missed the volatile WorldState of
+        // the tick being waited for: wake up and republish it, rather than leave the agent
+        // idle until the next periodic republish (up to republish_s, 50 ms, at every start).
+        state_writer(
+            p, herding_msgs::topics::kWorldState, QosProfile::kState, {},
+            herding_dds::WriterCallbacks{[this](const dds_publication_matched_status_t& st) {
+                                           if (st.current_count_change > 0) {
+                                             readers_joined.store(true);
+                                             waitset.wake();
+                                           }
+                                         },
+                                         {},
+                                         {}}),
         clock_writer(p, herding_msgs::topics::kClock, QosProfile::kState),
         arena_writer(p, herding_msgs::topics::kArenaInfo, QosProfile::kLatched),
         event_writer(p, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents),
-        waitset(p),
         command_reader(p, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands, waitset),
         control_reader(p, herding_msgs::topics::kWorldControl, QosProfile::kEvents) {
     // Commands are not attached: the command reader wakes this thread itself, once a tick is
@@ -312,7 +324,8 @@ struct WorldServer::Impl {
         }
         break;
       }
-      if (std::chrono::duration<double>(now - last_publish).count() >= config.republish_s) {
+      if (readers_joined.exchange(false) ||
+          std::chrono::duration<double>(now - last_publish).count() >= config.republish_s) {
         publish_state();  // a controller that joined late missed the first one (volatile)
         last_publish = now;
       }
@@ -372,11 +385,12 @@ struct WorldServer::Impl {
   ServerConfig config;
   World world;
   const herding_dds::Participant& participant;
+  herding_dds::WaitSet waitset;  // before the entities whose callbacks wake it
+  std::atomic<bool> readers_joined{false};
   herding_dds::Writer<herding_msgs::WorldState> state_writer;
   herding_dds::Writer<herding_msgs::Clock> clock_writer;
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
   herding_dds::Writer<herding_msgs::EpisodeEvent> event_writer;
-  herding_dds::WaitSet waitset;  // before command_reader, which wakes it
   herding_dds::GatedReader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::Reader<herding_msgs::WorldControl> control_reader;
   std::uint32_t session_id = 0;

@@ -73,6 +73,7 @@ class AgentRuntime {
   void drain_world();
   void accept_world(const WorldSnapshot& w);
   bool ready_to_answer(SteadyClock::time_point now) const;
+  void note_missing_arena();
   std::size_t live_peer_writers() const;
   void answer(SteadyClock::time_point now);
   void publish(const std::vector<RobotCommand>& commands, std::uint64_t tick);
@@ -109,6 +110,7 @@ class AgentRuntime {
   bool have_session_ = false;
   std::uint32_t session_id_ = 0;
   std::optional<WorldSnapshot> pending_;  // newest tick not answered yet
+  std::uint64_t arena_missing_noted_tick_ = UINT64_MAX;
   SteadyClock::time_point pending_since_{};
   bool have_answered_ = false;
   std::uint64_t answered_tick_ = 0;
