@@ -25,7 +25,7 @@ cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
 perception: {detection_range_m: 3.0}
-comm: {peer_wait_timeout_s: 0.2}
+comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2, 3]}
 YAML
 pids=()
 for id in 1 2 3; do

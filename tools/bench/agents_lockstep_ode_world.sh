@@ -54,7 +54,7 @@ cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
 perception: {detection_range_m: 3.0}
-comm: {peer_wait_timeout_s: 0.2}
+comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2, 3]}
 YAML
 
 now() { date +%s.%N; }

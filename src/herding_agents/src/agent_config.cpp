@@ -200,6 +200,16 @@ AgentConfig parse_agent_config(const std::string& text, const std::string& file)
     m.real("peer_wait_timeout_s", &cc.peer_wait_timeout_s, 0.0, 60.0);
     m.real("resend_interval_s", &cc.resend_interval_s, 0.001, 60.0);
     m.real("warn_interval_s", &cc.warn_interval_s, 0.0, 3600.0);
+    m.real("startup_peer_wait_s", &cc.startup_peer_wait_s, 0.0, 3600.0);
+    m.on("start_with_dogs", [&](const YAML::Node& list, const std::string& key) {
+      if (!list.IsSequence()) m.fail(list, key, "expected a list of robot ids");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const double id =
+            m.as_real(list[i], key + "[" + std::to_string(i) + "]", 0.0, 4294967295.0);
+        if (id != std::floor(id)) m.fail(list[i], key, "expected an integer robot id");
+        cc.start_with_dogs.push_back(static_cast<std::uint32_t>(id));
+      }
+    });
     m.run();
   });
   r.on("faults", [&](const YAML::Node& v, const std::string& k) {
@@ -232,8 +242,9 @@ AgentConfig parse_agent_config(const std::string& text, const std::string& file)
     }
   });
   r.run();
-  std::stable_sort(c.faults.begin(), c.faults.end(),
-                   [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
+  std::stable_sort(
+      c.faults.begin(), c.faults.end(),
+      [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
   return c;
 }
 

@@ -65,11 +65,21 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
         signal_options(config.comm.liveliness_lease_s), herding_dds::WriterCallbacks{},
         herding_dds::Batching::kOn);
   }
+  for (std::uint32_t id : config_.comm.start_with_dogs) {
+    if (id != self_id_) ++start_peers_;
+  }
   // Listeners last: they use every member. Samples that came before are picked up at once.
   const herding_dds::ReaderCallbacks on_data{[this] { on_bus_data(); }, {}, {}, {}};
   world_reader_.listen(on_data);
   arena_reader_.listen(on_data);
-  if (signal_reader_) signal_reader_->listen(on_data);
+  if (signal_reader_) {
+    // A peer appearing (or going) can complete the start barrier or end a peer wait.
+    signal_reader_->listen(herding_dds::ReaderCallbacks{
+        [this] { on_bus_data(); },
+        {},
+        [this](const dds_liveliness_changed_status_t&) { on_bus_data(); },
+        {}});
+  }
   {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     live_ = true;
@@ -121,9 +131,10 @@ void AgentRuntime::spin_once(double timeout_s) {
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     if (pending_ && controller_->exchanges_signals()) {
       const double left_s =
-          config_.comm.peer_wait_timeout_s -
+          pending_wait_limit_s() -
           std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
-      timeout_s = std::clamp(left_s, 0.0, timeout_s);
+      // At the limit process() answers; until then wake to re-check, never spin.
+      timeout_s = std::clamp(left_s, 1e-3, timeout_s);
     }
   }
   waitset_.wait(timeout_s);
@@ -294,6 +305,11 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // moment the ArenaInfo arrives, without waiting for the world to republish it. A real-time
   // world brakes the robots after its command timeout meanwhile.
   if (!arena_) return false;
+  if (controller_->exchanges_signals() && in_start_barrier()) {
+    // The session's first tick: wait (bounded) until every dog of start_with_dogs is heard.
+    return std::chrono::duration<double>(now - pending_since_).count() >=
+           config_.comm.startup_peer_wait_s;
+  }
   if (!controller_->exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
   // Lockstep determinism: decide tick k on every live peer's signal of tick k - 1. Each peer
   // sent it before its command of k - 1, which the world had before it published k, so it is
@@ -303,8 +319,15 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // is on its way) counts too: the reader's alive writers, minus our own.
   const std::uint64_t prev = pending_->tick - 1;
   if (tracker_.has_all(prev) && tracker_.count_at(prev) >= live_peer_writers()) return true;
-  return std::chrono::duration<double>(now - pending_since_).count() >=
-         config_.comm.peer_wait_timeout_s;
+  return std::chrono::duration<double>(now - pending_since_).count() >= pending_wait_limit_s();
+}
+
+bool AgentRuntime::in_start_barrier() const {
+  return pending_ && !have_answered_ && live_peer_writers() < start_peers_;
+}
+
+double AgentRuntime::pending_wait_limit_s() const {
+  return in_start_barrier() ? config_.comm.startup_peer_wait_s : config_.comm.peer_wait_timeout_s;
 }
 
 std::size_t AgentRuntime::live_peer_writers() const {
@@ -329,7 +352,9 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
       if (!missing.empty() || heard < live) {
         ++stats_.peer_wait_timeouts;
         std::string who;
-        for (std::uint32_t id : missing) who += " " + std::to_string(id);
+        for (std::uint32_t id : missing) {
+          who += " " + std::to_string(id) + " (heard ticks " + tracker_.heard_range(id) + ")";
+        }
         if (heard < live) who += " (+" + std::to_string(live - heard) + " live but unheard)";
         diag_->drop("lockstep.peer_wait_timeout",
                     "tick " + std::to_string(w.tick) + " decided without the tick " +

@@ -68,6 +68,13 @@ std::vector<immune_core::PeerSignal> PeerTracker::signals_for(std::uint64_t tick
   return out;
 }
 
+std::string PeerTracker::heard_range(std::uint32_t sender) const {
+  const auto it = peers_.find(sender);
+  if (it == peers_.end() || it->second.empty()) return "none";
+  return std::to_string(it->second.begin()->first.first) + "-" +
+         std::to_string(it->second.rbegin()->first.first);
+}
+
 void PeerTracker::forget_after(std::uint64_t tick) {
   for (auto& [sender, history] : peers_) {
     history.erase(history.lower_bound(Key{tick + 1, 0}), history.end());

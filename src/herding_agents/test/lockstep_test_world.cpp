@@ -166,9 +166,10 @@ int main(int argc, char** argv) {
       return 3;
     }
     publish();  // tick 0, so agents can answer it and become live
-    command_reader.arm(
-        [](const herding_msgs::VelocityCommand&, const dds_sample_info_t&) { return true; });
-    waitset.wait(0.02);
+    if (!command_reader.arm(
+            [](const herding_msgs::VelocityCommand&, const dds_sample_info_t&) { return true; })) {
+      waitset.wait(0.02);
+    }
   }
 
   std::vector<double> rounds_us;
@@ -200,13 +201,14 @@ int main(int argc, char** argv) {
       for (auto& kv : robots) {
         if (kv.second.live && !kv.second.has_command) missing.insert(kv.first);
       }
-      command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
-                                         const dds_sample_info_t& info) mutable {
-        if (!info.valid_data) return true;
-        if (c.tick == tick) missing.erase(c.robot_id);
-        return missing.empty();
-      });
-      waitset.wait(0.005);
+      const bool complete_now =
+          command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
+                                             const dds_sample_info_t& info) mutable {
+            if (!info.valid_data) return true;
+            if (c.tick == tick) missing.erase(c.robot_id);
+            return missing.empty();
+          });
+      if (!complete_now) waitset.wait(0.005);
       if (shutdown.requested()) break;
     }
     rounds_us.push_back(

@@ -18,7 +18,7 @@ TEST(AgentsDogKill, SurvivorDetectsWithinLeaseAndFinishes) {
 seed: 5
 strategy: {name: immune}
 perception: {detection_range_m: 3.0}
-comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05}
+comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05, start_with_dogs: [1, 2]}
 )");
   const std::string out = tmp("kill_world.out"), log1 = tmp("kill_dog1.err"),
                     log2 = tmp("kill_dog2.err");

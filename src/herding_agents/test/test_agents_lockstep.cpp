@@ -12,7 +12,7 @@ seed: 3
 strategy: {name: immune}
 sheep_model: {name: paper}
 perception: {detection_range_m: 3.0}
-comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2}
+comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2]}
 )";
 
 std::vector<std::string> world_args(const std::string& trace, std::uint32_t session,

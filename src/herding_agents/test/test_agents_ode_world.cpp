@@ -61,7 +61,7 @@ seed: 1
 strategy: {name: immune}
 perception: {detection_range_m: 3.0}
 control: {max_linear_mps: 0.5, default_dt_s: 0.02}
-comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2}
+comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2]}
 )";
 const char* kSheep = R"(
 format_version: 1

@@ -17,7 +17,11 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
       depth = 1;
       break;
     case QosProfile::kSignals:
+      // Transient-local: a dog whose reader matches a peer's writer only after the peer's last
+      // broadcast (discovery still settling at tick 0) gets it from the writer's history,
+      // instead of waiting out the peer timeout (a lockstep test saw exactly that).
       depth = 1;
+      durability = DDS_DURABILITY_TRANSIENT_LOCAL;
       break;
     case QosProfile::kLatched:
       depth = 1;
@@ -31,6 +35,13 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, durability);
+  if (durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
+    // What a late joiner gets is the writer's durability-service history, 1 sample per
+    // instance by default, not its history depth: a dog matching late got only the newest of
+    // a peer's signals, not the one of the tick it waited for. Keep as many as the history.
+    dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
   // Reliable keep-last: a slow reader loses old samples, never blocks the writer for long.
   dds_qset_resource_limits(q, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   if (options.liveliness_lease_s >= 0) {

@@ -62,15 +62,39 @@ TEST(GatedReader, WakesOnceWhenTheConditionHolds) {
 }
 
 // Tests that arming checks what was collected before, so a condition completed between the
-// consumer's last take and its arm() is not slept through.
-TEST(GatedReader, ArmOpensAtOnceOnSamplesAlreadyCollected) {
+// consumer's last take and its arm() is not slept through: arm() says so and arms nothing.
+TEST(GatedReader, ArmReportsAConditionAlreadyMet) {
   Bus bus;
   bus.write(7, 1);
   bus.write(8, 1);
   EXPECT_FALSE(bus.woken(kQuiet_s));  // not armed: no wake-up
-  bus.reader.arm(all_of({7, 8}, 1));
-  EXPECT_TRUE(bus.woken(1.0));
-  EXPECT_EQ(bus.reader.take_collected().size(), 2u);
+  EXPECT_TRUE(bus.reader.arm(all_of({7, 8}, 1)));
+  EXPECT_FALSE(bus.woken(kQuiet_s));                // the caller goes on by itself
+  EXPECT_FALSE(bus.reader.arm(all_of({7, 9}, 1)));  // not met yet: armed
+  bus.write(9, 1);
+  EXPECT_TRUE(bus.woken(5.0));
+  EXPECT_EQ(bus.reader.take_collected().size(), 3u);
+}
+
+// Tests that with an on_open handler the opening sample runs it (on the thread that delivered
+// the sample, here the writer's, as a local delivery) instead of waking the waitset, and that
+// the handler may take and re-arm.
+TEST(GatedReader, OnOpenRunsInsteadOfAWakeUp) {
+  Bus bus;
+  int opened = 0;
+  std::size_t taken = 0;
+  bus.reader.set_on_open([&] {
+    ++opened;
+    taken += bus.reader.take_collected().size();
+    EXPECT_FALSE(bus.reader.arm(all_of({2}, 2)));
+  });
+  EXPECT_FALSE(bus.reader.arm(all_of({1}, 1)));
+  bus.write(1, 1);
+  EXPECT_EQ(opened, 1);  // local delivery: ran inside write()
+  EXPECT_EQ(taken, 1u);
+  bus.write(2, 2);
+  EXPECT_EQ(opened, 2);
+  EXPECT_FALSE(bus.woken(kQuiet_s));
 }
 
 // Tests that a writer going away reaches the gate as an invalid sample, so a consumer waiting

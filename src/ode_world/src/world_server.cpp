@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <random>
 
 #include "herding_dds/gated_reader.hpp"
@@ -176,15 +178,16 @@ struct WorldServer::Impl {
     }
   }
 
-  // Wakes this thread when the last of `want`'s commands of `tick` still missing arrives, or
-  // when a controller goes away (the set of robots waited for changes).
-  void arm_command_gate(const std::set<std::uint32_t>& want, std::uint64_t tick) {
+  // Arms the command reader to open when the last of `want`'s commands of `tick` still missing
+  // arrives, or when a controller goes away (the set of robots waited for changes). True if
+  // that has already happened among the samples collected (nothing armed).
+  bool arm_command_gate(const std::set<std::uint32_t>& want, std::uint64_t tick) {
     std::set<std::uint32_t> missing;
     for (auto id : want) {
       if (!pending.count(id)) missing.insert(id);
     }
-    command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
-                                       const dds_sample_info_t& info) mutable {
+    return command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
+                                              const dds_sample_info_t& info) mutable {
       if (!info.valid_data) return true;
       if (c.tick == tick) missing.erase(c.robot_id);
       return missing.empty();
@@ -290,24 +293,36 @@ struct WorldServer::Impl {
     }
   }
 
-  // One lockstep tick: publish, gather every live controller's command, step.
-  void lockstep_tick() {
-    const std::uint64_t tick = world.tick();
-    const bool starting = tick == 0;
-    const double limit_s = starting ? config.startup_timeout_s : config.command_deadline_s;
-    publish_state();
-    auto start = SteadyClock::now();
-    auto last_publish = start;
+  bool lockstep_over() const {
+    return stopping.load() || (config.max_ticks != 0 && world.tick() >= config.max_ticks);
+  }
+
+  // Lockstep (docs/architecture.md): publish tick k, gather every live controller's command of
+  // k, step, publish k + 1. Driven from two threads under tick_mutex: the command reader's
+  // listener runs it the moment the last command of a tick arrives, on Cyclone's receive
+  // thread, so no thread is woken between the last command and the next WorldState
+  // (measured: that wake-up was ~16-21 us of a ~150 us round, docs/performance.md); run()'s
+  // thread runs it for deadlines, republishing, world controls and the end. Returns how long
+  // to wait before calling it again, or a negative value when lockstep is over.
+  double advance_lockstep(SteadyClock::time_point now) {
     for (;;) {
+      if (!lockstep.tick_open) {
+        if (lockstep_over()) return -1.0;
+        publish_state();
+        lockstep.tick_open = true;
+        lockstep.start = lockstep.last_publish = now;
+      }
+      const std::uint64_t tick = world.tick();
+      const bool starting = tick == 0;
+      const double limit_s = starting ? config.startup_timeout_s : config.command_deadline_s;
       drain_controls();
       drain_commands(tick, true);
       const auto want = awaited(starting);
-      if (!want.empty() && all_in(want)) break;
-      if (want.empty() && !starting) break;  // nobody to wait for: the world runs on its own
-      const auto now = SteadyClock::now();
-      const double waited_s = std::chrono::duration<double>(now - start).count();
-      if (stopping.load()) return;
-      if (waited_s >= limit_s) {
+      // Nobody to wait for (and past the start): the world runs on its own.
+      bool complete = want.empty() ? !starting : all_in(want);
+      const double waited_s = std::chrono::duration<double>(now - lockstep.start).count();
+      if (!complete && stopping.load()) return -1.0;  // stopped mid-tick: not stepped
+      if (!complete && waited_s >= limit_s) {
         std::set<std::uint32_t> missing;
         for (auto id : want) {
           if (!pending.count(id)) missing.insert(id);
@@ -322,20 +337,59 @@ struct WorldServer::Impl {
                join_ids(missing) + " (" + std::to_string(stats.deadline_misses) +
                " deadline misses)");
         }
-        break;
+        complete = true;
+      }
+      if (complete) {
+        if (starting) awaited_at_start.clear();
+        apply_commands();
+        step();
+        lockstep.tick_open = false;
+        continue;
       }
       if (readers_joined.exchange(false) ||
-          std::chrono::duration<double>(now - last_publish).count() >= config.republish_s) {
+          std::chrono::duration<double>(now - lockstep.last_publish).count() >=
+              config.republish_s) {
         publish_state();  // a controller that joined late missed the first one (volatile)
-        last_publish = now;
+        lockstep.last_publish = now;
       }
-      const double remaining_s = std::min(limit_s - waited_s, config.republish_s);
-      arm_command_gate(want, tick);
-      waitset.wait(std::max(remaining_s, 1e-4));
+      if (arm_command_gate(want, tick)) continue;  // completed meanwhile
+      return std::max(std::min(limit_s - waited_s, config.republish_s), 1e-4);
     }
-    if (starting) awaited_at_start.clear();
-    apply_commands();
-    step();
+  }
+
+  // The command reader's listener: the last awaited command of the tick arrived.
+  void on_commands_complete() {
+    std::lock_guard<std::mutex> lock(tick_mutex);
+    if (!lockstep.running) return;
+    try {
+      if (advance_lockstep(SteadyClock::now()) < 0) {
+        lockstep.running = false;
+        waitset.wake();
+      }
+    } catch (...) {
+      // Never into Cyclone's thread: run() rethrows it.
+      lockstep.error = std::current_exception();
+      lockstep.running = false;
+      waitset.wake();
+    }
+  }
+
+  void run_lockstep() {
+    command_reader.set_on_open([this] { on_commands_complete(); });
+    for (;;) {
+      double wait_s = 0.0;
+      {
+        std::lock_guard<std::mutex> lock(tick_mutex);
+        if (lockstep.error) std::rethrow_exception(lockstep.error);
+        if (!lockstep.running) break;  // over, decided on the receive thread
+        wait_s = advance_lockstep(SteadyClock::now());
+        if (wait_s < 0) {
+          lockstep.running = false;
+          break;
+        }
+      }
+      waitset.wait(wait_s);
+    }
   }
 
   void realtime_tick(SteadyClock::time_point deadline) {
@@ -361,14 +415,15 @@ struct WorldServer::Impl {
         std::chrono::duration<double>(world.control_period_s() / config.realtime_factor);
     auto next = SteadyClock::now();
     if (config.clock == ClockMode::kRealtime) publish_state();
-    while (!stopping.load() && (config.max_ticks == 0 || world.tick() < config.max_ticks)) {
-      if (config.clock == ClockMode::kLockstep) {
-        lockstep_tick();
-      } else {
+    if (config.clock == ClockMode::kLockstep) {
+      run_lockstep();
+    } else {
+      while (!lockstep_over()) {
         next += std::chrono::duration_cast<SteadyClock::duration>(period);
         realtime_tick(next);
       }
     }
+    std::lock_guard<std::mutex> lock(tick_mutex);  // the listener is idle from here on
     publish_state();
     event(herding_msgs::event::kEnded, 0,
           "world stopped at tick " + std::to_string(world.tick()) + ", " +
@@ -386,6 +441,13 @@ struct WorldServer::Impl {
   World world;
   const herding_dds::Participant& participant;
   herding_dds::WaitSet waitset;  // before the entities whose callbacks wake it
+  std::mutex tick_mutex;         // the world and everything below, in lockstep
+  struct {
+    bool running = true;     // the listener may advance
+    bool tick_open = false;  // world.tick() published, its commands awaited
+    SteadyClock::time_point start{}, last_publish{};
+    std::exception_ptr error;
+  } lockstep;
   std::atomic<bool> readers_joined{false};
   herding_dds::Writer<herding_msgs::WorldState> state_writer;
   herding_dds::Writer<herding_msgs::Clock> clock_writer;

@@ -50,6 +50,12 @@ struct CommConfig {
   double peer_wait_timeout_s = 0.05;  // lockstep: longest wait for a peer's previous-tick signal
   double resend_interval_s = 0.05;    // a republished WorldState tick is re-answered this often
   double warn_interval_s = 1.0;       // rate limit of bad-input warnings (per kind)
+  // Lockstep start barrier: the dogs of the episode (this one may be listed too). A dog holds
+  // its answer to the first tick until it hears every other one on the bus (their signal
+  // writers live), at most startup_peer_wait_s, so that whether a peer's first signal counts at
+  // tick 1 does not depend on how fast discovery was. Empty: no barrier.
+  std::vector<std::uint32_t> start_with_dogs;
+  double startup_peer_wait_s = 5.0;
 };
 
 // A timed fault window [start_s, end_s) in sim time (WorldState stamp).

@@ -73,6 +73,8 @@ class AgentRuntime {
   void drain_world();
   void accept_world(const WorldSnapshot& w);
   bool ready_to_answer(SteadyClock::time_point now) const;
+  bool in_start_barrier() const;
+  double pending_wait_limit_s() const;
   void note_missing_arena();
   std::size_t live_peer_writers() const;
   void answer(SteadyClock::time_point now);
@@ -87,6 +89,7 @@ class AgentRuntime {
   FaultSchedule faults_;
   PeerTracker tracker_;
   std::uint32_t self_id_;
+  std::size_t start_peers_ = 0;  // other dogs of comm.start_with_dogs
 
   // Guards everything below against the listeners (receive, lease and writer threads).
   // Recursive: our own signal write is delivered to our own signal reader on the writing

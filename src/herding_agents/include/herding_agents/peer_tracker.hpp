@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "immune_core/types.hpp"
@@ -37,6 +38,8 @@ class PeerTracker {
   std::vector<immune_core::PeerSignal> signals_for(std::uint64_t tick) const;
   // Forgets signals stamped after `tick` (a world restart; stale ticks of the old session).
   void forget_after(std::uint64_t tick);
+  // The ticks kept from `sender`, "first-last", or "none" (for diagnostics).
+  std::string heard_range(std::uint32_t sender) const;
 
  private:
   struct Entry {

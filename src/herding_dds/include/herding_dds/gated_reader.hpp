@@ -6,7 +6,8 @@
 // command reader wakes the world's thread once per sample; on the 2-core reference VM a
 // thread wake-up costs about as much as the whole ddsperf hop, and one lockstep round was
 // mostly such wake-ups (docs/performance.md, "Where a lockstep round goes"). Here the
-// receive thread does the bookkeeping and the world wakes once, when the tick is complete.
+// receive thread does the bookkeeping and the world wakes once, when the tick is complete, or
+// is not woken at all: with set_on_open() the receive thread itself goes on with the tick.
 #include <dds/dds.h>
 
 #include <exception>
@@ -46,18 +47,28 @@ class GatedReader {
   GatedReader(const GatedReader&) = delete;
   GatedReader& operator=(const GatedReader&) = delete;
 
-  // From now on wakes the consumer at the first sample for which `gate` returns true, among
-  // those already collected (checked here, oldest first) and those arriving. One wake-up per
-  // arming: re-arm after each wake.
-  void arm(Gate gate) {
+  // Instead of waking the waker, an opening gate calls `on_open` on the receiving thread,
+  // outside the reader's lock (it may take_collected() and arm() again). Set it before the
+  // first arm().
+  void set_on_open(std::function<void()> on_open) {
     std::lock_guard<std::mutex> lock(mutex_);
-    gate_ = std::move(gate);
+    on_open_ = std::move(on_open);
+  }
+
+  // Checks `gate` against what was collected so far (oldest first): if it opens there, returns
+  // true and is not armed (nobody is woken: the caller goes on at once). Otherwise arms it:
+  // the first arriving sample for which it returns true wakes the consumer (or calls
+  // on_open), once; re-arm after that.
+  bool arm(Gate gate) {
+    std::lock_guard<std::mutex> lock(mutex_);
     for (const Sample& s : collected_) {
-      if (gate_(s.data, s.info)) {
-        open_gate();
-        return;
+      if (gate(s.data, s.info)) {
+        gate_ = nullptr;
+        return true;
       }
     }
+    gate_ = std::move(gate);
+    return false;
   }
   // No more wake-ups until the next arm().
   void disarm() {
@@ -82,28 +93,34 @@ class GatedReader {
   }
 
  private:
-  void open_gate() {
-    gate_ = nullptr;
-    waker_.wake();
-  }
   void collect() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      reader_.take([&](const T& data, const dds_sample_info_t& info) {
-        collected_.push_back({data, info});
-        if (gate_ && gate_(data, info)) open_gate();
-      });
-    } catch (...) {
-      // Never let an exception out into Cyclone's thread: the consumer sees it instead, and
-      // is woken to do so.
-      error_ = std::current_exception();
-      waker_.wake();
+    bool opened = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      try {
+        reader_.take([&](const T& data, const dds_sample_info_t& info) {
+          collected_.push_back({data, info});
+          if (gate_ && gate_(data, info)) {
+            gate_ = nullptr;
+            opened = true;
+          }
+        });
+      } catch (...) {
+        // Never let an exception out into Cyclone's thread: the consumer sees it instead, and
+        // is woken to do so.
+        error_ = std::current_exception();
+        waker_.wake();
+        return;
+      }
+      if (opened && !on_open_) waker_.wake();
     }
+    if (opened && on_open_) on_open_();
   }
 
   WaitSet& waker_;
   std::mutex mutex_;  // declared before reader_: outlives the callbacks deleting it waits for
   Gate gate_;
+  std::function<void()> on_open_;
   std::vector<Sample> collected_;
   std::exception_ptr error_;
   Reader<T> reader_;

@@ -9,7 +9,7 @@ namespace herding_dds {
 enum class QosProfile {
   kState,     // WorldState, Clock: reliable, keep last 4, volatile
   kCommands,  // VelocityCommand: reliable, keep last 1 per robot, volatile
-  kSignals,   // ImmuneSignal: reliable, keep last 1 per (dog, level), volatile
+  kSignals,   // ImmuneSignal: reliable, keep last 1 per (dog, level), transient-local
   kLatched,   // ArenaInfo: reliable, transient-local, keep last 1 (late joiners get it)
   kEvents,    // EpisodeEvent: reliable, keep last 256, volatile
 };
