@@ -429,11 +429,21 @@ struct WorldServer::Impl {
           "world stopped at tick " + std::to_string(world.tick()) + ", " +
               std::to_string(stats.deadline_misses) + " deadline misses");
     // The last samples reach every reader before the writers go away (the recorder wants the
-    // final state and ENDED); a reader that never acknowledges costs at most the timeout.
-    constexpr double kFlushTimeout_s = 0.5;
-    state_writer.wait_for_acks(kFlushTimeout_s);
-    clock_writer.wait_for_acks(kFlushTimeout_s);
-    event_writer.wait_for_acks(kFlushTimeout_s);
+    // final state and ENDED); readers that never acknowledge cost at most the timeout, once.
+    const auto flush_deadline = SteadyClock::now() + std::chrono::milliseconds(200);
+    auto flush = [&](auto& writer) {
+      // Each writer gets a few ms even when an earlier one used up the budget, so the warning
+      // names the writers whose readers really did not answer.
+      const double left_s = std::max(
+          0.005, std::chrono::duration<double>(flush_deadline - SteadyClock::now()).count());
+      if (!writer.wait_for_acks(left_s)) {
+        warn("not every reader of " + writer.topic_name() + " acknowledged the last samples (" +
+             std::to_string(writer.matched_readers()) + " matched)");
+      }
+    };
+    flush(state_writer);
+    flush(clock_writer);
+    flush(event_writer);
     return stats;
   }
 
