@@ -120,7 +120,7 @@ void AgentRuntime::run() {
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
   // Our last answers reach the world and the recorder before the process goes.
-  constexpr double kFlushTimeout_s = 0.2;
+  constexpr double kFlushTimeout_s = 0.05;
   command_writer_.wait_for_acks(kFlushTimeout_s);
   if (signal_writer_) signal_writer_->wait_for_acks(kFlushTimeout_s);
 }

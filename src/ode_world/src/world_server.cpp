@@ -430,7 +430,7 @@ struct WorldServer::Impl {
               std::to_string(stats.deadline_misses) + " deadline misses");
     // The last samples reach every reader before the writers go away (the recorder wants the
     // final state and ENDED); readers that never acknowledge cost at most the timeout, once.
-    const auto flush_deadline = SteadyClock::now() + std::chrono::milliseconds(200);
+    const auto flush_deadline = SteadyClock::now() + std::chrono::milliseconds(50);
     auto flush = [&](auto& writer) {
       // Each writer gets a few ms even when an earlier one used up the budget, so the warning
       // names the writers whose readers really did not answer.
