@@ -23,7 +23,8 @@ namespace {
 std::string tmp(const std::string& name) {
   return ::testing::TempDir() + "/cli_" + std::to_string(::getpid()) + "_" + name;
 }
-pid_t spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
+pid_t spawn(const std::vector<std::string>& argv,
+            const std::map<std::string, std::string>& env = {},
             const std::string& log = "/dev/null") {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -73,8 +74,9 @@ std::string slurp(const std::string& p) {
 // file, line and key, and no output folder is created.
 TEST(RunCli, BadScenarioStartsNothing) {
   const std::string bad = tmp("bad.yaml");
-  std::ofstream(bad) << "format_version: 1\nname: b\nsafety_zone: {x_m: 0, y_m: 0, radius_m: -1}\n"
-                        "robots: [{id: 1, role: dog, pose: {x_m: 0, y_m: 0}}]\nepisode: {time_limit_s: 5}\n";
+  std::ofstream(bad)
+      << "format_version: 1\nname: b\nsafety_zone: {x_m: 0, y_m: 0, radius_m: -1}\n"
+         "robots: [{id: 1, role: dog, pose: {x_m: 0, y_m: 0}}]\nepisode: {time_limit_s: 5}\n";
   const std::string out = tmp("bad_out"), log = tmp("bad.log");
   EXPECT_EQ(wait_exit(spawn({EXPERIMENT_RUNNER_EXE, "run", bad, "--out", out}, {}, log), 30), 2);
   EXPECT_FALSE(fs::exists(out));
@@ -89,10 +91,12 @@ TEST(RunCli, BadScenarioStartsNothing) {
 TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
   const std::string stay = script("stay.sh", "exec sleep 1234");
   const std::string out = tmp("ctrlc_dds");
-  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
-                           "--out", out, "--no-figures"},
-                          {{"HERDING_ODE_WORLD_EXE", stay}, {"HERDING_DOG_AGENT_EXE", stay},
-                           {"HERDING_SHEEP_AGENT_EXE", stay}});
+  const pid_t pid =
+      spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+             "--out", out, "--no-figures"},
+            {{"HERDING_ODE_WORLD_EXE", stay},
+             {"HERDING_DOG_AGENT_EXE", stay},
+             {"HERDING_SHEEP_AGENT_EXE", stay}});
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (!fs::exists(out + "/logs/sheep_agent.log") && std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -117,10 +121,13 @@ TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
   const std::string stay = script("stay2.sh", "exec sleep 120");
   const std::string crash = script("crash.sh", "echo 'world: something broke' >&2; exit 5");
   const std::string out = tmp("crash"), log = tmp("crash.log");
-  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
-                           "--out", out, "--no-figures"},
-                          {{"HERDING_ODE_WORLD_EXE", crash}, {"HERDING_DOG_AGENT_EXE", stay},
-                           {"HERDING_SHEEP_AGENT_EXE", stay}}, log);
+  const pid_t pid =
+      spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+             "--out", out, "--no-figures"},
+            {{"HERDING_ODE_WORLD_EXE", crash},
+             {"HERDING_DOG_AGENT_EXE", stay},
+             {"HERDING_SHEEP_AGENT_EXE", stay}},
+            log);
   EXPECT_EQ(wait_exit(pid, 30), 3);
   const auto j = read_json(out + "/summary.json");
   EXPECT_EQ(j["outcome"], "child_failed");
@@ -132,10 +139,12 @@ TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
 
 // Tests that Ctrl-C during an in-process run keeps readable partial results.
 TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine (immune_core/ode_world missing)";
+  ASSERT_TRUE(er::inproc_available())
+      << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = tmp("ctrlc_inproc");
-  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",
-                           "--inproc", "--out", out, "--no-figures"});
+  const pid_t pid =
+      spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",
+             "--inproc", "--out", out, "--no-figures"});
   std::this_thread::sleep_for(std::chrono::seconds(3));
   kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid, 30), 130);
@@ -146,20 +155,32 @@ TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
 }
 
 // Tests that the paper's 2 dogs / 2 sheep scenario runs over DDS with the real ode_world and
-// agents and the dogs herd both sheep, with a bus recording that decodes.
+// agents and the dogs herd both sheep, with a bus recording that decodes and the wall time
+// split into phases that add up.
 TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   const auto world = er::find_executable("ode_world", "ode_world");
   const auto dog = er::find_executable("herding_agents", "dog_agent");
   const auto sheep = er::find_executable("herding_agents", "sheep_agent");
   if (world.empty() || dog.empty() || sheep.empty()) {
-    FAIL() << "ode_world / dog_agent / sheep_agent not installed: they are dependencies of experiment_runner";
+    FAIL() << "ode_world / dog_agent / sheep_agent not installed: they are dependencies of "
+              "experiment_runner";
   }
   const std::string out = tmp("paper_dds");
-  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
-                           "--out", out, "--no-figures"});
+  const pid_t pid =
+      spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+             "--out", out, "--no-figures"});
   EXPECT_EQ(wait_exit(pid, 150), 0);
   const auto j = read_json(out + "/summary.json");
   EXPECT_EQ(j["outcome"], "success") << j.dump(2);
+  // Where the wall time went: start-up, episode and teardown, adding up to the whole.
+  const auto& phases = j["wall_phases_s"];
+  ASSERT_TRUE(phases.is_object()) << j.dump(2);
+  const double startup_s = phases["startup"].get<double>(), run_s = phases["run"].get<double>(),
+               teardown_s = phases["teardown"].get<double>();
+  EXPECT_GT(startup_s, 0.0);
+  EXPECT_GT(run_s, 0.0);
+  EXPECT_GE(teardown_s, 0.0);
+  EXPECT_NEAR(startup_s + run_s + teardown_s, j["wall_time_s"].get<double>(), 0.005);
   const auto f = er::McapReader::read(out + "/bus.mcap");
   EXPECT_TRUE(f.complete);
   EXPECT_GT(f.messages.size(), 100u);
