@@ -1,7 +1,7 @@
 // Real-time factor of one 2 dogs / 2 sheep episode (scenarios/paper_2dogs_2sheep.yaml, seed 1,
 // run as the scenario says: to success or the time limit): multi-process DDS lockstep vs
-// in-process ODE vs in-process kinematic points. Counters: rtf = sim seconds per wall second, and ratio to in-process ODE
-// measured in the same run (docs/performance.md).
+// in-process ODE vs in-process kinematic points. Counters: rtf = sim seconds per wall second, and
+// ratio to in-process ODE measured in the same run (docs/performance.md).
 //   HERDING_DOG_AGENT_EXE/HERDING_SHEEP_AGENT_EXE/HERDING_ODE_WORLD_EXE or the install tree
 //   must provide the executables for the DDS case (skipped otherwise).
 #include <benchmark/benchmark.h>
@@ -18,7 +18,8 @@ namespace er = experiment_runner;
 namespace {
 er::Scenario scenario() {
   const char* dir = std::getenv("HERDING_SCENARIO_DIR");
-  er::Scenario s = er::load_scenario(std::string(dir ? dir : "scenarios") + "/paper_2dogs_2sheep.yaml");
+  er::Scenario s =
+      er::load_scenario(std::string(dir ? dir : "scenarios") + "/paper_2dogs_2sheep.yaml");
   return s;
 }
 const std::string kOut = "/tmp/bench_experiment_runner";
@@ -28,28 +29,20 @@ void report(benchmark::State& state, double sim_s, double wall_s) {
   state.counters["sim_s"] = sim_s;
 }
 
-void BM_InprocOde(benchmark::State& state) {
+// One in-process episode per iteration on `engine` ("ode" or "point").
+void run_inproc(benchmark::State& state, const std::string& engine) {
   const auto s = scenario();
   for (auto _ : state) {
     er::InprocEpisodeOptions o;
-    o.out_dir = kOut + "/ode";
-    o.engine = "ode";
+    o.out_dir = kOut + "/" + engine;
+    o.engine = engine;
     o.write_trajectories = false;
     const auto r = er::run_inproc_episode(s, o);
     report(state, r.sim_time_s, r.wall_time_s);
   }
 }
-void BM_InprocPoint(benchmark::State& state) {
-  const auto s = scenario();
-  for (auto _ : state) {
-    er::InprocEpisodeOptions o;
-    o.out_dir = kOut + "/point";
-    o.engine = "point";
-    o.write_trajectories = false;
-    const auto r = er::run_inproc_episode(s, o);
-    report(state, r.sim_time_s, r.wall_time_s);
-  }
-}
+void BM_InprocOde(benchmark::State& state) { run_inproc(state, "ode"); }
+void BM_InprocPoint(benchmark::State& state) { run_inproc(state, "point"); }
 void BM_DdsLockstep(benchmark::State& state) {
   if (er::find_executable("herding_agents", "dog_agent").empty() ||
       er::find_executable("ode_world", "ode_world").empty()) {

@@ -204,9 +204,9 @@ AgentConfig parse_agent_config(const std::string& text, const std::string& file)
     m.on("start_with_dogs", [&](const YAML::Node& list, const std::string& key) {
       if (!list.IsSequence()) m.fail(list, key, "expected a list of robot ids");
       for (std::size_t i = 0; i < list.size(); ++i) {
-        const double id =
-            m.as_real(list[i], key + "[" + std::to_string(i) + "]", 0.0, 4294967295.0);
-        if (id != std::floor(id)) m.fail(list[i], key, "expected an integer robot id");
+        const std::string item = key + "[" + std::to_string(i) + "]";
+        const double id = m.as_real(list[i], item, 0.0, 4294967295.0);
+        if (id != std::floor(id)) m.fail(list[i], item, "expected an integer robot id");
         cc.start_with_dogs.push_back(static_cast<std::uint32_t>(id));
       }
     });

@@ -81,7 +81,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
         {}});
   }
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     live_ = true;
   }
   on_bus_data();
@@ -90,13 +90,13 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
 AgentRuntime::~AgentRuntime() {
   // A listener already waiting for the lock returns at once; deleting the readers (members,
   // destroyed after this body) waits for it.
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   live_ = false;
 }
 
 void AgentRuntime::stop() {
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     live_ = false;
   }
   stop_ = true;
@@ -104,19 +104,19 @@ void AgentRuntime::stop() {
 }
 
 RuntimeStats AgentRuntime::stats() const {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
 }
 
 PeerTracker AgentRuntime::peers() const {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   return tracker_;
 }
 
 void AgentRuntime::run() {
   while (!stop_) spin_once(0.1);
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
   // Our last answers reach the world and the recorder before the process goes.
@@ -127,7 +127,7 @@ void AgentRuntime::run() {
 
 void AgentRuntime::spin_once(double timeout_s) {
   {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     if (pending_ && controller_->exchanges_signals()) {
       const double left_s =
@@ -139,13 +139,13 @@ void AgentRuntime::spin_once(double timeout_s) {
   }
   waitset_.wait(timeout_s);
   if (stop_) return;
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   if (live_) process_locked();
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void AgentRuntime::on_bus_data() {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   if (!live_) return;
   const bool was_pending = pending_.has_value();
   process_locked();
@@ -154,23 +154,14 @@ void AgentRuntime::on_bus_data() {
 }
 
 void AgentRuntime::process_locked() {
-  if (processing_) {  // re-entered from our own write's local delivery
-    again_ = true;
-    return;
-  }
-  processing_ = true;
   try {
-    do {
-      again_ = false;
-      process(SteadyClock::now());
-    } while (again_);
+    process(SteadyClock::now());
   } catch (...) {
     // Never into Cyclone's thread: run() rethrows it and the process ends with the error.
     error_ = std::current_exception();
     stop_ = true;
     waitset_.wake();
   }
-  processing_ = false;
 }
 
 void AgentRuntime::process(SteadyClock::time_point now) {
@@ -319,11 +310,12 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // is on its way) counts too: the reader's alive writers, minus our own.
   const std::uint64_t prev = pending_->tick - 1;
   if (tracker_.has_all(prev) && tracker_.count_at(prev) >= live_peer_writers()) return true;
-  return std::chrono::duration<double>(now - pending_since_).count() >= pending_wait_limit_s();
+  return std::chrono::duration<double>(now - pending_since_).count() >=
+         config_.comm.peer_wait_timeout_s;
 }
 
 bool AgentRuntime::in_start_barrier() const {
-  return pending_ && !have_answered_ && live_peer_writers() < start_peers_;
+  return start_peers_ > 0 && pending_ && !have_answered_ && live_peer_writers() < start_peers_;
 }
 
 double AgentRuntime::pending_wait_limit_s() const {
@@ -384,7 +376,6 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   }
   publish_signals(&signals);
   publish(commands, w.tick);
-
   have_answered_ = true;
   answered_tick_ = w.tick;
   answered_commands_ = std::move(commands);

@@ -35,7 +35,8 @@ comm: {liveliness_lease_s: 0.3, peer_wait_timeout_s: 0.1, resend_interval_s: 0.0
 faults:
   - {start_s: 5, end_s: 6, signal_drop_rate: 1.0, perception: {bearing_noise_std_rad: 0.3}}
   - {start_s: 1, end_s: 2}
-)", "a.yaml");
+)",
+                                    "a.yaml");
   EXPECT_EQ(c.seed, 42u);
   EXPECT_EQ(c.strategy.name, "greedy");
   EXPECT_DOUBLE_EQ(c.strategy.params.at("max_speed_mps"), 0.4);
@@ -86,6 +87,20 @@ TEST(AgentConfig, BadValuesAreErrors) {
   EXPECT_EQ(error_of("format_version: 2").key(), "format_version");
   EXPECT_EQ(error_of("- 1\n- 2").key(), "<root>");
   EXPECT_EQ(error_of("seed: 1\nseed: 2").key(), "seed");
+}
+
+// Tests that the dogs' start barrier is read (ids and bound) and that a list of anything but
+// robot ids is an error naming the item.
+TEST(AgentConfig, StartBarrierDogs) {
+  const auto c =
+      parse_agent_config("comm: {start_with_dogs: [1, 2, 7], startup_peer_wait_s: 2.5}", "a.yaml");
+  EXPECT_EQ(c.comm.start_with_dogs, (std::vector<std::uint32_t>{1, 2, 7}));
+  EXPECT_DOUBLE_EQ(c.comm.startup_peer_wait_s, 2.5);
+  EXPECT_TRUE(parse_agent_config("", "a.yaml").comm.start_with_dogs.empty());
+  EXPECT_EQ(error_of("comm: {start_with_dogs: 1}").key(), "comm.start_with_dogs");
+  EXPECT_EQ(error_of("comm: {start_with_dogs: [1, 2.5]}").key(), "comm.start_with_dogs[1]");
+  EXPECT_EQ(error_of("comm: {start_with_dogs: [-1]}").key(), "comm.start_with_dogs[0]");
+  EXPECT_EQ(error_of("comm: {start_with_dogs: [dog]}").key(), "comm.start_with_dogs[0]");
 }
 
 // Tests that YAML syntax errors carry the line of the problem.

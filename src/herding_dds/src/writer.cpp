@@ -5,12 +5,14 @@
 namespace herding_dds {
 namespace detail {
 
-dds_entity_t create_batching_writer(dds_entity_t participant, dds_entity_t topic,
-                                    const dds_qos_t* qos, const dds_listener_t* listener) {
-  // Process-wide switch, copied into each writer at creation: on only for this one. A writer
-  // another thread creates meanwhile may batch too, which is harmless: write() flushes.
+dds_entity_t create_writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos,
+                           const dds_listener_t* listener, Batching batching) {
+  // Cyclone's batching switch is process-wide and copied into each writer at creation, so
+  // every writer of ours is created under one lock: the switch is on only for the creation
+  // of a batching writer, and no other writer can pick it up by accident.
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
+  if (batching == Batching::kOff) return dds_create_writer(participant, topic, qos, listener);
   dds_write_set_batch(true);
   const dds_entity_t writer = dds_create_writer(participant, topic, qos, listener);
   dds_write_set_batch(false);

@@ -67,8 +67,8 @@ struct WorldServer::Impl {
         event_writer(p, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents),
         command_reader(p, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands, waitset),
         control_reader(p, herding_msgs::topics::kWorldControl, QosProfile::kEvents) {
-    // Commands are not attached: the command reader wakes this thread itself, once a tick is
-    // complete (arm_command_gate), instead of once per command.
+    // Commands are not attached: in lockstep the command reader's listener advances the tick
+    // itself once it is complete (run_lockstep); in real time they are taken once per tick.
     waitset.attach_reader(control_reader.handle(), kControlToken);
     for (const auto& r : c.robots) world.spawn(r.id, r.role, r.x_m, r.y_m, r.yaw_rad, r.model);
     // Identifies this run of the world to the agents, so they notice a restart.

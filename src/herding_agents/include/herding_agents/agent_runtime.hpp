@@ -91,13 +91,11 @@ class AgentRuntime {
   std::uint32_t self_id_;
   std::size_t start_peers_ = 0;  // other dogs of comm.start_with_dogs
 
-  // Guards everything below against the listeners (receive, lease and writer threads).
-  // Recursive: our own signal write is delivered to our own signal reader on the writing
-  // thread. Declared before the readers, whose deletion waits for running listeners.
-  mutable std::recursive_mutex mutex_;
-  bool live_ = false;        // listeners may work (constructed and not stopped)
-  bool processing_ = false;  // a pass is running on this thread: re-entries set again_
-  bool again_ = false;
+  // Guards everything below against the listeners (receive, lease and writer threads). Not
+  // re-entered: nothing we write is read back in this participant (the signal topic ignores
+  // its own participant). Declared before the readers, whose deletion waits for listeners.
+  mutable std::mutex mutex_;
+  bool live_ = false;         // listeners may work (constructed and not stopped)
   std::exception_ptr error_;  // from a listener, rethrown by run()/spin_once()
 
   herding_dds::Reader<herding_msgs::WorldState> world_reader_;

@@ -19,10 +19,9 @@ namespace herding_dds {
 enum class Batching { kOff, kOn };
 
 namespace detail {
-// Creates a writer with Cyclone's write batching on (dds_write_set_batch is process-wide and
-// read when a writer is created; this holds it on only for that creation).
-dds_entity_t create_batching_writer(dds_entity_t participant, dds_entity_t topic,
-                                    const dds_qos_t* qos, const dds_listener_t* listener);
+// Creates every Writer's entity; a batching one with Cyclone's write batching on.
+dds_entity_t create_writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos,
+                           const dds_listener_t* listener, Batching batching);
 }  // namespace detail
 
 // A typed data writer on its own topic entity.
@@ -33,14 +32,12 @@ class Writer {
          const QosOptions& options = {}, WriterCallbacks callbacks = {},
          Batching batching = Batching::kOff)
       : callbacks_(std::make_unique<WriterCallbacks>(std::move(callbacks))),
+        batching_(batching),
         topic_(participant, topic_name, Qos(profile, options)) {
     const Qos qos(profile, options);
     dds_listener_t* listener = make_listener(callbacks_.get());
     const dds_entity_t w =
-        batching == Batching::kOn
-            ? detail::create_batching_writer(participant.handle(), topic_.handle(), qos.get(),
-                                             listener)
-            : dds_create_writer(participant.handle(), topic_.handle(), qos.get(), listener);
+        detail::create_writer(participant.handle(), topic_.handle(), qos.get(), listener, batching);
     if (listener) dds_delete_listener(listener);
     check(w, ("dds_create_writer(" + topic_name + ")").c_str());
     writer_ = Entity(w);
@@ -49,7 +46,7 @@ class Writer {
   // Writes and sends at once (with anything queue()d before).
   void write(const T& sample) {
     queue(sample);
-    flush();
+    if (batching_ == Batching::kOn) flush();
   }
   // Writes; a batching writer sends it with the next flush() (or write()).
   void queue(const T& sample) { check(dds_write(writer_.handle(), &sample), "dds_write"); }
@@ -87,6 +84,7 @@ class Writer {
 
  private:
   std::unique_ptr<WriterCallbacks> callbacks_;  // outlives writer_ (declared first)
+  Batching batching_ = Batching::kOff;
   Topic<T> topic_;
   Entity writer_;
 };
