@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Lockstep control-loop cost with the REAL ode_world executable (ODE physics) and the same
 # 4 agent processes as tools/bench/agents_lockstep.sh (3 dog_agent + 1 sheep_agent running
-# 2 sheep), next to ode_world stepping the same 5 robots alone (no controller to wait for:
-# physics + publishing only) and ddsperf's round trip, all in one invocation with the
-# loopback-only configuration (tools/ddsperf-local).
+# 2 sheep), next to ddsperf's round trip, all in one invocation with the loopback-only
+# configuration (tools/ddsperf-local).
 # ode_world prints no per-round latency, so the per-tick cost is measured from the outside:
 # wall time of a run of SHORT+TICKS ticks minus a run of SHORT ticks, divided by TICKS
 # (start-up, discovery and the start barrier cancel out). Mean only, no percentiles.
-# The "alone" run has every robot at rest (auto-disabled by ODE), so it measures publishing and
-# resting physics only; driving robots cost more (docs/performance.md).
+# The physics is not the bus: ode_world reports the time it spent stepping (the robots drive,
+# so an idle world with its robots at rest would not do), and the agents the time spent in
+# their strategies; both are subtracted the same way to give the bus's part of a tick.
 # Usage: tools/bench/agents_lockstep_ode_world.sh [TICKS] [STRATEGY]
 # Env: AGENTS_BIN (dir of dog_agent/sheep_agent), ODE_WORLD (ode_world path),
 #      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz).
@@ -47,9 +47,6 @@ robots:
 YAML
 }
 server "[1, 2, 3, 10, 11]" 30.0 > "$work/lockstep.yaml"
-# Nobody to wait for; ode_world still waits startup_timeout_s at tick 0 when no controller is
-# expected, so keep that short (it cancels out in the difference anyway).
-server "[]" 0.01 > "$work/alone.yaml"
 cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
@@ -67,10 +64,8 @@ world_run() {
   awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.6f", b-a}'
 }
 per_tick_us() { awk -v l="$1" -v s="$2" -v n="$ticks" 'BEGIN{printf "%.1f", (l-s)/n*1e6}'; }
-
-alone_short=$(world_run "$work/alone.yaml" $short)
-alone_long=$(world_run "$work/alone.yaml" $((short + ticks)))
-alone=$(per_tick_us "$alone_long" "$alone_short")
+# Physics [us] per tick of the TICKS ticks between the two runs, from ode_world's summary lines.
+physics_of() { sed -n 's/.*physics \([0-9.]*\) us per tick.*/\1/p' "$work/world_$1.err"; }
 
 pids=()
 for id in 1 2 3; do
@@ -80,18 +75,24 @@ done
 lock_short=$(world_run "$work/lockstep.yaml" $short)
 lock_long=$(world_run "$work/lockstep.yaml" $((short + ticks)))
 lock=$(per_tick_us "$lock_long" "$lock_short")
+physics=$(awk -v a="$(physics_of $short)" -v b="$(physics_of $((short + ticks)))" -v s="$short" \
+  -v n="$ticks" 'BEGIN{printf "%.1f", (b*(s+n)-a*s)/n}')
 for p in "${pids[@]}"; do kill -TERM "$p"; done
 wait "${pids[@]}" 2>/dev/null || true
+# The slowest agent's mean decision (the agents decide in parallel, up to 2 at a time here).
+decide=$(grep -ho 'decide_us=[0-9.]*' "$work"/dog*.err "$work/sheep.err" | cut -d= -f2 | sort -g | tail -n1)
 
+echo "physics per tick: short run $(physics_of $short) us, long run $(physics_of $((short + ticks))) us" >&2
 timeouts=$(grep -ho 'peer_wait_timeouts=[0-9]*' "$work"/dog*.err | tr '\n' ' ')
 sessions=$(grep -ho 'sessions=[0-9]*' "$work"/dog1.err)
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
-bus=$(awk -v a="$lock" -v b="$alone" 'BEGIN{printf "%.1f", a-b}')
+bus=$(awk -v a="$lock" -v p="$physics" -v d="$decide" 'BEGIN{printf "%.1f", a-p-d}')
 echo "physics ${physics_hz} Hz; world (lockstep, $((short + ticks)) ticks): $(tail -n1 "$work/world_$((short + ticks)).err")"
 echo "agents: $timeouts $sessions"
 printf '%-52s %10s %10s %14s %14s\n' "measurement" "p50 [us]" "mean [us]" "/ddsperf-ws" "/ddsperf-li"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf ping/pong listener (12 B)" "$dl50" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf ping/pong waitset (12 B)" "$dw50" "-" "1.00" "$(ratio "$dw50" "$dl50")"
-printf '%-52s %10s %10s %14s %14s\n' "ode_world alone, 5 robots at rest, per tick" "-" "$alone" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, 4 agent procs ($strategy), per tick" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
-printf '%-52s %10s %10s %14s %14s\n' "  of which bus + agents (lockstep - alone)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"
+printf '%-52s %10s %10s %14s %14s\n' "  of which physics (ode_world's own timing)" "-" "$physics" "-" "-"
+printf '%-52s %10s %10s %14s %14s\n' "  of which decisions (slowest agent's mean)" "-" "$decide" "-" "-"
+printf '%-52s %10s %10s %14s %14s\n' "  of which the bus (the rest)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"

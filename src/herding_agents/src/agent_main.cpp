@@ -68,11 +68,13 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
   const RuntimeStats& s = runtime.stats();
   std::fprintf(stderr,
                "[info] %s exiting: ticks=%llu resends=%llu skipped=%llu peer_wait_timeouts=%llu "
-               "sessions=%llu peers_joined=%llu peers_left=%llu dropped{%s}\n",
+               "sessions=%llu peers_joined=%llu peers_left=%llu decide_us=%.1f dropped{%s}\n",
                what, (unsigned long long)s.ticks_answered, (unsigned long long)s.resends,
                (unsigned long long)s.ticks_skipped, (unsigned long long)s.peer_wait_timeouts,
                (unsigned long long)s.sessions, (unsigned long long)s.peers_joined,
-               (unsigned long long)s.peers_left, diagnostics.summary().c_str());
+               (unsigned long long)s.peers_left,
+               s.ticks_answered ? s.decide_s / static_cast<double>(s.ticks_answered) * 1e6 : 0.0,
+               diagnostics.summary().c_str());
   return 0;
 }
 
@@ -118,8 +120,8 @@ int dog_agent_main(int argc, char** argv) {
       std::fprintf(stderr, "dog_agent: %s\n", behaviour_error(config, "strategy", e).c_str());
       return 2;
     }
-    const std::string what = "dog_agent robot " + std::to_string(robot_id) + " (" +
-                             config.strategy.name + ")";
+    const std::string what =
+        "dog_agent robot " + std::to_string(robot_id) + " (" + config.strategy.name + ")";
     return serve(shutdown, config, std::make_unique<DogBrain>(robot_id, std::move(s), config),
                  what.c_str());
   } catch (const ConfigError& e) {
@@ -169,13 +171,16 @@ int sheep_agent_main(int argc, char** argv) {
     try {
       brain = std::make_unique<SheepBrain>(
           ids,
-          [&](std::uint32_t id) { return make_seeded_sheep_model(config.sheep_model, config.seed, id); },
+          [&](std::uint32_t id) {
+            return make_seeded_sheep_model(config.sheep_model, config.seed, id);
+          },
           config);
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "sheep_agent: %s\n", behaviour_error(config, "sheep_model", e).c_str());
       return 2;
     }
-    const std::string what = "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")";
+    const std::string what =
+        "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")";
     return serve(shutdown, config, std::move(brain), what.c_str());
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());

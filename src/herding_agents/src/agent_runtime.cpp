@@ -358,8 +358,11 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   }
   std::vector<RobotCommand> commands;
   std::vector<immune_core::PeerSignal> signals;
+  const auto decide_start = SteadyClock::now();
   try {
     commands = controller_->decide(w, *arena_, peers, &signals);
+    // Timed so a benchmark can tell the decisions from the bus in a lockstep round.
+    stats_.decide_s += std::chrono::duration<double>(SteadyClock::now() - decide_start).count();
   } catch (const std::exception& e) {
     diag_->drop("strategy.exception", e.what());
     commands.clear();

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -113,6 +114,14 @@ int main(int argc, char** argv) {
       participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
       waitset);
   shutdown.on_shutdown([&] { waitset.wake(); });
+  // The round ends when the world holds the last command of the tick: the moment the gate
+  // opens on the receive thread, not when this thread has been woken to see it (that wake-up
+  // is this test world's own cost; ode_world goes on with the tick on the receive thread).
+  std::atomic<SteadyClock::rep> gate_opened_at{0};
+  command_reader.set_on_open([&] {
+    gate_opened_at.store(SteadyClock::now().time_since_epoch().count());
+    waitset.wake();
+  });
 
   herding_msgs::ArenaInfo arena{};
   arena.x_min = arena_v[0];
@@ -201,6 +210,7 @@ int main(int argc, char** argv) {
       for (auto& kv : robots) {
         if (kv.second.live && !kv.second.has_command) missing.insert(kv.first);
       }
+      gate_opened_at.store(0);  // only the opening that completes the tick counts
       const bool complete_now =
           command_reader.arm([missing, tick](const herding_msgs::VelocityCommand& c,
                                              const dds_sample_info_t& info) mutable {
@@ -211,8 +221,13 @@ int main(int argc, char** argv) {
       if (!complete_now) waitset.wait(0.005);
       if (shutdown.requested()) break;
     }
-    rounds_us.push_back(
-        std::chrono::duration<double, std::micro>(SteadyClock::now() - tick_start).count());
+    // Complete without the gate (the last command was already collected when it was armed):
+    // now is an upper bound of the arrival.
+    const SteadyClock::rep opened = gate_opened_at.load();
+    const auto round_end =
+        opened != 0 ? SteadyClock::time_point(SteadyClock::duration(opened)) : SteadyClock::now();
+    rounds_us.push_back(std::chrono::duration<double, std::micro>(round_end - tick_start).count());
+    command_reader.disarm();  // after a deadline miss the gate of this tick is still armed
     // Apply and step (unicycle, speed-clipped, clamped into the arena; penned sheep freeze).
     for (auto& [id, r] : robots) {
       double v = r.has_command ? r.linear : 0.0;  // no command: brake

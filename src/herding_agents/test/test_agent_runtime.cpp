@@ -86,7 +86,8 @@ struct Fixture {
 }  // namespace
 
 // Tests that every tick is answered exactly once with its tick stamp, a republished tick is
-// re-sent from cache (not re-decided) and an older tick is dropped as out of order.
+// re-sent from cache (not re-decided), an older tick is dropped as out of order, and the time
+// spent deciding is accounted (the lockstep benchmark subtracts it).
 TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
   Fixture f;
   f.spin(0.3);  // ArenaInfo (latched) arrives
@@ -101,6 +102,7 @@ TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
   const auto ticks = f.bus.command_ticks();
   EXPECT_EQ(f.runtime->stats().ticks_answered, 2u);
   EXPECT_EQ(f.runtime->stats().resends, 1u);
+  EXPECT_GT(f.runtime->stats().decide_s, 0.0);
   EXPECT_EQ(ticks, (std::vector<std::uint64_t>{0, 1, 1}));
   EXPECT_EQ(f.diag.count("world_state.out_of_order"), 1u);
 }
@@ -127,9 +129,9 @@ TEST(AgentRuntime, NoAnswerBeforeArenaInfo) {
 // counted and the agent keeps answering.
 TEST(AgentRuntime, SurvivesBadBusInput) {
   Fixture f;
-  herding_dds::Writer<herding_msgs::ImmuneSignal> peer(
-      f.bus.p, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
-      herding_dds::QosOptions{0.5, -1.0, 16});
+  herding_dds::Writer<herding_msgs::ImmuneSignal> peer(f.bus.p, herding_msgs::topics::kImmuneSignal,
+                                                       herding_dds::QosProfile::kSignals,
+                                                       herding_dds::QosOptions{0.5, -1.0, 16});
   ASSERT_TRUE(peer.wait_for_readers(1, 10.0));
   f.spin(0.3);
   f.bus.robots[1].x = NAN;  // the sheep's pose

@@ -1,6 +1,6 @@
 // ode_world: serves the ODE world over DDS (herding_msgs) in lockstep or real time.
-#include <CLI/CLI.hpp>
 #include <sys/prctl.h>
+#include <CLI/CLI.hpp>
 
 #include <csignal>
 
@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   bool realtime = false;
   std::uint64_t max_ticks = 0;
-  app.add_option("--config", config_path, "server YAML (world file, robots, clock)")->required()->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "server YAML (world file, robots, clock)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "overrides physics.seed of the world file");
   app.add_flag("--realtime", realtime, "step on the wall clock instead of lockstep");
   app.add_option("--max-ticks", max_ticks, "stop after this many control ticks (0: never)");
@@ -42,10 +44,13 @@ int main(int argc, char** argv) {
     const ode_world::ServerStats s = server.run();
     std::fprintf(stderr,
                  "ode_world: %llu ticks, %llu commands applied, %llu deadline misses, %llu stale, "
-                 "%llu controllers lost\n",
-                 static_cast<unsigned long long>(s.ticks), static_cast<unsigned long long>(s.commands_applied),
-                 static_cast<unsigned long long>(s.deadline_misses), static_cast<unsigned long long>(s.stale_commands),
-                 static_cast<unsigned long long>(s.controllers_lost));
+                 "%llu controllers lost, physics %.1f us per tick\n",
+                 static_cast<unsigned long long>(s.ticks),
+                 static_cast<unsigned long long>(s.commands_applied),
+                 static_cast<unsigned long long>(s.deadline_misses),
+                 static_cast<unsigned long long>(s.stale_commands),
+                 static_cast<unsigned long long>(s.controllers_lost),
+                 s.ticks ? s.physics_s / static_cast<double>(s.ticks) * 1e6 : 0.0);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ode_world: %s\n", e.what());

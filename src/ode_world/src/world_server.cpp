@@ -278,7 +278,10 @@ struct WorldServer::Impl {
 
   void step() {
     apply_controls();
+    // Timed so a benchmark can tell the physics from the bus in a lockstep round.
+    const auto t0 = SteadyClock::now();
     world.step_control_period();
+    stats.physics_s += std::chrono::duration<double>(SteadyClock::now() - t0).count();
     ++stats.ticks;
     for (const auto& s : world.robot_states()) {
       if (s.role != Role::kSheep) continue;

@@ -39,6 +39,7 @@ struct RuntimeStats {
   std::uint64_t sessions = 0;            // world sessions seen (restarts + 1)
   std::uint64_t peers_joined = 0;
   std::uint64_t peers_left = 0;
+  double decide_s = 0.0;  // wall time inside the strategy (RobotController::decide), all ticks
 };
 
 class AgentRuntime {

@@ -19,14 +19,15 @@ namespace ode_world {
 
 struct ServerStats {
   std::uint64_t ticks = 0;
-  std::uint64_t deadline_misses = 0;     // lockstep ticks stepped without every command
+  std::uint64_t deadline_misses = 0;  // lockstep ticks stepped without every command
   std::uint64_t commands_applied = 0;
-  std::uint64_t stale_commands = 0;      // answered an older tick
-  std::uint64_t future_commands = 0;     // stamped with a tick not reached yet
+  std::uint64_t stale_commands = 0;   // answered an older tick
+  std::uint64_t future_commands = 0;  // stamped with a tick not reached yet
   std::uint64_t unknown_robot_commands = 0;
   std::uint64_t controllers_lost = 0;
-  std::uint64_t controls_applied = 0;    // WorldControl actions
+  std::uint64_t controls_applied = 0;  // WorldControl actions
   std::uint64_t controls_rejected = 0;
+  double physics_s = 0.0;  // wall time inside World::step_control_period, all ticks
 };
 
 class WorldServer {
