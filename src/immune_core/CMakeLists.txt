@@ -29,6 +29,12 @@ target_link_libraries(immune_core PUBLIC Eigen3::Eigen)
 
 herding_export(TARGETS immune_core DEPENDENCIES "Eigen3 3.3")
 
+# docs/immune_model.md section 10: strategies over random starts in the point-robot harness.
+find_package(CLI11 REQUIRED)
+add_executable(harness_sweep apps/harness_sweep.cpp)
+target_link_libraries(harness_sweep PRIVATE immune_core CLI11::CLI11)
+install(TARGETS harness_sweep RUNTIME DESTINATION lib/${PROJECT_NAME})
+
 if(BUILD_TESTING)
   foreach(_t parameters registry antigen potential_field immune_network idiotypic_coupling
              immune_memory immune_dog greedy_dog strombom_dog paper_sheep strombom_sheep
