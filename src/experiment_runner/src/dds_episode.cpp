@@ -32,14 +32,18 @@ double seconds_since(Clock::time_point t) {
 EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   const auto wall_start = Clock::now();
   const std::string strategy = o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy;
-  EpisodeMonitor monitor(s, o.episode.seed, strategy, o.episode.realtime ? "dds-realtime" : "dds-lockstep");
+  EpisodeMonitor monitor(s, o.episode.seed, strategy,
+                         o.episode.realtime ? "dds-realtime" : "dds-lockstep");
   ResultWriter results(o.out_dir);
   std::filesystem::create_directories(o.out_dir + "/logs");
 
   // Executables first: nothing starts if one is missing.
-  const std::string world_exe = o.world_exe.empty() ? find_executable("ode_world", "ode_world") : o.world_exe;
-  const std::string dog_exe = o.dog_exe.empty() ? find_executable("herding_agents", "dog_agent") : o.dog_exe;
-  const std::string sheep_exe = o.sheep_exe.empty() ? find_executable("herding_agents", "sheep_agent") : o.sheep_exe;
+  const std::string world_exe =
+      o.world_exe.empty() ? find_executable("ode_world", "ode_world") : o.world_exe;
+  const std::string dog_exe =
+      o.dog_exe.empty() ? find_executable("herding_agents", "dog_agent") : o.dog_exe;
+  const std::string sheep_exe =
+      o.sheep_exe.empty() ? find_executable("herding_agents", "sheep_agent") : o.sheep_exe;
   EpisodeResult result;
   std::optional<Clock::time_point> first_state_at, finished_at;
   auto finish = [&](Outcome forced, const std::string& reason) {
@@ -54,22 +58,27 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     result.startup_s = std::chrono::duration<double>(run_start - wall_start).count();
     result.run_s = std::chrono::duration<double>(run_end - run_start).count();
     result.teardown_s = std::chrono::duration<double>(now - run_end).count();
-    nlohmann::json extra = {{"wall_time_s", result.wall_time_s},
-                            {"realtime_factor", result.realtime_factor},
-                            {"wall_phases_s",
-                             {{"startup", result.startup_s},
-                              {"run", result.run_s},
-                              {"teardown", result.teardown_s}}}};
+    nlohmann::json extra = {
+        {"wall_time_s", result.wall_time_s},
+        {"realtime_factor", result.realtime_factor},
+        {"wall_phases_s",
+         {{"startup", result.startup_s}, {"run", result.run_s}, {"teardown", result.teardown_s}}}};
     results.write_episode(monitor, extra);
     result.report = monitor.text_summary();
     return result;
   };
   for (const auto& [what, path] : {std::pair<std::string, std::string>{"ode_world", world_exe},
-                                   {"dog_agent", dog_exe}, {"sheep_agent", sheep_exe}}) {
+                                   {"dog_agent", dog_exe},
+                                   {"sheep_agent", sheep_exe}}) {
     if (path.empty()) {
       return finish(Outcome::kError,
-                    what + " executable not found (build its package, source install/setup.bash, "
-                           "or set HERDING_" + (what == "ode_world" ? std::string("ODE_WORLD") : what == "dog_agent" ? std::string("DOG_AGENT") : std::string("SHEEP_AGENT")) + "_EXE)");
+                    what +
+                        " executable not found (build its package, source install/setup.bash, "
+                        "or set HERDING_" +
+                        (what == "ode_world"   ? std::string("ODE_WORLD")
+                         : what == "dog_agent" ? std::string("DOG_AGENT")
+                                               : std::string("SHEEP_AGENT")) +
+                        "_EXE)");
     }
   }
 
@@ -81,8 +90,10 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   // One participant: the runner reads WorldState and ImmuneSignal through the recorder's
   // readers (taps), so the world and the dogs send each sample to this process once.
   herding_dds::Participant participant;
-  herding_dds::Writer<hm::WorldControl> control(participant, hm::topics::kWorldControl, QosProfile::kEvents);
-  herding_dds::Writer<hm::EpisodeEvent> events(participant, hm::topics::kEpisodeEvent, QosProfile::kEvents);
+  herding_dds::Writer<hm::WorldControl> control(participant, hm::topics::kWorldControl,
+                                                QosProfile::kEvents);
+  herding_dds::Writer<hm::EpisodeEvent> events(participant, hm::topics::kEpisodeEvent,
+                                               QosProfile::kEvents);
   herding_dds::WaitSet waitset(participant);  // woken by the taps when the episode is over
   ProcessSupervisor sup;
   const std::string seed = std::to_string(o.episode.seed);
@@ -94,7 +105,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       argv.push_back("--strategy");
       argv.push_back(o.episode.strategy);
     }
-    sup.start("dog_agent[" + std::to_string(id) + "]", argv, logs + "dog_" + std::to_string(id) + ".log");
+    sup.start("dog_agent[" + std::to_string(id) + "]", argv,
+              logs + "dog_" + std::to_string(id) + ".log");
   };
   // State shared by the recorder's taps (receive thread) and this thread.
   std::mutex mutex;
@@ -117,9 +129,15 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       const RobotSpec* r = s.find(e.robot_id);
       c.role = r && r->role == Role::kDog ? hm::kRoleDog : hm::kRoleSheep;
       switch (e.kind) {
-        case EventKind::kFail: c.action = hm::control::kFail; break;
-        case EventKind::kRevive: c.action = hm::control::kRevive; break;
-        case EventKind::kDespawn: c.action = hm::control::kDespawn; break;
+        case EventKind::kFail:
+          c.action = hm::control::kFail;
+          break;
+        case EventKind::kRevive:
+          c.action = hm::control::kRevive;
+          break;
+        case EventKind::kDespawn:
+          c.action = hm::control::kDespawn;
+          break;
         default: {
           c.action = hm::control::kSpawn;
           for (const auto& p : placements) {
@@ -133,7 +151,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
         }
       }
       control.write(c);
-      monitor.note_event(e.at_s, to_string(e.kind), {{"robot", r ? r->name : std::to_string(e.robot_id)}});
+      monitor.note_event(e.at_s, to_string(e.kind),
+                         {{"robot", r ? r->name : std::to_string(e.robot_id)}});
     }
   };
   RecorderTaps taps;
@@ -143,12 +162,15 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     obs.time_s = hm::to_seconds(w.stamp);
     for (uint32_t i = 0; i < w.robots._length; ++i) {
       const auto& r = w.robots._buffer[i];
-      obs.robots.push_back({r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
+      obs.robots.push_back({r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x,
+                            r.y, r.yaw, r.alive});
     }
     std::lock_guard<std::mutex> lock(mutex);
     if (monitor.finished()) return;
     if (!got_first || w.tick > tick) last_progress = Clock::now();
-    if (!got_first) first_state_at = last_progress;
+    // The episode phase starts with tick 1: tick 0 is republished until every controller has
+    // answered it, which is the start barrier, so start-up.
+    if (!first_state_at && w.tick >= 1) first_state_at = last_progress;
     got_first = true;
     tick = std::max(tick, static_cast<std::uint64_t>(w.tick));
     monitor.observe(obs);
@@ -177,13 +199,17 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
 
   std::unique_lock<std::mutex> start_lock(mutex);  // a tap may start a dog too
   try {
-    std::vector<std::string> wargv = {world_exe, "--config", cfg_dir + "/world.yaml", "--seed", seed};
+    std::vector<std::string> wargv = {world_exe, "--config", cfg_dir + "/world.yaml", "--seed",
+                                      seed};
     if (o.episode.realtime) wargv.push_back("--realtime");
     sup.start("ode_world", wargv, logs + "ode_world.log");
-    for (const auto* d : s.dogs_list()) if (d->present_at_start) start_dog(d->id);
+    for (const auto* d : s.dogs_list())
+      if (d->present_at_start) start_dog(d->id);
     std::string sheep_ids;
-    for (const auto* sh : s.sheep_list()) sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
-    sup.start("sheep_agent", {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids},
+    for (const auto* sh : s.sheep_list())
+      sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
+    sup.start("sheep_agent",
+              {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids},
               logs + "sheep_agent.log");
   } catch (const std::exception& e) {
     sup.stop_all();
@@ -194,7 +220,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   }
   start_lock.unlock();
   if (o.verbose) {
-    std::cerr << "experiment_runner: started " << sup.running() << " processes (logs in " << logs << ")\n";
+    std::cerr << "experiment_runner: started " << sup.running() << " processes (logs in " << logs
+              << ")\n";
   }
 
   Outcome forced = Outcome::kRunning;
@@ -211,7 +238,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       }
       for (const auto& exit : sup.poll()) {
         forced = Outcome::kChildFailed;
-        reason = exit.describe() + " during the episode; last lines of its log:\n" + sup.log_tail(exit.name);
+        reason = exit.describe() + " during the episode; last lines of its log:\n" +
+                 sup.log_tail(exit.name);
       }
       if (forced != Outcome::kRunning) break;
       const double quiet_s = seconds_since(last_progress);
@@ -222,7 +250,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       }
       if (got_first && quiet_s > o.stall_timeout_s) {
         forced = Outcome::kError;
-        reason = "world stalled: no new tick for " + std::to_string(o.stall_timeout_s) + " s (last tick " + std::to_string(tick) + ")";
+        reason = "world stalled: no new tick for " + std::to_string(o.stall_timeout_s) +
+                 " s (last tick " + std::to_string(tick) + ")";
         break;
       }
     }

@@ -22,7 +22,12 @@ std::string localhost_config_xml() {
          // data: dds_wait_for_acks before exit (the world's last state, the agents' last
          // commands) then returns in ms rather than up to 160 ms, and endpoint discovery
          // settles sooner. Measured: no change of the lockstep round (docs/performance.md).
-         "<Internal><HeartbeatInterval minsched=\"5ms\">5ms</HeartbeatInterval></Internal>"
+         // A reader asks for what a heartbeat shows it missed after 1 ms, not 100 ms, and a
+         // new reader acknowledges after 1 ms, not 10: late joiners (an agent whose reader
+         // matched after the first WorldState) get the data sooner. Measured over 12
+         // alternating episodes: start-up median 96 -> 91 ms, worst 181 -> 139 ms.
+         "<Internal><HeartbeatInterval minsched=\"5ms\">5ms</HeartbeatInterval>"
+         "<NackDelay>1ms</NackDelay><PreEmptiveAckDelay>1ms</PreEmptiveAckDelay></Internal>"
          "</Domain></CycloneDDS>";
 }
 

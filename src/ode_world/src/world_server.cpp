@@ -426,13 +426,20 @@ struct WorldServer::Impl {
         realtime_tick(next);
       }
     }
-    std::lock_guard<std::mutex> lock(tick_mutex);  // the listener is idle from here on
-    publish_state();
-    event(herding_msgs::event::kEnded, 0,
-          "world stopped at tick " + std::to_string(world.tick()) + ", " +
-              std::to_string(stats.deadline_misses) + " deadline misses");
+    {
+      std::lock_guard<std::mutex> lock(tick_mutex);
+      lockstep.running = false;  // a command arriving from now on is not acted upon
+      publish_state();
+      event(herding_msgs::event::kEnded, 0,
+            "world stopped at tick " + std::to_string(world.tick()) + ", " +
+                std::to_string(stats.deadline_misses) + " deadline misses");
+    }
     // The last samples reach every reader before the writers go away (the recorder wants the
     // final state and ENDED); readers that never acknowledge cost at most the timeout, once.
+    // Not under tick_mutex: the agents answer the final state, the command listener then
+    // takes that mutex on the receive thread, and while it waited there it read no
+    // acknowledgement either (a Cyclone trace showed the world receiving acks sent at once
+    // only after its 50 ms bound, in about a third of the episodes).
     const auto flush_deadline = SteadyClock::now() + std::chrono::milliseconds(50);
     auto flush = [&](auto& writer) {
       // Each writer gets a few ms even when an earlier one used up the budget, so the warning

@@ -4,9 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <string>
@@ -24,17 +27,26 @@ using SteadyClock = std::chrono::steady_clock;
 
 namespace {
 
-pid_t spawn(const std::vector<std::string>& args) {
+// Starts `args`; with `stderr_path` the child's stderr goes to that file.
+pid_t spawn(const std::vector<std::string>& args, const std::string& stderr_path = "") {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!stderr_path.empty()) {
+    posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+  }
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
 }
 
 std::string write_config(const std::string& name, const std::string& body) {
-  const std::string path = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid()) + ".yaml";
+  const std::string path =
+      ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << body;
   return path;
 }
@@ -42,12 +54,13 @@ std::string write_config(const std::string& name, const std::string& body) {
 // An ode_world process and a controller for robot 1 living in this test process.
 class WorldServerTest : public ::testing::Test {
  protected:
-  void start_world(const std::string& yaml, std::vector<std::string> extra = {}) {
+  void start_world(const std::string& yaml, std::vector<std::string> extra = {},
+                   const std::string& stderr_path = "") {
     const char* exe = std::getenv("ODE_WORLD_EXE");
     ASSERT_NE(exe, nullptr) << "ODE_WORLD_EXE unset: run through ctest";
     std::vector<std::string> args{exe, "--config", write_config("server", yaml)};
     args.insert(args.end(), extra.begin(), extra.end());
-    world_pid_ = spawn(args);
+    world_pid_ = spawn(args, stderr_path);
     ASSERT_GT(world_pid_, 0);
     ASSERT_TRUE(commands_.wait_for_readers(1, 20.0)) << "ode_world never subscribed to commands";
   }
@@ -67,8 +80,8 @@ class WorldServerTest : public ::testing::Test {
       waitset_.wait(0.05);
       states_.take_valid([&](const herding_msgs::WorldState& s) {
         if (s.tick < min_tick || got) return;
-        got.emplace(s.tick, std::vector<herding_msgs::RobotState>(s.robots._buffer,
-                                                                   s.robots._buffer + s.robots._length));
+        got.emplace(s.tick, std::vector<herding_msgs::RobotState>(
+                                s.robots._buffer, s.robots._buffer + s.robots._length));
       });
     }
     return got;
@@ -87,15 +100,18 @@ class WorldServerTest : public ::testing::Test {
   }
 
   herding_dds::Participant participant_;
-  herding_dds::Reader<herding_msgs::WorldState> states_{participant_, herding_msgs::topics::kWorldState,
-                                                        QosProfile::kState};
-  herding_dds::Reader<herding_msgs::EpisodeEvent> events_{participant_, herding_msgs::topics::kEpisodeEvent,
-                                                          QosProfile::kEvents};
+  herding_dds::Reader<herding_msgs::WorldState> states_{
+      participant_, herding_msgs::topics::kWorldState, QosProfile::kState};
+  herding_dds::Reader<herding_msgs::EpisodeEvent> events_{
+      participant_, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents};
   herding_dds::Writer<herding_msgs::VelocityCommand> commands_{
-      participant_, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands,
-      [] { herding_dds::QosOptions o; o.liveliness_lease_s = 0.5; return o; }()};
-  herding_dds::Writer<herding_msgs::WorldControl> control_{participant_, herding_msgs::topics::kWorldControl,
-                                                           QosProfile::kEvents};
+      participant_, herding_msgs::topics::kVelocityCommand, QosProfile::kCommands, [] {
+        herding_dds::QosOptions o;
+        o.liveliness_lease_s = 0.5;
+        return o;
+      }()};
+  herding_dds::Writer<herding_msgs::WorldControl> control_{
+      participant_, herding_msgs::topics::kWorldControl, QosProfile::kEvents};
   herding_dds::WaitSet waitset_{participant_};
   pid_t world_pid_ = -1;
 
@@ -109,7 +125,8 @@ const char* kOneDogOneSheep =
     "  - {id: 1, role: dog, x_m: -0.5, y_m: 0.0, yaw_rad: 0.0}\n"
     "  - {id: 2, role: sheep, x_m: 0.3, y_m: 0.4}\n";
 
-const herding_msgs::RobotState* find(const std::vector<herding_msgs::RobotState>& robots, uint32_t id) {
+const herding_msgs::RobotState* find(const std::vector<herding_msgs::RobotState>& robots,
+                                     uint32_t id) {
   for (const auto& r : robots) {
     if (r.robot_id == id) return &r;
   }
@@ -135,7 +152,8 @@ TEST_F(WorldServerTest, LockstepWaitsForEveryLiveController) {
     if (k == 49) {
       const auto* dog = find(s->second, 1);
       ASSERT_NE(dog, nullptr);
-      EXPECT_GT(dog->x - x0, 0.05) << "50 ticks (1 s) at 0.2 m/s moved the dog only " << dog->x - x0;
+      EXPECT_GT(dog->x - x0, 0.05)
+          << "50 ticks (1 s) at 0.2 m/s moved the dog only " << dog->x - x0;
       EXPECT_LT(dog->x - x0, 0.21);
       EXPECT_TRUE(dog->alive);
     }
@@ -158,7 +176,8 @@ TEST_F(WorldServerTest, LockstepIsDeterministic) {
     kill(world_pid_, SIGINT);
     waitpid(world_pid_, nullptr, 0);
     world_pid_ = -1;
-    while (states_.take([](const auto&, const auto&) {}) > 0) {}
+    while (states_.take([](const auto&, const auto&) {}) > 0) {
+    }
   }
   ASSERT_EQ(runs[0].size(), runs[1].size());
   for (size_t i = 0; i < runs[0].size(); ++i) {
@@ -166,15 +185,48 @@ TEST_F(WorldServerTest, LockstepIsDeterministic) {
   }
 }
 
+// Tests that a world stopped mid-tick has its final samples acknowledged by a controller
+// that answers the final state at once: the command's listener must not hold up the receive
+// thread that takes the acknowledgements (it did, waiting for a lock the flush held, and the
+// world then warned after its 50 ms bound).
+TEST_F(WorldServerTest, FinalFlushIsAcknowledgedWhenTheFinalStateIsAnswered) {
+  for (int run = 0; run < 3; ++run) {
+    const std::string err =
+        ::testing::TempDir() + "/world_stop_" + std::to_string(getpid()) + ".err";
+    start_world(kOneDogOneSheep, {}, err);
+    for (uint64_t k = 0; k < 20; ++k) {
+      ASSERT_TRUE(next_state(20.0, k)) << "run " << run << " stalled at tick " << k;
+      command(1, k, 0.2, 0.0);
+    }
+    ASSERT_TRUE(next_state(20.0, 20));  // tick 20 published, not answered yet
+    kill(world_pid_, SIGINT);
+    // The world republishes tick 20 as its final state; answer it the moment it arrives.
+    auto final_state = next_state(5.0, 20);
+    ASSERT_TRUE(final_state) << "no final WorldState after SIGINT";
+    command(1, final_state->first, 0.2, 0.0);
+    int status = 0;
+    ASSERT_EQ(waitpid(world_pid_, &status, 0), world_pid_);
+    world_pid_ = -1;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    std::ifstream in(err);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("acknowledged"), std::string::npos) << "run " << run << ": " << text;
+    while (states_.take([](const auto&, const auto&) {}) > 0) {
+    }
+  }
+}
+
 // Tests that a SIGKILLed controller process is reported lost within its lease plus a margin,
 // and that the world then stops waiting for it.
 TEST_F(WorldServerTest, KilledControllerIsDroppedFromLockstep) {
-  start_world("clock: {mode: lockstep, command_deadline_s: 10.0}\n"
-              "expected_controllers: [3]\n"
-              "robots:\n"
-              "  - {id: 3, role: dog, x_m: 0.0, y_m: 0.0}\n");
+  start_world(
+      "clock: {mode: lockstep, command_deadline_s: 10.0}\n"
+      "expected_controllers: [3]\n"
+      "robots:\n"
+      "  - {id: 3, role: dog, x_m: 0.0, y_m: 0.0}\n");
   const std::string controller = std::string(std::getenv("ODE_WORLD_EXE"));
-  const std::string helper = controller.substr(0, controller.rfind('/')) + "/world_server_test_controller";
+  const std::string helper =
+      controller.substr(0, controller.rfind('/')) + "/world_server_test_controller";
   const pid_t ctl = spawn({helper, "3"});
   ASSERT_GT(ctl, 0);
   auto s = next_state(20.0, 20);
@@ -207,7 +259,8 @@ TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
   ASSERT_TRUE(next_state(20.0, 0));
   // Controls are volatile: write them only once the world's reader has matched.
   ASSERT_TRUE(control_.wait_for_readers(1, 20.0)) << "ode_world never subscribed to world_control";
-  control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep, 0.5, -0.5, 0});
+  control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kSpawn, 9,
+                                            herding_msgs::kRoleSheep, 0.5, -0.5, 0});
   control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kFail, 2, 0, 0, 0, 0});
   control_.write(herding_msgs::WorldControl{6, herding_msgs::control::kDespawn, 9, 0, 0, 0, 0});
   std::map<uint64_t, std::vector<herding_msgs::RobotState>> seen;
@@ -228,10 +281,11 @@ TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
 // Tests that a controller that stays alive but stops answering costs one deadline per tick,
 // each reported as an event, and the world still advances.
 TEST_F(WorldServerTest, MissedDeadlinesAreReported) {
-  start_world("clock: {mode: lockstep, command_deadline_s: 0.1}\n"
-              "expected_controllers: [1]\n"
-              "robots:\n"
-              "  - {id: 1, role: dog, x_m: 0.0, y_m: 0.0}\n");
+  start_world(
+      "clock: {mode: lockstep, command_deadline_s: 0.1}\n"
+      "expected_controllers: [1]\n"
+      "robots:\n"
+      "  - {id: 1, role: dog, x_m: 0.0, y_m: 0.0}\n");
   ASSERT_TRUE(next_state(20.0, 0));
   command(1, 0, 0.0, 0.0);
   ASSERT_TRUE(next_state(2.0, 1));

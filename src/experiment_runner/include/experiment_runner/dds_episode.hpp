@@ -30,12 +30,13 @@ struct DdsEpisodeOptions {
 
 struct EpisodeResult {
   Outcome outcome = Outcome::kError;
-  std::string report;          // one-screen summary
+  std::string report;  // one-screen summary
   double wall_time_s = 0.0;
   double sim_time_s = 0.0;
   double realtime_factor = 0.0;  // sim / wall
   // Where the wall time went: start-up (processes, discovery, the start barrier) until the
-  // first WorldState, the episode itself, and teardown (stopping children, closing files).
+  // first WorldState of tick 1 (every controller has answered tick 0), the episode itself, and
+  // teardown (stopping children, closing files).
   double startup_s = 0.0;
   double run_s = 0.0;
   double teardown_s = 0.0;
