@@ -280,10 +280,11 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     events.write(ev);
   }
   // Every child waits, before it exits, until its last samples are acknowledged (by the
-  // recorder among others), so stopping them at once loses nothing. The world goes first: its
-  // final state and ENDED reach agents that still listen.
+  // recorder among others), so stopping them at once loses nothing. All at once: the agents
+  // need nothing from the world after the end, and stopping the world first cost its whole
+  // shutdown (~15-20 ms) on top of theirs.
   events.wait_for_acks(0.5);
-  const auto exits = sup.stop_all(3.0, {"ode_world"});
+  const auto exits = sup.stop_all(3.0);
   std::string recorder_error;
   try {
     recorder->stop();

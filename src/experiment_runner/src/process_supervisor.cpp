@@ -128,42 +128,25 @@ std::vector<ChildExit> ProcessSupervisor::poll() {
   return out;
 }
 
-std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s,
-                                                   const std::vector<std::string>& first) {
-  std::vector<ChildExit> out;
-  if (!first.empty()) {
-    out = stop_where(
-        [&](const Child& c) {
-          return std::find(first.begin(), first.end(), c.name) != first.end();
-        },
-        grace_s);
-  }
-  for (auto& e : stop_where([](const Child&) { return true; }, grace_s)) out.push_back(e);
-  return out;
-}
-
-std::vector<ChildExit> ProcessSupervisor::stop_where(const std::function<bool(const Child&)>& which,
-                                                     double grace_s) {
+std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
   std::vector<ChildExit> out;
   std::set<pid_t> group;
   for (auto& [pid, c] : children_) {
-    if (!which(c)) continue;
     c.stopping = true;
     ::kill(-pid, SIGINT);
     group.insert(pid);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
-  auto in_group = [&] {
+  auto any_left = [&] {
     for (pid_t pid : group) {
       if (children_.count(pid)) return true;
     }
     return false;
   };
-  // Reaps exits of any child (one outside the group that exits meanwhile is reported too).
-  while (in_group() && std::chrono::steady_clock::now() < deadline) {
+  while (any_left() && std::chrono::steady_clock::now() < deadline) {
     for (auto& e : poll()) out.push_back(e);
     // Children exit within milliseconds of the signal: poll finely (this is episode time).
-    if (in_group()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (any_left()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   for (pid_t pid : group) {
     const auto it = children_.find(pid);

@@ -5,7 +5,6 @@
 
 #include <sys/types.h>
 
-#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -39,9 +38,8 @@ class ProcessSupervisor {
   // Reaps children that exited since the last call (non-blocking).
   std::vector<ChildExit> poll();
   // SIGINT to every running child, SIGKILL to those still alive after grace_s. Returns their
-  // exits (marked expected). Children named in `first` are stopped (and waited for) before
-  // the others: a world that flushes its last samples to the agents while they still listen.
-  std::vector<ChildExit> stop_all(double grace_s = 3.0, const std::vector<std::string>& first = {});
+  // exits (marked expected).
+  std::vector<ChildExit> stop_all(double grace_s = 3.0);
   std::size_t running() const { return children_.size(); }
   std::optional<std::string> log_of(const std::string& name) const;
   // Last lines of a child's log (for crash reports).
@@ -52,7 +50,6 @@ class ProcessSupervisor {
     std::string name, log;
     bool stopping = false;
   };
-  std::vector<ChildExit> stop_where(const std::function<bool(const Child&)>& which, double grace_s);
 
   std::map<pid_t, Child> children_;
   std::map<std::string, std::string> logs_;
