@@ -28,7 +28,8 @@ def main(build: pathlib.Path) -> int:
                 failed += 1
             else:
                 passed += 1
-    for log in sorted(build.glob("*/Testing/Temporary/LastTestsFailed.log")):
+    # LastTestsFailed.log, and LastTestsFailed.parallel.log kept by tools/test from its first run.
+    for log in sorted(build.glob("*/Testing/Temporary/LastTestsFailed*.log")):
         for line in log.read_text().splitlines():
             name = line.split(":", 1)[-1].strip()
             if name and name not in reported:

@@ -96,14 +96,16 @@ if(BUILD_TESTING)
     LIBRARIES robot_bridge DOMAIN_ID 101)
   herding_add_gtest(test_fleet_emulator SOURCES test/test_fleet_emulator.cpp
     LIBRARIES robot_bridge_emulator ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
-  herding_add_gtest(test_end_to_end SOURCES test/test_end_to_end.cpp
+  herding_add_gtest(test_end_to_end SOURCES test/test_end_to_end.cpp REALTIME
     LIBRARIES robot_bridge_emulator DOMAIN_ID 102 TIMEOUT 90
     ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world"
         "ROBOT_BRIDGE_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
   # herding_agents is found at run time only (a test fails without it; package.xml orders the build), so that its state does
   # not decide whether this package builds.
   get_filename_component(_install_root ${CMAKE_INSTALL_PREFIX} DIRECTORY)
-  herding_add_gtest(test_physical_scenario SOURCES test/test_physical_scenario.cpp
+  # Real time, like the field: it failed once in CI (sheep pushed into a corner) while
+  # experiment_runner's lockstep episodes kept both cores busy; alone it herds in ~5 s.
+  herding_add_gtest(test_physical_scenario SOURCES test/test_physical_scenario.cpp REALTIME
     LIBRARIES robot_bridge DOMAIN_ID 103 TIMEOUT 100
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"

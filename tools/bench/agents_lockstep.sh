@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Lockstep control-loop overhead of the bus for 4 agent processes (3 dog_agent + 1 sheep_agent
-# running 2 sheep) against the test world, next to ddsperf's ping/pong round trip measured
-# in the same invocation with the same loopback-only configuration (tools/ddsperf-local).
-# One lockstep round = world publishes WorldState k -> every agent takes it, decides, publishes
-# its ImmuneSignals and VelocityCommands of k -> world holds all 5 commands of k.
+# Lockstep control-loop overhead of the bus for 4 agent processes (by default 3 dog_agent +
+# 1 sheep_agent running 2 sheep) against the test world, next to ddsperf's ping/pong round
+# trip measured in the same invocation with the same loopback-only configuration
+# (tools/ddsperf-local). One lockstep round = world publishes WorldState k -> every agent
+# takes it, decides, publishes its ImmuneSignals and VelocityCommands of k -> the world holds
+# every command of k (stamped on its receive thread, before its own thread is woken).
 # Usage: tools/bench/agents_lockstep.sh [TICKS] [STRATEGY]
-# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), TEST_WORLD (lockstep_test_world path).
+# Env: AGENTS_BIN (dir of dog_agent/sheep_agent), TEST_WORLD (lockstep_test_world path),
+#      LAYOUT: 3+1 (default: 3 dogs, 1 sheep process with 2 sheep) or 2+2 (the paper's 2 dogs
+#      and 2 sheep, one process each: 2 instead of 6 dog-to-dog signal deliveries per tick).
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 ticks=${1:-3000}
@@ -21,19 +24,27 @@ source "$top/tools/bench/lib.sh"
 read -r dl50 dl99 < <(ddsperf_rtt listener)
 read -r dw50 dw99 < <(ddsperf_rtt waitset)
 
+layout=${LAYOUT:-3+1}
+case "$layout" in
+  3+1) dogs=(1 2 3); sheep_procs=(10,11); world_dogs=(--dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0) ;;
+  2+2) dogs=(1 2); sheep_procs=(10 11); world_dogs=(--dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0) ;;
+  *) echo "LAYOUT must be 3+1 or 2+2" >&2; exit 2 ;;
+esac
 cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
 perception: {detection_range_m: 3.0}
-comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2, 3]}
+comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [$(IFS=,; echo "${dogs[*]}")]}
 YAML
 pids=()
-for id in 1 2 3; do
+for id in "${dogs[@]}"; do
   "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
 done
-"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 2>"$work/sheep.err" & pids+=($!)
-"$test_world" --dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0 \
-        --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for 5 --run-on \
+for ids in "${sheep_procs[@]}"; do
+  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" 2>"$work/sheep$ids.err" & pids+=($!)
+done
+"$test_world" "${world_dogs[@]}" \
+        --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for $(( ${#dogs[@]} + 2 )) --run-on \
         --max-ticks "$ticks" --stats > "$work/world.out" || true
 for p in "${pids[@]}"; do kill -TERM "$p"; done
 wait "${pids[@]}" 2>/dev/null || true
@@ -49,4 +60,4 @@ echo "agents: $timeouts"
 printf '%-44s %9s %9s %9s %14s %14s\n' "measurement" "p50 [us]" "p99 [us]" "mean" "p50/ddsperf-ws" "p50/ddsperf-li"
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
-printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, 4 agent procs ($strategy, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"
+printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, $layout procs ($strategy, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"

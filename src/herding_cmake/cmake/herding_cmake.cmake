@@ -54,8 +54,11 @@ endfunction()
 
 # One ctest entry per executable (not per case): cases of one executable share its DDS domain
 # and must not run concurrently. The gtest XML is what `colcon test-result` counts.
+# REALTIME marks a test whose outcome depends on wall-clock control (a real-time fleet loop):
+# it gets the ctest label "realtime" and runs alone (RUN_SERIAL); tools/test runs these after
+# the others, so that lockstep episodes running flat out on the same cores cannot starve it.
 function(herding_add_gtest name)
-  cmake_parse_arguments(ARG "" "DOMAIN_ID;TIMEOUT" "SOURCES;LIBRARIES;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "REALTIME" "DOMAIN_ID;TIMEOUT" "SOURCES;LIBRARIES;ENV" ${ARGN})
   if(NOT BUILD_TESTING)
     return()
   endif()
@@ -72,6 +75,9 @@ function(herding_add_gtest name)
     set(ARG_TIMEOUT 120)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${_env}")
+  if(ARG_REALTIME)
+    set_tests_properties(${name} PROPERTIES LABELS realtime RUN_SERIAL TRUE)
+  endif()
 endfunction()
 
 # Benchmarks are built with the package but never run by ctest: figures are measured by hand
