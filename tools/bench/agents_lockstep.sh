@@ -20,16 +20,16 @@ export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-69}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-source "$top/tools/bench/lib.sh"
-read -r dl50 dl99 < <(ddsperf_rtt listener)
-read -r dw50 dw99 < <(ddsperf_rtt waitset)
-
 layout=${LAYOUT:-3+1}
 case "$layout" in
   3+1) dogs=(1 2 3); sheep_procs=(10,11); world_dogs=(--dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0) ;;
   2+2) dogs=(1 2); sheep_procs=(10 11); world_dogs=(--dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0) ;;
   *) echo "LAYOUT must be 3+1 or 2+2" >&2; exit 2 ;;
 esac
+source "$top/tools/bench/lib.sh"
+read -r dl50 dl99 < <(ddsperf_rtt listener)
+read -r dw50 dw99 < <(ddsperf_rtt waitset)
+
 cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
