@@ -58,6 +58,6 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
 echo "$(grep '^RESULT' "$work/world.out")"
 echo "agents: $timeouts"
 printf '%-44s %9s %9s %9s %14s %14s\n' "measurement" "p50 [us]" "p99 [us]" "mean" "p50/ddsperf-ws" "p50/ddsperf-li"
-printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
-printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf ping/pong waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
+printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
+printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
 printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, $layout procs ($strategy, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"

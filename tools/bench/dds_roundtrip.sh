@@ -34,8 +34,8 @@ unset CYCLONEDDS_URI
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
 printf '%-36s %9s %9s %16s %16s\n' "round trip (2 processes, loopback)" "p50 [us]" "p99 [us]" "/ddsperf listen" "/ddsperf waitset"
 row() { printf '%-36s %9s %9s %16s %16s\n' "$1" "$2" "$3" "$(ratio "$2" "$dp50")" "$(ratio "$2" "$dw50")"; }
-row "ddsperf ping/pong listener (12 B)" "$dp50" "$dp99"
-row "ddsperf ping/pong waitset (12 B)" "$dw50" "$dw99"
+row "ddsperf round trip, listener (12 B)" "$dp50" "$dp99"
+row "ddsperf round trip, waitset (12 B)" "$dw50" "$dw99"
 row "C API directly, VelocityCommand" "$r50" "$r99"
 row "herding_dds VelocityCommand" "$c50" "$c99"
 row "herding_dds WorldState (20 robots)" "$w50" "$w99"

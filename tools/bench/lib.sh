@@ -2,8 +2,12 @@
 
 # ddsperf_rtt MODE [SECONDS]: ddsperf ping/pong round trip of its 12-byte sample under the
 # loopback-only configuration (tools/ddsperf-local), MODE listener (ddsperf's default: the
-# reply leaves from the receive thread) or waitset (an application thread wakes and takes, as
-# herding's programs do). Prints "p50_us p99_us" of the last reporting second.
+# reply leaves from the receive thread, as herding's agents answer) or waitset (an application
+# thread wakes and takes). Prints "p50_us p99_us" of the last reporting second.
+# ddsperf reports a one-way latency, half the measured round trip (its ping handler records
+# (now - sent) / 2; its "cnt" per second times that "mean" is 0.5 s of ping-pong), so the
+# figures are doubled here: this is the round trip, comparable with a lockstep round.
+# Benchmark figures in docs/performance.md before 2026-12-13 used the half value.
 ddsperf_rtt() {
   local secs=${2:-5}
   "$top/tools/ddsperf-local" -D$((secs + 2)) pong "$1" >/dev/null 2>&1 &
@@ -12,5 +16,9 @@ ddsperf_rtt() {
   local out
   out=$("$top/tools/ddsperf-local" -D"$secs" ping "$1" 2>&1)
   wait $pong_pid || true
-  echo "$out" | awk '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1)}} END{gsub("us","",p); gsub("us","",q); print p, q}'
+  # The cross-check on stderr: ping-pong back to back, so one second holds cnt round trips.
+  echo "$out" | awk -v mode="$1" '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1); if($i=="mean")m=$(i+1); if($i=="cnt")c=$(i+1)}}
+    END{gsub("us","",p); gsub("us","",q); gsub("us","",m);
+        if (c > 0) printf "ddsperf %s: %d round trips in the last second (%.1f us each), 2 x mean latency %.1f us\n", mode, c, 1e6/c, 2*m > "/dev/stderr";
+        printf "%.3f %.3f\n", 2*p, 2*q}'
 }
