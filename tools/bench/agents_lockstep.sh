@@ -48,6 +48,9 @@ done
         --max-ticks "$ticks" --stats > "$work/world.out" || true
 for p in "${pids[@]}"; do kill -TERM "$p"; done
 wait "${pids[@]}" 2>/dev/null || true
+# The reference again after the run, averaged with the first (see ddsperf_after).
+read -r dl50 dl99 < <(ddsperf_after listener "$dl50" "$dl99")
+read -r dw50 dw99 < <(ddsperf_after waitset "$dw50" "$dw99")
 round=$(grep '^ROUND' "$work/world.out")
 p50=$(echo "$round" | sed 's/.*p50_us=\([0-9.]*\).*/\1/')
 p90=$(echo "$round" | sed 's/.*p90_us=\([0-9.]*\).*/\1/')

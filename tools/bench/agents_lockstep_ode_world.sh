@@ -83,6 +83,9 @@ wait "${pids[@]}" 2>/dev/null || true
 decide=$(grep -ho 'decide_us=[0-9.]*' "$work"/dog*.err "$work/sheep.err" | cut -d= -f2 | sort -g | tail -n1)
 
 echo "physics per tick: short run $(physics_of $short) us, long run $(physics_of $((short + ticks))) us" >&2
+# The reference again after the run, averaged with the first (see ddsperf_after).
+read -r dl50 dl99 < <(ddsperf_after listener "$dl50" "$dl99")
+read -r dw50 dw99 < <(ddsperf_after waitset "$dw50" "$dw99")
 timeouts=$(grep -ho 'peer_wait_timeouts=[0-9]*' "$work"/dog*.err | tr '\n' ' ')
 sessions=$(grep -ho 'sessions=[0-9]*' "$work"/dog1.err)
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }

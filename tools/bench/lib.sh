@@ -22,3 +22,16 @@ ddsperf_rtt() {
         if (c > 0) printf "ddsperf %s: %d round trips in the last second (%.1f us each), 2 x mean latency %.1f us\n", mode, c, 1e6/c, 2*m > "/dev/stderr";
         printf "%.3f %.3f\n", 2*p, 2*q}'
 }
+
+# ddsperf_after MODE P50_BEFORE P99_BEFORE: measures MODE again after the benchmark and prints
+# the mean of both "p50_us p99_us". This VM's speed drifts by up to 2x within an hour; a
+# reference taken only before the run can come from another phase than the run itself. A
+# drift of more than 20 % is reported on stderr (rerun on a quieter machine).
+ddsperf_after() {
+  local a50 a99
+  read -r a50 a99 < <(ddsperf_rtt "$1")
+  awk -v m="$1" -v b50="$2" -v b99="$3" -v a50="$a50" -v a99="$a99" 'BEGIN{
+    if (b50 > 0 && (a50 / b50 > 1.2 || b50 / a50 > 1.2))
+      printf "ddsperf %s drifted during the run: %.1f us before, %.1f us after\n", m, b50, a50 > "/dev/stderr";
+    printf "%.3f %.3f\n", (b50 + a50) / 2, (b99 + a99) / 2}'
+}
