@@ -28,8 +28,11 @@ def main(build: pathlib.Path) -> int:
                 failed += 1
             else:
                 passed += 1
-    # LastTestsFailed.log, and LastTestsFailed.parallel.log kept by tools/test from its first run.
-    for log in sorted(build.glob("*/Testing/Temporary/LastTestsFailed*.log")):
+    # LastTestsFailed.log, and LastTestsFailed.parallel.log kept by tools/test from its first
+    # run (not ctest's timestamped LastTestsFailed_<date>.log of older runs).
+    logs = [log for name in ("LastTestsFailed.log", "LastTestsFailed.parallel.log")
+            for log in build.glob("*/Testing/Temporary/" + name)]
+    for log in sorted(logs):
         for line in log.read_text().splitlines():
             name = line.split(":", 1)[-1].strip()
             if name and name not in reported:

@@ -8,7 +8,8 @@
 # Usage: tools/bench/agents_lockstep.sh [TICKS] [STRATEGY]
 # Env: AGENTS_BIN (dir of dog_agent/sheep_agent), TEST_WORLD (lockstep_test_world path),
 #      LAYOUT: 3+1 (default: 3 dogs, 1 sheep process with 2 sheep) or 2+2 (the paper's 2 dogs
-#      and 2 sheep, one process each: 2 instead of 6 dog-to-dog signal deliveries per tick).
+#      and 2 sheep, one process each: 2 instead of 6 dog-to-dog signal deliveries per tick),
+#      SCHED: batch (default, as experiment_runner runs lockstep episodes) or default.
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 ticks=${1:-3000}
@@ -20,6 +21,7 @@ export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-69}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
+sched=${SCHED:-batch}
 layout=${LAYOUT:-3+1}
 case "$layout" in
   3+1) dogs=(1 2 3); sheep_procs=(10,11); world_dogs=(--dog 1,-0.9,-0.4,0 --dog 2,-0.9,0.0,0 --dog 3,-0.9,0.4,0) ;;
@@ -38,12 +40,12 @@ comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [$(IFS=,; echo "${dogs[*]}")]}
 YAML
 pids=()
 for id in "${dogs[@]}"; do
-  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" 2>"$work/dog$id.err" & pids+=($!)
 done
 for ids in "${sheep_procs[@]}"; do
-  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" 2>"$work/sheep$ids.err" & pids+=($!)
+  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
 done
-"$test_world" "${world_dogs[@]}" \
+"$test_world" "${world_dogs[@]}" --sched "$sched" \
         --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for $(( ${#dogs[@]} + 2 )) --run-on \
         --max-ticks "$ticks" --stats > "$work/world.out" || true
 for p in "${pids[@]}"; do kill -TERM "$p"; done
@@ -63,4 +65,4 @@ echo "agents: $timeouts"
 printf '%-44s %9s %9s %9s %14s %14s\n' "measurement" "p50 [us]" "p99 [us]" "mean" "p50/ddsperf-ws" "p50/ddsperf-li"
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
-printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, $layout procs ($strategy, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"
+printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, $layout procs ($strategy, $sched, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"

@@ -11,13 +11,15 @@
 # their strategies; both are subtracted the same way to give the bus's part of a tick.
 # Usage: tools/bench/agents_lockstep_ode_world.sh [TICKS] [STRATEGY]
 # Env: AGENTS_BIN (dir of dog_agent/sheep_agent), ODE_WORLD (ode_world path),
-#      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz).
+#      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz),
+#      SCHED: batch (default, as experiment_runner runs lockstep episodes) or default.
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 ticks=${1:-3000}
 strategy=${2:-immune}
 short=200
 physics_hz=${PHYSICS_HZ:-1000}
+sched=${SCHED:-batch}
 bin=${AGENTS_BIN:-$top/install/herding_agents/lib/herding_agents}
 world_exe=${ODE_WORLD:-$top/install/ode_world/bin/ode_world}
 [ -x "$bin/dog_agent" ] && [ -x "$world_exe" ] || { echo "build herding_agents and ode_world first" >&2; exit 1; }
@@ -59,7 +61,7 @@ now() { date +%s.%N; }
 world_run() {
   local t0 t1
   t0=$(now)
-  "$world_exe" --config "$1" --max-ticks "$2" 2>"$work/world_$2.err"
+  "$world_exe" --config "$1" --max-ticks "$2" --sched "$sched" 2>"$work/world_$2.err"
   t1=$(now)
   awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.6f", b-a}'
 }
@@ -69,9 +71,9 @@ physics_of() { sed -n 's/.*physics \([0-9.]*\) us per tick.*/\1/p' "$work/world_
 
 pids=()
 for id in 1 2 3; do
-  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id 2>"$work/dog$id.err" & pids+=($!)
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" 2>"$work/dog$id.err" & pids+=($!)
 done
-"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 2>"$work/sheep.err" & pids+=($!)
+"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 --sched "$sched" 2>"$work/sheep.err" & pids+=($!)
 lock_short=$(world_run "$work/lockstep.yaml" $short)
 lock_long=$(world_run "$work/lockstep.yaml" $((short + ticks)))
 lock=$(per_tick_us "$lock_long" "$lock_short")
@@ -95,7 +97,7 @@ echo "agents: $timeouts $sessions"
 printf '%-52s %10s %10s %14s %14s\n' "measurement" "p50 [us]" "mean [us]" "/ddsperf-ws" "/ddsperf-li"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf round trip, listener (12 B)" "$dl50" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf round trip, waitset (12 B)" "$dw50" "-" "1.00" "$(ratio "$dw50" "$dl50")"
-printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, 4 agent procs ($strategy), per tick" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
+printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, 4 agent procs ($strategy, $sched)" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
 printf '%-52s %10s %10s %14s %14s\n' "  of which physics (ode_world's own timing)" "-" "$physics" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which decisions (slowest agent's mean)" "-" "$decide" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which the bus (the rest)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"

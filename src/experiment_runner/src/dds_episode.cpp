@@ -98,9 +98,14 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   ProcessSupervisor sup;
   const std::string seed = std::to_string(o.episode.seed);
   const std::string logs = o.out_dir + "/logs/";
+  // Lockstep episodes are throughput work: children run SCHED_BATCH, so a process that wakes
+  // a peer with a sample is not preempted by it before its own next send (herding_dds
+  // scheduling.hpp). In real time they keep the default policy.
+  const std::string sched = o.episode.realtime ? "default" : "batch";
   auto start_dog = [&](std::uint32_t id) {
-    std::vector<std::string> argv = {dog_exe, "--config", cfg_dir + "/dogs.yaml", "--robot-id",
-                                     std::to_string(id)};
+    std::vector<std::string> argv = {dog_exe,      "--config",         cfg_dir + "/dogs.yaml",
+                                     "--robot-id", std::to_string(id), "--sched",
+                                     sched};
     if (!o.episode.strategy.empty()) {
       argv.push_back("--strategy");
       argv.push_back(o.episode.strategy);
@@ -199,8 +204,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
 
   std::unique_lock<std::mutex> start_lock(mutex);  // a tap may start a dog too
   try {
-    std::vector<std::string> wargv = {world_exe, "--config", cfg_dir + "/world.yaml", "--seed",
-                                      seed};
+    std::vector<std::string> wargv = {
+        world_exe, "--config", cfg_dir + "/world.yaml", "--seed", seed, "--sched", sched};
     if (o.episode.realtime) wargv.push_back("--realtime");
     sup.start("ode_world", wargv, logs + "ode_world.log");
     for (const auto* d : s.dogs_list())
@@ -209,7 +214,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     for (const auto* sh : s.sheep_list())
       sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
     sup.start("sheep_agent",
-              {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids},
+              {sheep_exe, "--config", cfg_dir + "/sheep.yaml", "--robot-ids", sheep_ids, "--sched",
+               sched},
               logs + "sheep_agent.log");
   } catch (const std::exception& e) {
     sup.stop_all();

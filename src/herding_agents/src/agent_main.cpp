@@ -16,6 +16,7 @@
 #include "herding_agents/sheep_brain.hpp"
 #include "herding_agents/strategy_plugins.hpp"
 #include "herding_dds/participant.hpp"
+#include "herding_dds/scheduling.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "immune_core/registry.hpp"
 
@@ -104,9 +105,15 @@ int dog_agent_main(int argc, char** argv) {
   app.add_option("--plugin", plugins,
                  "shared library registering extra strategies (repeatable; also "
                  "strategy.plugins and HERDING_AGENTS_PLUGINS)");
+  std::string sched = "default";
+  app.add_option("--sched", sched,
+                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
+                 "on wake-up; docs/agents.md)")
+      ->check(CLI::IsMember({"default", "batch"}));
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   try {
+    herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
     AgentConfig config = load_agent_config(config_path);
     if (!strategy.empty()) config.strategy.name = strategy;
     std::vector<std::string> libs = config.plugins;
@@ -151,6 +158,11 @@ int sheep_agent_main(int argc, char** argv) {
                  "sheep model name, overrides sheep_model.name (built in: " +
                      join(immune_core::StrategyRegistry::instance().sheep_model_names()) + ")");
   app.add_option("--plugin", plugins, "shared library registering extra models (repeatable)");
+  std::string sched = "default";
+  app.add_option("--sched", sched,
+                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
+                 "on wake-up; docs/agents.md)")
+      ->check(CLI::IsMember({"default", "batch"}));
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint32_t> ids;
@@ -161,6 +173,7 @@ int sheep_agent_main(int argc, char** argv) {
     return 2;
   }
   try {
+    herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
     AgentConfig config = load_agent_config(config_path);
     if (!model.empty()) config.sheep_model.name = model;
     std::vector<std::string> libs = config.plugins;

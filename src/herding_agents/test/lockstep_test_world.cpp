@@ -23,6 +23,7 @@
 #include "herding_dds/gated_reader.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
+#include "herding_dds/scheduling.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
@@ -78,7 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--trace", trace_path, "write every applied command here");
   app.add_flag("--stats", stats, "print lockstep round latency percentiles");
   app.add_flag("--run-on", run_on, "keep stepping after every sheep is penned (benchmarks)");
+  std::string sched = "default";
+  app.add_option("--sched", sched, "scheduling policy: default or batch")
+      ->check(CLI::IsMember({"default", "batch"}));
   CLI11_PARSE(app, argc, argv);
+  herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
 
   std::map<std::uint32_t, Robot> robots;
   try {

@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "herding_dds/participant.hpp"
+#include "herding_dds/scheduling.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "ode_world/server_config.hpp"
 #include "ode_world/world_server.hpp"
@@ -28,10 +29,22 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "overrides physics.seed of the world file");
   app.add_flag("--realtime", realtime, "step on the wall clock instead of lockstep");
   app.add_option("--max-ticks", max_ticks, "stop after this many control ticks (0: never)");
+  std::string sched = "default";
+  app.add_option("--sched", sched,
+                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
+                 "on wake-up; docs/ode_world.md)")
+      ->check(CLI::IsMember({"default", "batch"}));
   CLI11_PARSE(app, argc, argv);
 
   // A world whose supervisor died must not run on, orphaned, at full speed.
   prctl(PR_SET_PDEATHSIG, SIGTERM);
+  try {
+    // Before any thread: the signal thread and DDS's inherit the policy.
+    herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ode_world: %s\n", e.what());
+    return 1;
+  }
   herding_dds::ShutdownSignal shutdown;  // first: before DDS starts its threads
   try {
     ode_world::ServerConfig config = ode_world::load_server_config(config_path);
