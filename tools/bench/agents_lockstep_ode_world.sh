@@ -12,7 +12,9 @@
 # Usage: tools/bench/agents_lockstep_ode_world.sh [TICKS] [STRATEGY]
 # Env: AGENTS_BIN (dir of dog_agent/sheep_agent), ODE_WORLD (ode_world path),
 #      PHYSICS_HZ (physics.rate_hz, default 1000 as in the default world; control is 50 Hz),
-#      SCHED: batch (default, as experiment_runner runs lockstep episodes) or default.
+#      SCHED: batch (default, as experiment_runner runs lockstep episodes) or default,
+#      LAYOUT: 3+1 (default: 3 dogs, 1 sheep process with 2 sheep) or 2+2 (the paper's 2 dogs
+#      and 2 sheep, one process each), as in tools/bench/agents_lockstep.sh.
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 ticks=${1:-3000}
@@ -20,6 +22,12 @@ strategy=${2:-immune}
 short=200
 physics_hz=${PHYSICS_HZ:-1000}
 sched=${SCHED:-batch}
+layout=${LAYOUT:-3+1}
+case "$layout" in
+  3+1) dogs=(1 2 3); sheep_procs=(10,11) ;;
+  2+2) dogs=(1 2); sheep_procs=(10 11) ;;
+  *) echo "LAYOUT must be 3+1 or 2+2" >&2; exit 2 ;;
+esac
 bin=${AGENTS_BIN:-$top/install/herding_agents/lib/herding_agents}
 world_exe=${ODE_WORLD:-$top/install/ode_world/bin/ode_world}
 [ -x "$bin/dog_agent" ] && [ -x "$world_exe" ] || { echo "build herding_agents and ode_world first" >&2; exit 1; }
@@ -43,17 +51,17 @@ expected_controllers: $1
 robots:
   - {id: 1, role: dog, x_m: -0.9, y_m: -0.4, yaw_rad: 0.0}
   - {id: 2, role: dog, x_m: -0.9, y_m: 0.0, yaw_rad: 0.0}
-  - {id: 3, role: dog, x_m: -0.9, y_m: 0.4, yaw_rad: 0.0}
+$([ "${#dogs[@]}" -eq 3 ] && echo "  - {id: 3, role: dog, x_m: -0.9, y_m: 0.4, yaw_rad: 0.0}")
   - {id: 10, role: sheep, x_m: -0.3, y_m: -0.5}
   - {id: 11, role: sheep, x_m: -0.3, y_m: 0.3}
 YAML
 }
-server "[1, 2, 3, 10, 11]" 30.0 > "$work/lockstep.yaml"
+server "[$(IFS=,; echo "${dogs[*]}"), 10, 11]" 30.0 > "$work/lockstep.yaml"
 cat > "$work/agent.yaml" <<YAML
 seed: 1
 strategy: {name: $strategy}
 perception: {detection_range_m: 3.0}
-comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2, 3]}
+comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [$(IFS=,; echo "${dogs[*]}")]}
 YAML
 
 now() { date +%s.%N; }
@@ -70,10 +78,12 @@ per_tick_us() { awk -v l="$1" -v s="$2" -v n="$ticks" 'BEGIN{printf "%.1f", (l-s
 physics_of() { sed -n 's/.*physics \([0-9.]*\) us per tick.*/\1/p' "$work/world_$1.err"; }
 
 pids=()
-for id in 1 2 3; do
+for id in "${dogs[@]}"; do
   "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" 2>"$work/dog$id.err" & pids+=($!)
 done
-"$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids 10,11 --sched "$sched" 2>"$work/sheep.err" & pids+=($!)
+for ids in "${sheep_procs[@]}"; do
+  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
+done
 lock_short=$(world_run "$work/lockstep.yaml" $short)
 lock_long=$(world_run "$work/lockstep.yaml" $((short + ticks)))
 lock=$(per_tick_us "$lock_long" "$lock_short")
@@ -82,7 +92,7 @@ physics=$(awk -v a="$(physics_of $short)" -v b="$(physics_of $((short + ticks)))
 for p in "${pids[@]}"; do kill -TERM "$p"; done
 wait "${pids[@]}" 2>/dev/null || true
 # The slowest agent's mean decision (the agents decide in parallel, up to 2 at a time here).
-decide=$(grep -ho 'decide_us=[0-9.]*' "$work"/dog*.err "$work/sheep.err" | cut -d= -f2 | sort -g | tail -n1)
+decide=$(grep -ho 'decide_us=[0-9.]*' "$work"/dog*.err "$work"/sheep*.err | cut -d= -f2 | sort -g | tail -n1)
 
 echo "physics per tick: short run $(physics_of $short) us, long run $(physics_of $((short + ticks))) us" >&2
 # The reference again after the run, averaged with the first (see ddsperf_after).
@@ -97,7 +107,7 @@ echo "agents: $timeouts $sessions"
 printf '%-52s %10s %10s %14s %14s\n' "measurement" "p50 [us]" "mean [us]" "/ddsperf-ws" "/ddsperf-li"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf round trip, listener (12 B)" "$dl50" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-52s %10s %10s %14s %14s\n' "ddsperf round trip, waitset (12 B)" "$dw50" "-" "1.00" "$(ratio "$dw50" "$dl50")"
-printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, 4 agent procs ($strategy, $sched)" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
+printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, $layout procs ($strategy, $sched)" "-" "$lock" "$(ratio "$lock" "$dw50")" "$(ratio "$lock" "$dl50")"
 printf '%-52s %10s %10s %14s %14s\n' "  of which physics (ode_world's own timing)" "-" "$physics" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which decisions (slowest agent's mean)" "-" "$decide" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which the bus (the rest)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"
