@@ -45,14 +45,17 @@ done
 for ids in "${sheep_procs[@]}"; do
   "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
 done
+cpu0=$(busy_cpu_us)
 "$test_world" "${world_dogs[@]}" --sched "$sched" \
         --sheep 10,-0.3,-0.5,0 --sheep 11,-0.3,0.3,0 --wait-for $(( ${#dogs[@]} + 2 )) --run-on \
         --max-ticks "$ticks" --stats > "$work/world.out" || true
+cpu1=$(busy_cpu_us)
 for p in "${pids[@]}"; do kill -TERM "$p"; done
 wait "${pids[@]}" 2>/dev/null || true
 # The reference again after the run, averaged with the first (see ddsperf_after).
 read -r dl50 dl99 < <(ddsperf_after listener "$dl50" "$dl99")
 read -r dw50 dw99 < <(ddsperf_after waitset "$dw50" "$dw99")
+dlcpu=$(ddsperf_cpu_per_rtt listener)
 round=$(grep '^ROUND' "$work/world.out")
 p50=$(echo "$round" | sed 's/.*p50_us=\([0-9.]*\).*/\1/')
 p90=$(echo "$round" | sed 's/.*p90_us=\([0-9.]*\).*/\1/')
@@ -66,3 +69,12 @@ printf '%-44s %9s %9s %9s %14s %14s\n' "measurement" "p50 [us]" "p99 [us]" "mean
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, listener (12 B)" "$dl50" "$dl99" "-" "$(ratio "$dl50" "$dw50")" "1.00"
 printf '%-44s %9s %9s %9s %14s %14s\n' "ddsperf round trip, waitset (12 B)" "$dw50" "$dw99" "-" "1.00" "$(ratio "$dw50" "$dl50")"
 printf '%-44s %9s %9s %9s %14s %14s\n' "lockstep round, $layout procs ($strategy, $sched, p90 $p90)" "$p50" "$p99" "$mean" "$(ratio "$p50" "$dw50")" "$(ratio "$p50" "$dl50")"
+# What the round costs in CPU, every process and the kernel included (the whole run of the
+# world, its start barrier too, over its ticks), against what one ddsperf round trip costs.
+# With every core busy a round cannot be shorter than its CPU divided by the cores: that floor
+# over ddsperf's round trip is the best ratio this message pattern can reach on this machine.
+cores=$(nproc)
+cpu_round=$(awk -v c=$((cpu1 - cpu0)) -v n="$ticks" 'BEGIN{printf "%.1f", c / n}')
+echo "cpu: lockstep round ${cpu_round} us of CPU over $cores cores ($(ratio "$cpu_round" "$dlcpu") x ddsperf's listener round trip, ${dlcpu} us);" \
+  "floor at full load $(awk -v c="$cpu_round" -v k="$cores" 'BEGIN{printf "%.1f", c / k}') us =" \
+  "$(awk -v c="$cpu_round" -v k="$cores" -v d="$dl50" 'BEGIN{printf "%.2f", c / k / d}') x ddsperf's listener round trip"

@@ -35,3 +35,34 @@ ddsperf_after() {
       printf "ddsperf %s drifted during the run: %.1f us before, %.1f us after\n", m, b50, a50 > "/dev/stderr";
     printf "%.3f %.3f\n", (b50 + a50) / 2, (b99 + a99) / 2}'
 }
+
+# busy_cpu_us: CPU time all cores have spent busy since boot (user, nice, system, irq, softirq
+# from /proc/stat; idle, iowait and steal excluded), in microseconds. The difference of two
+# readings is the CPU a benchmark window cost, whoever spent it.
+busy_cpu_us() {
+  awk -v hz="$(getconf CLK_TCK)" '/^cpu /{printf "%.0f\n", ($2 + $3 + $4 + $7 + $8) * 1e6 / hz; exit}' /proc/stat
+}
+
+# ddsperf_cpu_per_rtt MODE: CPU (both processes, kernel included) one ddsperf ping/pong round
+# trip costs, in microseconds: busy CPU over two seconds of steady ping-pong divided by the
+# round trips ddsperf counted in them. Two packets per round trip, so half of it is what one
+# packet costs, sender and receiver together, on this machine.
+ddsperf_cpu_per_rtt() {
+  "$top/tools/ddsperf-local" -D6 pong "$1" >/dev/null 2>&1 &
+  local pong_pid=$!
+  sleep 0.5
+  local out="$(mktemp)"
+  "$top/tools/ddsperf-local" -D5 ping "$1" >"$out" 2>&1 &
+  local ping_pid=$!
+  sleep 2
+  local c0 c1
+  c0=$(busy_cpu_us)
+  sleep 2
+  c1=$(busy_cpu_us)
+  wait $ping_pid $pong_pid || true
+  # The per-second reports stamped 2-4 s cover the window (approximately: ddsperf's seconds
+  # start at its own start, 0.5 s after pong's).
+  awk -v c=$((c1 - c0)) '/ 50% /{t=$2+0; for(i=1;i<=NF;i++) if($i=="cnt") n=$(i+1); if (t > 2.5 && t <= 4.5) s+=n}
+    END{if (s > 0) printf "%.1f\n", c / s; else print "nan"}' "$out"
+  rm -f "$out"
+}

@@ -23,11 +23,16 @@ std::string self_exe() {
 
 int exit_code(er::Outcome o) {
   switch (o) {
-    case er::Outcome::kSuccess: return 0;
-    case er::Outcome::kTimeLimit: return 0;  // a valid experiment result, not a tool failure
-    case er::Outcome::kInterrupted: return 130;
-    case er::Outcome::kChildFailed: return 3;
-    default: return 4;
+    case er::Outcome::kSuccess:
+      return 0;
+    case er::Outcome::kTimeLimit:
+      return 0;  // a valid experiment result, not a tool failure
+    case er::Outcome::kInterrupted:
+      return 130;
+    case er::Outcome::kChildFailed:
+      return 3;
+    default:
+      return 4;
   }
 }
 }  // namespace
@@ -46,20 +51,23 @@ int main(int argc, char** argv) {
   bool realtime = false, inproc = false, quiet = false, no_figures = false, no_traj = false;
   run->add_option("scenario", scenario_path, "scenario YAML (scenarios/*.yaml)")->required();
   run->add_option("--seed", seed, "random seed (default: the scenario's)");
-  run->add_option("--strategy", strategy, "dog strategy: immune, immune-dynamic, greedy, strombom, ...");
+  run->add_option("--strategy", strategy,
+                  "dog strategy: immune, immune-dynamic, greedy, strombom, ...");
   run->add_option("--out", out_dir, "output folder (default results/<scenario>)");
   run->add_flag("--realtime", realtime, "world steps on the wall clock instead of lockstep (DDS)");
   run->add_flag("--inproc", inproc, "one process: ode_world library + immune_core, no DDS");
   run->add_option("--engine", engine, "in-process engine: ode (physics) or point (kinematic)")
       ->check(CLI::IsMember({"ode", "point"}));
   double jitter_m = -1.0;
-  run->add_option("--start-jitter-m", jitter_m, "override episode.start_jitter_m (random shift of fixed start poses per seed)")
+  run->add_option("--start-jitter-m", jitter_m,
+                  "override episode.start_jitter_m (random shift of fixed start poses per seed)")
       ->check(CLI::Range(0.0, 1.0));
   run->add_flag("--quiet", quiet, "no summary on stdout (batch children)");
   run->add_flag("--no-figures", no_figures, "skip tools/plot_episode.py");
   run->add_flag("--no-trajectories", no_traj, "in-process: write summary.json only");
 
-  auto* batch = app.add_subcommand("batch", "Monte Carlo: seeds x strategies, resumable, shardable");
+  auto* batch =
+      app.add_subcommand("batch", "Monte Carlo: seeds x strategies, resumable, shardable");
   std::string b_scenario, b_out, b_strategies = "immune,greedy,strombom", b_shard = "0/1", b_engine;
   std::uint64_t b_seeds = 10, b_first = 1;
   int b_jobs = 1;
@@ -128,7 +136,19 @@ int main(int argc, char** argv) {
                         r.wall_time_s, r.realtime_factor, r.startup_s, r.run_s,
                         r.run_s > 0 ? r.sim_time_s / r.run_s : 0.0, r.teardown_s);
         }
-        std::cout << buf << "results: " << out_dir << "/ (summary.json, trajectories.csv, events.jsonl"
+        std::cout << buf;
+        if (!r.cpu_s.empty()) {
+          double total_s = 0.0;
+          std::string line = "cpu:";
+          for (const auto& [name, cpu_s] : r.cpu_s) {
+            std::snprintf(buf, sizeof(buf), " %s %.3f s,", name.c_str(), cpu_s);
+            line += buf;
+            total_s += cpu_s;
+          }
+          std::snprintf(buf, sizeof(buf), " total %.3f s\n", total_s);
+          std::cout << line << buf;
+        }
+        std::cout << "results: " << out_dir << "/ (summary.json, trajectories.csv, events.jsonl"
                   << (inproc ? "" : ", bus.mcap") << (no_figures ? "" : ", figures/") << ")\n";
       }
       return exit_code(r.outcome);
@@ -139,7 +159,8 @@ int main(int argc, char** argv) {
       o.scenario_path = std::filesystem::absolute(b_scenario).string();
       o.out_dir = b_out.empty() ? "results/batch_" + s.name : b_out;
       std::stringstream ss(b_strategies);
-      for (std::string st; std::getline(ss, st, ',');) if (!st.empty()) o.strategies.push_back(st);
+      for (std::string st; std::getline(ss, st, ',');)
+        if (!st.empty()) o.strategies.push_back(st);
       if (o.strategies.empty()) throw CLI::ValidationError("--strategies", "no strategy given");
       o.seeds = b_seeds;
       o.first_seed = b_first;
@@ -175,10 +196,13 @@ int main(int argc, char** argv) {
       if (!b_no_fig) {
         const std::string script = er::find_tool("plot_batch.py");
         if (!script.empty()) {
-          std::system(("/usr/bin/python3 '" + script + "' '" + o.out_dir + "' > '" + o.out_dir + "/plot.log' 2>&1").c_str());
+          std::system(("/usr/bin/python3 '" + script + "' '" + o.out_dir + "' > '" + o.out_dir +
+                       "/plot.log' 2>&1")
+                          .c_str());
         }
       }
-      std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir << "/comparison.png\n";
+      std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir
+                << "/comparison.png\n";
       return rep.failed_to_run > 0 ? 3 : 0;
     }
     if (*merge) {
@@ -188,7 +212,9 @@ int main(int argc, char** argv) {
       if (!m_no_fig) {
         const std::string script = er::find_tool("plot_batch.py");
         if (!script.empty()) {
-          std::system(("/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plot.log' 2>&1").c_str());
+          std::system(
+              ("/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plot.log' 2>&1")
+                  .c_str());
         }
       }
       return 0;

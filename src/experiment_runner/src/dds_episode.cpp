@@ -1,5 +1,8 @@
 #include "experiment_runner/dds_episode.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +34,8 @@ double seconds_since(Clock::time_point t) {
 
 EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   const auto wall_start = Clock::now();
+  rusage self_at_start{};
+  getrusage(RUSAGE_SELF, &self_at_start);  // this process may run several episodes
   const std::string strategy = o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy;
   EpisodeMonitor monitor(s, o.episode.seed, strategy,
                          o.episode.realtime ? "dds-realtime" : "dds-lockstep");
@@ -46,6 +51,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       o.sheep_exe.empty() ? find_executable("herding_agents", "sheep_agent") : o.sheep_exe;
   EpisodeResult result;
   std::optional<Clock::time_point> first_state_at, finished_at;
+  std::vector<ChildExit> reaped;  // every child that has exited, for its CPU time
   auto finish = [&](Outcome forced, const std::string& reason) {
     if (forced != Outcome::kRunning) monitor.abort(forced, reason);
     result.outcome = monitor.outcome();
@@ -58,7 +64,25 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     result.startup_s = std::chrono::duration<double>(run_start - wall_start).count();
     result.run_s = std::chrono::duration<double>(run_end - run_start).count();
     result.teardown_s = std::chrono::duration<double>(now - run_end).count();
+    nlohmann::json cpu = nlohmann::json::object();
+    result.cpu_s.clear();
+    auto note_cpu = [&](const std::string& name, double user_s, double system_s) {
+      cpu[name] = {{"user", user_s}, {"system", system_s}};
+      result.cpu_s.emplace_back(name, user_s + system_s);
+    };
+    std::sort(reaped.begin(), reaped.end(),
+              [](const ChildExit& a, const ChildExit& b) { return a.pid < b.pid; });
+    for (const ChildExit& e : reaped) note_cpu(e.name, e.user_cpu_s, e.system_cpu_s);
+    rusage self{};
+    if (getrusage(RUSAGE_SELF, &self) == 0) {
+      auto since_start = [](const timeval& now, const timeval& then) {
+        return static_cast<double>(now.tv_sec - then.tv_sec) + 1e-6 * (now.tv_usec - then.tv_usec);
+      };
+      note_cpu("experiment_runner", since_start(self.ru_utime, self_at_start.ru_utime),
+               since_start(self.ru_stime, self_at_start.ru_stime));
+    }
     nlohmann::json extra = {
+        {"cpu_s", cpu},
         {"wall_time_s", result.wall_time_s},
         {"realtime_factor", result.realtime_factor},
         {"wall_phases_s",
@@ -198,7 +222,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   try {
     recorder.emplace(participant, o.record ? o.out_dir + "/bus.mcap" : std::string(), taps);
   } catch (const std::exception& e) {
-    sup.stop_all();
+    for (const auto& exit : sup.stop_all()) reaped.push_back(exit);
     return finish(Outcome::kError, std::string("bus recorder: ") + e.what());
   }
 
@@ -218,7 +242,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
                sched},
               logs + "sheep_agent.log");
   } catch (const std::exception& e) {
-    sup.stop_all();
+    for (const auto& exit : sup.stop_all()) reaped.push_back(exit);
     start_lock.unlock();  // stop() waits for running taps, which take the lock
     recorder->stop();
     start_lock.lock();
@@ -243,6 +267,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
         break;
       }
       for (const auto& exit : sup.poll()) {
+        reaped.push_back(exit);
         forced = Outcome::kChildFailed;
         reason = exit.describe() + " during the episode; last lines of its log:\n" +
                  sup.log_tail(exit.name);
@@ -290,7 +315,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   // need nothing from the world after the end, and stopping the world first cost its whole
   // shutdown (~15-20 ms) on top of theirs.
   events.wait_for_acks(0.5);
-  const auto exits = sup.stop_all(3.0);
+  for (const auto& exit : sup.stop_all(3.0)) reaped.push_back(exit);
   std::string recorder_error;
   try {
     recorder->stop();

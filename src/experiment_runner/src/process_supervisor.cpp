@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -98,11 +99,16 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
 }
 
 namespace {
-ChildExit make_exit(const std::string& name, pid_t pid, int status, bool expected) {
+double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; }
+
+ChildExit make_exit(const std::string& name, pid_t pid, int status, const rusage& usage,
+                    bool expected) {
   ChildExit e;
   e.name = name;
   e.pid = pid;
   e.expected = expected;
+  e.user_cpu_s = seconds(usage.ru_utime);
+  e.system_cpu_s = seconds(usage.ru_stime);
   if (WIFSIGNALED(status)) {
     e.signaled = true;
     e.signal = WTERMSIG(status);
@@ -117,9 +123,10 @@ std::vector<ChildExit> ProcessSupervisor::poll() {
   std::vector<ChildExit> out;
   for (auto it = children_.begin(); it != children_.end();) {
     int status = 0;
-    const pid_t r = ::waitpid(it->first, &status, WNOHANG);
+    rusage usage{};
+    const pid_t r = ::wait4(it->first, &status, WNOHANG, &usage);
     if (r == it->first) {
-      out.push_back(make_exit(it->second.name, it->first, status, it->second.stopping));
+      out.push_back(make_exit(it->second.name, it->first, status, usage, it->second.stopping));
       it = children_.erase(it);
     } else {
       ++it;
@@ -153,8 +160,9 @@ std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
     if (it == children_.end()) continue;
     ::kill(-pid, SIGKILL);
     int status = 0;
-    if (::waitpid(pid, &status, 0) == pid)
-      out.push_back(make_exit(it->second.name, pid, status, true));
+    rusage usage{};
+    if (::wait4(pid, &status, 0, &usage) == pid)
+      out.push_back(make_exit(it->second.name, pid, status, usage, true));
     children_.erase(it);
   }
   return out;

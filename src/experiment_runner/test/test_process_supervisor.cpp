@@ -57,3 +57,26 @@ TEST(ProcessSupervisor, StopAllNeverHangs) {
   for (const auto& e : exits) EXPECT_TRUE(e.expected);
   EXPECT_THROW(s.start("nothing", {"/no/such/program"}, log + "3"), std::runtime_error);
 }
+
+// Tests that the CPU a child used is reported with its exit, by poll() and by stop_all(): a
+// child that spins for about 0.2 s of CPU is reported with at least 0.1 s, a sleeping one with
+// almost none.
+TEST(ProcessSupervisor, ReportsTheCpuTimeOfEachChild) {
+  er::ProcessSupervisor s;
+  const std::string log = ::testing::TempDir() + "/sup_cpu_" + std::to_string(::getpid()) + ".log";
+  // Spins on the clock so that the CPU it uses does not depend on the machine's speed.
+  s.start("spinning",
+          {"/bin/sh", "-c",
+           "end=$(( $(date +%s%N) + 200000000 )); while [ $(date +%s%N) -lt $end ]; do :; done"},
+          log);
+  auto exits = wait_exits(s, 10.0);
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_TRUE(exits[0].clean()) << exits[0].describe();
+  EXPECT_GT(exits[0].user_cpu_s + exits[0].system_cpu_s, 0.1);
+
+  s.start("sleeping", {"/bin/sleep", "60"}, log + "2");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto stopped = s.stop_all(2.0);
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_LT(stopped[0].user_cpu_s + stopped[0].system_cpu_s, 0.05);
+}

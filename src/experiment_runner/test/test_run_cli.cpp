@@ -155,8 +155,8 @@ TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
 }
 
 // Tests that the paper's 2 dogs / 2 sheep scenario runs over DDS with the real ode_world and
-// agents and the dogs herd both sheep, with a bus recording that decodes and the wall time
-// split into phases that add up.
+// agents and the dogs herd both sheep, with a bus recording that decodes, the wall time split
+// into phases that add up, and the CPU of every process (each child and the runner).
 TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   const auto world = er::find_executable("ode_world", "ode_world");
   const auto dog = er::find_executable("herding_agents", "dog_agent");
@@ -181,6 +181,18 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   EXPECT_GT(run_s, 0.0);
   EXPECT_GE(teardown_s, 0.0);
   EXPECT_NEAR(startup_s + run_s + teardown_s, j["wall_time_s"].get<double>(), 0.005);
+  const auto& cpu = j["cpu_s"];
+  ASSERT_TRUE(cpu.is_object()) << j.dump(2);
+  for (const char* process :
+       {"ode_world", "dog_agent[1]", "dog_agent[2]", "sheep_agent", "experiment_runner"}) {
+    ASSERT_TRUE(cpu.contains(process)) << process << " missing in " << cpu.dump();
+    // Every process ran a whole episode: more than a millisecond of CPU, less than the wall
+    // time of the run times the cores it could have had.
+    const double used_s = cpu[process]["user"].get<double>() + cpu[process]["system"].get<double>();
+    EXPECT_GT(used_s, 0.001) << process;
+    EXPECT_LT(used_s, j["wall_time_s"].get<double>() * std::thread::hardware_concurrency() + 0.01)
+        << process;
+  }
   const auto f = er::McapReader::read(out + "/bus.mcap");
   EXPECT_TRUE(f.complete);
   EXPECT_GT(f.messages.size(), 100u);

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "experiment_runner/episode_monitor.hpp"
 #include "experiment_runner/process_configs.hpp"
@@ -40,6 +42,10 @@ struct EpisodeResult {
   double startup_s = 0.0;
   double run_s = 0.0;
   double teardown_s = 0.0;
+  // CPU (user + system) per process: each child by name, and this runner itself (its
+  // recorder among others), in the order started. With every core busy in lockstep, the
+  // episode takes about their sum divided by the cores (docs/performance.md, issue 6).
+  std::vector<std::pair<std::string, double>> cpu_s;
 };
 
 // Runs it; writes config/, logs/, bus.mcap and the result files into options.out_dir.

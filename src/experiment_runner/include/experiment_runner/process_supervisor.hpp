@@ -19,6 +19,10 @@ struct ChildExit {
   int signal = 0;     // valid when signaled
   bool signaled = false;
   bool expected = false;  // we stopped it
+  // CPU the child (and any children it reaped) used, from wait4's rusage: where an episode's
+  // time goes when every core is busy.
+  double user_cpu_s = 0.0;
+  double system_cpu_s = 0.0;
   std::string describe()
       const;  // "dog_agent[1] (pid 123) exited with code 2" / "killed by SIGSEGV"
   bool clean() const { return !signaled && exit_code == 0; }
