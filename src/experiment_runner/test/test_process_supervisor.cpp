@@ -59,24 +59,21 @@ TEST(ProcessSupervisor, StopAllNeverHangs) {
 }
 
 // Tests that the CPU a child used is reported with its exit, by poll() and by stop_all(): a
-// child that spins for about 0.2 s of CPU is reported with at least 0.1 s, a sleeping one with
-// almost none.
+// child that does a fixed amount of work (~0.35 s of CPU on the reference VM, and the same
+// however loaded the machine is) is reported with more than 0.05 s, a sleeping one with less
+// than 0.02 s.
 TEST(ProcessSupervisor, ReportsTheCpuTimeOfEachChild) {
   er::ProcessSupervisor s;
   const std::string log = ::testing::TempDir() + "/sup_cpu_" + std::to_string(::getpid()) + ".log";
-  // Spins on the clock so that the CPU it uses does not depend on the machine's speed.
-  s.start("spinning",
-          {"/bin/sh", "-c",
-           "end=$(( $(date +%s%N) + 200000000 )); while [ $(date +%s%N) -lt $end ]; do :; done"},
-          log);
-  auto exits = wait_exits(s, 10.0);
+  s.start("working", {"/bin/sh", "-c", "i=0; while [ $i -lt 150000 ]; do i=$((i+1)); done"}, log);
+  auto exits = wait_exits(s, 30.0);
   ASSERT_EQ(exits.size(), 1u);
   EXPECT_TRUE(exits[0].clean()) << exits[0].describe();
-  EXPECT_GT(exits[0].user_cpu_s + exits[0].system_cpu_s, 0.1);
+  EXPECT_GT(exits[0].user_cpu_s + exits[0].system_cpu_s, 0.05);
 
   s.start("sleeping", {"/bin/sleep", "60"}, log + "2");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto stopped = s.stop_all(2.0);
   ASSERT_EQ(stopped.size(), 1u);
-  EXPECT_LT(stopped[0].user_cpu_s + stopped[0].system_cpu_s, 0.05);
+  EXPECT_LT(stopped[0].user_cpu_s + stopped[0].system_cpu_s, 0.02);
 }
