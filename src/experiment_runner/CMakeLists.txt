@@ -29,6 +29,7 @@ add_library(experiment_runner SHARED
   src/process_configs.cpp
   src/dds_episode.cpp
   src/batch.cpp
+  src/job_domains.cpp
 )
 if(immune_core_FOUND AND ode_world_FOUND)
   target_sources(experiment_runner PRIVATE src/inproc_episode.cpp)
@@ -74,8 +75,11 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner TIMEOUT 60)
   herding_add_gtest(test_process_supervisor SOURCES test/test_process_supervisor.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
+  herding_add_gtest(test_job_domains SOURCES test/test_job_domains.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  # The DDS batch test runs 2 jobs: domains 72 and 73 (73 is taken by no other test).
   herding_add_gtest(test_batch SOURCES test/test_batch.cpp
-    LIBRARIES experiment_runner TIMEOUT 170)
+    LIBRARIES experiment_runner DOMAIN_ID 72 TIMEOUT 170)
   herding_add_gtest(test_run_cli SOURCES test/test_run_cli.cpp
     LIBRARIES experiment_runner DOMAIN_ID 71 TIMEOUT 170)
   foreach(_t test_batch test_run_cli)

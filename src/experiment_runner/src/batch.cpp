@@ -9,12 +9,15 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "experiment_runner/job_domains.hpp"
 #include "experiment_runner/process_supervisor.hpp"
 #include "experiment_runner/result_writer.hpp"
+#include "herding_dds/domain_config.hpp"
 
 namespace experiment_runner {
 
@@ -43,9 +46,12 @@ double quantile(std::vector<double> v, double q) {
 namespace {
 std::string format_duration(double s) {
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
-  else if (s >= 60) std::snprintf(buf, sizeof(buf), "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
-  else std::snprintf(buf, sizeof(buf), "%.0fs", s);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof(buf), "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
+  else if (s >= 60)
+    std::snprintf(buf, sizeof(buf), "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
+  else
+    std::snprintf(buf, sizeof(buf), "%.0fs", s);
   return buf;
 }
 void progress_bar(std::size_t done, std::size_t total, double elapsed_s, std::size_t ran) {
@@ -69,6 +75,7 @@ BatchReport run_batch(const BatchOptions& o) {
     std::string strategy;
     std::uint64_t seed;
     std::string dir;
+    int domain_id = -1;  // DDS episodes: the domain it holds while it runs
   };
   std::vector<Item> todo;
   std::size_t index = 0;
@@ -87,6 +94,10 @@ BatchReport run_batch(const BatchOptions& o) {
     }
   }
   fs::create_directories(o.out_dir + "/episodes");
+  // DDS episodes of parallel jobs must not share a domain: ROS_DOMAIN_ID .. + jobs - 1, each
+  // held by one running episode (before any child starts: a bad range starts nothing).
+  std::optional<JobDomains> domains;
+  if (!o.inproc) domains.emplace(herding_dds::domain_id_from_environment(), o.jobs);
   ProcessSupervisor sup;
   std::size_t next = 0, done = rep.skipped;
   std::map<std::string, Item> running;  // child name -> item
@@ -98,11 +109,11 @@ BatchReport run_batch(const BatchOptions& o) {
       break;
     }
     while (next < todo.size() && static_cast<int>(sup.running()) < o.jobs) {
-      const Item& it = todo[next++];
+      Item it = todo[next++];
       fs::create_directories(it.dir);
-      std::vector<std::string> argv = {o.self_exe, "run", o.scenario_path, "--seed",
-                                       std::to_string(it.seed), "--strategy", it.strategy,
-                                       "--out", it.dir, "--quiet", "--no-figures"};
+      std::vector<std::string> argv = {
+          o.self_exe,  "run",   o.scenario_path, "--seed",  std::to_string(it.seed), "--strategy",
+          it.strategy, "--out", it.dir,          "--quiet", "--no-figures"};
       if (o.start_jitter_m >= 0) {
         argv.push_back("--start-jitter-m");
         argv.push_back(std::to_string(o.start_jitter_m));
@@ -116,17 +127,16 @@ BatchReport run_batch(const BatchOptions& o) {
         }
       }
       const std::string name = it.strategy + "/" + std::to_string(it.seed);
-      // DDS episodes of parallel jobs must not share a domain.
       std::map<std::string, std::string> env;
-      if (!o.inproc) {
-        const char* base = std::getenv("ROS_DOMAIN_ID");
-        const int d = (base ? std::atoi(base) : 0) + static_cast<int>(next % static_cast<std::size_t>(o.jobs));
-        env["ROS_DOMAIN_ID"] = std::to_string(d);
+      if (domains) {
+        it.domain_id = domains->acquire();
+        env["ROS_DOMAIN_ID"] = std::to_string(it.domain_id);
       }
       try {
         sup.start(name, argv, it.dir + "/run.log", env);
         running[name] = it;
       } catch (const std::exception& e) {
+        if (domains) domains->release(it.domain_id);
         std::cerr << "\nexperiment_runner batch: " << e.what() << "\n";
         ++rep.failed_to_run;
       }
@@ -136,13 +146,16 @@ BatchReport run_batch(const BatchOptions& o) {
       ++rep.ran;
       const Item it = running[exit.name];
       running.erase(exit.name);
+      if (domains) domains->release(it.domain_id);
       if (!fs::exists(it.dir + "/summary.json")) {
         ++rep.failed_to_run;
-        std::cerr << "\nexperiment_runner batch: episode " << exit.name << " left no summary: "
-                  << exit.describe() << " (see " << it.dir << "/run.log)\n";
+        std::cerr << "\nexperiment_runner batch: episode " << exit.name
+                  << " left no summary: " << exit.describe() << " (see " << it.dir << "/run.log)\n";
       }
     }
-    if (o.progress) progress_bar(done, rep.planned, std::chrono::duration<double>(Clock::now() - start).count(), rep.ran);
+    if (o.progress)
+      progress_bar(done, rep.planned, std::chrono::duration<double>(Clock::now() - start).count(),
+                   rep.ran);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (o.progress) std::fprintf(stderr, "\n");
@@ -196,8 +209,8 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
                      << (ok ? std::to_string(j["time_to_herd_s"].get<double>()) : "") << ","
                      << j.value("dog_path_length_total_m", 0.0) << ","
                      << j.value("border_contacts_total", 0) << ","
-                     << j.value("allocation_switches_total", 0) << ","
-                     << j.value("sim_time_s", 0.0) << "," << j.value("wall_time_s", 0.0) << "\n";
+                     << j.value("allocation_switches_total", 0) << "," << j.value("sim_time_s", 0.0)
+                     << "," << j.value("wall_time_s", 0.0) << "\n";
       }
     }
   }
@@ -216,20 +229,21 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
   };
   for (const auto& [st, c] : cells) {
     const auto w = wilson_interval(c.success, c.n);
-    nlohmann::json j = {
-        {"episodes", c.n},
-        {"successes", c.success},
-        {"success_rate", static_cast<double>(c.success) / static_cast<double>(c.n)},
-        {"wilson95", {w.low, w.high}},
-        {"time_to_herd_s", {{"median", num(quantile(c.herd_s, 0.5))},
-                            {"q25", num(quantile(c.herd_s, 0.25))},
-                            {"q75", num(quantile(c.herd_s, 0.75))},
-                            {"values", c.herd_s}}},
-        {"dog_path_length_m", {{"median", num(quantile(c.path_m, 0.5))},
-                               {"q25", num(quantile(c.path_m, 0.25))},
-                               {"q75", num(quantile(c.path_m, 0.75))}}},
-        {"border_contacts_mean", mean(c.border)},
-        {"allocation_switches_mean", mean(c.switches)}};
+    nlohmann::json j = {{"episodes", c.n},
+                        {"successes", c.success},
+                        {"success_rate", static_cast<double>(c.success) / static_cast<double>(c.n)},
+                        {"wilson95", {w.low, w.high}},
+                        {"time_to_herd_s",
+                         {{"median", num(quantile(c.herd_s, 0.5))},
+                          {"q25", num(quantile(c.herd_s, 0.25))},
+                          {"q75", num(quantile(c.herd_s, 0.75))},
+                          {"values", c.herd_s}}},
+                        {"dog_path_length_m",
+                         {{"median", num(quantile(c.path_m, 0.5))},
+                          {"q25", num(quantile(c.path_m, 0.25))},
+                          {"q75", num(quantile(c.path_m, 0.75))}}},
+                        {"border_contacts_mean", mean(c.border)},
+                        {"allocation_switches_mean", mean(c.switches)}};
     res["strategies"][st] = j;
     csv << st << "," << c.n << "," << c.success << "," << j["success_rate"].get<double>() << ","
         << w.low << "," << w.high << "," << quantile(c.herd_s, 0.5) << ","
@@ -248,7 +262,8 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
 std::string results_table_markdown(const nlohmann::json& res) {
   std::ostringstream o;
   char buf[512];
-  o << "| strategy | episodes | success | 95% Wilson | time to herd median [IQR] (s) | dog path median [IQR] (m) | border contacts (mean) | allocation switches (mean) |\n";
+  o << "| strategy | episodes | success | 95% Wilson | time to herd median [IQR] (s) | dog path "
+       "median [IQR] (m) | border contacts (mean) | allocation switches (mean) |\n";
   o << "|---|---|---|---|---|---|---|---|\n";
   auto f = [](const nlohmann::json& v) {
     char b[32];
@@ -257,13 +272,15 @@ std::string results_table_markdown(const nlohmann::json& res) {
     return std::string(b);
   };
   for (const auto& [st, j] : res["strategies"].items()) {
-    std::snprintf(buf, sizeof(buf), "| %s | %zu | %.0f%% | %.0f-%.0f%% | %s [%s-%s] | %s [%s-%s] | %.1f | %.1f |\n",
-                  st.c_str(), j["episodes"].get<std::size_t>(), 100 * j["success_rate"].get<double>(),
-                  100 * j["wilson95"][0].get<double>(), 100 * j["wilson95"][1].get<double>(),
-                  f(j["time_to_herd_s"]["median"]).c_str(), f(j["time_to_herd_s"]["q25"]).c_str(),
-                  f(j["time_to_herd_s"]["q75"]).c_str(), f(j["dog_path_length_m"]["median"]).c_str(),
-                  f(j["dog_path_length_m"]["q25"]).c_str(), f(j["dog_path_length_m"]["q75"]).c_str(),
-                  j["border_contacts_mean"].get<double>(), j["allocation_switches_mean"].get<double>());
+    std::snprintf(
+        buf, sizeof(buf),
+        "| %s | %zu | %.0f%% | %.0f-%.0f%% | %s [%s-%s] | %s [%s-%s] | %.1f | %.1f |\n", st.c_str(),
+        j["episodes"].get<std::size_t>(), 100 * j["success_rate"].get<double>(),
+        100 * j["wilson95"][0].get<double>(), 100 * j["wilson95"][1].get<double>(),
+        f(j["time_to_herd_s"]["median"]).c_str(), f(j["time_to_herd_s"]["q25"]).c_str(),
+        f(j["time_to_herd_s"]["q75"]).c_str(), f(j["dog_path_length_m"]["median"]).c_str(),
+        f(j["dog_path_length_m"]["q25"]).c_str(), f(j["dog_path_length_m"]["q75"]).c_str(),
+        j["border_contacts_mean"].get<double>(), j["allocation_switches_mean"].get<double>());
     o << buf;
   }
   return o.str();

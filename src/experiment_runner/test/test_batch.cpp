@@ -56,13 +56,25 @@ TEST(Batch, WilsonIntervalAndQuantiles) {
 // Tests that a batch interrupted by Ctrl-C resumes: the second run skips finished episodes,
 // runs only the missing ones, and merge counts every (strategy, seed) once, also across shards.
 TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine (immune_core/ode_world missing)";
+  ASSERT_TRUE(er::inproc_available())
+      << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = ::testing::TempDir() + "/batch_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
-  const std::vector<std::string> argv = {EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "30",
-                                         "--strategies", "immune,greedy", "--jobs", "2",
-                                         "--engine", "point", "--out", out, "--no-figures"};
+  const std::vector<std::string> argv = {EXPERIMENT_RUNNER_EXE,
+                                         "batch",
+                                         scenario,
+                                         "--seeds",
+                                         "30",
+                                         "--strategies",
+                                         "immune,greedy",
+                                         "--jobs",
+                                         "2",
+                                         "--engine",
+                                         "point",
+                                         "--out",
+                                         out,
+                                         "--no-figures"};
   // Interrupt once a few episodes are done.
   const pid_t pid = spawn(argv);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -99,9 +111,9 @@ TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
   const std::string s0 = out + "_s0", s1 = out + "_s1";
   for (const auto& [dir, shard] : {std::pair<std::string, std::string>{s0, "0/2"}, {s1, "1/2"}}) {
     fs::remove_all(dir);
-    const pid_t p = spawn({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "5", "--strategies",
-                           "immune", "--engine", "point", "--shard", shard, "--out", dir,
-                           "--no-figures"});
+    const pid_t p =
+        spawn({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "5", "--strategies", "immune",
+               "--engine", "point", "--shard", shard, "--out", dir, "--no-figures"});
     waitpid(p, &status, 0);
     EXPECT_EQ(WEXITSTATUS(status), 0);
   }
@@ -110,4 +122,52 @@ TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
   const auto merged = er::merge_batches({s0, s1}, out + "_merged");
   EXPECT_EQ(merged["strategies"]["immune"]["episodes"], 5);
   for (const auto& d : {out, s0, s1, out + "_merged"}) fs::remove_all(d);
+}
+
+// Tests that a DDS batch runs its parallel episodes on distinct domains. greedy episodes of
+// the paper's 2/2 scenario end in ~10 s of sim time and immune ones in ~5 s, so with 2 jobs
+// the immune episode started second finishes before the greedy one started first; the batch used to give the next episode the
+// domain of the one still running, whose agents then heard a second world ("world session
+// changed", seconds of stalls). Every agent must see exactly one world session, every
+// episode succeed, and an episode herd in exactly the time its seed takes alone.
+TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
+  const std::string out = ::testing::TempDir() + "/batch_dds_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const std::string scenario = std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml";
+  int status = 0;
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "3", "--strategies",
+                           "greedy,immune", "--jobs", "2", "--dds", "--out", out, "--no-figures"});
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  ASSERT_EQ(count_summaries(out + "/episodes"), 6);
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    nlohmann::json j;
+    in >> j;
+    return j;
+  };
+  for (const auto& e : fs::recursive_directory_iterator(out + "/episodes")) {
+    if (e.path().filename() == "summary.json") {
+      const auto j = read(e.path().string());
+      EXPECT_EQ(j["outcome"], "success") << e.path() << ": " << j.dump(2);
+    }
+    if (e.path().extension() == ".log") {
+      std::ifstream in(e.path());
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      EXPECT_EQ(text.find("world session changed"), std::string::npos)
+          << e.path() << " heard another episode's world:\n"
+          << text;
+    }
+  }
+  const std::string alone = out + "_alone";
+  const pid_t p = spawn({EXPERIMENT_RUNNER_EXE, "run", scenario, "--seed", "3", "--strategy",
+                         "greedy", "--out", alone, "--quiet", "--no-figures"});
+  waitpid(p, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(read(alone + "/summary.json")["time_to_herd_s"],
+            read(out + "/episodes/greedy/seed_3/summary.json")["time_to_herd_s"]);
+  fs::remove_all(alone);
+  fs::remove_all(out);
 }
