@@ -84,8 +84,11 @@ done
 for ids in "${sheep_procs[@]}"; do
   "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
 done
+cpu0=$(busy_cpu_us)
 lock_short=$(world_run "$work/lockstep.yaml" $short)
+cpu1=$(busy_cpu_us)
 lock_long=$(world_run "$work/lockstep.yaml" $((short + ticks)))
+cpu2=$(busy_cpu_us)
 lock=$(per_tick_us "$lock_long" "$lock_short")
 physics=$(awk -v a="$(physics_of $short)" -v b="$(physics_of $((short + ticks)))" -v s="$short" \
   -v n="$ticks" 'BEGIN{printf "%.1f", (b*(s+n)-a*s)/n}')
@@ -98,6 +101,7 @@ echo "physics per tick: short run $(physics_of $short) us, long run $(physics_of
 # The reference again after the run, averaged with the first (see ddsperf_after).
 read -r dl50 dl99 < <(ddsperf_after listener "$dl50" "$dl99")
 read -r dw50 dw99 < <(ddsperf_after waitset "$dw50" "$dw99")
+dlcpu=$(ddsperf_cpu_per_rtt listener)
 timeouts=$(grep -ho 'peer_wait_timeouts=[0-9]*' "$work"/dog*.err | tr '\n' ' ')
 sessions=$(grep -ho 'sessions=[0-9]*' "$work"/dog1.err)
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
@@ -111,3 +115,11 @@ printf '%-52s %10s %10s %14s %14s\n' "ode_world lockstep, $layout procs ($strate
 printf '%-52s %10s %10s %14s %14s\n' "  of which physics (ode_world's own timing)" "-" "$physics" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which decisions (slowest agent's mean)" "-" "$decide" "-" "-"
 printf '%-52s %10s %10s %14s %14s\n' "  of which the bus (the rest)" "-" "$bus" "$(ratio "$bus" "$dw50")" "$(ratio "$bus" "$dl50")"
+# CPU per tick, every process and the kernel, by the same difference of a long and a short run
+# (tools/bench/lib.sh busy_cpu_us). Physics runs alone while every agent waits; the rest is
+# spread over the cores at best, so physics + the rest / cores is the shortest tick possible.
+cores=$(nproc)
+cpu_tick=$(awk -v a=$((cpu1 - cpu0)) -v b=$((cpu2 - cpu1)) -v n="$ticks" 'BEGIN{printf "%.1f", (b - a) / n}')
+floor=$(awk -v c="$cpu_tick" -v p="$physics" -v k="$cores" 'BEGIN{printf "%.1f", p + (c - p) / k}')
+echo "cpu: ${cpu_tick} us per tick over $cores cores ($(ratio "$cpu_tick" "$dlcpu") x ddsperf's listener round trip, ${dlcpu} us);" \
+  "floor (physics + rest / cores) ${floor} us = $(ratio "$floor" "$dl50") x ddsperf's listener round trip"
