@@ -68,6 +68,22 @@ void progress_bar(std::size_t done, std::size_t total, double elapsed_s, std::si
 }
 }  // namespace
 
+namespace {
+// True when the episode's summary.json holds a result: an outcome other than "interrupted". A
+// missing, unreadable or interrupted summary means the episode has to run (again).
+bool finished_episode(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  if (!in) return false;
+  try {
+    nlohmann::json j;
+    in >> j;
+    return j.contains("outcome") && j["outcome"].is_string() && j["outcome"] != "interrupted";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 BatchReport run_batch(const BatchOptions& o) {
   const auto start = Clock::now();
   BatchReport rep;
@@ -86,7 +102,7 @@ BatchReport run_batch(const BatchOptions& o) {
       const std::uint64_t seed = o.first_seed + k;
       const std::string dir = o.out_dir + "/episodes/" + st + "/seed_" + std::to_string(seed);
       ++rep.planned;
-      if (fs::exists(dir + "/summary.json")) {
+      if (finished_episode(dir + "/summary.json")) {
         ++rep.skipped;  // resumable: finished before
         continue;
       }
@@ -105,7 +121,9 @@ BatchReport run_batch(const BatchOptions& o) {
   while (next < todo.size() || sup.running() > 0) {
     if (o.interrupted()) {
       rep.interrupted = true;
-      sup.stop_all(2.0);  // unfinished episodes leave no summary.json: rerun on resume
+      // An episode stopped here leaves no summary.json or one that says "interrupted" (Ctrl-C
+      // keeps partial results): either way resume runs it again.
+      sup.stop_all(2.0);
       break;
     }
     while (next < todo.size() && static_cast<int>(sup.running()) < o.jobs) {

@@ -126,10 +126,10 @@ TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
 
 // Tests that a DDS batch runs its parallel episodes on distinct domains. greedy episodes of
 // the paper's 2/2 scenario end in ~10 s of sim time and immune ones in ~5 s, so with 2 jobs
-// the immune episode started second finishes before the greedy one started first; the batch used to give the next episode the
-// domain of the one still running, whose agents then heard a second world ("world session
-// changed", seconds of stalls). Every agent must see exactly one world session, every
-// episode succeed, and an episode herd in exactly the time its seed takes alone.
+// the immune episode started second finishes before the greedy one started first; the batch used to
+// give the next episode the domain of the one still running, whose agents then heard a second world
+// ("world session changed", seconds of stalls). Every agent must see exactly one world session,
+// every episode succeed, and an episode herd in exactly the time its seed takes alone.
 TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
   const std::string out = ::testing::TempDir() + "/batch_dds_" + std::to_string(::getpid());
   fs::remove_all(out);
@@ -169,5 +169,42 @@ TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
   EXPECT_EQ(read(alone + "/summary.json")["time_to_herd_s"],
             read(out + "/episodes/greedy/seed_3/summary.json")["time_to_herd_s"]);
   fs::remove_all(alone);
+  fs::remove_all(out);
+}
+
+// Tests that resuming reruns an episode whose summary.json says "interrupted" (Ctrl-C on a
+// batch stops its running episodes, and each keeps a partial summary) or cannot be read,
+// and skips one with a result. Resume once skipped interrupted episodes, so the merged table
+// lacked them (seen in CI: 29 of 30 immune episodes).
+TEST(Batch, ResumeRerunsInterruptedEpisodes) {
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
+  const std::string out = ::testing::TempDir() + "/batch_resume_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
+  const std::string episodes = out + "/episodes/immune/";
+  auto write = [](const std::string& path, const std::string& text) {
+    fs::create_directories(fs::path(path).parent_path());
+    std::ofstream(path) << text;
+  };
+  write(episodes + "seed_1/summary.json", R"({"outcome": "interrupted", "seed": 1})");
+  write(episodes + "seed_2/summary.json", "{\"outcome\": ");  // cut off mid-write
+  write(episodes + "seed_3/summary.json",
+        R"({"outcome": "time_limit", "seed": 3, "strategy": "immune", "marker": "kept"})");
+  int status = 0;
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "3", "--strategies",
+                           "immune", "--engine", "point", "--out", out, "--no-figures"});
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    nlohmann::json j;
+    in >> j;
+    return j;
+  };
+  EXPECT_NE(read(episodes + "seed_1/summary.json")["outcome"], "interrupted");
+  EXPECT_TRUE(read(episodes + "seed_2/summary.json").contains("time_to_herd_s"));
+  EXPECT_EQ(read(episodes + "seed_3/summary.json")["marker"], "kept");  // not run again
+  const auto res = er::merge_batches({out}, out);
+  EXPECT_EQ(res["strategies"]["immune"]["episodes"], 3);
   fs::remove_all(out);
 }
