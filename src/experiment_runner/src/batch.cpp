@@ -66,18 +66,22 @@ void progress_bar(std::size_t done, std::size_t total, double elapsed_s, std::si
                rate > 0 ? format_duration(eta).c_str() : "?");
   std::fflush(stderr);
 }
-}  // namespace
 
-namespace {
-// True when the episode's summary.json holds a result: an outcome other than "interrupted". A
-// missing, unreadable or interrupted summary means the episode has to run (again).
+// An episode stopped by Ctrl-C keeps a partial summary with this outcome: not an experiment
+// result, so resume runs it again and merge leaves it out.
+bool interrupted_episode(const nlohmann::json& summary) {
+  return summary.value("outcome", "") == "interrupted";
+}
+
+// True when the episode's summary.json holds a result. A missing, unreadable or interrupted
+// summary means the episode has to run (again).
 bool finished_episode(const std::string& summary_path) {
   std::ifstream in(summary_path);
   if (!in) return false;
   try {
     nlohmann::json j;
     in >> j;
-    return j.contains("outcome") && j["outcome"].is_string() && j["outcome"] != "interrupted";
+    return j.contains("outcome") && j["outcome"].is_string() && !interrupted_episode(j);
   } catch (const std::exception&) {
     return false;
   }
@@ -212,7 +216,7 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
         if (!seen.insert({st, seed}).second) continue;  // shards overlapping: count once
         scenario = j.value("scenario", scenario);
         const std::string outcome = j.value("outcome", "error");
-        if (outcome == "interrupted") continue;  // not an experiment result
+        if (interrupted_episode(j)) continue;
         Cell& c = cells[st];
         ++c.n;
         const bool ok = outcome == "success";

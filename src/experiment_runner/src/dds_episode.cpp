@@ -75,11 +75,9 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     for (const ChildExit& e : reaped) note_cpu(e.name, e.user_cpu_s, e.system_cpu_s);
     rusage self{};
     if (getrusage(RUSAGE_SELF, &self) == 0) {
-      auto since_start = [](const timeval& now, const timeval& then) {
-        return static_cast<double>(now.tv_sec - then.tv_sec) + 1e-6 * (now.tv_usec - then.tv_usec);
-      };
-      note_cpu("experiment_runner", since_start(self.ru_utime, self_at_start.ru_utime),
-               since_start(self.ru_stime, self_at_start.ru_stime));
+      auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+      note_cpu("experiment_runner", seconds(self.ru_utime) - seconds(self_at_start.ru_utime),
+               seconds(self.ru_stime) - seconds(self_at_start.ru_stime));
     }
     nlohmann::json extra = {
         {"cpu_s", cpu},

@@ -1,8 +1,9 @@
 // Monte Carlo over seeds x strategies. Each episode is its own child process
 // (`experiment_runner run ... --quiet`), J at a time, writing DIR/episodes/<strategy>/seed_<n>/
 // summary.json; an episode whose summary.json holds a result (any outcome but "interrupted")
-// is skipped, so an interrupted batch resumes where it stopped. `--shard i/n` takes every n-th episode from the i-th (0-based), so a Slurm
-// array or GNU parallel spreads one batch over machines; merge_batches() combines shard folders.
+// is skipped, so an interrupted batch resumes where it stopped. `--shard i/n` takes every n-th
+// episode from the i-th (0-based), so a Slurm array or GNU parallel spreads one batch over
+// machines; merge_batches() combines shard folders.
 #pragma once
 
 #include <nlohmann/json.hpp>
