@@ -10,12 +10,19 @@ find_package(herding_agents REQUIRED)
 add_library(example_strategy MODULE src/behind_sheep_dog.cpp)
 target_link_libraries(example_strategy PRIVATE herding_agents::herding_agents)
 install(TARGETS example_strategy LIBRARY DESTINATION lib)
+# A scenario that names the plugin and picks its strategy, run by experiment_runner.
+install(DIRECTORY scenarios DESTINATION share/${PROJECT_NAME})
 
 if(BUILD_TESTING)
   find_program(DOG_AGENT dog_agent REQUIRED
                HINTS ${herding_agents_DIR}/../../../lib/herding_agents NO_DEFAULT_PATH)
+  find_package(experiment_runner REQUIRED)
+  find_program(EXPERIMENT_RUNNER experiment_runner REQUIRED
+               HINTS ${experiment_runner_DIR}/../../../bin NO_DEFAULT_PATH)
   herding_add_gtest(test_behind_sheep_dog SOURCES test/test_behind_sheep_dog.cpp
-    LIBRARIES herding_agents::herding_agents DOMAIN_ID 60 TIMEOUT 60
-    ENV "EXAMPLE_STRATEGY_PLUGIN=$<TARGET_FILE:example_strategy>" "HERDING_DOG_AGENT=${DOG_AGENT}")
+    LIBRARIES herding_agents::herding_agents DOMAIN_ID 60 TIMEOUT 120
+    ENV "EXAMPLE_STRATEGY_PLUGIN=$<TARGET_FILE:example_strategy>" "HERDING_DOG_AGENT=${DOG_AGENT}"
+        "HERDING_EXPERIMENT_RUNNER=${EXPERIMENT_RUNNER}"
+        "EXAMPLE_SCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/behind_sheep_1dog_1sheep.yaml")
   add_dependencies(test_behind_sheep_dog example_strategy)
 endif()

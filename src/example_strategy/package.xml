@@ -9,6 +9,7 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_agents</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>experiment_runner</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -6,7 +6,7 @@ herding_package()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_library(immune_core
+add_library(immune_core SHARED
   src/parameters.cpp
   src/registry.cpp
   src/antigen.cpp
@@ -20,12 +20,13 @@ add_library(immune_core
   src/paper_sheep.cpp
   src/strombom_sheep.cpp
   src/point_robot_harness.cpp
+  src/plugin_loader.cpp
 )
 add_library(immune_core::immune_core ALIAS immune_core)
 target_include_directories(immune_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(immune_core PUBLIC Eigen3::Eigen)
+target_link_libraries(immune_core PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS})
 
 herding_export(TARGETS immune_core DEPENDENCIES "Eigen3 3.3")
 
@@ -41,6 +42,12 @@ if(BUILD_TESTING)
              point_robot_harness)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES immune_core TIMEOUT 60)
   endforeach()
+  # A plugin built only for the test: loading it must register its strategy.
+  add_library(test_plugin_dog MODULE test/plugin/test_plugin_dog.cpp)
+  target_link_libraries(test_plugin_dog PRIVATE immune_core)
+  herding_add_gtest(test_plugin_loader SOURCES test/test_plugin_loader.cpp LIBRARIES immune_core
+    TIMEOUT 60 ENV "TEST_PLUGIN_LIBRARY=$<TARGET_FILE:test_plugin_dog>")
+  add_dependencies(test_plugin_loader test_plugin_dog)
 endif()
 
 find_package(benchmark QUIET)

@@ -9,13 +9,13 @@
 #include <sstream>
 #include <thread>
 
-#include "herding_agents/strategy_plugins.hpp"
+#include "immune_core/plugin_loader.hpp"
 #include "immune_core/registry.hpp"
 
 // Tests that loading the plugin registers "example-behind" and that it targets a point behind
 // the nearest sheep outside the zone, away from the zone.
 TEST(ExampleStrategy, PluginRegistersAndDecides) {
-  herding_agents::load_strategy_plugins({std::getenv("EXAMPLE_STRATEGY_PLUGIN")});
+  immune_core::load_strategy_plugins({std::getenv("EXAMPLE_STRATEGY_PLUGIN")});
   auto dog = immune_core::make_dog_strategy("example-behind", {{"offset_m", 0.1}});
   ASSERT_TRUE(dog);
   immune_core::Observation o;
@@ -57,4 +57,39 @@ TEST(ExampleStrategy, DogAgentRunsItByName) {
   EXPECT_NE(text.find("(example-behind) running"), std::string::npos) << text;
   ASSERT_TRUE(WIFEXITED(status)) << text;
   EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+}
+
+namespace {
+std::string read_text(const std::string& path) {
+  std::stringstream s;
+  s << std::ifstream(path).rdbuf();
+  return s.str();
+}
+}  // namespace
+
+// Tests that experiment_runner runs the plugin strategy from the package's own scenario (which
+// names the library under plugins and the strategy by name) like a built-in one, in one process
+// and over DDS, and that the dog herds the sheep with it.
+TEST(ExampleStrategy, ExperimentRunnerRunsItFromItsScenario) {
+  // The scenario names the plugin by file name: dlopen() finds it through LD_LIBRARY_PATH, as
+  // the colcon install's setup script arranges for installed packages.
+  const std::string plugin = std::getenv("EXAMPLE_STRATEGY_PLUGIN");
+  const char* old_path = std::getenv("LD_LIBRARY_PATH");
+  const std::string path =
+      plugin.substr(0, plugin.rfind('/')) + (old_path ? std::string(":") + old_path : "");
+  setenv("LD_LIBRARY_PATH", path.c_str(), 1);
+  for (const std::string mode : {"--inproc", ""}) {
+    const std::string out =
+        ::testing::TempDir() + "example_run" + (mode.empty() ? "_dds" : "_inproc");
+    const std::string cmd = std::string(std::getenv("HERDING_EXPERIMENT_RUNNER")) + " run '" +
+                            std::getenv("EXAMPLE_SCENARIO") + "' --out '" + out +
+                            "' --no-figures " + mode + " > '" + out + ".log' 2>&1";
+    const int status = std::system(cmd.c_str());
+    const std::string log = read_text(out + ".log");
+    ASSERT_TRUE(WIFEXITED(status)) << log;
+    EXPECT_EQ(WEXITSTATUS(status), 0) << mode << "\n" << log;
+    const std::string summary = read_text(out + "/summary.json");
+    EXPECT_NE(summary.find("\"strategy\": \"example-behind\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"outcome\": \"success\""), std::string::npos) << mode << "\n" << log;
+  }
 }

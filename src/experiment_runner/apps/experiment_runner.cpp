@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       er::Scenario s = er::load_scenario(scenario_path);  // throws before anything starts
+      if (!strategy.empty()) er::check_dog_strategy(s, strategy, "--strategy");
       if (jitter_m >= 0) s.start_jitter_m = jitter_m;
       if (out_dir.empty()) out_dir = "results/" + s.name;
       er::EpisodeResult r;
@@ -162,6 +163,7 @@ int main(int argc, char** argv) {
       for (std::string st; std::getline(ss, st, ',');)
         if (!st.empty()) o.strategies.push_back(st);
       if (o.strategies.empty()) throw CLI::ValidationError("--strategies", "no strategy given");
+      for (const auto& st : o.strategies) er::check_dog_strategy(s, st, "--strategies");
       o.seeds = b_seeds;
       o.first_seed = b_first;
       o.jobs = b_jobs;
@@ -221,6 +223,9 @@ int main(int argc, char** argv) {
     }
   } catch (const er::ScenarioError& e) {
     std::cerr << "scenario error: " << e.what() << "\nnothing was started.\n";
+    return 2;
+  } catch (const er::StrategyChoiceError& e) {
+    std::cerr << "experiment_runner: " << e.what() << "\nnothing was started.\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "experiment_runner: " << e.what() << "\n";

@@ -58,7 +58,7 @@ class OdeBackend : public Backend {
  public:
   OdeBackend(const Scenario& s, std::uint64_t seed) {
     auto configs = ProcessConfigs::make(s, {seed, "", false}, {});
-    const std::string base = std::filesystem::absolute(std::filesystem::path(s.source).parent_path()).string();
+    const std::string base = s.base_dir();
     auto cfg = ode_world::parse_world_config(configs.world_model_yaml, s.source + " (world)", base);
     world_ = std::make_unique<ode_world::World>(cfg);
     world_->set_log_sink([](ode_world::LogLevel, const std::string&) {});
@@ -306,7 +306,8 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
       const RobotSpec* r = s.find(p.id);
       if (r->present_at_start) world->spawn(p);
       if (p.role == Role::kDog) {
-        dogs[p.id] = ic::make_dog_strategy(dog_b.name, ic::Parameters(dog_b.params.begin(), dog_b.params.end()));
+        dogs[p.id] = ic::make_dog_strategy(
+            dog_b.name, ic::Parameters(dog_b.params.begin(), dog_b.params.end()));
       } else {
         sheep[p.id] = make_sheep(sheep_b, o.episode.seed, p.id);
       }
@@ -328,7 +329,8 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
 
   try {
     while (!monitor.finished()) {
-      if (o.interrupted()) return finish(Outcome::kInterrupted, "interrupted (Ctrl-C): partial results kept");
+      if (o.interrupted())
+        return finish(Outcome::kInterrupted, "interrupted (Ctrl-C): partial results kept");
       const std::uint64_t tick = world->tick();
       const double t = world->time_s();
       // Population events apply before the tick is stepped, as the DDS world does.
@@ -336,13 +338,21 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
         const EventSpec& e = s.events[next_event++];
         const RobotSpec* r = s.find(e.robot_id);
         switch (e.kind) {
-          case EventKind::kFail: world->fail(e.robot_id); break;
-          case EventKind::kRevive: world->revive(e.robot_id); break;
-          case EventKind::kDespawn: world->despawn(e.robot_id); break;
-          case EventKind::kSpawn:
-            for (const auto& p : placements) if (p.id == e.robot_id) world->spawn(p);
+          case EventKind::kFail:
+            world->fail(e.robot_id);
             break;
-          default: break;
+          case EventKind::kRevive:
+            world->revive(e.robot_id);
+            break;
+          case EventKind::kDespawn:
+            world->despawn(e.robot_id);
+            break;
+          case EventKind::kSpawn:
+            for (const auto& p : placements)
+              if (p.id == e.robot_id) world->spawn(p);
+            break;
+          default:
+            break;
         }
         monitor.note_event(t, to_string(e.kind),
                            {{"robot", r ? r->name : ""}, {"duration_s", e.duration_s}});
@@ -354,7 +364,8 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
 
       // Failed robots are obstacles for everyone (they stay on the field).
       std::vector<ic::CircleObstacle> obstacles = static_obstacles;
-      for (const auto& b : bodies) if (!b.alive) obstacles.push_back({{b.x, b.y}, s.robot_radius_m});
+      for (const auto& b : bodies)
+        if (!b.alive) obstacles.push_back({{b.x, b.y}, s.robot_radius_m});
 
       const PerceptionSpec dog_p = perception_at(s, s.dogs.perception, t);
       const PerceptionSpec sheep_p = perception_at(s, s.sheep.perception, t);

@@ -1,9 +1,14 @@
 #include "experiment_runner/scenario.hpp"
 
+#include "immune_core/parameters.hpp"
+#include "immune_core/plugin_loader.hpp"
+#include "immune_core/registry.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <random>
@@ -12,8 +17,8 @@
 
 namespace experiment_runner {
 
-ScenarioError::ScenarioError(const std::string& file, int line, int column,
-                             const std::string& key, const std::string& message)
+ScenarioError::ScenarioError(const std::string& file, int line, int column, const std::string& key,
+                             const std::string& message)
     : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
                          (key.empty() ? "" : key + ": ") + message),
       file_(file),
@@ -24,12 +29,18 @@ const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; 
 
 const char* to_string(EventKind kind) {
   switch (kind) {
-    case EventKind::kFail: return "fail";
-    case EventKind::kRevive: return "revive";
-    case EventKind::kSpawn: return "spawn";
-    case EventKind::kDespawn: return "despawn";
-    case EventKind::kCommLoss: return "comm_loss";
-    case EventKind::kSensorNoise: return "sensor_noise";
+    case EventKind::kFail:
+      return "fail";
+    case EventKind::kRevive:
+      return "revive";
+    case EventKind::kSpawn:
+      return "spawn";
+    case EventKind::kDespawn:
+      return "despawn";
+    case EventKind::kCommLoss:
+      return "comm_loss";
+    case EventKind::kSensorNoise:
+      return "sensor_noise";
   }
   return "?";
 }
@@ -42,18 +53,29 @@ BehaviourSpec TeamSpec::behaviour(const std::string& override_name) const {
   return b;
 }
 
+std::string Scenario::base_dir() const {
+  const std::filesystem::path dir = std::filesystem::path(source).parent_path();
+  auto base =
+      std::filesystem::absolute(dir.empty() ? std::filesystem::path(".") : dir).lexically_normal();
+  if (base.filename().empty()) base = base.parent_path();  // "/a/b/" (from "/a/b/.") -> "/a/b"
+  return base.string();
+}
+
 std::vector<const RobotSpec*> Scenario::dogs_list() const {
   std::vector<const RobotSpec*> out;
-  for (const auto& r : robots) if (r.role == Role::kDog) out.push_back(&r);
+  for (const auto& r : robots)
+    if (r.role == Role::kDog) out.push_back(&r);
   return out;
 }
 std::vector<const RobotSpec*> Scenario::sheep_list() const {
   std::vector<const RobotSpec*> out;
-  for (const auto& r : robots) if (r.role == Role::kSheep) out.push_back(&r);
+  for (const auto& r : robots)
+    if (r.role == Role::kSheep) out.push_back(&r);
   return out;
 }
 const RobotSpec* Scenario::find(std::uint32_t id) const {
-  for (const auto& r : robots) if (r.id == id) return &r;
+  for (const auto& r : robots)
+    if (r.id == id) return &r;
   return nullptr;
 }
 
@@ -66,6 +88,12 @@ class MapReader {
   MapReader(const std::string& file, const YAML::Node& node, std::string path)
       : file_(file), node_(node), path_(std::move(path)) {
     if (!node.IsMap()) fail(node, path_, "expected a map");
+    // yaml-cpp keeps both entries of a repeated key and lookups see the first: reject it.
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string k = kv.first.Scalar();
+      if (!seen.insert(k).second) fail(kv.first, key(k), "key given twice in this map");
+    }
   }
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
                          const std::string& message) const {
@@ -199,19 +227,68 @@ PerceptionSpec read_perception(MapReader& parent, const YAML::Node& n, const std
   return p;
 }
 
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// A team's strategy (dogs) or model (sheep) names and parameters, checked against immune_core's
+// registry (built-ins and loaded plugins) by building each one: what the agents would do at
+// start-up, done here so the error names the line and nothing starts.
+class BehaviourChecker {
+ public:
+  explicit BehaviourChecker(bool dogs) : dogs_(dogs) {
+    const auto& reg = immune_core::StrategyRegistry::instance();
+    names_ = dogs ? reg.dog_strategy_names() : reg.sheep_model_names();
+  }
+  bool known(const std::string& name) const {
+    return std::find(names_.begin(), names_.end(), name) != names_.end();
+  }
+  std::string unknown(const std::string& name) const {
+    return std::string("no ") + (dogs_ ? "dog strategy" : "sheep model") + " named '" + name +
+           "' (known: " + joined(names_) + "; a plugin's needs its library under plugins:)";
+  }
+  // Empty when fine, else the parameter at fault and why.
+  std::optional<immune_core::ParameterError> parameters(
+      const std::string& name, const std::map<std::string, double>& params) const {
+    const immune_core::Parameters p(params.begin(), params.end());
+    try {
+      if (dogs_) {
+        immune_core::make_dog_strategy(name, p);
+      } else {
+        immune_core::make_sheep_model(name, p);
+      }
+    } catch (const immune_core::ParameterError& e) {
+      return e;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  bool dogs_;
+  std::vector<std::string> names_;
+};
+
 TeamSpec read_team(MapReader& root, const std::string& k, const std::string& name_key,
                    const std::string& fallback) {
+  const BehaviourChecker check(k == "dogs");
   TeamSpec t;
   t.strategy = fallback;
   const YAML::Node n = root.get(k, false);
   if (!n) return t;
   MapReader r(root.file(), n, k);
   t.strategy = r.text(name_key, false, fallback);
+  if (!check.known(t.strategy))
+    r.fail(r.node()[name_key], r.key(name_key), check.unknown(t.strategy));
   if (const YAML::Node p = r.get("params", false)) {
     if (!p.IsMap()) r.fail(p, r.key("params"), "expected a map of name -> {param: value}");
+    std::set<std::string> seen;
     for (const auto& kv : p) {
       const std::string sname = kv.first.Scalar();
       const std::string sk = r.key("params." + sname);
+      if (!seen.insert(sname).second) r.fail(kv.first, sk, "key given twice in this map");
+      if (!check.known(sname)) r.fail(kv.first, sk, check.unknown(sname));
       if (!kv.second.IsMap() && !kv.second.IsNull()) {
         r.fail(kv.second, sk, "expected a map of parameter -> number");
       }
@@ -219,18 +296,30 @@ TeamSpec read_team(MapReader& root, const std::string& k, const std::string& nam
       if (kv.second.IsNull()) continue;
       for (const auto& pv : kv.second) {
         const std::string pk = sk + "." + pv.first.Scalar();
-        if (pv.second.IsScalar() && (pv.second.Scalar() == "true" || pv.second.Scalar() == "false")) {
+        if (dst.count(pv.first.Scalar())) r.fail(pv.first, pk, "key given twice in this map");
+        if (pv.second.IsScalar() &&
+            (pv.second.Scalar() == "true" || pv.second.Scalar() == "false")) {
           dst[pv.first.Scalar()] = pv.second.Scalar() == "true" ? 1.0 : 0.0;
         } else {
           dst[pv.first.Scalar()] = r.as_real(pv.second, pk, -kBig, kBig);
         }
       }
+      if (const auto bad = check.parameters(sname, dst)) {
+        // Point at the parameter's own line when the error names one of them.
+        YAML::Node at = kv.second;
+        for (const auto& pv : kv.second) {
+          if (pv.first.Scalar() == bad->key()) at = pv.first;
+        }
+        r.fail(at, bad->key().empty() ? sk : sk + "." + bad->key(), bad->what());
+      }
     }
   }
-  if (const YAML::Node p = r.get("perception", false)) t.perception = read_perception(r, p, "perception");
+  if (const YAML::Node p = r.get("perception", false))
+    t.perception = read_perception(r, p, "perception");
   if (const YAML::Node c = r.get("control", false)) {
     MapReader cr(root.file(), c, r.key("control"));
-    t.control.max_linear_mps = cr.real("max_linear_mps", false, t.control.max_linear_mps, 1e-6, 100);
+    t.control.max_linear_mps =
+        cr.real("max_linear_mps", false, t.control.max_linear_mps, 1e-6, 100);
     t.control.max_angular_radps =
         cr.real("max_angular_radps", false, t.control.max_angular_radps, 1e-6, 1000);
     cr.finish();
@@ -289,28 +378,81 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   {
     const YAML::Node z = r.get("safety_zone", true);
     s.zone = read_circle(source_name, z, "safety_zone");
-    if (!inside_arena(s, s.zone.x_m, s.zone.y_m, 0.0)) {
-      r.fail(z, "safety_zone", "centre outside the arena");
+    if (!inside_arena(s, s.zone.x_m, s.zone.y_m, s.zone.radius_m)) {
+      r.fail(z, "safety_zone",
+             "the zone reaches outside the arena (it must be a circle inside it)");
     }
   }
   if (const YAML::Node m = r.get("robot_model", false)) {
     MapReader mr(source_name, m, "robot_model");
     s.robot_urdf = mr.text("urdf", false, "");
     s.robot_radius_m = mr.real("radius_m", false, s.robot_radius_m, 0.001, 1.0);
+    if (!s.robot_urdf.empty()) {
+      std::filesystem::path urdf(s.robot_urdf);
+      if (urdf.is_relative()) urdf = std::filesystem::path(s.base_dir()) / urdf;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(urdf, ec)) {
+        mr.fail(m["urdf"], "robot_model.urdf", "no such file: " + urdf.string());
+      }
+    }
     mr.finish();
+  }
+  // Before the teams: their strategy names may come from these libraries.
+  if (const YAML::Node pl = r.get("plugins", false)) {
+    if (!pl.IsSequence()) r.fail(pl, "plugins", "expected a list of shared libraries");
+    for (std::size_t i = 0; i < pl.size(); ++i) {
+      const std::string k = "plugins[" + std::to_string(i) + "]";
+      if (!pl[i].IsScalar() || pl[i].Scalar().empty()) {
+        r.fail(pl[i], k, "expected a library path or file name");
+      }
+      std::string lib = pl[i].Scalar();
+      if (lib.find('/') != std::string::npos && std::filesystem::path(lib).is_relative()) {
+        lib = (std::filesystem::path(s.base_dir()) / lib).lexically_normal().string();
+      }
+      try {
+        immune_core::load_strategy_plugins({lib});
+      } catch (const immune_core::PluginError& e) {
+        r.fail(pl[i], k, e.what());
+      }
+      s.plugins.push_back(lib);
+    }
   }
 
   // Robots: a list of single robots and/or groups.
   std::set<std::uint32_t> ids;
   auto add_robot = [&](RobotSpec rs, const YAML::Node& n, const std::string& k) {
     if (rs.id == 0) r.fail(n, k + ".id", "robot id 0 is reserved (means 'none' on the bus)");
-    if (!ids.insert(rs.id).second) r.fail(n, k + ".id", "duplicate robot id " + std::to_string(rs.id));
+    if (!ids.insert(rs.id).second)
+      r.fail(n, k + ".id", "duplicate robot id " + std::to_string(rs.id));
     if (rs.pose && !inside_arena(s, rs.pose->x_m, rs.pose->y_m, s.robot_radius_m)) {
       r.fail(n, k + ".pose", "robot " + std::to_string(rs.id) + " outside the arena");
     }
     if (rs.region && (!inside_arena(s, rs.region->x_min_m, rs.region->y_min_m, 0.0) ||
                       !inside_arena(s, rs.region->x_max_m, rs.region->y_max_m, 0.0))) {
       r.fail(n, k + ".region", "region reaches outside the arena");
+    }
+    if (rs.pose) {
+      const double x = rs.pose->x_m, y = rs.pose->y_m;
+      // A sheep that starts penned makes the episode say nothing about herding.
+      if (rs.role == Role::kSheep && rs.present_at_start &&
+          std::hypot(x - s.zone.x_m, y - s.zone.y_m) <= s.zone.radius_m) {
+        r.fail(n, k + ".pose", "sheep " + std::to_string(rs.id) + " starts inside the safety zone");
+      }
+      // The same clearance place_robots keeps; the world refuses overlapping spawns.
+      const double min_sep = 2.0 * s.robot_radius_m;
+      for (const auto& other : s.robots) {
+        if (other.pose && other.present_at_start && rs.present_at_start &&
+            std::hypot(other.pose->x_m - x, other.pose->y_m - y) < min_sep) {
+          r.fail(n, k + ".pose",
+                 "robot " + std::to_string(rs.id) + " overlaps robot " + std::to_string(other.id) +
+                     " (centres closer than two robot radii)");
+        }
+      }
+      for (const auto& o : s.obstacles) {
+        if (std::hypot(o.x_m - x, o.y_m - y) < o.radius_m + s.robot_radius_m) {
+          r.fail(n, k + ".pose", "robot " + std::to_string(rs.id) + " overlaps an obstacle");
+        }
+      }
     }
     s.robots.push_back(std::move(rs));
   };
@@ -358,6 +500,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       const int n = rs.role == Role::kDog ? ++dn : ++sn;
       if (rs.name.empty()) rs.name = (rs.role == Role::kDog ? "D" : "S") + std::to_string(n);
     }
+    // Results are keyed by name (summary.json's dogs and sheep): two alike would merge.
+    std::map<std::string, const RobotSpec*> names;
+    for (const auto& rs : s.robots) {
+      const auto [it, fresh] = names.emplace(rs.name, &rs);
+      if (!fresh) {
+        throw ScenarioError(source_name, std::max(rs.line, it->second->line), 1, "robots",
+                            "robots " + std::to_string(it->second->id) + " and " +
+                                std::to_string(rs.id) + " are both named '" + rs.name + "'");
+      }
+    }
     if (dn == 0) r.fail(list, "robots", "no dog");
     if (sn == 0) r.fail(list, "robots", "no sheep");
   }
@@ -399,9 +551,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       const YAML::Node a = er.get("action", true);
       const std::string action = a.IsScalar() ? a.Scalar() : "";
       static const std::map<std::string, EventKind> kKinds = {
-          {"fail", EventKind::kFail},           {"revive", EventKind::kRevive},
-          {"spawn", EventKind::kSpawn},         {"despawn", EventKind::kDespawn},
-          {"comm_loss", EventKind::kCommLoss},  {"sensor_noise", EventKind::kSensorNoise}};
+          {"fail", EventKind::kFail},          {"revive", EventKind::kRevive},
+          {"spawn", EventKind::kSpawn},        {"despawn", EventKind::kDespawn},
+          {"comm_loss", EventKind::kCommLoss}, {"sensor_noise", EventKind::kSensorNoise}};
       const auto it = kKinds.find(action);
       if (it == kKinds.end()) {
         er.fail(a, k + ".action",
@@ -413,10 +565,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         if (e.kind == EventKind::kCommLoss) {
           e.drop_rate = er.real("drop_rate", true, 0, 0.0, 1.0);
         } else {
-          if (er.has("detection_range_m")) e.detection_range_m = er.real("detection_range_m", true, 0, 0, kBig);
-          if (er.has("bearing_noise_std_rad")) e.bearing_noise_std_rad = er.real("bearing_noise_std_rad", true, 0, 0, M_PI);
-          if (er.has("distance_noise_std_m")) e.distance_noise_std_m = er.real("distance_noise_std_m", true, 0, 0, kBig);
-          if (er.has("dropout_probability")) e.dropout_probability = er.real("dropout_probability", true, 0, 0, 1);
+          if (er.has("detection_range_m"))
+            e.detection_range_m = er.real("detection_range_m", true, 0, 0, kBig);
+          if (er.has("bearing_noise_std_rad"))
+            e.bearing_noise_std_rad = er.real("bearing_noise_std_rad", true, 0, 0, M_PI);
+          if (er.has("distance_noise_std_m"))
+            e.distance_noise_std_m = er.real("distance_noise_std_m", true, 0, 0, kBig);
+          if (er.has("dropout_probability"))
+            e.dropout_probability = er.real("dropout_probability", true, 0, 0, 1);
           if (!e.detection_range_m && !e.bearing_noise_std_rad && !e.distance_noise_std_m &&
               !e.dropout_probability) {
             er.fail(ev[i], k, "sensor_noise changes nothing (give a perception value)");
@@ -428,8 +584,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         const RobotSpec* target = s.find(e.robot_id);
         if (!target) er.fail(rn, k + ".robot", "no robot with id " + std::to_string(e.robot_id));
         if (e.kind == EventKind::kSpawn && target->present_at_start) {
-          er.fail(rn, k + ".robot", "robot " + std::to_string(e.robot_id) +
-                                        " is present at start (mark it joins_later: true)");
+          er.fail(rn, k + ".robot",
+                  "robot " + std::to_string(e.robot_id) +
+                      " is present at start (mark it joins_later: true)");
         }
       }
       er.finish();
@@ -450,6 +607,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   }
   r.finish();
   return s;
+}
+
+void check_dog_strategy(const Scenario& s, const std::string& name, const std::string& option) {
+  const BehaviourChecker check(true);
+  if (!check.known(name)) throw StrategyChoiceError(option + ": " + check.unknown(name));
+  const BehaviourSpec b = s.dogs.behaviour(name);
+  if (const auto bad = check.parameters(name, b.params)) {
+    throw StrategyChoiceError(option + " " + name + ": " + s.source + ": dogs.params." + name +
+                              ": " + bad->what());
+  }
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -511,9 +678,9 @@ std::vector<Placement> place_robots(const Scenario& s, std::uint64_t seed) {
       placed = true;
     }
     if (!placed) {
-      throw ScenarioError(s.source, r.line, 1, "robots",
-                          "cannot place robot " + std::to_string(r.id) +
-                              " in its region without overlap");
+      throw ScenarioError(
+          s.source, r.line, 1, "robots",
+          "cannot place robot " + std::to_string(r.id) + " in its region without overlap");
     }
   }
   std::sort(out.begin(), out.end(),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <regex>
 
 namespace er = experiment_runner;
@@ -48,7 +49,8 @@ TEST(Scenario, ShippedScenariosLoad) {
   }
   const auto s = er::load_scenario(std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml");
   auto pos = [&](const std::string& name) {
-    for (const auto& r : s.robots) if (r.name == name) return *r.pose;
+    for (const auto& r : s.robots)
+      if (r.name == name) return *r.pose;
     ADD_FAILURE() << name;
     return er::Pose{};
   };
@@ -62,8 +64,8 @@ TEST(Scenario, ShippedScenariosLoad) {
 
 // Tests that an unknown key is an error naming file, line and the full key path.
 TEST(Scenario, UnknownKeyNamesFileLineAndKey) {
-  const auto e = expect_error(replace(kBase, "episode: {time_limit_s: 60}",
-                                      "episode: {time_limit_s: 60, hold_tim_s: 2}"));
+  const auto e = expect_error(
+      replace(kBase, "episode: {time_limit_s: 60}", "episode: {time_limit_s: 60, hold_tim_s: 2}"));
   EXPECT_EQ(e.file(), "bad.yaml");
   EXPECT_EQ(e.line(), 7);
   EXPECT_EQ(e.key(), "episode.hold_tim_s");
@@ -86,7 +88,8 @@ TEST(Scenario, MissingFieldIsAnError) {
   const auto e = expect_error(replace(kBase, "episode: {time_limit_s: 60}", "episode: {}"));
   EXPECT_EQ(e.key(), "episode.time_limit_s");
   EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos);
-  const auto e2 = expect_error(replace(kBase, "safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}\n", ""));
+  const auto e2 =
+      expect_error(replace(kBase, "safety_zone: {x_m: 0.75, y_m: 0.5, radius_m: 0.25}\n", ""));
   EXPECT_EQ(e2.key(), "safety_zone");
 }
 
@@ -106,8 +109,10 @@ TEST(Scenario, ImpossibleValuesAreErrors) {
             "events[0].at_s");
   EXPECT_EQ(expect_error(kBase + "clock: {physics_rate_hz: 1000, control_rate_hz: 30}\n").key(),
             "clock.physics_rate_hz");
-  EXPECT_EQ(expect_error(replace(kBase, "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n", "")).key(),
-            "robots");  // no sheep
+  EXPECT_EQ(
+      expect_error(replace(kBase, "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n", ""))
+          .key(),
+      "robots");  // no sheep
   EXPECT_NE(std::string(expect_error("a: [").what()).find("not valid YAML"), std::string::npos);
 }
 
@@ -121,7 +126,8 @@ TEST(Scenario, RandomPlacementIsSeededAndValid) {
   EXPECT_NE(a[10].pose.x_m, c[10].pose.x_m);
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a[i].role == er::Role::kSheep) {
-      EXPECT_GT(std::hypot(a[i].pose.x_m - s.zone.x_m, a[i].pose.y_m - s.zone.y_m), s.zone.radius_m);
+      EXPECT_GT(std::hypot(a[i].pose.x_m - s.zone.x_m, a[i].pose.y_m - s.zone.y_m),
+                s.zone.radius_m);
     }
     for (std::size_t j = i + 1; j < a.size(); ++j) {
       EXPECT_GT(std::hypot(a[i].pose.x_m - a[j].pose.x_m, a[i].pose.y_m - a[j].pose.y_m),
@@ -138,4 +144,81 @@ TEST(Scenario, StrategyOverridePicksItsParameters) {
   EXPECT_EQ(s.dogs.behaviour().params.at("alpha"), 2.0);
   EXPECT_EQ(s.dogs.behaviour("greedy").name, "greedy");
   EXPECT_TRUE(s.dogs.behaviour("greedy").params.empty());
+}
+
+// Tests that a key given twice is an error at its second line (yaml-cpp would keep the first
+// and ignore the second without a word).
+TEST(Scenario, KeyGivenTwiceIsAnError) {
+  const auto e = expect_error(replace(kBase, "name: t\n", "name: t\nseed: 1\nseed: 7\n"));
+  EXPECT_EQ(e.key(), "seed");
+  EXPECT_EQ(e.line(), 4);
+  const auto p = expect_error(kBase + "dogs:\n  params:\n    immune: {alpha: 2, alpha: 3}\n");
+  EXPECT_EQ(p.key(), "dogs.params.immune.alpha");
+}
+
+// Tests that strategy and sheep model names and their parameters are checked when the
+// scenario loads, with the line of the mistake: unknown names, parameters for a misspelled
+// strategy, unknown parameters and values a strategy refuses.
+TEST(Scenario, StrategyNamesAndParametersAreChecked) {
+  const auto unknown = expect_error(kBase + "dogs:\n  strategy: nosuch\n");
+  EXPECT_EQ(unknown.key(), "dogs.strategy");
+  EXPECT_EQ(unknown.line(), 9);
+  EXPECT_NE(std::string(unknown.what()).find("immune-dynamic"), std::string::npos)
+      << unknown.what();  // the known names are listed
+  const auto misspelled = expect_error(kBase + "dogs:\n  params:\n    imune: {alpha: 2}\n");
+  EXPECT_EQ(misspelled.key(), "dogs.params.imune");
+  EXPECT_EQ(misspelled.line(), 10);
+  const auto param = expect_error(kBase + "dogs:\n  params:\n    immune:\n      alpah: 2\n");
+  EXPECT_EQ(param.key(), "dogs.params.immune.alpah");
+  EXPECT_EQ(param.line(), 11);
+  EXPECT_NE(std::string(param.what()).find("alpah"), std::string::npos) << param.what();
+  EXPECT_EQ(expect_error(kBase + "sheep:\n  model: wolf\n").key(), "sheep.model");
+  EXPECT_EQ(expect_error(kBase + "sheep:\n  params:\n    paper: {nope: 1}\n").key(),
+            "sheep.params.paper.nope");
+  // A strategy picked on the command line is checked against the same registry.
+  const auto s = er::parse_scenario(kBase, "ok.yaml");
+  EXPECT_NO_THROW(er::check_dog_strategy(s, "greedy", "--strategy"));
+  EXPECT_THROW(er::check_dog_strategy(s, "gredy", "--strategy"), er::StrategyChoiceError);
+}
+
+// Tests that the zone must lie inside the arena as a whole circle, that a sheep may not start
+// penned, and that fixed start poses may not overlap each other or an obstacle.
+TEST(Scenario, ImpossibleLayoutsAreErrors) {
+  const auto zone = expect_error(replace(kBase, "radius_m: 0.25", "radius_m: 5"));
+  EXPECT_EQ(zone.key(), "safety_zone");
+  EXPECT_NE(std::string(zone.what()).find("outside the arena"), std::string::npos) << zone.what();
+  const auto penned = expect_error(replace(kBase, "x_m: 0.0, y_m: -0.4", "x_m: 0.75, y_m: 0.5"));
+  EXPECT_EQ(penned.key(), "robots[1].pose");
+  EXPECT_NE(std::string(penned.what()).find("inside the safety zone"), std::string::npos);
+  const auto overlap = expect_error(replace(kBase, "x_m: 0.0, y_m: -0.4", "x_m: -0.88, y_m: 0.0"));
+  EXPECT_EQ(overlap.key(), "robots[1].pose");
+  EXPECT_NE(std::string(overlap.what()).find("overlaps robot 1"), std::string::npos);
+  EXPECT_EQ(expect_error(
+                replace(kBase, "name: t\n",
+                        "name: t\narena: {obstacles: [{x_m: -0.9, y_m: 0.0, radius_m: 0.05}]}\n"))
+                .key(),
+            "robots[0].pose");
+}
+
+// Tests that two robots of one name are an error (results are keyed by name), and that a
+// robot model file that does not exist is an error naming the key.
+TEST(Scenario, DuplicateNamesAndMissingFilesAreErrors) {
+  const auto names =
+      expect_error(replace(replace(kBase, "{id: 1, role: dog,", "{id: 1, role: dog, name: X,"),
+                           "{id: 11, role: sheep,", "{id: 11, role: sheep, name: X,"));
+  EXPECT_EQ(names.key(), "robots");
+  EXPECT_NE(std::string(names.what()).find("both named 'X'"), std::string::npos) << names.what();
+  const auto urdf = expect_error(kBase + "robot_model: {urdf: /nonexistent/robot.urdf}\n");
+  EXPECT_EQ(urdf.key(), "robot_model.urdf");
+  EXPECT_NE(std::string(urdf.what()).find("/nonexistent/robot.urdf"), std::string::npos);
+  const auto plugin = expect_error(kBase + "plugins: [/nonexistent/libdog.so]\n");
+  EXPECT_EQ(plugin.key(), "plugins[0]");
+  EXPECT_NE(std::string(plugin.what()).find("/nonexistent/libdog.so"), std::string::npos);
+}
+
+// Tests that a scenario given as a bare file name (no folder) resolves relative paths against
+// the working directory instead of failing (absolute("") threw before).
+TEST(Scenario, BareFileNameHasTheWorkingDirectoryAsBase) {
+  const auto s = er::parse_scenario(kBase, "copy.yaml");
+  EXPECT_EQ(s.base_dir(), std::filesystem::current_path().lexically_normal().string());
 }

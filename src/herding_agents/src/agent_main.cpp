@@ -18,6 +18,7 @@
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
 #include "herding_dds/shutdown.hpp"
+#include "immune_core/plugin_loader.hpp"
 #include "immune_core/registry.hpp"
 
 namespace herding_agents {
@@ -119,7 +120,7 @@ int dog_agent_main(int argc, char** argv) {
     std::vector<std::string> libs = config.plugins;
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
-    load_strategy_plugins(libs);
+    immune_core::load_strategy_plugins(libs);
     std::unique_ptr<immune_core::DogStrategy> s;
     try {
       s = immune_core::make_dog_strategy(config.strategy.name, config.strategy.params);
@@ -134,7 +135,7 @@ int dog_agent_main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());
     return 2;
-  } catch (const PluginError& e) {
+  } catch (const immune_core::PluginError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
@@ -179,7 +180,7 @@ int sheep_agent_main(int argc, char** argv) {
     std::vector<std::string> libs = config.plugins;
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
-    load_strategy_plugins(libs);
+    immune_core::load_strategy_plugins(libs);
     std::unique_ptr<SheepBrain> brain;
     try {
       brain = std::make_unique<SheepBrain>(
@@ -198,7 +199,7 @@ int sheep_agent_main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());
     return 2;
-  } catch (const PluginError& e) {
+  } catch (const immune_core::PluginError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -355,6 +355,29 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
     }
     tracker_.forget_after(w.tick);  // stale future ticks (e.g. of a previous session)
     peers = tracker_.signals_for(w.tick);
+    // Peers are the dogs of this world: a signal from any other id (a stray process, a wrong
+    // --robot-id) never reaches the strategy. Checked against this tick's state, which holds
+    // every dog that could have sent a tick k-1 signal.
+    peers.erase(std::remove_if(peers.begin(), peers.end(),
+                               [&](const immune_core::PeerSignal& p) {
+                                 const RobotSnapshot* r = w.find(p.sender);
+                                 if (r != nullptr && r->role == Role::kDog) return false;
+                                 diag_->drop("immune_signal.unknown_sender",
+                                             "sender " + std::to_string(p.sender) +
+                                                 " is no dog in the WorldState of tick " +
+                                                 std::to_string(w.tick));
+                                 return true;
+                               }),
+                peers.end());
+  }
+  for (std::uint32_t id : controller_->robot_ids()) {
+    // Its command is a stop; say so, or a wrong id looks like a robot that will not move.
+    if (w.find(id) == nullptr) {
+      diag_->drop("world_state.own_robot_absent",
+                  "robot " + std::to_string(id) + " is not in the WorldState of tick " +
+                      std::to_string(w.tick) +
+                      " (not spawned yet, despawned, or a wrong robot id): it is told to stop");
+    }
   }
   std::vector<RobotCommand> commands;
   std::vector<immune_core::PeerSignal> signals;

@@ -201,3 +201,37 @@ TEST(AgentRuntime, WaitsForLivePeerAndDropsGonePeer) {
   EXPECT_EQ(f.runtime->stats().sessions, 2u);
   EXPECT_EQ(f.runtime->stats().ticks_answered, 5u);
 }
+
+// Tests that ids the world does not know are reported: a signal from a sender that is no dog
+// of the WorldState is kept from the strategy and counted, and a WorldState without the
+// agent's own robot is counted (the robot is told to stop) while the agent keeps answering.
+TEST(AgentRuntime, CountsUnknownSendersAndAbsentOwnRobot) {
+  Fixture f;
+  herding_dds::Writer<herding_msgs::ImmuneSignal> stray(
+      f.bus.p, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
+      herding_dds::QosOptions{0.5, -1.0, 16});
+  ASSERT_TRUE(stray.wait_for_readers(1, 10.0));
+  f.spin(0.3);
+  f.bus.publish(0);
+  immune_core::PeerSignal s;
+  s.sender = 7;  // no robot 7 in the world
+  s.tick = 0;
+  herding_msgs::ImmuneSignal m = to_message(s);
+  stray.write(m);
+  f.spin(0.1);
+  f.bus.publish(1);
+  f.spin(0.1);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 2u);
+  EXPECT_GE(f.diag.count("immune_signal.unknown_sender"), 1u);
+  EXPECT_EQ(f.diag.count("world_state.own_robot_absent"), 0u);
+  f.bus.robots.erase(f.bus.robots.begin());  // dog 1, this agent's robot
+  s.tick = 1;
+  m = to_message(s);
+  stray.write(m);
+  f.spin(0.05);
+  f.bus.publish(2);
+  f.spin(0.1);
+  EXPECT_EQ(f.runtime->stats().ticks_answered, 3u);
+  EXPECT_EQ(f.diag.count("world_state.own_robot_absent"), 1u);
+  EXPECT_EQ(f.bus.command_ticks(), (std::vector<std::uint64_t>{0, 1, 2}));
+}

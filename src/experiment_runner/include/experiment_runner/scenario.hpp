@@ -49,10 +49,10 @@ struct CircleSpec {
 struct RobotSpec {
   std::uint32_t id = 0;
   Role role = Role::kSheep;
-  std::string name;                 // "D1", "S2": figure labels; default role letter + index
-  std::optional<Pose> pose;         // fixed start pose, or
-  std::optional<Region> region;     // uniform random position (and yaw) per seed
-  bool present_at_start = true;     // false: joins by a spawn event
+  std::string name;              // "D1", "S2": figure labels; default role letter + index
+  std::optional<Pose> pose;      // fixed start pose, or
+  std::optional<Region> region;  // uniform random position (and yaw) per seed
+  bool present_at_start = true;  // false: joins by a spawn event
   int line = 0;
 };
 
@@ -107,7 +107,11 @@ struct Scenario {
   double wall_height_m = 0.05, wall_thickness_m = 0.025, corner_triangle_m = 0.07;
   std::vector<CircleSpec> obstacles;
   CircleSpec zone{0.75, 0.5, 0.25};
-  std::string robot_urdf;        // empty: ode_world's shipped MiroSot model
+  std::string robot_urdf;  // empty: ode_world's shipped MiroSot model
+  // Strategy plugins, loaded when the scenario is (their names are checked with the built-ins):
+  // a path made absolute against the scenario's folder, or a bare file name that dlopen() finds
+  // through LD_LIBRARY_PATH. Handed to the agents as strategy.plugins.
+  std::vector<std::string> plugins;
   double robot_radius_m = 0.0375;
   std::vector<RobotSpec> robots;  // sorted by id
   TeamSpec dogs, sheep;
@@ -117,22 +121,34 @@ struct Scenario {
   double control_rate_hz = 50.0;
   double time_limit_s = 60.0;
   double hold_time_s = 1.0;
-  double border_margin_m = 0.02;   // a robot this close to a wall counts as a border contact
-  std::string engine = "ode";      // in-process engine: "ode" (physics) or "point" (kinematic)
-  bool pen_sheep = false;          // point engine: freeze sheep on entering the zone
+  double border_margin_m = 0.02;  // a robot this close to a wall counts as a border contact
+  std::string engine = "ode";     // in-process engine: "ode" (physics) or "point" (kinematic)
+  bool pen_sheep = false;         // point engine: freeze sheep on entering the zone
   // Fixed start poses shifted by up to this much (uniform in a disc) and given a random yaw,
   // per seed: Monte Carlo around the paper's positions. 0: exactly as written.
   double start_jitter_m = 0.0;
-  std::vector<EventSpec> events;   // sorted by at_s
+  std::vector<EventSpec> events;  // sorted by at_s
 
   std::vector<const RobotSpec*> dogs_list() const;
   std::vector<const RobotSpec*> sheep_list() const;
   const RobotSpec* find(std::uint32_t id) const;
+  // The absolute folder of `source`, against which relative paths in the file resolve.
+  std::string base_dir() const;
 };
 
-// Loads and validates; throws ScenarioError.
+// Loads and validates; throws ScenarioError. Loads the scenario's plugins, and checks every
+// strategy and sheep model name and parameter against immune_core's registry, so a typo is an
+// error naming its line before any process starts.
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name);
+class StrategyChoiceError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+// For a strategy picked on the command line (--strategy, --strategies): throws
+// StrategyChoiceError naming `option` when no dog strategy has that name, or when the
+// scenario's dogs.params for it do not fit it.
+void check_dog_strategy(const Scenario& s, const std::string& name, const std::string& option);
 
 // A robot's start pose for one seed (fixed poses as given, regions sampled without overlap,
 // sheep kept out of the zone). Deterministic in (scenario, seed).
