@@ -26,9 +26,11 @@ def main():
     names = list(res["strategies"].keys())
     cells = [res["strategies"][n] for n in names]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
-    rates = [100 * c["success_rate"] for c in cells]
-    lo = [100 * (c["success_rate"] - c["wilson95"][0]) for c in cells]
-    hi = [100 * (c["wilson95"][1] - c["success_rate"]) for c in cells]
+    # success_rate is null for a strategy with failed runs only (no herding result): no bar.
+    rate = [float("nan") if c["success_rate"] is None else c["success_rate"] for c in cells]
+    rates = [100 * r for r in rate]
+    lo = [100 * (r - c["wilson95"][0]) for r, c in zip(rate, cells)]
+    hi = [100 * (c["wilson95"][1] - r) for r, c in zip(rate, cells)]
     ax1.bar(names, rates, yerr=[lo, hi], capsize=6, color="tab:blue", alpha=0.75)
     for i, c in enumerate(cells):
         ax1.text(i, 2, f"n={c['episodes']}", ha="center", color="white", fontsize=9)

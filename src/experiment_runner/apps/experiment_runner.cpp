@@ -221,6 +221,9 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+  } catch (const er::BatchMismatchError& e) {
+    std::cerr << "experiment_runner: " << e.what() << "\n";
+    return 2;
   } catch (const er::ScenarioError& e) {
     std::cerr << "scenario error: " << e.what() << "\nnothing was started.\n";
     return 2;

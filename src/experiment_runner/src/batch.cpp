@@ -10,13 +10,13 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <thread>
 
 #include "experiment_runner/job_domains.hpp"
 #include "experiment_runner/process_supervisor.hpp"
 #include "experiment_runner/result_writer.hpp"
+#include "experiment_runner/scenario.hpp"
 #include "herding_dds/domain_config.hpp"
 
 namespace experiment_runner {
@@ -67,30 +67,145 @@ void progress_bar(std::size_t done, std::size_t total, double elapsed_s, std::si
   std::fflush(stderr);
 }
 
-// An episode stopped by Ctrl-C keeps a partial summary with this outcome: not an experiment
-// result, so resume runs it again and merge leaves it out.
-bool interrupted_episode(const nlohmann::json& summary) {
-  return summary.value("outcome", "") == "interrupted";
+// Only success and time_limit are herding results. Any other outcome says the episode did not
+// run to a result: interrupted (Ctrl-C keeps a partial summary), error (the runner failed),
+// child_failed (a DDS process exited): resume runs it again, merge leaves it out of the
+// statistics and counts it as a failed run.
+bool no_herding_result(const nlohmann::json& summary) {
+  const auto it = summary.find("outcome");
+  if (it == summary.end() || !it->is_string()) return true;
+  const auto& outcome = it->get_ref<const std::string&>();
+  return outcome != "success" && outcome != "time_limit";
 }
 
-// True when the episode's summary.json holds a result. A missing, unreadable or interrupted
-// summary means the episode has to run (again).
-bool finished_episode(const std::string& summary_path) {
+// A string field of a summary, or `fallback` if absent or not a string.
+std::string text(const nlohmann::json& j, const std::string& key, const std::string& fallback) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+// The episode's summary.json; nullopt when it is missing or cannot be read.
+std::optional<nlohmann::json> read_summary(const std::string& summary_path) {
   std::ifstream in(summary_path);
-  if (!in) return false;
+  if (!in) return std::nullopt;
   try {
     nlohmann::json j;
     in >> j;
-    return j.contains("outcome") && j["outcome"].is_string() && !interrupted_episode(j);
+    return j;
   } catch (const std::exception&) {
-    return false;
+    return std::nullopt;
   }
 }
+
+// True when the episode's summary.json holds a herding result. A missing or unreadable summary,
+// or one without a herding result, means the episode has to run (again).
+bool finished_episode(const std::string& summary_path) {
+  const auto j = read_summary(summary_path);
+  return j && !no_herding_result(*j);
+}
+
+// 64-bit FNV-1a of a file's bytes, as "fnv1a64:<16 hex digits>"; "unreadable" if it cannot be
+// read. Detects edits, not tampering.
+std::string content_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "unreadable";
+  std::uint64_t h = 14695981039346656037ull;
+  char buf[4096];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  char out[32];
+  std::snprintf(out, sizeof(out), "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+const char* kManifestFile = "batch.json";
+
+// DIR/batch.json; nullopt if the folder has none. Throws if it cannot be read.
+std::optional<nlohmann::json> read_manifest(const std::string& dir) {
+  const fs::path path = fs::path(dir) / kManifestFile;
+  if (!fs::exists(path)) return std::nullopt;
+  std::ifstream in(path);
+  try {
+    nlohmann::json j;
+    in >> j;
+    if (!j.is_object()) throw std::runtime_error("not a JSON object");
+    return j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+}
+
+// The first field in which two manifests differ: "engine: \"point\" in A, \"ode\" in B";
+// empty when they agree.
+std::string manifest_difference(const nlohmann::json& a, const std::string& a_name,
+                                const nlohmann::json& b, const std::string& b_name) {
+  auto value = [](const nlohmann::json& m, const std::string& key) {
+    return m.contains(key) ? m[key].dump() : std::string("(absent)");
+  };
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a.items()) keys.push_back(k);
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k)) keys.push_back(k);
+  for (const auto& k : keys) {
+    if (a.contains(k) && b.contains(k) && a[k] == b[k]) continue;
+    return k + ": " + value(a, k) + " in " + a_name + ", " + value(b, k) + " in " + b_name;
+  }
+  return "";
+}
+
+bool has_episodes(const std::string& dir) {
+  const fs::path root = fs::path(dir) / "episodes";
+  std::error_code ec;
+  return fs::exists(root, ec) && !fs::is_empty(root, ec);
+}
 }  // namespace
+
+nlohmann::json batch_manifest(const BatchOptions& o) {
+  const Scenario s = load_scenario(o.scenario_path);
+  nlohmann::json m;
+  m["format"] = 1;
+  m["scenario"] = s.name;
+  m["scenario_hash"] = content_hash(o.scenario_path);
+  if (!s.robot_urdf.empty()) {
+    fs::path urdf(s.robot_urdf);
+    if (urdf.is_relative()) urdf = fs::path(o.scenario_path).parent_path() / urdf;
+    m["robot_urdf_hash"] = content_hash(urdf.string());
+  }
+  m["mode"] = o.inproc ? "inproc" : "dds";
+  // DDS episodes run ode_world whatever --engine says; in-process ones the override or the
+  // scenario's engine.
+  m["engine"] = !o.inproc ? "ode" : o.engine.empty() ? s.engine : o.engine;
+  // As the children get it (std::to_string's 6 decimals).
+  m["start_jitter_m"] =
+      o.start_jitter_m >= 0 ? std::stod(std::to_string(o.start_jitter_m)) : s.start_jitter_m;
+  return m;
+}
 
 BatchReport run_batch(const BatchOptions& o) {
   const auto start = Clock::now();
   BatchReport rep;
+  // Results of other settings must not be resumed into (or mixed with) this batch's.
+  const nlohmann::json manifest = batch_manifest(o);
+  if (const auto there = read_manifest(o.out_dir)) {
+    const std::string diff = manifest_difference(*there, o.out_dir, manifest, "this run");
+    if (!diff.empty()) {
+      throw BatchMismatchError(o.out_dir + " holds another batch's episodes (" + diff +
+                               "); nothing was run: use another --out, or that batch's settings");
+    }
+  } else {
+    if (has_episodes(o.out_dir)) {
+      std::cerr << "experiment_runner batch: warning: " << o.out_dir << " has episodes but no "
+                << kManifestFile
+                << " (an older experiment_runner's): its finished episodes are taken to be of "
+                   "this batch's settings, unchecked\n";
+    }
+    fs::create_directories(o.out_dir);
+    write_file_atomic(o.out_dir + "/" + kManifestFile, manifest.dump(2) + "\n");
+  }
   struct Item {
     std::string strategy;
     std::uint64_t seed;
@@ -169,10 +284,16 @@ BatchReport run_batch(const BatchOptions& o) {
       const Item it = running[exit.name];
       running.erase(exit.name);
       if (domains) domains->release(it.domain_id);
-      if (!fs::exists(it.dir + "/summary.json")) {
+      if (const auto j = read_summary(it.dir + "/summary.json"); !j) {
         ++rep.failed_to_run;
         std::cerr << "\nexperiment_runner batch: episode " << exit.name
                   << " left no summary: " << exit.describe() << " (see " << it.dir << "/run.log)\n";
+      } else if (no_herding_result(*j)) {
+        ++rep.failed_to_run;
+        std::cerr << "\nexperiment_runner batch: episode " << exit.name
+                  << " ended without a herding result: outcome " << text(*j, "outcome", "(none)")
+                  << ", " << text(*j, "reason", exit.describe()) << " (see " << it.dir
+                  << "/run.log; rerunning the batch retries it)\n";
       }
     }
     if (o.progress)
@@ -186,16 +307,30 @@ BatchReport run_batch(const BatchOptions& o) {
 }
 
 nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  struct Cell {
-    std::size_t n = 0, success = 0;
-    std::vector<double> herd_s, path_m, border, switches;
-  };
-  std::map<std::string, Cell> cells;
-  std::string scenario;
-  std::ostringstream episodes_csv;
-  episodes_csv << "strategy,seed,outcome,time_to_herd_s,dog_path_length_total_m,"
-                  "border_contacts_total,allocation_switches_total,sim_time_s,wall_time_s\n";
-  std::set<std::pair<std::string, std::uint64_t>> seen;
+  // Every folder's batch.json must agree; folders without one (older versions) merge unchecked.
+  std::optional<std::pair<std::string, nlohmann::json>> manifest;
+  for (const auto& d : dirs) {
+    const auto m = read_manifest(d);
+    if (!m) {
+      if (has_episodes(d)) {
+        std::cerr << "experiment_runner merge: warning: " << d << " has no " << kManifestFile
+                  << " (an older experiment_runner's): its episodes are merged unchecked\n";
+      }
+      continue;
+    }
+    if (!manifest) {
+      manifest.emplace(d, *m);
+      continue;
+    }
+    const std::string diff = manifest_difference(manifest->second, manifest->first, *m, d);
+    if (!diff.empty()) {
+      throw BatchMismatchError("merge: " + manifest->first + " and " + d +
+                               " are different batches (" + diff + "); nothing was written");
+    }
+  }
+
+  // One summary per (strategy, seed): shards may overlap; a herding result beats a failed run.
+  std::map<std::pair<std::string, std::uint64_t>, nlohmann::json> summaries;
   for (const auto& d : dirs) {
     const fs::path root = fs::path(d) / "episodes";
     if (!fs::exists(root)) continue;
@@ -213,36 +348,60 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
         }
         const std::string st = j.value("strategy", sdir.path().filename().string());
         const std::uint64_t seed = j.value("seed", 0ull);
-        if (!seen.insert({st, seed}).second) continue;  // shards overlapping: count once
-        scenario = j.value("scenario", scenario);
-        const std::string outcome = j.value("outcome", "error");
-        if (interrupted_episode(j)) continue;
-        Cell& c = cells[st];
-        ++c.n;
-        const bool ok = outcome == "success";
-        if (ok) {
-          ++c.success;
-          c.herd_s.push_back(j["time_to_herd_s"].get<double>());
-        }
-        c.path_m.push_back(j.value("dog_path_length_total_m", 0.0));
-        c.border.push_back(j.value("border_contacts_total", 0.0));
-        c.switches.push_back(j.value("allocation_switches_total", 0.0));
-        episodes_csv << st << "," << seed << "," << outcome << ","
-                     << (ok ? std::to_string(j["time_to_herd_s"].get<double>()) : "") << ","
-                     << j.value("dog_path_length_total_m", 0.0) << ","
-                     << j.value("border_contacts_total", 0) << ","
-                     << j.value("allocation_switches_total", 0) << "," << j.value("sim_time_s", 0.0)
-                     << "," << j.value("wall_time_s", 0.0) << "\n";
+        auto [it, inserted] = summaries.try_emplace({st, seed}, j);
+        if (!inserted && no_herding_result(it->second) && !no_herding_result(j)) it->second = j;
       }
     }
+  }
+
+  struct Cell {
+    std::size_t n = 0, success = 0, failed = 0;
+    std::map<std::string, std::size_t> failed_outcomes;
+    std::vector<double> herd_s, path_m, border, switches;
+  };
+  std::map<std::string, Cell> cells;
+  std::string scenario;
+  std::ostringstream episodes_csv;
+  episodes_csv << "strategy,seed,outcome,time_to_herd_s,dog_path_length_total_m,"
+                  "border_contacts_total,allocation_switches_total,sim_time_s,wall_time_s\n";
+  for (const auto& [key, j] : summaries) {
+    const auto& [st, seed] = key;
+    scenario = j.value("scenario", scenario);
+    const std::string outcome = text(j, "outcome", "(none)");
+    Cell& c = cells[st];
+    if (no_herding_result(j)) {
+      // Not a herding failure: the tool failed or was stopped. Listed, not counted.
+      ++c.failed;
+      ++c.failed_outcomes[outcome];
+      episodes_csv << st << "," << seed << "," << outcome << ",,,,," << j.value("sim_time_s", 0.0)
+                   << "," << j.value("wall_time_s", 0.0) << "\n";
+      continue;
+    }
+    ++c.n;
+    const bool ok = outcome == "success";
+    if (ok) {
+      ++c.success;
+      c.herd_s.push_back(j["time_to_herd_s"].get<double>());
+    }
+    c.path_m.push_back(j.value("dog_path_length_total_m", 0.0));
+    c.border.push_back(j.value("border_contacts_total", 0.0));
+    c.switches.push_back(j.value("allocation_switches_total", 0.0));
+    episodes_csv << st << "," << seed << "," << outcome << ","
+                 << (ok ? std::to_string(j["time_to_herd_s"].get<double>()) : "") << ","
+                 << j.value("dog_path_length_total_m", 0.0) << ","
+                 << j.value("border_contacts_total", 0) << ","
+                 << j.value("allocation_switches_total", 0) << "," << j.value("sim_time_s", 0.0)
+                 << "," << j.value("wall_time_s", 0.0) << "\n";
   }
   if (cells.empty()) throw std::runtime_error("merge: no episode summary found");
   nlohmann::json res;
   res["scenario"] = scenario;
+  res["batch"] = manifest ? manifest->second : nlohmann::json();
   res["strategies"] = nlohmann::json::object();
   std::ostringstream csv;
-  csv << "strategy,episodes,successes,success_rate,wilson_low,wilson_high,herd_median_s,"
-         "herd_q25_s,herd_q75_s,path_median_m,path_q25_m,path_q75_m,border_mean,switches_mean\n";
+  csv << "strategy,episodes,failed_runs,successes,success_rate,wilson_low,wilson_high,"
+         "herd_median_s,herd_q25_s,herd_q75_s,path_median_m,path_q25_m,path_q75_m,border_mean,"
+         "switches_mean\n";
   auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
   auto mean = [](const std::vector<double>& v) {
     double s = 0;
@@ -251,9 +410,14 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
   };
   for (const auto& [st, c] : cells) {
     const auto w = wilson_interval(c.success, c.n);
+    // No herding result at all: no rate (null), the interval of no trials.
+    const double rate = c.n ? static_cast<double>(c.success) / static_cast<double>(c.n)
+                            : std::numeric_limits<double>::quiet_NaN();
     nlohmann::json j = {{"episodes", c.n},
+                        {"failed_runs", c.failed},
+                        {"failed_outcomes", c.failed_outcomes},
                         {"successes", c.success},
-                        {"success_rate", static_cast<double>(c.success) / static_cast<double>(c.n)},
+                        {"success_rate", num(rate)},
                         {"wilson95", {w.low, w.high}},
                         {"time_to_herd_s",
                          {{"median", num(quantile(c.herd_s, 0.5))},
@@ -267,11 +431,20 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
                         {"border_contacts_mean", mean(c.border)},
                         {"allocation_switches_mean", mean(c.switches)}};
     res["strategies"][st] = j;
-    csv << st << "," << c.n << "," << c.success << "," << j["success_rate"].get<double>() << ","
-        << w.low << "," << w.high << "," << quantile(c.herd_s, 0.5) << ","
-        << quantile(c.herd_s, 0.25) << "," << quantile(c.herd_s, 0.75) << ","
-        << quantile(c.path_m, 0.5) << "," << quantile(c.path_m, 0.25) << ","
-        << quantile(c.path_m, 0.75) << "," << mean(c.border) << "," << mean(c.switches) << "\n";
+    csv << st << "," << c.n << "," << c.failed << "," << c.success << "," << rate << "," << w.low
+        << "," << w.high << "," << quantile(c.herd_s, 0.5) << "," << quantile(c.herd_s, 0.25) << ","
+        << quantile(c.herd_s, 0.75) << "," << quantile(c.path_m, 0.5) << ","
+        << quantile(c.path_m, 0.25) << "," << quantile(c.path_m, 0.75) << "," << mean(c.border)
+        << "," << mean(c.switches) << "\n";
+    if (c.failed > 0) {
+      std::string which;
+      for (const auto& [outcome, k] : c.failed_outcomes)
+        which += (which.empty() ? "" : ", ") + std::to_string(k) + " " + outcome;
+      std::cerr << "experiment_runner merge: " << st << ": " << c.failed
+                << " failed run(s) without a herding result (" << which
+                << ") left out of the statistics; listed in episodes.csv, rerun the batch to "
+                   "retry them\n";
+    }
   }
   fs::create_directories(out_dir);
   write_file_atomic(out_dir + "/episodes.csv", episodes_csv.str());
@@ -284,25 +457,34 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
 std::string results_table_markdown(const nlohmann::json& res) {
   std::ostringstream o;
   char buf[512];
-  o << "| strategy | episodes | success | 95% Wilson | time to herd median [IQR] (s) | dog path "
-       "median [IQR] (m) | border contacts (mean) | allocation switches (mean) |\n";
-  o << "|---|---|---|---|---|---|---|---|\n";
+  o << "| strategy | episodes | failed runs | success | 95% Wilson | time to herd median [IQR] (s) "
+       "| dog path median [IQR] (m) | border contacts (mean) | allocation switches (mean) |\n";
+  o << "|---|---|---|---|---|---|---|---|---|\n";
   auto f = [](const nlohmann::json& v) {
     char b[32];
     if (v.is_null()) return std::string("-");
     std::snprintf(b, sizeof(b), "%.1f", v.get<double>());
     return std::string(b);
   };
+  auto percent = [](const nlohmann::json& v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.0f", 100 * v.get<double>());
+    return std::string(b);
+  };
   for (const auto& [st, j] : res["strategies"].items()) {
+    // No herding result in this cell (only failed runs): no rate, no interval.
+    const bool none = j["success_rate"].is_null();
+    const std::string rate = none ? "-" : percent(j["success_rate"]) + "%";
+    const std::string wilson =
+        none ? "-" : percent(j["wilson95"][0]) + "-" + percent(j["wilson95"][1]) + "%";
     std::snprintf(
-        buf, sizeof(buf),
-        "| %s | %zu | %.0f%% | %.0f-%.0f%% | %s [%s-%s] | %s [%s-%s] | %.1f | %.1f |\n", st.c_str(),
-        j["episodes"].get<std::size_t>(), 100 * j["success_rate"].get<double>(),
-        100 * j["wilson95"][0].get<double>(), 100 * j["wilson95"][1].get<double>(),
-        f(j["time_to_herd_s"]["median"]).c_str(), f(j["time_to_herd_s"]["q25"]).c_str(),
-        f(j["time_to_herd_s"]["q75"]).c_str(), f(j["dog_path_length_m"]["median"]).c_str(),
-        f(j["dog_path_length_m"]["q25"]).c_str(), f(j["dog_path_length_m"]["q75"]).c_str(),
-        j["border_contacts_mean"].get<double>(), j["allocation_switches_mean"].get<double>());
+        buf, sizeof(buf), "| %s | %zu | %zu | %s | %s | %s [%s-%s] | %s [%s-%s] | %.1f | %.1f |\n",
+        st.c_str(), j["episodes"].get<std::size_t>(), j.value("failed_runs", std::size_t{0}),
+        rate.c_str(), wilson.c_str(), f(j["time_to_herd_s"]["median"]).c_str(),
+        f(j["time_to_herd_s"]["q25"]).c_str(), f(j["time_to_herd_s"]["q75"]).c_str(),
+        f(j["dog_path_length_m"]["median"]).c_str(), f(j["dog_path_length_m"]["q25"]).c_str(),
+        f(j["dog_path_length_m"]["q75"]).c_str(), j["border_contacts_mean"].get<double>(),
+        j["allocation_switches_mean"].get<double>());
     o << buf;
   }
   return o.str();

@@ -25,18 +25,38 @@ int count_summaries(const std::string& dir) {
   }
   return n;
 }
-pid_t spawn(const std::vector<std::string>& argv) {
+pid_t spawn(const std::vector<std::string>& argv, const std::string& stderr_path = "/dev/null") {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> a;
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
-    freopen("/dev/null", "w", stderr);
+    freopen(stderr_path.c_str(), "w", stderr);
     freopen("/dev/null", "w", stdout);
     execv(a[0], a.data());
     _exit(127);
   }
   return pid;
+}
+// Runs argv to the end; returns its exit status, its stderr in `err`.
+int run_to_end(const std::vector<std::string>& argv, std::string* err = nullptr) {
+  const std::string path = ::testing::TempDir() + "/stderr_" + std::to_string(::getpid());
+  int status = 0;
+  waitpid(spawn(argv, path), &status, 0);
+  std::ifstream in(path);
+  if (err) err->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove(path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+void write_text(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << text;
 }
 }  // namespace
 
@@ -206,5 +226,128 @@ TEST(Batch, ResumeRerunsInterruptedEpisodes) {
   EXPECT_EQ(read(episodes + "seed_3/summary.json")["marker"], "kept");  // not run again
   const auto res = er::merge_batches({out}, out);
   EXPECT_EQ(res["strategies"]["immune"]["episodes"], 3);
+  fs::remove_all(out);
+}
+
+// Tests that resuming into a batch folder written with other settings (here engine point, now
+// ode) is an error naming the field and both values, and runs nothing. Resume used to skip the
+// finished point episodes, run the missing ones with ODE and print the mix as one table.
+TEST(Batch, ResumeRefusesAFolderOfOtherSettings) {
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
+  const std::string out = ::testing::TempDir() + "/batch_other_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
+  auto batch = [&](const std::string& seeds, const std::string& engine) {
+    return std::vector<std::string>{EXPERIMENT_RUNNER_EXE,
+                                    "batch",
+                                    scenario,
+                                    "--seeds",
+                                    seeds,
+                                    "--strategies",
+                                    "immune",
+                                    "--engine",
+                                    engine,
+                                    "--out",
+                                    out,
+                                    "--no-figures"};
+  };
+  ASSERT_EQ(run_to_end(batch("2", "point")), 0);
+  const auto kept_time = fs::last_write_time(out + "/episodes/immune/seed_1/summary.json");
+  std::string err;
+  EXPECT_EQ(run_to_end(batch("3", "ode"), &err), 2);
+  EXPECT_NE(err.find("engine"), std::string::npos) << err;
+  EXPECT_NE(err.find("\"point\""), std::string::npos) << err;
+  EXPECT_NE(err.find("\"ode\""), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out + "/episodes/immune/seed_3")) << "an episode ran";
+  EXPECT_EQ(fs::last_write_time(out + "/episodes/immune/seed_1/summary.json"), kept_time);
+  // The same settings resume.
+  EXPECT_EQ(run_to_end(batch("3", "point")), 0);
+  EXPECT_TRUE(fs::exists(out + "/episodes/immune/seed_3/summary.json"));
+  fs::remove_all(out);
+}
+
+// Tests that merging batch folders of different scenarios (2 dogs/2 sheep and 1 dog/1 sheep)
+// is an error naming the field and both values, and that a folder without batch.json (an older
+// version's) merges with a warning. Merge used to drop the second folder's seeds as
+// duplicates and label the table 2/2.
+TEST(Batch, MergeRefusesFoldersOfDifferentBatches) {
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
+  const std::string out = ::testing::TempDir() + "/batch_mix_" + std::to_string(::getpid());
+  const std::string a = out + "_2dogs", b = out + "_1dog";
+  for (const auto& [dir, name] :
+       {std::pair<std::string, std::string>{a, "paper_2dogs_2sheep"}, {b, "paper_1dog_1sheep"}}) {
+    fs::remove_all(dir);
+    ASSERT_EQ(
+        run_to_end({EXPERIMENT_RUNNER_EXE, "batch",
+                    std::string(SCENARIO_DIR) + "/" + name + ".yaml", "--seeds", "2",
+                    "--strategies", "immune", "--engine", "point", "--out", dir, "--no-figures"}),
+        0);
+  }
+  try {
+    const auto res = er::merge_batches({a, b}, out);
+    ADD_FAILURE() << "merged " << res["strategies"]["immune"]["episodes"] << " episodes as "
+                  << res["scenario"];
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("scenario"), std::string::npos) << what;
+    EXPECT_NE(what.find("\"paper_2dogs_2sheep\""), std::string::npos) << what;
+    EXPECT_NE(what.find("\"paper_1dog_1sheep\""), std::string::npos) << what;
+  }
+  // Without a manifest (an older version's folder) the folder merges, with a warning.
+  fs::remove(b + "/batch.json");
+  const auto res = er::merge_batches({b}, out);
+  EXPECT_EQ(res["strategies"]["immune"]["episodes"], 2);
+  EXPECT_EQ(res["scenario"], "paper_1dog_1sheep");
+  for (const auto& d : {out, a, b}) fs::remove_all(d);
+}
+
+// Tests that tool failures (outcome error or child_failed: the runner or a process failed, no
+// herding result) are rerun by resume and left out of merge's success rate and Wilson interval,
+// which report them per strategy as failed runs instead. They used to count as unsuccessful
+// herding episodes and resume never retried them.
+TEST(Batch, ToolFailuresAreRerunAndNotCountedAsHerdingFailures) {
+  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
+  const std::string out = ::testing::TempDir() + "/batch_failed_" + std::to_string(::getpid());
+  fs::remove_all(out);
+  const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
+  const std::string episodes = out + "/episodes/immune/";
+  write_text(episodes + "seed_1/summary.json",
+             R"({"outcome": "error", "seed": 1, "strategy": "immune"})");
+  write_text(episodes + "seed_2/summary.json",
+             R"({"outcome": "child_failed", "seed": 2, "strategy": "immune"})");
+  write_text(episodes + "seed_3/summary.json",
+             R"({"outcome": "time_limit", "seed": 3, "strategy": "immune", "marker": "kept"})");
+  EXPECT_EQ(run_to_end({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "3", "--strategies",
+                        "immune", "--engine", "point", "--out", out, "--no-figures"}),
+            0);
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    const auto j = read_json(episodes + seed + "/summary.json");
+    EXPECT_TRUE(j["outcome"] == "success" || j["outcome"] == "time_limit") << seed << ": " << j;
+  }
+  EXPECT_EQ(read_json(episodes + "seed_3/summary.json")["marker"], "kept");  // not run again
+
+  // Merge: 2 successes, 1 time limit, 1 error, 1 child_failed -> 2 of 3 herding episodes.
+  const std::string m = out + "_merge", me = m + "/episodes/greedy/";
+  fs::remove_all(m);
+  const char* outcomes[] = {"success", "success", "time_limit", "error", "child_failed"};
+  for (int i = 0; i < 5; ++i) {
+    nlohmann::json j = {{"outcome", outcomes[i]}, {"seed", i + 1}, {"strategy", "greedy"}};
+    if (j["outcome"] == "success") j["time_to_herd_s"] = 4.0 + i;
+    write_text(me + "seed_" + std::to_string(i + 1) + "/summary.json", j.dump());
+  }
+  const auto res = er::merge_batches({m}, m);
+  const auto& g = res["strategies"]["greedy"];
+  EXPECT_EQ(g["episodes"], 3);
+  EXPECT_EQ(g["successes"], 2);
+  EXPECT_DOUBLE_EQ(g["success_rate"].get<double>(), 2.0 / 3.0);
+  const auto w = er::wilson_interval(2, 3);
+  EXPECT_DOUBLE_EQ(g["wilson95"][0].get<double>(), w.low);
+  EXPECT_DOUBLE_EQ(g["wilson95"][1].get<double>(), w.high);
+  EXPECT_EQ(g["failed_runs"], 2) << g;
+  std::ifstream md(m + "/table.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("failed runs"), std::string::npos) << table;
+  EXPECT_NE(table.find("| greedy | 3 | 2 | 67% |"), std::string::npos) << table;
+  fs::remove_all(m);
   fs::remove_all(out);
 }

@@ -1,15 +1,19 @@
 // Monte Carlo over seeds x strategies. Each episode is its own child process
 // (`experiment_runner run ... --quiet`), J at a time, writing DIR/episodes/<strategy>/seed_<n>/
-// summary.json; an episode whose summary.json holds a result (any outcome but "interrupted")
-// is skipped, so an interrupted batch resumes where it stopped. `--shard i/n` takes every n-th
-// episode from the i-th (0-based), so a Slurm array or GNU parallel spreads one batch over
-// machines; merge_batches() combines shard folders.
+// summary.json; an episode whose summary.json holds a herding result (outcome success or
+// time_limit) is skipped, so an interrupted batch resumes where it stopped and episodes that
+// ended without a result (interrupted, error, child_failed) run again. DIR/batch.json records
+// what the results depend on (batch_manifest()); resuming into a folder whose batch.json differs
+// is a BatchMismatchError. `--shard i/n` takes every n-th episode from the i-th (0-based), so a
+// Slurm array or GNU parallel spreads one batch over machines; merge_batches() combines shard
+// folders.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,10 +35,10 @@ struct BatchOptions {
   std::uint64_t seeds = 10;
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
-  bool inproc = true;             // in-process episodes (fast); false: DDS processes
-  std::string engine;             // inproc engine override ("ode" / "point"); empty: scenario's
-  double start_jitter_m = -1.0;   // >= 0: passed to every episode
-  std::string self_exe;           // the experiment_runner executable
+  bool inproc = true;            // in-process episodes (fast); false: DDS processes
+  std::string engine;            // inproc engine override ("ode" / "point"); empty: scenario's
+  double start_jitter_m = -1.0;  // >= 0: passed to every episode
+  std::string self_exe;          // the experiment_runner executable
   std::function<bool()> interrupted = [] { return false; };
   bool progress = true;
 };
@@ -45,11 +49,29 @@ struct BatchReport {
   double wall_time_s = 0.0;
 };
 
+// Batch folders (or their settings) that do not belong together; what() names the field and
+// both values. Nothing was run or written.
+class BatchMismatchError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// DIR/batch.json: what a batch folder's results depend on, beyond seed and strategy: scenario
+// name and a hash of the scenario file's content (and of its robot URDF, if it names one),
+// mode (inproc/dds), engine, start jitter. Not seeds, shard, jobs or strategies, which differ
+// between shards and resumed runs of one batch. Throws ScenarioError for a bad scenario.
+nlohmann::json batch_manifest(const BatchOptions& options);
+
+// Throws BatchMismatchError (before anything runs) if out_dir/batch.json differs from
+// batch_manifest(options); writes it if absent.
 BatchReport run_batch(const BatchOptions& options);
 
 // Reads every DIR/episodes/*/seed_*/summary.json below `dirs`, writes into out_dir:
 // results.json (per strategy statistics), table.md, table.csv, episodes.csv; returns the
-// results JSON. Throws std::runtime_error if no episode is found.
+// results JSON. Episodes without a herding result (interrupted, error, child_failed) are left
+// out of the statistics and counted per strategy as failed_runs (also on stderr). Throws
+// BatchMismatchError if two folders' batch.json differ (a folder without one, from an older
+// version, merges with a warning), std::runtime_error if no episode is found.
 nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::string& out_dir);
 // The markdown table of merge_batches' results.
 std::string results_table_markdown(const nlohmann::json& results);
