@@ -9,18 +9,24 @@ namespace experiment_runner {
 
 const char* to_string(Outcome o) {
   switch (o) {
-    case Outcome::kRunning: return "running";
-    case Outcome::kSuccess: return "success";
-    case Outcome::kTimeLimit: return "time_limit";
-    case Outcome::kChildFailed: return "child_failed";
-    case Outcome::kInterrupted: return "interrupted";
-    case Outcome::kError: return "error";
+    case Outcome::kRunning:
+      return "running";
+    case Outcome::kSuccess:
+      return "success";
+    case Outcome::kTimeLimit:
+      return "time_limit";
+    case Outcome::kChildFailed:
+      return "child_failed";
+    case Outcome::kInterrupted:
+      return "interrupted";
+    case Outcome::kError:
+      return "error";
   }
   return "?";
 }
 
-EpisodeMonitor::EpisodeMonitor(const Scenario& scenario, std::uint64_t seed,
-                               std::string strategy, std::string mode)
+EpisodeMonitor::EpisodeMonitor(const Scenario& scenario, std::uint64_t seed, std::string strategy,
+                               std::string mode)
     : scenario_(scenario), seed_(seed), strategy_(std::move(strategy)), mode_(std::move(mode)) {
   csv_ = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
 }
@@ -89,7 +95,8 @@ Outcome EpisodeMonitor::observe(const WorldObs& w) {
     if (t.seen) {
       t.path_m += std::hypot(r.x_m - t.last_x, r.y_m - t.last_y);
       if (t.was_alive && !r.alive) note_event(w.time_s, "robot_failed", {{"robot", name_of(r.id)}});
-      if (!t.was_alive && r.alive) note_event(w.time_s, "robot_revived", {{"robot", name_of(r.id)}});
+      if (!t.was_alive && r.alive)
+        note_event(w.time_s, "robot_revived", {{"robot", name_of(r.id)}});
     } else if (ticks_ > 1) {
       note_event(w.time_s, "robot_joined", {{"robot", name_of(r.id)}});
     }
@@ -183,10 +190,13 @@ nlohmann::json EpisodeMonitor::summary() const {
   s["time_to_herd_s"] = time_to_herd_s_ ? nlohmann::json(*time_to_herd_s_) : nlohmann::json();
   s["sim_time_s"] = last_time_s_;
   s["ticks"] = ticks_;
-  s["zone"] = {{"x_m", scenario_.zone.x_m}, {"y_m", scenario_.zone.y_m},
+  s["zone"] = {{"x_m", scenario_.zone.x_m},
+               {"y_m", scenario_.zone.y_m},
                {"radius_m", scenario_.zone.radius_m}};
-  s["arena"] = {{"x_min_m", scenario_.x_min_m}, {"x_max_m", scenario_.x_max_m},
-                {"y_min_m", scenario_.y_min_m}, {"y_max_m", scenario_.y_max_m}};
+  s["arena"] = {{"x_min_m", scenario_.x_min_m},
+                {"x_max_m", scenario_.x_max_m},
+                {"y_min_m", scenario_.y_min_m},
+                {"y_max_m", scenario_.y_max_m}};
   nlohmann::json sheep = nlohmann::json::object(), dogs = nlohmann::json::object();
   double dog_path_total = 0.0;
   int border_total = 0, switches_total = 0;
@@ -237,8 +247,8 @@ std::string EpisodeMonitor::text_summary() const {
   const auto s = summary();
   std::ostringstream o;
   char buf[256];
-  o << "== " << scenario_.name << "  seed " << seed_ << "  strategy " << strategy_ << "  ("
-    << mode_ << ")\n";
+  o << "== " << scenario_.name << "  seed " << seed_ << "  strategy " << strategy_ << "  (" << mode_
+    << ")\n";
   o << "outcome: " << to_string(outcome_);
   if (time_to_herd_s_) {
     std::snprintf(buf, sizeof(buf), "  time to herd %.2f s", *time_to_herd_s_);
@@ -248,26 +258,74 @@ std::string EpisodeMonitor::text_summary() const {
                 static_cast<unsigned long long>(ticks_));
   o << buf;
   if (!reason_.empty()) o << "reason: " << reason_ << "\n";
+  // One screen for any flock: beyond kListed robots or phases, counts and ranges, and the
+  // full lists stay in summary.json.
+  constexpr std::size_t kListed = 8;
   o << "sheep:";
-  for (const auto& [name, v] : s["sheep"].items()) {
-    o << "  " << name << " ";
-    if (v["first_entry_s"].is_null()) {
-      o << "never in";
-    } else {
-      std::snprintf(buf, sizeof(buf), "in at %.2f s", v["first_entry_s"].get<double>());
+  if (s["sheep"].size() <= kListed) {
+    for (const auto& [name, v] : s["sheep"].items()) {
+      o << "  " << name << " ";
+      if (v["first_entry_s"].is_null()) {
+        o << "never in";
+      } else {
+        std::snprintf(buf, sizeof(buf), "in at %.2f s", v["first_entry_s"].get<double>());
+        o << buf;
+      }
+    }
+  } else {
+    std::vector<double> entries;
+    std::vector<std::string> never;
+    for (const auto& [name, v] : s["sheep"].items()) {
+      if (v["first_entry_s"].is_null()) {
+        never.push_back(name);
+      } else {
+        entries.push_back(v["first_entry_s"].get<double>());
+      }
+    }
+    std::snprintf(buf, sizeof(buf), "  %zu sheep, %zu in", s["sheep"].size(), entries.size());
+    o << buf;
+    if (!entries.empty()) {
+      std::snprintf(buf, sizeof(buf), " (first at %.2f s, last at %.2f s)",
+                    *std::min_element(entries.begin(), entries.end()),
+                    *std::max_element(entries.begin(), entries.end()));
       o << buf;
+    }
+    if (!never.empty()) {
+      o << ", " << never.size() << " never in:";
+      for (std::size_t i = 0; i < never.size() && i < kListed; ++i) o << " " << never[i];
+      if (never.size() > kListed) o << " ...";
     }
   }
   o << "\ndogs: ";
-  for (const auto& [name, v] : s["dogs"].items()) {
-    std::snprintf(buf, sizeof(buf), "  %s %.2f m, %d switches", name.c_str(),
-                  v["path_length_m"].get<double>(), v["allocation_switches"].get<int>());
+  if (s["dogs"].size() <= kListed) {
+    for (const auto& [name, v] : s["dogs"].items()) {
+      std::snprintf(buf, sizeof(buf), "  %s %.2f m, %d switches", name.c_str(),
+                    v["path_length_m"].get<double>(), v["allocation_switches"].get<int>());
+      o << buf;
+    }
+  } else {
+    double lo = 1e300, hi = 0.0;
+    int switches = 0;
+    for (const auto& [name, v] : s["dogs"].items()) {
+      lo = std::min(lo, v["path_length_m"].get<double>());
+      hi = std::max(hi, v["path_length_m"].get<double>());
+      switches += v["allocation_switches"].get<int>();
+    }
+    std::snprintf(buf, sizeof(buf), "  %zu dogs, paths %.2f-%.2f m, %d switches in all",
+                  s["dogs"].size(), lo, hi, switches);
     o << buf;
   }
   o << "\nborder contacts: " << s["border_contacts_total"] << "\nphases:";
-  for (const auto& p : phases_) {
+  const auto phase = [&](const Phase& p) {
     std::snprintf(buf, sizeof(buf), "  %s %.2f-%.2f s", p.name.c_str(), p.start_s, p.end_s);
     o << buf;
+  };
+  if (phases_.size() <= kListed) {
+    for (const auto& p : phases_) phase(p);
+  } else {
+    for (std::size_t i = 0; i < 3; ++i) phase(phases_[i]);
+    o << "  ... (" << phases_.size() - 5 << " more)";
+    for (std::size_t i = phases_.size() - 2; i < phases_.size(); ++i) phase(phases_[i]);
   }
   o << "\n";
   return o.str();

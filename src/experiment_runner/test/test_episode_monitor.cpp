@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace er = experiment_runner;
 
 namespace {
@@ -15,7 +17,8 @@ robots:
   - {id: 11, role: sheep, name: S1, pose: {x_m: 0.0, y_m: 0.0}}
   - {id: 12, role: sheep, name: S2, pose: {x_m: 0.0, y_m: 0.5}}
 episode: {time_limit_s: 10, hold_time_s: 1.0}
-)", "t.yaml");
+)",
+                            "t.yaml");
 }
 er::WorldObs at(std::uint64_t tick, double s1_x, double s2_x, double d1_y = 0.0) {
   er::WorldObs w;
@@ -88,4 +91,42 @@ TEST(EpisodeMonitor, PathBorderAndAllocationSwitches) {
   EXPECT_EQ(j["dogs"]["D1"]["allocation_switches"], 2);
   EXPECT_NE(m.events_jsonl().find("\"allocation\""), std::string::npos);
   EXPECT_NE(m.trajectories_csv().find("3,0.3000,1,D1,dog"), std::string::npos);
+}
+
+// Tests that the end-of-episode screen stays one screen for a large flock: with 50 sheep and
+// 10 dogs it gives counts and ranges (and the first names of the sheep never in) instead of
+// a line per robot, while a small scene still lists each one.
+TEST(EpisodeMonitor, TextSummaryStaysOneScreenForALargeFlock) {
+  std::string yaml =
+      "format_version: 1\nname: big\nsafety_zone: {x_m: 0.5, y_m: 0.0, radius_m: 0.2}\n"
+      "robots:\n  - {count: 10, first_id: 1, role: dog, region: {x_min_m: -1.0, x_max_m: -0.5, "
+      "y_min_m: -0.8, y_max_m: 0.8}}\n  - {count: 50, first_id: 101, role: sheep, region: "
+      "{x_min_m: -0.4, x_max_m: 0.2, y_min_m: -0.8, y_max_m: 0.8}}\nepisode: {time_limit_s: 1}\n";
+  const auto s = er::parse_scenario(yaml, "big.yaml");
+  er::EpisodeMonitor m(s, 1, "immune", "test");
+  er::WorldObs w;
+  for (const auto& p : er::place_robots(s, 1)) {
+    const bool penned = p.id >= 101 && p.id < 131;  // 30 of the 50 sheep in the zone
+    w.robots.push_back(
+        {p.id, p.role, penned ? 0.5 : p.pose.x_m, penned ? 0.0 : p.pose.y_m, 0, true});
+  }
+  for (std::uint64_t k = 0; k < 12; ++k) {
+    w.tick = k;
+    w.time_s = 0.1 * static_cast<double>(k);
+    m.observe(w);
+  }
+  const std::string text = m.text_summary();
+  EXPECT_LE(std::count(text.begin(), text.end(), '\n'), 10) << text;
+  EXPECT_NE(text.find("50 sheep, 30 in"), std::string::npos) << text;
+  EXPECT_NE(text.find("20 never in: S31"), std::string::npos) << text;
+  EXPECT_NE(text.find("10 dogs, paths"), std::string::npos) << text;
+  for (const std::string line : {"sheep:", "dogs:"}) {
+    const auto at = text.find(line);
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_LT(text.find('\n', at) - at, 160u) << text;
+  }
+  // Small scenes keep the per-robot lines.
+  er::EpisodeMonitor small(scenario(), 1, "immune", "test");
+  small.observe(at(0, 0.0, 0.0));
+  EXPECT_NE(small.text_summary().find("S1 never in"), std::string::npos);
 }
