@@ -41,8 +41,13 @@ void map_str(Buffer* b, const std::map<std::string, std::string>& m) {
 
 McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
     : path_(path), options_(std::move(options)) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  // Written under a temporary name and renamed by close(): `path` only ever names a finished
+  // recording (or the previous one). A runner killed outright leaves `path`.partial, readable
+  // up to its last flushed chunk.
+  file_ = std::fopen(partial_path().c_str(), "wb");
+  if (!file_) {
+    throw std::runtime_error(partial_path() + ": cannot open for writing: " + std::strerror(errno));
+  }
   write_raw(mcap::kMagic, sizeof(mcap::kMagic));
   Buffer header;
   header.str(options_.profile);
@@ -123,8 +128,7 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
 }
 
 void McapWriter::write_message(std::uint16_t channel_id, std::uint64_t log_time_ns,
-                               std::uint64_t publish_time_ns, const void* data,
-                               std::size_t size) {
+                               std::uint64_t publish_time_ns, const void* data, std::size_t size) {
   if (!file_) throw std::logic_error("mcap: write after close");
   if (channel_id == 0 || channel_id > channels_.size()) {
     throw std::invalid_argument("mcap: unknown channel id");
@@ -300,7 +304,11 @@ void McapWriter::close() {
   const bool ok = std::fflush(file_) == 0;
   std::fclose(file_);
   file_ = nullptr;
-  if (!ok) throw std::runtime_error(path_ + ": flush failed");
+  if (!ok) throw std::runtime_error(partial_path() + ": flush failed");
+  if (std::rename(partial_path().c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error(partial_path() + ": cannot rename to " + path_ + ": " +
+                             std::strerror(errno));
+  }
 }
 
 }  // namespace experiment_runner

@@ -158,3 +158,27 @@ TEST(McapReader, RejectsBadMagicAndFraming) {
   EXPECT_THROW(er::McapReader::parse(bytes, "framing"), er::McapFormatError);
   std::remove(path.c_str());
 }
+
+// Tests that a recording appears under its own name only once it is complete: while it is
+// being written it is `path`.partial (a killed recorder leaves that, never a half-written file
+// under the final name), and close() renames it, replacing an older recording.
+TEST(McapWriter, FileHasItsNameOnlyWhenClosed) {
+  const std::string path = temp_path("atomic.mcap");
+  std::ofstream(path) << "an older recording";
+  {
+    er::McapWriter w(path);
+    const auto c = w.add_channel(0, "/a", "cdr");
+    const std::uint8_t payload[4] = {0, 1, 0, 0};
+    w.write_message(c, 1, 1, payload, sizeof(payload));
+    w.flush();
+    EXPECT_EQ(slurp(path).size(), std::strlen("an older recording"));  // untouched so far
+    EXPECT_FALSE(er::McapReader::parse(slurp(w.partial_path()), "partial").complete);
+    w.close();
+    std::ifstream gone(w.partial_path());
+    EXPECT_FALSE(gone.good());
+  }
+  const auto f = er::McapReader::read(path);
+  EXPECT_TRUE(f.complete);
+  EXPECT_EQ(f.messages.size(), 1u);
+  std::remove(path.c_str());
+}

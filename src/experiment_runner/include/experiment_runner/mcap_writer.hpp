@@ -29,7 +29,8 @@ struct McapWriterOptions {
 
 class McapWriter {
  public:
-  // Opens (truncates) `path`; throws std::runtime_error naming it on failure.
+  // Opens (truncates) `path`.partial, which close() renames to `path`; throws
+  // std::runtime_error naming the file on failure.
   explicit McapWriter(const std::string& path, McapWriterOptions options = {});
   ~McapWriter();  // close()s
   McapWriter(const McapWriter&) = delete;
@@ -51,6 +52,8 @@ class McapWriter {
 
   std::uint64_t message_count() const { return message_count_; }
   const std::string& path() const { return path_; }
+  // Where the recording is until close(): `path` + ".partial".
+  std::string partial_path() const { return path_ + ".partial"; }
 
  private:
   void write_raw(const void* data, std::size_t size);
