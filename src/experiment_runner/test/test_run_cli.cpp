@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiment_runner/cdr_decoder.hpp"
 #include "experiment_runner/inproc_episode.hpp"
 #include "experiment_runner/mcap_reader.hpp"
 #include "experiment_runner/process_supervisor.hpp"
@@ -193,7 +194,34 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
     EXPECT_LT(used_s, j["wall_time_s"].get<double>() * std::thread::hardware_concurrency() + 0.01)
         << process;
   }
+  // The real episode's recording: every message decodes with nothing but its channel's
+  // schema, and what it says agrees with the episode (ticks in order, only its robots).
   const auto f = er::McapReader::read(out + "/bus.mcap");
   EXPECT_TRUE(f.complete);
   EXPECT_GT(f.messages.size(), 100u);
+  std::map<std::string, std::size_t> per_topic;
+  std::uint64_t last_tick = 0;
+  for (const auto& m : f.messages) {
+    const auto& ch = f.channels.at(m.channel_id);
+    const auto& schema = f.schemas.at(ch.schema_id);
+    nlohmann::json d;
+    ASSERT_NO_THROW(d = er::CdrDecoder(schema.data).decode(schema.name, m.data)) << ch.topic;
+    ++per_topic[ch.topic];
+    if (ch.topic == "/herding/world_state") {
+      EXPECT_GE(d["tick"].get<std::uint64_t>(), last_tick);  // republished ticks repeat
+      last_tick = d["tick"].get<std::uint64_t>();
+      EXPECT_EQ(d["robots"].size(), 4u);
+    } else if (ch.topic == "/herding/cmd_vel") {
+      const auto id = d["robot_id"].get<std::uint32_t>();
+      EXPECT_TRUE(id == 1 || id == 2 || id == 11 || id == 12) << id;
+    } else if (ch.topic == "/herding/immune_signal") {
+      const auto sender = d["sender"].get<std::uint32_t>();
+      EXPECT_TRUE(sender == 1 || sender == 2) << sender;
+    }
+  }
+  EXPECT_GE(last_tick + 1, j["ticks"].get<std::uint64_t>());
+  EXPECT_GE(per_topic["/herding/world_state"], j["ticks"].get<std::size_t>());
+  // Every controller answered every tick: 4 robots' commands, 2 dogs' signals per tick.
+  EXPECT_GE(per_topic["/herding/cmd_vel"], 4 * (j["ticks"].get<std::size_t>() - 1));
+  EXPECT_GE(per_topic["/herding/immune_signal"], 2 * (j["ticks"].get<std::size_t>() - 1));
 }
