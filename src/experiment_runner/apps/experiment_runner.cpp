@@ -8,6 +8,7 @@
 #include "experiment_runner/batch.hpp"
 #include "experiment_runner/dds_episode.hpp"
 #include "experiment_runner/inproc_episode.hpp"
+#include "experiment_runner/process_configs.hpp"
 #include "experiment_runner/result_writer.hpp"
 #include "experiment_runner/scenario.hpp"
 #include "herding_dds/shutdown.hpp"
@@ -87,6 +88,19 @@ int main(int argc, char** argv) {
   batch->add_flag("--dds", b_dds, "run episodes as DDS processes (default: in-process)");
   batch->add_flag("--no-figures", b_no_fig, "skip tools/plot_batch.py");
 
+  auto* configs = app.add_subcommand(
+      "configs",
+      "write a scenario's process configurations and print the command that starts each "
+      "process, to run them by hand (on robots, with robot_bridge in the world's place)");
+  std::string c_scenario, c_out, c_strategy;
+  std::uint64_t c_seed = 0;
+  configs->add_option("scenario", c_scenario, "scenario YAML")->required();
+  configs
+      ->add_option("--out", c_out, "folder for world.yaml, world_model.yaml, dogs.yaml, sheep.yaml")
+      ->required();
+  configs->add_option("--seed", c_seed, "random seed (default: the scenario's)");
+  configs->add_option("--strategy", c_strategy, "dog strategy (default: the scenario's)");
+
   auto* merge = app.add_subcommand("merge", "combine batch (shard) folders into one table");
   std::vector<std::string> m_dirs;
   std::string m_out;
@@ -153,6 +167,36 @@ int main(int argc, char** argv) {
                   << (inproc ? "" : ", bus.mcap") << (no_figures ? "" : ", figures/") << ")\n";
       }
       return exit_code(r.outcome);
+    }
+    if (*configs) {
+      const er::Scenario s = er::load_scenario(c_scenario);
+      if (!c_strategy.empty()) er::check_dog_strategy(s, c_strategy, "--strategy");
+      const std::uint64_t the_seed = configs->count("--seed") ? c_seed : s.seed;
+      const auto placements = er::place_robots(s, the_seed);
+      const auto texts = er::ProcessConfigs::make(s, {the_seed, c_strategy, false}, placements);
+      const auto paths = texts.write(c_out);
+      std::cout << "wrote " << paths.size() << " files to " << c_out << "/\n"
+                << "# the simulated world (with a real fleet, robot_bridge instead: "
+                   "docs/robot_bridge.md)\n"
+                << "ode_world --config " << paths[0] << " --seed " << the_seed << "\n"
+                << "# one process per dog\n";
+      for (const auto* d : s.dogs_list()) {
+        std::cout << "dog_agent --config " << paths[2] << " --robot-id " << d->id
+                  << (c_strategy.empty() ? "" : " --strategy " + c_strategy)
+                  << (d->present_at_start ? "" : "   # joins later: start it then") << "\n";
+      }
+      std::string sheep_ids;
+      for (const auto* sh : s.sheep_list())
+        sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
+      std::cout << "# all sheep in one process\n"
+                << "sheep_agent --config " << paths[3] << " --robot-ids " << sheep_ids << "\n";
+      if (!s.events.empty()) {
+        std::cout << "# " << s.events.size()
+                  << " timed event(s) of the scenario: communication and sensor faults are in "
+                     "the agent files; failures, revivals and spawns are sent by "
+                     "experiment_runner run, not by these processes\n";
+      }
+      return 0;
     }
     if (*batch) {
       const er::Scenario s = er::load_scenario(b_scenario);

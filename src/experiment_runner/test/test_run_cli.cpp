@@ -225,3 +225,37 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   EXPECT_GE(per_topic["/herding/cmd_vel"], 4 * (j["ticks"].get<std::size_t>() - 1));
   EXPECT_GE(per_topic["/herding/immune_signal"], 2 * (j["ticks"].get<std::size_t>() - 1));
 }
+
+// Tests that `configs` writes a scenario's process configurations without starting anything
+// and prints one command per process, with the seed and strategy asked for.
+TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
+  const std::string out = tmp("configs"), log = tmp("configs.log");
+  EXPECT_EQ(wait_exit(spawn({EXPERIMENT_RUNNER_EXE, "configs",
+                             std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml", "--out", out,
+                             "--seed", "3", "--strategy", "greedy"},
+                            {}, log),
+                      30),
+            0);
+  const std::string text = slurp(log);
+  for (const char* f : {"world.yaml", "world_model.yaml", "dogs.yaml", "sheep.yaml"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f << "\n" << text;
+  }
+  EXPECT_NE(text.find("ode_world --config " + out + "/world.yaml --seed 3"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("dog_agent --config " + out + "/dogs.yaml --robot-id 2 --strategy greedy"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("sheep_agent --config " + out + "/sheep.yaml --robot-ids 11,12"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(slurp(out + "/dogs.yaml").find("greedy"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));  // nothing ran
+  // A strategy nobody knows is refused before anything is written.
+  const std::string bad_out = tmp("configs_bad");
+  EXPECT_EQ(wait_exit(spawn({EXPERIMENT_RUNNER_EXE, "configs",
+                             std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml", "--out",
+                             bad_out, "--strategy", "gredy"}),
+                      30),
+            2);
+  EXPECT_FALSE(fs::exists(bad_out));
+}
