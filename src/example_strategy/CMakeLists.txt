@@ -8,8 +8,13 @@ find_package(herding_agents REQUIRED)
 # The plugin: a shared library whose static registrar adds "example-behind" to the registry
 # when dog_agent loads it (--plugin libexample_strategy.so or strategy.plugins).
 add_library(example_strategy MODULE src/behind_sheep_dog.cpp)
+target_include_directories(example_strategy PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(example_strategy PRIVATE herding_agents::herding_agents)
-install(TARGETS example_strategy LIBRARY DESTINATION lib)
+# find_package(example_strategy) gives example_strategy::example_strategy, an imported module:
+# $<TARGET_FILE:example_strategy::example_strategy> is the library to load.
+herding_export(TARGETS example_strategy DEPENDENCIES "herding_agents")
 # A scenario that names the plugin and picks its strategy, run by experiment_runner.
 install(DIRECTORY scenarios DESTINATION share/${PROJECT_NAME})
 

@@ -48,7 +48,7 @@ herding_export(TARGETS herding_agents
 if(BUILD_TESTING)
   set(_libs herding_agents)
   foreach(_t agent_config perception_model fault_schedule heading_controller bus_diagnostics
-             sample_validator peer_tracker dog_brain sheep_brain)
+             sample_validator peer_tracker dog_brain sheep_brain world_snapshot strategy_plugins)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES ${_libs} TIMEOUT 60)
   endforeach()
   herding_add_gtest(test_agent_runtime SOURCES test/test_agent_runtime.cpp

@@ -15,7 +15,6 @@
   <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>ode_world</test_depend>
-  <build_depend>benchmark</build_depend>
   <export>
     <build_type>cmake</build_type>
   </export>
