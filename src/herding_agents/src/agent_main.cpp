@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "herding_agents/agent_config.hpp"
@@ -56,6 +57,18 @@ std::vector<std::uint32_t> parse_ids(const std::string& text) {
   return ids;
 }
 
+void print_exit_stats(const RuntimeStats& s, const BusDiagnostics& diagnostics, const char* what) {
+  std::fprintf(stderr,
+               "[info] %s exiting: ticks=%llu resends=%llu skipped=%llu peer_wait_timeouts=%llu "
+               "sessions=%llu peers_joined=%llu peers_left=%llu decide_us=%.1f dropped{%s}\n",
+               what, (unsigned long long)s.ticks_answered, (unsigned long long)s.resends,
+               (unsigned long long)s.ticks_skipped, (unsigned long long)s.peer_wait_timeouts,
+               (unsigned long long)s.sessions, (unsigned long long)s.peers_joined,
+               (unsigned long long)s.peers_left,
+               s.ticks_answered ? s.decide_s / static_cast<double>(s.ticks_answered) * 1e6 : 0.0,
+               diagnostics.summary().c_str());
+}
+
 // Everything after the command line: shared by both executables.
 int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
           std::unique_ptr<RobotController> controller, const char* what) {
@@ -67,16 +80,60 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
   std::fprintf(stderr, "[info] %s running on domain %d\n", what,
                static_cast<int>(participant.domain_id()));
   runtime.run();
-  const RuntimeStats& s = runtime.stats();
-  std::fprintf(stderr,
-               "[info] %s exiting: ticks=%llu resends=%llu skipped=%llu peer_wait_timeouts=%llu "
-               "sessions=%llu peers_joined=%llu peers_left=%llu decide_us=%.1f dropped{%s}\n",
-               what, (unsigned long long)s.ticks_answered, (unsigned long long)s.resends,
-               (unsigned long long)s.ticks_skipped, (unsigned long long)s.peer_wait_timeouts,
-               (unsigned long long)s.sessions, (unsigned long long)s.peers_joined,
-               (unsigned long long)s.peers_left,
-               s.ticks_answered ? s.decide_s / static_cast<double>(s.ticks_answered) * 1e6 : 0.0,
-               diagnostics.summary().c_str());
+  print_exit_stats(runtime.stats(), diagnostics, what);
+  return 0;
+}
+
+// Several dogs in one process: one participant and runtime each (so each hears the others'
+// signals like a peer on another robot), answering on their run() threads (AnswerThread).
+int serve_dogs(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
+               const std::vector<std::uint32_t>& ids,
+               std::vector<std::unique_ptr<immune_core::DogStrategy>> strategies) {
+  struct Dog {
+    std::unique_ptr<BusDiagnostics> diagnostics;
+    std::unique_ptr<herding_dds::Participant> participant;
+    std::unique_ptr<AgentRuntime> runtime;
+    std::string what;
+  };
+  std::vector<Dog> dogs(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    Dog& d = dogs[i];
+    d.what = "dog_agent robot " + std::to_string(ids[i]) + " (" + config.strategy.name + ")";
+    d.diagnostics = std::make_unique<BusDiagnostics>(config.comm.warn_interval_s);
+    d.participant = std::make_unique<herding_dds::Participant>();
+    d.runtime = std::make_unique<AgentRuntime>(
+        *d.participant, config,
+        std::make_unique<DogBrain>(ids[i], std::move(strategies[i]), config), d.diagnostics.get(),
+        AnswerThread::kRunThread);
+  }
+  shutdown.on_shutdown([&dogs] {
+    for (auto& d : dogs) d.runtime->stop();
+  });
+  if (shutdown.requested()) {
+    for (auto& d : dogs) d.runtime->stop();
+  }
+  std::fprintf(stderr, "[info] dog_agent: %zu dogs in one process on domain %d\n", dogs.size(),
+               static_cast<int>(dogs.front().participant->domain_id()));
+  std::vector<std::exception_ptr> errors(dogs.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < dogs.size(); ++i) {
+    std::fprintf(stderr, "[info] %s running\n", dogs[i].what.c_str());
+    threads.emplace_back([&, i] {
+      try {
+        dogs[i].runtime->run();
+      } catch (...) {
+        errors[i] = std::current_exception();
+        for (auto& d : dogs) d.runtime->stop();  // one dog failing ends the process
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < dogs.size(); ++i) {
+    print_exit_stats(dogs[i].runtime->stats(), *dogs[i].diagnostics, dogs[i].what.c_str());
+  }
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
   return 0;
 }
 
@@ -95,11 +152,18 @@ int dog_agent_main(int argc, char** argv) {
       "dog_agent: one herding dog as a DDS process. Reads WorldState and ArenaInfo, exchanges "
       "ImmuneSignals with the other dogs, answers every lockstep tick with a VelocityCommand. "
       "Configuration format: docs/agents.md."};
-  std::string config_path, strategy;
+  std::string config_path, strategy, ids_text;
   std::uint32_t robot_id = 0;
   std::vector<std::string> plugins;
   app.add_option("--config", config_path, "agent YAML file")->required();
-  app.add_option("--robot-id", robot_id, "id of the robot this process controls")->required();
+  auto* one = app.add_option("--robot-id", robot_id,
+                             "id of the robot this process controls (one process per dog, as on "
+                             "real robots)");
+  auto* many = app.add_option("--robot-ids", ids_text,
+                              "comma-separated ids: several dogs in this process (for large "
+                              "scenes), each with its own participant, as if on its own robot");
+  one->excludes(many);
+  many->excludes(one);
   app.add_option("--strategy", strategy,
                  "dog strategy name, overrides strategy.name (built in: " +
                      join(immune_core::StrategyRegistry::instance().dog_strategy_names()) + ")");
@@ -113,6 +177,19 @@ int dog_agent_main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "batch"}));
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
+  std::vector<std::uint32_t> ids;
+  try {
+    if (one->count()) {
+      ids = {robot_id};
+    } else if (many->count()) {
+      ids = parse_ids(ids_text);
+    } else {
+      throw CLI::ValidationError("--robot-id", "give --robot-id ID or --robot-ids ID,ID,...");
+    }
+  } catch (const CLI::Error& e) {
+    std::fprintf(stderr, "dog_agent: %s\n", e.what());
+    return 2;
+  }
   try {
     herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
     AgentConfig config = load_agent_config(config_path);
@@ -121,16 +198,21 @@ int dog_agent_main(int argc, char** argv) {
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
     immune_core::load_strategy_plugins(libs);
-    std::unique_ptr<immune_core::DogStrategy> s;
+    std::vector<std::unique_ptr<immune_core::DogStrategy>> strategies;
     try {
-      s = immune_core::make_dog_strategy(config.strategy.name, config.strategy.params);
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        strategies.push_back(
+            immune_core::make_dog_strategy(config.strategy.name, config.strategy.params));
+      }
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "dog_agent: %s\n", behaviour_error(config, "strategy", e).c_str());
       return 2;
     }
+    if (ids.size() > 1) return serve_dogs(shutdown, config, ids, std::move(strategies));
     const std::string what =
-        "dog_agent robot " + std::to_string(robot_id) + " (" + config.strategy.name + ")";
-    return serve(shutdown, config, std::make_unique<DogBrain>(robot_id, std::move(s), config),
+        "dog_agent robot " + std::to_string(ids.front()) + " (" + config.strategy.name + ")";
+    return serve(shutdown, config,
+                 std::make_unique<DogBrain>(ids.front(), std::move(strategies.front()), config),
                  what.c_str());
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());

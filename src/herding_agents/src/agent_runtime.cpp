@@ -34,7 +34,8 @@ double monotonic_s() {
 }  // namespace
 
 AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
-                           std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics)
+                           std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics,
+                           AnswerThread answer_thread)
     : config_(config),
       controller_(std::move(controller)),
       diag_(diagnostics),
@@ -44,6 +45,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
                        controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front(), 2)),
       tracker_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
       self_id_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
+      answer_on_run_thread_(answer_thread == AnswerThread::kRunThread),
       // Readers request no lease (infinite) so they match writers of any lease.
       world_reader_(participant, herding_msgs::topics::kWorldState,
                     herding_dds::QosProfile::kState),
@@ -84,12 +86,20 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
     std::lock_guard<std::mutex> lock(mutex_);
     live_ = true;
   }
+  {
+    std::lock_guard<std::mutex> lock(wake_mutex_);
+    wake_live_ = true;
+  }
   on_bus_data();
 }
 
 AgentRuntime::~AgentRuntime() {
   // A listener already waiting for the lock returns at once; deleting the readers (members,
   // destroyed after this body) waits for it.
+  {
+    std::lock_guard<std::mutex> lock(wake_mutex_);
+    wake_live_ = false;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   live_ = false;
 }
@@ -145,6 +155,11 @@ void AgentRuntime::spin_once(double timeout_s) {
 }
 
 void AgentRuntime::on_bus_data() {
+  if (answer_on_run_thread_) {
+    std::lock_guard<std::mutex> lock(wake_mutex_);
+    if (wake_live_) waitset_.wake();  // spin_once() drains and answers
+    return;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!live_) return;
   const bool was_pending = pending_.has_value();

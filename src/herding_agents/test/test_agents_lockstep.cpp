@@ -17,23 +17,45 @@ comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.2, start_with_dogs: [1, 2
 
 std::vector<std::string> world_args(const std::string& trace, std::uint32_t session,
                                     std::uint64_t max_ticks) {
-  return {env("HERDING_TEST_WORLD"), "--dog", "1,-0.5,-0.3,0", "--dog", "2,-0.5,0.3,0",
-          "--sheep", "10,0.0,0.0,0", "--wait-for", "3", "--max-ticks", std::to_string(max_ticks),
-          "--session", std::to_string(session), "--trace", trace, "--deadline", "2.0"};
+  return {env("HERDING_TEST_WORLD"),
+          "--dog",
+          "1,-0.5,-0.3,0",
+          "--dog",
+          "2,-0.5,0.3,0",
+          "--sheep",
+          "10,0.0,0.0,0",
+          "--wait-for",
+          "3",
+          "--max-ticks",
+          std::to_string(max_ticks),
+          "--session",
+          std::to_string(session),
+          "--trace",
+          trace,
+          "--deadline",
+          "2.0"};
 }
 
 struct Agents {
   std::vector<pid_t> pids;
   std::vector<std::string> logs;
-  explicit Agents(const std::string& config, const std::string& tag) {
-    for (const char* id : {"1", "2"}) {
-      logs.push_back(tmp(tag + "_dog" + id + ".err"));
-      pids.push_back(spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", id}, "",
+  // dogs_in_one_process: one dog_agent --robot-ids 1,2 instead of one process per dog.
+  explicit Agents(const std::string& config, const std::string& tag,
+                  bool dogs_in_one_process = false) {
+    if (dogs_in_one_process) {
+      logs.push_back(tmp(tag + "_dogs.err"));
+      pids.push_back(spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-ids", "1,2"}, "",
                            logs.back()));
     }
+    for (const char* id : {"1", "2"}) {
+      if (dogs_in_one_process) break;
+      logs.push_back(tmp(tag + "_dog" + id + ".err"));
+      pids.push_back(
+          spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", id}, "", logs.back()));
+    }
     logs.push_back(tmp(tag + "_sheep.err"));
-    pids.push_back(
-        spawn({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"}, "", logs.back()));
+    pids.push_back(spawn({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"}, "",
+                         logs.back()));
   }
   ~Agents() {
     for (pid_t p : pids) stop(p);
@@ -86,4 +108,42 @@ TEST(AgentsLockstep, AgentsRejoinAfterWorldRestart) {
   const std::string log = slurp(agents.logs[0]);
   EXPECT_NE(log.find("world session changed 1 -> 2"), std::string::npos) << log;
   EXPECT_NE(log.find("sessions=2"), std::string::npos) << log;
+}
+
+// Tests that two dogs run by one dog_agent process (--robot-ids 1,2) herd like two dog
+// processes: they hear each other as peers, pen the sheep with no peer-wait timeout, and the
+// command trace is bit-identical to the one of two processes.
+TEST(AgentsLockstep, TwoDogsInOneProcessMatchTwoProcesses) {
+  const std::string config = write_file("one_process.yaml", kConfig);
+  std::string traces[2];
+  for (int run = 0; run < 2; ++run) {
+    const bool one_process = run == 1;
+    traces[run] = tmp("trace_mode" + std::to_string(run) + ".txt");
+    const std::string out = tmp("world_mode" + std::to_string(run) + ".out");
+    const pid_t world = spawn(world_args(traces[run], 1, 3000), out);
+    std::string dog_log;
+    {
+      Agents agents(config, "mode" + std::to_string(run), one_process);
+      ASSERT_EQ(wait_exit(world, 60.0), 0) << slurp(out);
+      for (pid_t p : agents.pids) stop(p);
+      agents.pids.clear();
+      dog_log = slurp(agents.logs[0]);
+    }
+    EXPECT_NE(slurp(out).find("RESULT penned=1"), std::string::npos) << slurp(out);
+    if (one_process) {
+      EXPECT_NE(dog_log.find("2 dogs in one process"), std::string::npos) << dog_log;
+      EXPECT_NE(dog_log.find("peer dog 2 joined"), std::string::npos) << dog_log;
+      EXPECT_NE(dog_log.find("peer dog 1 joined"), std::string::npos) << dog_log;
+      // Both dogs' exit lines, each without a peer-wait timeout.
+      std::size_t exits = 0;
+      for (std::size_t at = dog_log.find("peer_wait_timeouts=0"); at != std::string::npos;
+           at = dog_log.find("peer_wait_timeouts=0", at + 1)) {
+        ++exits;
+      }
+      EXPECT_EQ(exits, 2u) << dog_log;
+    }
+  }
+  const std::string a = slurp(traces[0]), b = slurp(traces[1]);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b) << "two dogs in one process decided differently from two processes";
 }

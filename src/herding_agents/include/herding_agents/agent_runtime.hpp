@@ -42,12 +42,22 @@ struct RuntimeStats {
   double decide_s = 0.0;  // wall time inside the strategy (RobotController::decide), all ticks
 };
 
+// Where a tick is answered. kReceiveThread is the fast path of a process with one runtime.
+// Several runtimes in one process (dog_agent --robot-ids) need kRunThread: Cyclone delivers a
+// sample to a reader of the same process on the writing thread, inside the write, so a runtime
+// answering there while another runtime's thread writes to it could wait on each other's lock.
+// With kRunThread a listener only wakes run()'s thread, which answers; no listener ever waits
+// for a runtime's lock.
+enum class AnswerThread { kReceiveThread, kRunThread };
+
 class AgentRuntime {
  public:
   // `participant` must outlive the runtime. `diagnostics` (not null) must too. Ticks are
-  // answered from the bus listeners as soon as the runtime is constructed.
+  // answered as soon as the runtime is constructed: from the bus listeners, or with
+  // AnswerThread::kRunThread by run() (which must then be running).
   AgentRuntime(const herding_dds::Participant& participant, const AgentConfig& config,
-               std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics);
+               std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics,
+               AnswerThread answer_thread = AnswerThread::kReceiveThread);
   ~AgentRuntime();
   AgentRuntime(const AgentRuntime&) = delete;
   AgentRuntime& operator=(const AgentRuntime&) = delete;
@@ -98,6 +108,11 @@ class AgentRuntime {
   mutable std::mutex mutex_;
   bool live_ = false;         // listeners may work (constructed and not stopped)
   std::exception_ptr error_;  // from a listener, rethrown by run()/spin_once()
+  // kRunThread: listeners only wake run(). This lock guards just that flag and is never held
+  // while writing, so a listener called inside another runtime's write cannot block on it.
+  const bool answer_on_run_thread_;
+  std::mutex wake_mutex_;
+  bool wake_live_ = false;
 
   herding_dds::Reader<herding_msgs::WorldState> world_reader_;
   herding_dds::Reader<herding_msgs::ArenaInfo> arena_reader_;
