@@ -40,15 +40,11 @@ namespace {
 template <typename T>
 struct TypedChannel : BusRecorder::Channel {
   TypedChannel(const herding_dds::Participant& p, const char* topic,
-               herding_dds::QosProfile profile, std::function<void(const T&)> tap = {},
-               bool history = false)
-      : tap_(std::move(tap)), reader_(p, topic, profile, deep(history)) {}
-  static herding_dds::QosOptions deep(bool history) {
+               herding_dds::QosProfile profile, std::function<void(const T&)> tap = {})
+      : tap_(std::move(tap)), reader_(p, topic, profile, deep()) {}
+  static herding_dds::QosOptions deep() {
     herding_dds::QosOptions o;
     o.depth = 256;  // the recorder must not lose samples the application keeps only 1 of
-    // Samples written before this reader matched, from writers that keep them (the agents'
-    // commands of the first ticks: docs/scenarios.md, "The MCAP recording").
-    o.transient_local = history;
     return o;
   }
   dds_entity_t reader() const override { return reader_.handle(); }
@@ -91,7 +87,7 @@ BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std:
                                                     taps_.on_world_state),
       t::kWorldState, herding_dds::TypeSupport<m::WorldState>::descriptor());
   add(std::make_unique<TypedChannel<m::VelocityCommand>>(participant, t::kVelocityCommand,
-                                                         QosProfile::kCommands, nullptr, true),
+                                                         QosProfile::kCommands),
       t::kVelocityCommand, herding_dds::TypeSupport<m::VelocityCommand>::descriptor());
   add(std::make_unique<TypedChannel<m::ImmuneSignal>>(participant, t::kImmuneSignal,
                                                       QosProfile::kSignals, taps_.on_immune_signal),

@@ -15,16 +15,6 @@ herding_dds::QosOptions lease(double lease_s) {
   o.liveliness_lease_s = lease_s;
   return o;
 }
-herding_dds::QosOptions command_options(double lease_s) {
-  herding_dds::QosOptions o = lease(lease_s);
-  // The experiment runner's recorder may match our writer a few ticks after the first
-  // commands (discovery still settling while lockstep starts): it asks for, and gets, the
-  // commands it missed. The world's reader is volatile and gets only live ones. Measured cost:
-  // about 4 % more CPU per episode (docs/performance.md).
-  o.transient_local = true;
-  o.depth = 32;
-  return o;
-}
 herding_dds::QosOptions signal_options(double lease_s) {
   herding_dds::QosOptions o;
   o.liveliness_lease_s = lease_s;
@@ -64,8 +54,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
       // Batching: a process controlling several robots sends all their commands of a tick
       // in one packet per reader (docs/performance.md).
       command_writer_(participant, herding_msgs::topics::kVelocityCommand,
-                      herding_dds::QosProfile::kCommands,
-                      command_options(config.comm.liveliness_lease_s),
+                      herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s),
                       herding_dds::WriterCallbacks{}, herding_dds::Batching::kOn),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {

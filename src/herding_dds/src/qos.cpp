@@ -32,7 +32,6 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
       break;
   }
   if (options.depth > 0) depth = options.depth;
-  if (options.transient_local) durability = DDS_DURABILITY_TRANSIENT_LOCAL;
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, durability);

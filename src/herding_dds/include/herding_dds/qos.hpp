@@ -26,10 +26,6 @@ struct QosOptions {
   // broadcast). Also keeps a write from running this participant's own listeners on the
   // writing thread, which can deadlock a listener that writes while holding its own lock.
   bool ignore_own_participant = false;
-  // Transient-local whatever the profile says. A writer then keeps its last `depth` samples
-  // per instance for readers that match it later and ask for them; a reader asks for them.
-  // Readers of the profile stay volatile and never get old samples.
-  bool transient_local = false;
 };
 
 // An owned dds_qos_t.
