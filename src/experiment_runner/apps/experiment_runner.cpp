@@ -173,7 +173,8 @@ int main(int argc, char** argv) {
       if (!c_strategy.empty()) er::check_dog_strategy(s, c_strategy, "--strategy");
       const std::uint64_t the_seed = configs->count("--seed") ? c_seed : s.seed;
       const auto placements = er::place_robots(s, the_seed);
-      const auto texts = er::ProcessConfigs::make(s, {the_seed, c_strategy, false}, placements);
+      const auto texts =
+          er::ProcessConfigs::make(s, {the_seed, c_strategy, false, false}, placements);
       const auto paths = texts.write(c_out);
       std::cout << "wrote " << paths.size() << " files to " << c_out << "/\n"
                 << "# the simulated world (with a real fleet, robot_bridge instead: "

@@ -53,9 +53,13 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
                     herding_dds::QosProfile::kLatched),
       // Batching: a process controlling several robots sends all their commands of a tick
       // in one packet per reader (docs/performance.md).
-      command_writer_(participant, herding_msgs::topics::kVelocityCommand,
-                      herding_dds::QosProfile::kCommands, lease(config.comm.liveliness_lease_s),
-                      herding_dds::WriterCallbacks{}, herding_dds::Batching::kOn),
+      command_writer_(
+          participant, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands,
+          lease(config.comm.liveliness_lease_s),
+          // A reader matching can complete the start barrier (command_readers).
+          herding_dds::WriterCallbacks{
+              [this](const dds_publication_matched_status_t&) { on_bus_data(); }, {}, {}},
+          herding_dds::Batching::kOn),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {
   if (controller_->exchanges_signals()) {
@@ -139,7 +143,7 @@ void AgentRuntime::spin_once(double timeout_s) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    if (pending_ && controller_->exchanges_signals()) {
+    if (pending_ && (controller_->exchanges_signals() || in_start_barrier())) {
       const double left_s =
           pending_wait_limit_s() -
           std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
@@ -311,8 +315,9 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // moment the ArenaInfo arrives, without waiting for the world to republish it. A real-time
   // world brakes the robots after its command timeout meanwhile.
   if (!arena_) return false;
-  if (controller_->exchanges_signals() && in_start_barrier()) {
-    // The session's first tick: wait (bounded) until every dog of start_with_dogs is heard.
+  if (in_start_barrier()) {
+    // The session's first tick: wait (bounded) until every dog of start_with_dogs is heard
+    // and the command writer reaches its readers (the recorder's too).
     return std::chrono::duration<double>(now - pending_since_).count() >=
            config_.comm.startup_peer_wait_s;
   }
@@ -330,7 +335,12 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
 }
 
 bool AgentRuntime::in_start_barrier() const {
-  return start_peers_ > 0 && pending_ && !have_answered_ && live_peer_writers() < start_peers_;
+  if (!pending_ || have_answered_) return false;
+  const bool peers_missing =
+      controller_->exchanges_signals() && start_peers_ > 0 && live_peer_writers() < start_peers_;
+  const bool readers_missing = config_.comm.command_readers > 0 &&
+                               command_writer_.matched_readers() < config_.comm.command_readers;
+  return peers_missing || readers_missing;
 }
 
 double AgentRuntime::pending_wait_limit_s() const {

@@ -103,6 +103,15 @@ TEST(AgentConfig, StartBarrierDogs) {
   EXPECT_EQ(error_of("comm: {start_with_dogs: [dog]}").key(), "comm.start_with_dogs[0]");
 }
 
+// Tests that the command-reader part of the start barrier is read, defaults to no wait, and
+// takes whole numbers only.
+TEST(AgentConfig, StartBarrierCommandReaders) {
+  EXPECT_EQ(parse_agent_config("comm: {command_readers: 2}", "a.yaml").comm.command_readers, 2u);
+  EXPECT_EQ(parse_agent_config("", "a.yaml").comm.command_readers, 0u);
+  EXPECT_EQ(error_of("comm: {command_readers: 1.5}").key(), "comm.command_readers");
+  EXPECT_EQ(error_of("comm: {command_readers: -1}").key(), "comm.command_readers");
+}
+
 // Tests that YAML syntax errors carry the line of the problem.
 TEST(AgentConfig, SyntaxErrorHasLine) {
   const auto e = error_of("seed: 1\nperception: {detection_range_m: 1\n");

@@ -19,6 +19,9 @@ struct EpisodeOptions {
   std::uint64_t seed = 1;
   std::string strategy;  // empty: the scenario's
   bool realtime = false;
+  // experiment_runner's recorder listens to the bus: agents hold their first answer until it
+  // hears them (comm.command_readers). False for processes started by hand (configs).
+  bool recorded = true;
 };
 
 struct ProcessConfigs {

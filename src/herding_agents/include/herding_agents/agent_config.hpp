@@ -56,6 +56,11 @@ struct CommConfig {
   // tick 1 does not depend on how fast discovery was. Empty: no barrier.
   std::vector<std::uint32_t> start_with_dogs;
   double startup_peer_wait_s = 5.0;
+  // Also held (as long, at most) until the VelocityCommand writer has matched this many
+  // readers: experiment_runner asks for 2, the world and its recorder, so that the recording
+  // has the commands of the first ticks too (a reader that matches late never gets what was
+  // written before). 0: no wait.
+  std::uint32_t command_readers = 0;
 };
 
 // A timed fault window [start_s, end_s) in sim time (WorldState stamp).
