@@ -170,11 +170,7 @@ nlohmann::json batch_manifest(const BatchOptions& o) {
   m["format"] = 1;
   m["scenario"] = s.name;
   m["scenario_hash"] = content_hash(o.scenario_path);
-  if (!s.robot_urdf.empty()) {
-    fs::path urdf(s.robot_urdf);
-    if (urdf.is_relative()) urdf = fs::path(o.scenario_path).parent_path() / urdf;
-    m["robot_urdf_hash"] = content_hash(urdf.string());
-  }
+  if (!s.robot_urdf.empty()) m["robot_urdf_hash"] = content_hash(s.robot_urdf_path());
   m["mode"] = o.inproc ? "inproc" : "dds";
   // DDS episodes run ode_world whatever --engine says; in-process ones the override or the
   // scenario's engine.

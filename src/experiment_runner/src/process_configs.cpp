@@ -128,12 +128,10 @@ ProcessConfigs ProcessConfigs::make(const Scenario& s, const EpisodeOptions& o,
     }
     y << YAML::EndSeq << YAML::EndMap;
     if (!s.robot_urdf.empty()) {
-      std::filesystem::path urdf(s.robot_urdf);
-      if (urdf.is_relative()) urdf = std::filesystem::path(s.base_dir()) / urdf;
       y << YAML::Key << "robots" << YAML::Value << YAML::BeginMap << YAML::Key << "default_model"
         << YAML::Value << "scenario" << YAML::Key << "models" << YAML::Value << YAML::BeginMap
         << YAML::Key << "scenario" << YAML::Value << YAML::BeginMap << YAML::Key << "urdf"
-        << YAML::Value << urdf.string() << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+        << YAML::Value << s.robot_urdf_path() << YAML::EndMap << YAML::EndMap << YAML::EndMap;
     }
     y << YAML::EndMap;
     c.world_model_yaml =

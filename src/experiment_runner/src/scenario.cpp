@@ -61,6 +61,12 @@ std::string Scenario::base_dir() const {
   return base.string();
 }
 
+std::string Scenario::robot_urdf_path() const {
+  if (robot_urdf.empty()) return "";
+  const std::filesystem::path urdf(robot_urdf);
+  return urdf.is_relative() ? (std::filesystem::path(base_dir()) / urdf).string() : robot_urdf;
+}
+
 std::vector<const RobotSpec*> Scenario::dogs_list() const {
   std::vector<const RobotSpec*> out;
   for (const auto& r : robots)
@@ -388,11 +394,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     s.robot_urdf = mr.text("urdf", false, "");
     s.robot_radius_m = mr.real("radius_m", false, s.robot_radius_m, 0.001, 1.0);
     if (!s.robot_urdf.empty()) {
-      std::filesystem::path urdf(s.robot_urdf);
-      if (urdf.is_relative()) urdf = std::filesystem::path(s.base_dir()) / urdf;
       std::error_code ec;
-      if (!std::filesystem::is_regular_file(urdf, ec)) {
-        mr.fail(m["urdf"], "robot_model.urdf", "no such file: " + urdf.string());
+      if (!std::filesystem::is_regular_file(s.robot_urdf_path(), ec)) {
+        mr.fail(m["urdf"], "robot_model.urdf", "no such file: " + s.robot_urdf_path());
       }
     }
     mr.finish();

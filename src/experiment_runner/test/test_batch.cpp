@@ -161,15 +161,9 @@ TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   ASSERT_EQ(count_summaries(out + "/episodes"), 6);
-  auto read = [](const std::string& path) {
-    std::ifstream in(path);
-    nlohmann::json j;
-    in >> j;
-    return j;
-  };
   for (const auto& e : fs::recursive_directory_iterator(out + "/episodes")) {
     if (e.path().filename() == "summary.json") {
-      const auto j = read(e.path().string());
+      const auto j = read_json(e.path().string());
       EXPECT_EQ(j["outcome"], "success") << e.path() << ": " << j.dump(2);
     }
     if (e.path().extension() == ".log") {
@@ -186,8 +180,8 @@ TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
                          "greedy", "--out", alone, "--quiet", "--no-figures"});
   waitpid(p, &status, 0);
   EXPECT_EQ(WEXITSTATUS(status), 0);
-  EXPECT_EQ(read(alone + "/summary.json")["time_to_herd_s"],
-            read(out + "/episodes/greedy/seed_3/summary.json")["time_to_herd_s"]);
+  EXPECT_EQ(read_json(alone + "/summary.json")["time_to_herd_s"],
+            read_json(out + "/episodes/greedy/seed_3/summary.json")["time_to_herd_s"]);
   fs::remove_all(alone);
   fs::remove_all(out);
 }
@@ -202,28 +196,18 @@ TEST(Batch, ResumeRerunsInterruptedEpisodes) {
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
   const std::string episodes = out + "/episodes/immune/";
-  auto write = [](const std::string& path, const std::string& text) {
-    fs::create_directories(fs::path(path).parent_path());
-    std::ofstream(path) << text;
-  };
-  write(episodes + "seed_1/summary.json", R"({"outcome": "interrupted", "seed": 1})");
-  write(episodes + "seed_2/summary.json", "{\"outcome\": ");  // cut off mid-write
-  write(episodes + "seed_3/summary.json",
-        R"({"outcome": "time_limit", "seed": 3, "strategy": "immune", "marker": "kept"})");
+  write_text(episodes + "seed_1/summary.json", R"({"outcome": "interrupted", "seed": 1})");
+  write_text(episodes + "seed_2/summary.json", "{\"outcome\": ");  // cut off mid-write
+  write_text(episodes + "seed_3/summary.json",
+             R"({"outcome": "time_limit", "seed": 3, "strategy": "immune", "marker": "kept"})");
   int status = 0;
   const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "3", "--strategies",
                            "immune", "--engine", "point", "--out", out, "--no-figures"});
   waitpid(pid, &status, 0);
   EXPECT_EQ(WEXITSTATUS(status), 0);
-  auto read = [](const std::string& path) {
-    std::ifstream in(path);
-    nlohmann::json j;
-    in >> j;
-    return j;
-  };
-  EXPECT_NE(read(episodes + "seed_1/summary.json")["outcome"], "interrupted");
-  EXPECT_TRUE(read(episodes + "seed_2/summary.json").contains("time_to_herd_s"));
-  EXPECT_EQ(read(episodes + "seed_3/summary.json")["marker"], "kept");  // not run again
+  EXPECT_NE(read_json(episodes + "seed_1/summary.json")["outcome"], "interrupted");
+  EXPECT_TRUE(read_json(episodes + "seed_2/summary.json").contains("time_to_herd_s"));
+  EXPECT_EQ(read_json(episodes + "seed_3/summary.json")["marker"], "kept");  // not run again
   const auto res = er::merge_batches({out}, out);
   EXPECT_EQ(res["strategies"]["immune"]["episodes"], 3);
   fs::remove_all(out);

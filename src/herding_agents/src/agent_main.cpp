@@ -69,68 +69,59 @@ void print_exit_stats(const RuntimeStats& s, const BusDiagnostics& diagnostics, 
                diagnostics.summary().c_str());
 }
 
-// Everything after the command line: shared by both executables.
-int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
-          std::unique_ptr<RobotController> controller, const char* what) {
-  BusDiagnostics diagnostics(config.comm.warn_interval_s);
-  herding_dds::Participant participant;
-  AgentRuntime runtime(participant, config, std::move(controller), &diagnostics);
-  shutdown.on_shutdown([&runtime] { runtime.stop(); });
-  if (shutdown.requested()) runtime.stop();
-  std::fprintf(stderr, "[info] %s running on domain %d\n", what,
-               static_cast<int>(participant.domain_id()));
-  runtime.run();
-  print_exit_stats(runtime.stats(), diagnostics, what);
-  return 0;
-}
+// One robot controller of this process, and how its log lines name it.
+struct Unit {
+  std::unique_ptr<RobotController> controller;
+  std::string what;
+};
 
-// Several dogs in one process: one participant and runtime each (so each hears the others'
-// signals like a peer on another robot), answering on their run() threads (AnswerThread).
-int serve_dogs(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
-               const std::vector<std::uint32_t>& ids,
-               std::vector<std::unique_ptr<immune_core::DogStrategy>> strategies) {
-  struct Dog {
+// Everything after the command line, shared by both executables. Each unit gets its own
+// participant and runtime, so several dogs in one process hear each other's signals as peers
+// on other robots would. One unit answers on Cyclone's receive thread (the fast path); several
+// answer on their run() threads (AnswerThread, agent_runtime.hpp).
+int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
+          std::vector<Unit> units) {
+  struct Served {
     std::unique_ptr<BusDiagnostics> diagnostics;
     std::unique_ptr<herding_dds::Participant> participant;
     std::unique_ptr<AgentRuntime> runtime;
     std::string what;
   };
-  std::vector<Dog> dogs(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    Dog& d = dogs[i];
-    d.what = "dog_agent robot " + std::to_string(ids[i]) + " (" + config.strategy.name + ")";
-    d.diagnostics = std::make_unique<BusDiagnostics>(config.comm.warn_interval_s);
-    d.participant = std::make_unique<herding_dds::Participant>();
-    d.runtime = std::make_unique<AgentRuntime>(
-        *d.participant, config,
-        std::make_unique<DogBrain>(ids[i], std::move(strategies[i]), config), d.diagnostics.get(),
-        AnswerThread::kRunThread);
+  const AnswerThread answer_thread =
+      units.size() > 1 ? AnswerThread::kRunThread : AnswerThread::kReceiveThread;
+  std::vector<Served> served(units.size());
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    Served& u = served[i];
+    u.what = std::move(units[i].what);
+    u.diagnostics = std::make_unique<BusDiagnostics>(config.comm.warn_interval_s);
+    u.participant = std::make_unique<herding_dds::Participant>();
+    u.runtime = std::make_unique<AgentRuntime>(
+        *u.participant, config, std::move(units[i].controller), u.diagnostics.get(), answer_thread);
   }
-  shutdown.on_shutdown([&dogs] {
-    for (auto& d : dogs) d.runtime->stop();
-  });
-  if (shutdown.requested()) {
-    for (auto& d : dogs) d.runtime->stop();
+  auto stop_all = [&served] {
+    for (auto& u : served) u.runtime->stop();
+  };
+  shutdown.on_shutdown(stop_all);
+  if (shutdown.requested()) stop_all();
+  if (served.size() > 1) {
+    std::fprintf(stderr, "[info] dog_agent: %zu dogs in one process\n", served.size());
   }
-  std::fprintf(stderr, "[info] dog_agent: %zu dogs in one process on domain %d\n", dogs.size(),
-               static_cast<int>(dogs.front().participant->domain_id()));
-  std::vector<std::exception_ptr> errors(dogs.size());
+  std::vector<std::exception_ptr> errors(served.size());
   std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < dogs.size(); ++i) {
-    std::fprintf(stderr, "[info] %s running\n", dogs[i].what.c_str());
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    std::fprintf(stderr, "[info] %s running on domain %d\n", served[i].what.c_str(),
+                 static_cast<int>(served[i].participant->domain_id()));
     threads.emplace_back([&, i] {
       try {
-        dogs[i].runtime->run();
+        served[i].runtime->run();
       } catch (...) {
         errors[i] = std::current_exception();
-        for (auto& d : dogs) d.runtime->stop();  // one dog failing ends the process
+        stop_all();  // one failing ends the process
       }
     });
   }
   for (auto& t : threads) t.join();
-  for (std::size_t i = 0; i < dogs.size(); ++i) {
-    print_exit_stats(dogs[i].runtime->stats(), *dogs[i].diagnostics, dogs[i].what.c_str());
-  }
+  for (auto& u : served) print_exit_stats(u.runtime->stats(), *u.diagnostics, u.what.c_str());
   for (auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
@@ -208,12 +199,13 @@ int dog_agent_main(int argc, char** argv) {
       std::fprintf(stderr, "dog_agent: %s\n", behaviour_error(config, "strategy", e).c_str());
       return 2;
     }
-    if (ids.size() > 1) return serve_dogs(shutdown, config, ids, std::move(strategies));
-    const std::string what =
-        "dog_agent robot " + std::to_string(ids.front()) + " (" + config.strategy.name + ")";
-    return serve(shutdown, config,
-                 std::make_unique<DogBrain>(ids.front(), std::move(strategies.front()), config),
-                 what.c_str());
+    std::vector<Unit> units;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      units.push_back(
+          {std::make_unique<DogBrain>(ids[i], std::move(strategies[i]), config),
+           "dog_agent robot " + std::to_string(ids[i]) + " (" + config.strategy.name + ")"});
+    }
+    return serve(shutdown, config, std::move(units));
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());
     return 2;
@@ -275,9 +267,10 @@ int sheep_agent_main(int argc, char** argv) {
       std::fprintf(stderr, "sheep_agent: %s\n", behaviour_error(config, "sheep_model", e).c_str());
       return 2;
     }
-    const std::string what =
-        "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")";
-    return serve(shutdown, config, std::move(brain), what.c_str());
+    std::vector<Unit> units;
+    units.push_back({std::move(brain),
+                     "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")"});
+    return serve(shutdown, config, std::move(units));
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());
     return 2;

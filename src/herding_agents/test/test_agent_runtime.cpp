@@ -211,13 +211,16 @@ TEST(AgentRuntime, CountsUnknownSendersAndAbsentOwnRobot) {
       f.bus.p, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
       herding_dds::QosOptions{0.5, -1.0, 16});
   ASSERT_TRUE(stray.wait_for_readers(1, 10.0));
+  auto send = [&](std::uint64_t tick) {
+    immune_core::PeerSignal s;
+    s.sender = 7;  // no robot 7 in the world
+    s.tick = tick;
+    herding_msgs::ImmuneSignal m = to_message(s);
+    stray.write(m);
+  };
   f.spin(0.3);
   f.bus.publish(0);
-  immune_core::PeerSignal s;
-  s.sender = 7;  // no robot 7 in the world
-  s.tick = 0;
-  herding_msgs::ImmuneSignal m = to_message(s);
-  stray.write(m);
+  send(0);
   f.spin(0.1);
   f.bus.publish(1);
   f.spin(0.1);
@@ -225,9 +228,7 @@ TEST(AgentRuntime, CountsUnknownSendersAndAbsentOwnRobot) {
   EXPECT_GE(f.diag.count("immune_signal.unknown_sender"), 1u);
   EXPECT_EQ(f.diag.count("world_state.own_robot_absent"), 0u);
   f.bus.robots.erase(f.bus.robots.begin());  // dog 1, this agent's robot
-  s.tick = 1;
-  m = to_message(s);
-  stray.write(m);
+  send(1);
   f.spin(0.05);
   f.bus.publish(2);
   f.spin(0.1);

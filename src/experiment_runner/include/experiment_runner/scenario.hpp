@@ -134,6 +134,8 @@ struct Scenario {
   const RobotSpec* find(std::uint32_t id) const;
   // The absolute folder of `source`, against which relative paths in the file resolve.
   std::string base_dir() const;
+  // robot_urdf resolved against base_dir(); empty when the scenario names none.
+  std::string robot_urdf_path() const;
 };
 
 // Loads and validates; throws ScenarioError. Loads the scenario's plugins, and checks every
