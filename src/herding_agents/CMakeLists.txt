@@ -6,30 +6,23 @@ herding_package()
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(immune_core REQUIRED)
+find_package(herding_control REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(herding_agents SHARED
-  src/agent_config.cpp
-  src/world_snapshot.cpp
-  src/perception_model.cpp
-  src/fault_schedule.cpp
-  src/heading_controller.cpp
   src/bus_diagnostics.cpp
   src/sample_validator.cpp
-  src/peer_tracker.cpp
-  src/dog_brain.cpp
-  src/sheep_brain.cpp
   src/agent_runtime.cpp
   src/strategy_plugins.cpp
   src/agent_main.cpp)
 target_include_directories(herding_agents PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_agents
-  PUBLIC herding_dds::herding_dds herding_msgs::herding_msgs immune_core::immune_core
+  PUBLIC herding_control::herding_control herding_dds::herding_dds herding_msgs::herding_msgs
+         immune_core::immune_core
          Eigen3::Eigen
-  PRIVATE yaml-cpp CLI11::CLI11 ${CMAKE_DL_LIBS})
+  PRIVATE CLI11::CLI11 ${CMAKE_DL_LIBS})
 add_library(herding_agents::herding_agents ALIAS herding_agents)
 
 foreach(_app dog_agent sheep_agent)
@@ -43,12 +36,11 @@ install(TARGETS dog_agent sheep_agent RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY config/ DESTINATION share/${PROJECT_NAME}/config)
 
 herding_export(TARGETS herding_agents
-               DEPENDENCIES "herding_dds" "herding_msgs" "immune_core" "Eigen3 3.3")
+               DEPENDENCIES "herding_control" "herding_dds" "herding_msgs" "immune_core" "Eigen3 3.3")
 
 if(BUILD_TESTING)
   set(_libs herding_agents)
-  foreach(_t agent_config perception_model fault_schedule heading_controller bus_diagnostics
-             sample_validator peer_tracker dog_brain sheep_brain world_snapshot strategy_plugins)
+  foreach(_t bus_diagnostics sample_validator strategy_plugins)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES ${_libs} TIMEOUT 60)
   endforeach()
   herding_add_gtest(test_agent_runtime SOURCES test/test_agent_runtime.cpp

@@ -10,11 +10,11 @@
 #include <thread>
 #include <vector>
 
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 #include "herding_agents/agent_runtime.hpp"
 #include "herding_agents/bus_diagnostics.hpp"
-#include "herding_agents/dog_brain.hpp"
-#include "herding_agents/sheep_brain.hpp"
+#include "herding_control/dog_brain.hpp"
+#include "herding_control/sheep_brain.hpp"
 #include "herding_agents/strategy_plugins.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
@@ -23,6 +23,11 @@
 #include "immune_core/registry.hpp"
 
 namespace herding_agents {
+
+using herding_control::ConfigError;
+using herding_control::DogBrain;
+using herding_control::load_agent_config;
+using herding_control::SheepBrain;
 
 namespace {
 

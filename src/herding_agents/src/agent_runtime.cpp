@@ -1,6 +1,6 @@
 #include "herding_agents/agent_runtime.hpp"
 
-#include "herding_agents/perception_model.hpp"
+#include "herding_control/perception_model.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -41,7 +41,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
       diag_(diagnostics),
       validator_(diagnostics),
       faults_(config.perception, config.faults,
-              mix_seed(config.seed,
+              herding_control::mix_seed(config.seed,
                        controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front(), 2)),
       tracker_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
       self_id_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),

@@ -7,11 +7,12 @@
 #include <thread>
 
 #include "herding_agents/agent_runtime.hpp"
-#include "herding_agents/dog_brain.hpp"
+#include "herding_control/dog_brain.hpp"
 #include "herding_agents/sample_validator.hpp"
 #include "immune_core/registry.hpp"
 
 using namespace herding_agents;
+using herding_control::DogBrain;
 
 namespace {
 struct Bus {

@@ -17,11 +17,11 @@
 #include <optional>
 #include <vector>
 
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 #include "herding_agents/bus_diagnostics.hpp"
-#include "herding_agents/fault_schedule.hpp"
-#include "herding_agents/peer_tracker.hpp"
-#include "herding_agents/robot_controller.hpp"
+#include "herding_control/fault_schedule.hpp"
+#include "herding_control/peer_tracker.hpp"
+#include "herding_control/robot_controller.hpp"
 #include "herding_agents/sample_validator.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
@@ -30,6 +30,15 @@
 #include "herding_msgs/msgs.hpp"
 
 namespace herding_agents {
+
+// The control library's types the runtime carries over the bus.
+using herding_control::AgentConfig;
+using herding_control::ArenaSnapshot;
+using herding_control::FaultSchedule;
+using herding_control::PeerTracker;
+using herding_control::RobotCommand;
+using herding_control::RobotController;
+using herding_control::WorldSnapshot;
 
 struct RuntimeStats {
   std::uint64_t ticks_answered = 0;      // decisions made (one per tick per session)

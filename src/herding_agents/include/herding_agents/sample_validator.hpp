@@ -6,11 +6,16 @@
 #include <optional>
 
 #include "herding_agents/bus_diagnostics.hpp"
-#include "herding_agents/world_snapshot.hpp"
+#include "herding_control/world_snapshot.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "immune_core/types.hpp"
 
 namespace herding_agents {
+
+using herding_control::ArenaSnapshot;
+using herding_control::RobotSnapshot;
+using herding_control::Role;
+using herding_control::WorldSnapshot;
 
 class SampleValidator {
  public:

@@ -7,10 +7,10 @@
 
 #include <Eigen/Core>
 
-#include "herding_agents/agent_config.hpp"
-#include "herding_agents/world_snapshot.hpp"
+#include "herding_control/agent_config.hpp"
+#include "herding_control/world_snapshot.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 struct Detection {
   std::uint32_t id = 0;
@@ -37,4 +37,4 @@ class PerceptionModel {
 // A 64-bit mix of several values (splitmix64 steps): the project's order-free random streams.
 std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_t d = 0);
 
-}  // namespace herding_agents
+}  // namespace herding_control

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "herding_agents/peer_tracker.hpp"
+#include "herding_control/peer_tracker.hpp"
 
-using herding_agents::PeerTracker;
+using herding_control::PeerTracker;
 using immune_core::PeerSignal;
 using immune_core::SignalLevel;
 

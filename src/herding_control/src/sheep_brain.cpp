@@ -1,10 +1,10 @@
-#include "herding_agents/sheep_brain.hpp"
+#include "herding_control/sheep_brain.hpp"
 
 #include <cmath>
 
 #include "immune_core/registry.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 SheepBrain::SheepBrain(std::vector<std::uint32_t> robot_ids, const ModelFactory& make_model,
                        const AgentConfig& config)
@@ -83,4 +83,4 @@ std::unique_ptr<immune_core::SheepModel> make_seeded_sheep_model(const Behaviour
   return immune_core::make_sheep_model(model.name, model.params);
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

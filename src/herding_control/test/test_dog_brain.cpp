@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "herding_agents/dog_brain.hpp"
+#include "herding_control/dog_brain.hpp"
 #include "immune_core/registry.hpp"
 
-using namespace herding_agents;
+using namespace herding_control;
 
 namespace {
 WorldSnapshot two_dogs_two_sheep() {

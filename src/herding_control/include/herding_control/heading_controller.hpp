@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 struct Twist {
   double linear_mps = 0.0;
@@ -34,4 +34,4 @@ class HeadingController {
 // Angle wrapped into (-pi, pi].
 double wrap_angle(double angle_rad);
 
-}  // namespace herding_agents
+}  // namespace herding_control

@@ -1,4 +1,4 @@
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-namespace herding_agents {
+namespace herding_control {
 
 ConfigError::ConfigError(const std::string& file, int line, const std::string& key,
                          const std::string& message)
@@ -261,4 +261,4 @@ AgentConfig load_agent_config(const std::string& path) {
   return parse_agent_config(buffer.str(), path);
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 class FaultSchedule {
  public:
@@ -30,4 +30,4 @@ class FaultSchedule {
   std::uint64_t seed_;
 };
 
-}  // namespace herding_agents
+}  // namespace herding_control

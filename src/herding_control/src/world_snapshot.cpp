@@ -1,8 +1,8 @@
-#include "herding_agents/world_snapshot.hpp"
+#include "herding_control/world_snapshot.hpp"
 
 #include <algorithm>
 
-namespace herding_agents {
+namespace herding_control {
 
 const RobotSnapshot* WorldSnapshot::find(std::uint32_t id) const {
   auto it = std::lower_bound(robots.begin(), robots.end(), id,
@@ -10,4 +10,4 @@ const RobotSnapshot* WorldSnapshot::find(std::uint32_t id) const {
   return it != robots.end() && it->id == id ? &*it : nullptr;
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

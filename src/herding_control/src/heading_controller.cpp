@@ -1,9 +1,9 @@
-#include "herding_agents/heading_controller.hpp"
+#include "herding_control/heading_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace herding_agents {
+namespace herding_control {
 
 double wrap_angle(double a) {
   a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
@@ -36,4 +36,4 @@ Twist HeadingController::track_point(const Eigen::Vector2d& position_m, double y
   return track_velocity(yaw_rad, d / distance_m * speed);
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

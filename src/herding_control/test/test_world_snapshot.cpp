@@ -1,9 +1,9 @@
-#include "herding_agents/world_snapshot.hpp"
+#include "herding_control/world_snapshot.hpp"
 
 #include <gtest/gtest.h>
 
-using herding_agents::RobotSnapshot;
-using herding_agents::WorldSnapshot;
+using herding_control::RobotSnapshot;
+using herding_control::WorldSnapshot;
 
 // Tests that find() returns the robot of an id from the sorted list, and nullptr for an id
 // between, before or after the ones present, and in an empty world.

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace herding_agents {
+namespace herding_control {
 
 // A bad configuration: what() reads "<file>:<line>: <key>: <what was expected>".
 class ConfigError : public std::runtime_error {
@@ -97,4 +97,4 @@ AgentConfig parse_agent_config(const std::string& text, const std::string& file 
 // Reads and parses a file. Throws ConfigError (also for an unreadable file).
 AgentConfig load_agent_config(const std::string& path);
 
-}  // namespace herding_agents
+}  // namespace herding_control

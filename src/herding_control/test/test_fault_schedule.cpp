@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "herding_agents/fault_schedule.hpp"
+#include "herding_control/fault_schedule.hpp"
 
-using namespace herding_agents;
+using namespace herding_control;
 
 // Tests that fault windows change perception and drop rate only inside [start_s, end_s), and
 // only the fields they set.

@@ -9,7 +9,7 @@
 
 #include "immune_core/types.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 enum class Role : std::uint8_t { kDog = 0, kSheep = 1 };
 
@@ -37,4 +37,4 @@ struct ArenaSnapshot {
   std::vector<immune_core::CircleObstacle> obstacles;
 };
 
-}  // namespace herding_agents
+}  // namespace herding_control

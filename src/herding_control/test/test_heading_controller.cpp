@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "herding_agents/heading_controller.hpp"
+#include "herding_control/heading_controller.hpp"
 
-using namespace herding_agents;
+using namespace herding_control;
 
 // Tests that a robot facing its desired direction drives straight at the desired speed,
 // capped at the speed limit.

@@ -1,10 +1,10 @@
-#include "herding_agents/fault_schedule.hpp"
+#include "herding_control/fault_schedule.hpp"
 
 #include <algorithm>
 
-#include "herding_agents/perception_model.hpp"
+#include "herding_control/perception_model.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 FaultSchedule::FaultSchedule(const PerceptionConfig& base, std::vector<FaultWindow> windows,
                              std::uint64_t seed)
@@ -42,4 +42,4 @@ bool FaultSchedule::drop_signal(std::uint32_t sender, std::uint8_t level, std::u
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0) < rate;
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

@@ -6,14 +6,14 @@
 #include <memory>
 #include <vector>
 
-#include "herding_agents/agent_config.hpp"
-#include "herding_agents/fault_schedule.hpp"
-#include "herding_agents/heading_controller.hpp"
-#include "herding_agents/perception_model.hpp"
-#include "herding_agents/robot_controller.hpp"
+#include "herding_control/agent_config.hpp"
+#include "herding_control/fault_schedule.hpp"
+#include "herding_control/heading_controller.hpp"
+#include "herding_control/perception_model.hpp"
+#include "herding_control/robot_controller.hpp"
 #include "immune_core/strategy.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 class DogBrain : public RobotController {
  public:
@@ -44,4 +44,4 @@ class DogBrain : public RobotController {
   immune_core::Decision last_decision_;
 };
 
-}  // namespace herding_agents
+}  // namespace herding_control

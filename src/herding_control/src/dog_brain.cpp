@@ -1,8 +1,8 @@
-#include "herding_agents/dog_brain.hpp"
+#include "herding_control/dog_brain.hpp"
 
 #include <cmath>
 
-namespace herding_agents {
+namespace herding_control {
 
 DogBrain::DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrategy> strategy,
                    const AgentConfig& config)
@@ -75,4 +75,4 @@ std::vector<RobotCommand> DogBrain::decide(const WorldSnapshot& world, const Are
   return {command};
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

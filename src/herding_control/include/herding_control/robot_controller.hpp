@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "herding_agents/heading_controller.hpp"
-#include "herding_agents/world_snapshot.hpp"
+#include "herding_control/heading_controller.hpp"
+#include "herding_control/world_snapshot.hpp"
 #include "immune_core/types.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 struct RobotCommand {
   std::uint32_t robot_id = 0;
@@ -31,4 +31,4 @@ class RobotController {
   virtual void reset() = 0;
 };
 
-}  // namespace herding_agents
+}  // namespace herding_control

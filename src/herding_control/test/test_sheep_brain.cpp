@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "herding_agents/sheep_brain.hpp"
+#include "herding_control/sheep_brain.hpp"
 #include "immune_core/registry.hpp"
 
-using namespace herding_agents;
+using namespace herding_control;
 
 namespace {
 WorldSnapshot scene() {

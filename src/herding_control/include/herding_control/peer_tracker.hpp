@@ -10,7 +10,7 @@
 
 #include "immune_core/types.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 class PeerTracker {
  public:
@@ -52,4 +52,4 @@ class PeerTracker {
   std::map<std::uint32_t, std::map<Key, Entry>> peers_;
 };
 
-}  // namespace herding_agents
+}  // namespace herding_control

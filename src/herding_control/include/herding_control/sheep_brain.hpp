@@ -8,14 +8,14 @@
 #include <memory>
 #include <vector>
 
-#include "herding_agents/agent_config.hpp"
-#include "herding_agents/fault_schedule.hpp"
-#include "herding_agents/heading_controller.hpp"
-#include "herding_agents/perception_model.hpp"
-#include "herding_agents/robot_controller.hpp"
+#include "herding_control/agent_config.hpp"
+#include "herding_control/fault_schedule.hpp"
+#include "herding_control/heading_controller.hpp"
+#include "herding_control/perception_model.hpp"
+#include "herding_control/robot_controller.hpp"
 #include "immune_core/strategy.hpp"
 
-namespace herding_agents {
+namespace herding_control {
 
 class SheepBrain : public RobotController {
  public:
@@ -51,4 +51,4 @@ std::unique_ptr<immune_core::SheepModel> make_seeded_sheep_model(const Behaviour
                                                                  std::uint64_t seed,
                                                                  std::uint32_t id);
 
-}  // namespace herding_agents
+}  // namespace herding_control

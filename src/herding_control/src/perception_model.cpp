@@ -1,9 +1,9 @@
-#include "herding_agents/perception_model.hpp"
+#include "herding_control/perception_model.hpp"
 
 #include <cmath>
 #include <random>
 
-namespace herding_agents {
+namespace herding_control {
 
 namespace {
 std::uint64_t splitmix(std::uint64_t x) {
@@ -56,4 +56,4 @@ std::vector<Detection> PerceptionModel::perceive(const WorldSnapshot& world,
   return out;
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

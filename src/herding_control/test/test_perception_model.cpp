@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "herding_agents/perception_model.hpp"
+#include "herding_control/perception_model.hpp"
 
-using namespace herding_agents;
+using namespace herding_control;
 
 namespace {
 WorldSnapshot scene() {

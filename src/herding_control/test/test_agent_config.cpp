@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <fstream>
 
-#include "herding_agents/agent_config.hpp"
+#include "herding_control/agent_config.hpp"
 
-using herding_agents::ConfigError;
-using herding_agents::parse_agent_config;
+using herding_control::ConfigError;
+using herding_control::parse_agent_config;
 
 // Tests that an empty file yields every documented default.
 TEST(AgentConfig, EmptyFileGivesDefaults) {
@@ -121,10 +121,10 @@ TEST(AgentConfig, SyntaxErrorHasLine) {
 
 // Tests that a missing file is a ConfigError naming the path, and a real file is read.
 TEST(AgentConfig, LoadsFiles) {
-  EXPECT_THROW(herding_agents::load_agent_config("/nonexistent/agent.yaml"), ConfigError);
+  EXPECT_THROW(herding_control::load_agent_config("/nonexistent/agent.yaml"), ConfigError);
   const std::string path = ::testing::TempDir() + "agent_config_test.yaml";
   std::ofstream(path) << "seed: 9\n";
-  EXPECT_EQ(herding_agents::load_agent_config(path).seed, 9u);
-  EXPECT_EQ(herding_agents::load_agent_config(path).source, path);
+  EXPECT_EQ(herding_control::load_agent_config(path).seed, 9u);
+  EXPECT_EQ(herding_control::load_agent_config(path).source, path);
   std::remove(path.c_str());
 }

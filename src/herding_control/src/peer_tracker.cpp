@@ -1,8 +1,8 @@
-#include "herding_agents/peer_tracker.hpp"
+#include "herding_control/peer_tracker.hpp"
 
 #include <iterator>
 
-namespace herding_agents {
+namespace herding_control {
 
 bool PeerTracker::add(const immune_core::PeerSignal& signal, bool delivered) {
   if (signal.sender == self_id_) return false;
@@ -81,4 +81,4 @@ void PeerTracker::forget_after(std::uint64_t tick) {
   }
 }
 
-}  // namespace herding_agents
+}  // namespace herding_control

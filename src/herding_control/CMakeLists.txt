@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.16)
+project(herding_control VERSION 0.1.0 LANGUAGES CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+find_package(immune_core REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+# The control library links no DDS and no physics: the DDS runtime (herding_agents) and the
+# in-process engine (experiment_runner) both run it, so a change here changes both paths.
+add_library(herding_control SHARED
+  src/agent_config.cpp
+  src/world_snapshot.cpp
+  src/perception_model.cpp
+  src/fault_schedule.cpp
+  src/heading_controller.cpp
+  src/peer_tracker.cpp
+  src/dog_brain.cpp
+  src/sheep_brain.cpp)
+target_include_directories(herding_control PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(herding_control
+  PUBLIC immune_core::immune_core Eigen3::Eigen
+  PRIVATE yaml-cpp)
+add_library(herding_control::herding_control ALIAS herding_control)
+
+herding_export(TARGETS herding_control DEPENDENCIES "immune_core" "Eigen3 3.3")
+
+if(BUILD_TESTING)
+  foreach(_t agent_config perception_model fault_schedule heading_controller peer_tracker
+             dog_brain sheep_brain world_snapshot)
+    herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES herding_control TIMEOUT 60)
+  endforeach()
+endif()
