@@ -12,10 +12,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
-# The in-process engine needs the world library and the algorithms; without them the package
-# still builds (multi-process runs, recording, scenarios) and `--inproc` says what is missing.
-find_package(immune_core QUIET)
-find_package(ode_world QUIET)
+# The in-process engine runs the agents' control library on the world library.
+find_package(immune_core REQUIRED)
+find_package(herding_control REQUIRED)
+find_package(ode_world REQUIRED)
 
 add_library(experiment_runner SHARED
   src/mcap_writer.cpp
@@ -30,15 +30,11 @@ add_library(experiment_runner SHARED
   src/dds_episode.cpp
   src/batch.cpp
   src/job_domains.cpp
+  src/inproc_world.cpp
+  src/inproc_episode.cpp
+  src/engine_parity.cpp
 )
-if(immune_core_FOUND AND ode_world_FOUND)
-  target_sources(experiment_runner PRIVATE src/inproc_episode.cpp)
-  target_link_libraries(experiment_runner PRIVATE immune_core::immune_core ode_world::ode_world)
-  message(STATUS "experiment_runner: in-process engine enabled")
-else()
-  target_sources(experiment_runner PRIVATE src/inproc_episode_unavailable.cpp)
-  message(WARNING "experiment_runner: immune_core/ode_world not found: --inproc disabled")
-endif()
+target_link_libraries(experiment_runner PRIVATE ode_world::ode_world)
 target_compile_definitions(experiment_runner PRIVATE
   EXPERIMENT_RUNNER_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
   EXPERIMENT_RUNNER_SOURCE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools"
@@ -48,7 +44,8 @@ target_include_directories(experiment_runner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(experiment_runner
-  PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
+  PUBLIC herding_control::herding_control immune_core::immune_core herding_msgs::herding_msgs
+         herding_dds::herding_dds nlohmann_json::nlohmann_json
          yaml-cpp Threads::Threads
   PRIVATE ZLIB::ZLIB)
 
@@ -60,7 +57,8 @@ install(FILES ../../tools/plot_episode.py ../../tools/plot_batch.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/experiment_runner/tools OPTIONAL)
 
 herding_export(TARGETS experiment_runner
-  DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")
+  DEPENDENCIES "herding_control" "immune_core" "herding_dds" "herding_msgs" "yaml-cpp"
+               "nlohmann_json 3" "Threads")
 
 if(BUILD_TESTING)
   herding_add_gtest(test_mcap_reader SOURCES test/test_mcap_reader.cpp
@@ -87,6 +85,11 @@ if(BUILD_TESTING)
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
       EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   endforeach()
+  # Each case runs 12 episodes in both engines (the DDS ones in lockstep, ~0.3-1 s each).
+  herding_add_gtest(test_engine_parity SOURCES test/test_engine_parity.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 74 TIMEOUT 400)
+  target_compile_definitions(test_engine_parity PRIVATE
+    PARITY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/parity")
   herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
 endif()

@@ -9,6 +9,7 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
+  <depend>herding_control</depend>
   <depend>immune_core</depend>
   <depend>ode_world</depend>
   <!-- dog_agent / sheep_agent are started as processes (DDS episodes) -->

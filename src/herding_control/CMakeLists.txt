@@ -17,7 +17,9 @@ add_library(herding_control SHARED
   src/heading_controller.cpp
   src/peer_tracker.cpp
   src/dog_brain.cpp
-  src/sheep_brain.cpp)
+  src/sheep_brain.cpp
+  src/controller_host.cpp
+  src/point_world.cpp)
 target_include_directories(herding_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_control

@@ -15,7 +15,9 @@ add_library(ode_world SHARED
   src/diff_drive.cpp
   src/robot_model.cpp
   src/world.cpp
-  src/world_config.cpp)
+  src/world_config.cpp
+  # The server's file format too: the in-process engine builds the very world ode_world does.
+  src/server_config.cpp)
 add_library(ode_world::ode_world ALIAS ode_world)
 target_include_directories(ode_world PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -56,7 +58,7 @@ herding_add_benchmark(bench_ode_world SOURCES bench/bench_ode_world.cpp
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(CLI11 REQUIRED)
-add_library(ode_world_server SHARED src/server_config.cpp src/world_server.cpp)
+add_library(ode_world_server SHARED src/world_server.cpp)
 add_library(ode_world::ode_world_server ALIAS ode_world_server)
 target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs
                                        PRIVATE yaml-cpp)

@@ -2,11 +2,13 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
 #include "experiment_runner/batch.hpp"
 #include "experiment_runner/dds_episode.hpp"
+#include "experiment_runner/engine_parity.hpp"
 #include "experiment_runner/inproc_episode.hpp"
 #include "experiment_runner/process_configs.hpp"
 #include "experiment_runner/result_writer.hpp"
@@ -35,6 +37,44 @@ int exit_code(er::Outcome o) {
     default:
       return 4;
   }
+}
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// experiment_runner parity: each seed and strategy in both engines, compared field by field.
+int run_parity(const std::string& scenario_path, const std::string& strategies_text,
+               std::uint64_t seeds, std::uint64_t first_seed, double jitter_m, std::string out,
+               const std::function<bool()>& interrupted) {
+  er::Scenario s = er::load_scenario(scenario_path);
+  if (jitter_m >= 0) s.start_jitter_m = jitter_m;
+  std::vector<std::string> strategies = split_list(strategies_text);
+  if (strategies.empty()) strategies.push_back(s.dogs.strategy);
+  for (const auto& st : strategies) er::check_dog_strategy(s, st, "--strategies");
+  if (out.empty()) out = "results/parity_" + s.name;
+  er::DdsEpisodeOptions dds;
+  dds.verbose = false;
+  dds.interrupted = interrupted;
+  std::size_t agreed = 0, total = 0;
+  for (const auto& st : strategies) {
+    for (std::uint64_t seed = first_seed; seed < first_seed + seeds; ++seed) {
+      if (interrupted()) return 130;
+      const er::ParityResult r = er::check_engine_parity(s, seed, st, out, dds);
+      ++total;
+      std::cout << st << " seed " << seed << ": in-process " << er::to_string(r.inproc)
+                << ", DDS " << er::to_string(r.dds) << ": "
+                << (r.agree() ? "identical" : "DIFFERENT") << "\n";
+      for (const auto& d : r.differences) std::cout << "  " << d << "\n";
+      if (r.agree()) ++agreed;
+    }
+  }
+  std::cout << agreed << " of " << total << " episodes identical in both engines (" << out
+            << "/)\n";
+  return agreed == total ? 0 : 1;
 }
 }  // namespace
 
@@ -108,6 +148,22 @@ int main(int argc, char** argv) {
   merge->add_option("dirs", m_dirs, "batch output folders")->required();
   merge->add_option("--out", m_out, "output folder (default: the first folder)");
   merge->add_flag("--no-figures", m_no_fig, "skip tools/plot_batch.py");
+
+  auto* parity = app.add_subcommand(
+      "parity",
+      "run seeds in process and over DDS lockstep and compare the results field by field "
+      "(exit 1 if any differ): is the in-process engine the deployed system?");
+  std::string p_scenario, p_strategies, p_out;
+  std::uint64_t p_seeds = 3, p_first = 1;
+  double p_jitter_m = -1.0;
+  parity->add_option("scenario", p_scenario, "scenario YAML")->required();
+  parity->add_option("--seeds", p_seeds, "number of seeds per strategy (default 3)");
+  parity->add_option("--first-seed", p_first, "first seed (default 1)");
+  parity->add_option("--strategies", p_strategies,
+                     "comma-separated dog strategies (default: the scenario's)");
+  parity->add_option("--start-jitter-m", p_jitter_m, "override episode.start_jitter_m")
+      ->check(CLI::Range(0.0, 1.0));
+  parity->add_option("--out", p_out, "output folder (default results/parity_<scenario>)");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -251,6 +307,10 @@ int main(int argc, char** argv) {
       std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir
                 << "/comparison.png\n";
       return rep.failed_to_run > 0 ? 3 : 0;
+    }
+    if (*parity) {
+      return run_parity(p_scenario, p_strategies, p_seeds, p_first, p_jitter_m, p_out,
+                        interrupted);
     }
     if (*merge) {
       const std::string out = m_out.empty() ? m_dirs.front() : m_out;

@@ -141,10 +141,27 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   auto last_progress = Clock::now();
   bool got_first = false;
   std::uint64_t tick = 0;
-  // Timed population events go out one tick early: the world applies them before it steps
-  // their tick (at once if it has passed). Sent from the tap, as the tick is seen.
+  // Timed population events go out kControlLead_ticks early: the world holds a WorldControl
+  // until the step of its tick, and a lockstep round is far shorter than the runner's path
+  // from a tap to the world's reader, so a control sent one tick early arrived a tick late
+  // (found by the parity test). A joining dog's process starts one tick early: its robot
+  // appears a tick later and the world waits for its first command (architecture.md).
+  constexpr std::uint64_t kControlLead_ticks = 50;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> dog_starts;  // (control tick, dog id)
+  auto start_due_dogs = [&] {
+    for (auto it = dog_starts.begin(); it != dog_starts.end();) {
+      if (tick + 1 >= it->first) {
+        start_dog(it->second);
+        it = dog_starts.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
   auto dispatch_due_events = [&] {
-    while (next_event < s.events.size() && tick + 1 >= tick_at(s, s.events[next_event].at_s)) {
+    start_due_dogs();
+    while (next_event < s.events.size() &&
+           tick + kControlLead_ticks >= tick_at(s, s.events[next_event].at_s)) {
       const EventSpec& e = s.events[next_event++];
       if (e.kind == EventKind::kCommLoss || e.kind == EventKind::kSensorNoise) {
         monitor.note_event(e.at_s, to_string(e.kind), {{"duration_s", e.duration_s}});
@@ -174,13 +191,14 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
               c.yaw = p.pose.yaw_rad;
             }
           }
-          if (r && r->role == Role::kDog) start_dog(e.robot_id);
+          if (r && r->role == Role::kDog) dog_starts.emplace_back(c.tick, e.robot_id);
         }
       }
       control.write(c);
       monitor.note_event(e.at_s, to_string(e.kind),
                          {{"robot", r ? r->name : std::to_string(e.robot_id)}});
     }
+    start_due_dogs();
   };
   RecorderTaps taps;
   taps.on_world_state = [&](const hm::WorldState& w) {
@@ -210,11 +228,9 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   };
   taps.on_immune_signal = [&](const hm::ImmuneSignal& sig) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (sig.level == hm::kLevelAllocation) {
-      monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, false);
-    } else if (sig.level == hm::kLevelMotion && sig.chosen_antibody >= 0) {
-      monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, true);
-    }
+    if (sig.level != hm::kLevelAllocation && sig.level != hm::kLevelMotion) return;
+    monitor.note_signal(sig.sender, sig.tick, sig.level == hm::kLevelMotion, sig.target_sheep_id,
+                        sig.chosen_antibody);
   };
   std::optional<BusRecorder> recorder;
   try {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <tuple>
 
 namespace experiment_runner {
 
@@ -68,6 +69,31 @@ void EpisodeMonitor::note_decision(std::uint32_t dog_id, double time_s,
   t.motion = motion_level;
 }
 
+void EpisodeMonitor::note_signal(std::uint32_t dog_id, std::uint64_t tick, bool motion_level,
+                                 std::uint32_t target_sheep_id, std::int32_t chosen_antibody) {
+  if (finished()) return;
+  held_signals_.push_back({tick, dog_id, motion_level, target_sheep_id, chosen_antibody});
+}
+
+void EpisodeMonitor::apply_signals_before(std::uint64_t tick) {
+  auto due = std::stable_partition(held_signals_.begin(), held_signals_.end(),
+                                   [&](const HeldSignal& h) { return h.tick >= tick; });
+  std::vector<HeldSignal> apply(due, held_signals_.end());
+  held_signals_.erase(due, held_signals_.end());
+  // In decision order, whatever the arrival order: by tick, dog, allocation before motion.
+  std::sort(apply.begin(), apply.end(), [](const HeldSignal& a, const HeldSignal& b) {
+    return std::tie(a.tick, a.dog_id, a.motion_level) < std::tie(b.tick, b.dog_id, b.motion_level);
+  });
+  for (const HeldSignal& h : apply) {
+    const double time_s = static_cast<double>(h.tick) / scenario_.control_rate_hz;
+    if (!h.motion_level) {
+      note_decision(h.dog_id, time_s, h.target_sheep_id, false);
+    } else if (h.chosen_antibody >= 0) {
+      note_decision(h.dog_id, time_s, h.target_sheep_id, true);
+    }
+  }
+}
+
 void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
   if (finished()) return;
   outcome_ = outcome;
@@ -80,6 +106,7 @@ Outcome EpisodeMonitor::observe(const WorldObs& w) {
   if (finished()) return outcome_;
   if (last_tick_ && w.tick <= *last_tick_) return outcome_;
   if (!last_tick_) note_event(w.time_s, "started", {{"tick", w.tick}});
+  apply_signals_before(w.tick);
   last_tick_ = w.tick;
   ++ticks_;
   last_time_s_ = w.time_s;

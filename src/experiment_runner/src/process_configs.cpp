@@ -89,6 +89,7 @@ std::string agent_yaml(const Scenario& s, const TeamSpec& team, const BehaviourS
     y << YAML::EndSeq;
   }
   y << YAML::Key << "command_readers" << YAML::Value << (recorded ? 2 : 0);  // world, recorder
+  if (dogs) y << YAML::Key << "signal_readers" << YAML::Value << (recorded ? 1 : 0);  // recorder
   y << YAML::EndMap;
   emit_faults(y, s);
   y << YAML::EndMap;

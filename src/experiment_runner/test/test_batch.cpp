@@ -76,8 +76,6 @@ TEST(Batch, WilsonIntervalAndQuantiles) {
 // Tests that a batch interrupted by Ctrl-C resumes: the second run skips finished episodes,
 // runs only the missing ones, and merge counts every (strategy, seed) once, also across shards.
 TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
-  ASSERT_TRUE(er::inproc_available())
-      << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = ::testing::TempDir() + "/batch_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
@@ -191,7 +189,6 @@ TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
 // and skips one with a result. Resume once skipped interrupted episodes, so the merged table
 // lacked them (seen in CI: 29 of 30 immune episodes).
 TEST(Batch, ResumeRerunsInterruptedEpisodes) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
   const std::string out = ::testing::TempDir() + "/batch_resume_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
@@ -217,7 +214,6 @@ TEST(Batch, ResumeRerunsInterruptedEpisodes) {
 // ode) is an error naming the field and both values, and runs nothing. Resume used to skip the
 // finished point episodes, run the missing ones with ODE and print the mix as one table.
 TEST(Batch, ResumeRefusesAFolderOfOtherSettings) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
   const std::string out = ::testing::TempDir() + "/batch_other_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
@@ -255,7 +251,6 @@ TEST(Batch, ResumeRefusesAFolderOfOtherSettings) {
 // version's) merges with a warning. Merge used to drop the second folder's seeds as
 // duplicates and label the table 2/2.
 TEST(Batch, MergeRefusesFoldersOfDifferentBatches) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
   const std::string out = ::testing::TempDir() + "/batch_mix_" + std::to_string(::getpid());
   const std::string a = out + "_2dogs", b = out + "_1dog";
   for (const auto& [dir, name] :
@@ -290,7 +285,6 @@ TEST(Batch, MergeRefusesFoldersOfDifferentBatches) {
 // which report them per strategy as failed runs instead. They used to count as unsuccessful
 // herding episodes and resume never retried them.
 TEST(Batch, ToolFailuresAreRerunAndNotCountedAsHerdingFailures) {
-  ASSERT_TRUE(er::inproc_available()) << "built without the in-process engine";
   const std::string out = ::testing::TempDir() + "/batch_failed_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";

@@ -130,3 +130,23 @@ TEST(EpisodeMonitor, TextSummaryStaysOneScreenForALargeFlock) {
   small.observe(at(0, 0.0, 0.0));
   EXPECT_NE(small.text_summary().find("S1 never in"), std::string::npos);
 }
+
+// Tests that a dog's signal counts from the next observed tick whether it arrives before or
+// after the world state of its own tick, so both engines write the same rows and switches.
+TEST(EpisodeMonitor, SignalsApplyInTickOrderWhateverTheirArrival) {
+  const auto s = scenario();
+  er::EpisodeMonitor early(s, 1, "greedy", "test"), late(s, 1, "greedy", "test");
+  // early: each tick's signal arrives before the state of that tick; late: after it.
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    const std::uint32_t target = k < 2 ? 11 : 12;
+    early.note_signal(1, k, false, target, -1);
+    early.observe(at(k, 0.0, 0.0));
+    late.observe(at(k, 0.0, 0.0));
+    late.note_signal(1, k, false, target, -1);
+  }
+  early.observe(at(4, 0.0, 0.0));
+  late.observe(at(4, 0.0, 0.0));
+  EXPECT_EQ(early.trajectories_csv(), late.trajectories_csv());
+  EXPECT_EQ(early.summary()["dogs"]["D1"]["allocation_switches"], 1);
+  EXPECT_EQ(late.summary()["dogs"]["D1"]["allocation_switches"], 1);
+}

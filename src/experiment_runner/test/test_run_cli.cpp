@@ -140,8 +140,6 @@ TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
 
 // Tests that Ctrl-C during an in-process run keeps readable partial results.
 TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
-  ASSERT_TRUE(er::inproc_available())
-      << "built without the in-process engine (immune_core/ode_world missing)";
   const std::string out = tmp("ctrlc_inproc");
   const pid_t pid =
       spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",

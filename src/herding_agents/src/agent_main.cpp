@@ -194,21 +194,15 @@ int dog_agent_main(int argc, char** argv) {
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
     immune_core::load_strategy_plugins(libs);
-    std::vector<std::unique_ptr<immune_core::DogStrategy>> strategies;
+    std::vector<Unit> units;
     try {
-      for (std::size_t i = 0; i < ids.size(); ++i) {
-        strategies.push_back(
-            immune_core::make_dog_strategy(config.strategy.name, config.strategy.params));
+      for (std::uint32_t id : ids) {
+        units.push_back({DogBrain::make(id, config), "dog_agent robot " + std::to_string(id) +
+                                                         " (" + config.strategy.name + ")"});
       }
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "dog_agent: %s\n", behaviour_error(config, "strategy", e).c_str());
       return 2;
-    }
-    std::vector<Unit> units;
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      units.push_back(
-          {std::make_unique<DogBrain>(ids[i], std::move(strategies[i]), config),
-           "dog_agent robot " + std::to_string(ids[i]) + " (" + config.strategy.name + ")"});
     }
     return serve(shutdown, config, std::move(units));
   } catch (const ConfigError& e) {
@@ -262,12 +256,7 @@ int sheep_agent_main(int argc, char** argv) {
     immune_core::load_strategy_plugins(libs);
     std::unique_ptr<SheepBrain> brain;
     try {
-      brain = std::make_unique<SheepBrain>(
-          ids,
-          [&](std::uint32_t id) {
-            return make_seeded_sheep_model(config.sheep_model, config.seed, id);
-          },
-          config);
+      brain = SheepBrain::make(ids, config);
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "sheep_agent: %s\n", behaviour_error(config, "sheep_model", e).c_str());
       return 2;

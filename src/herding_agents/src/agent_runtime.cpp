@@ -1,7 +1,5 @@
 #include "herding_agents/agent_runtime.hpp"
 
-#include "herding_control/perception_model.hpp"
-
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -37,14 +35,10 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
                            std::unique_ptr<RobotController> controller, BusDiagnostics* diagnostics,
                            AnswerThread answer_thread)
     : config_(config),
-      controller_(std::move(controller)),
       diag_(diagnostics),
       validator_(diagnostics),
-      faults_(config.perception, config.faults,
-              herding_control::mix_seed(config.seed,
-                       controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front(), 2)),
-      tracker_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
-      self_id_(controller_->robot_ids().empty() ? 0 : controller_->robot_ids().front()),
+      host_(config, std::move(controller)),
+      self_id_(host_.self_id()),
       answer_on_run_thread_(answer_thread == AnswerThread::kRunThread),
       // Readers request no lease (infinite) so they match writers of any lease.
       world_reader_(participant, herding_msgs::topics::kWorldState,
@@ -62,13 +56,16 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
           herding_dds::Batching::kOn),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {
-  if (controller_->exchanges_signals()) {
+  if (host_.exchanges_signals()) {
     signal_reader_ = std::make_unique<herding_dds::Reader<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
         signal_options(config.comm.liveliness_lease_s));
     signal_writer_ = std::make_unique<herding_dds::Writer<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
-        signal_options(config.comm.liveliness_lease_s), herding_dds::WriterCallbacks{},
+        signal_options(config.comm.liveliness_lease_s),
+        // A reader matching can complete the start barrier (signal_readers).
+        herding_dds::WriterCallbacks{
+            [this](const dds_publication_matched_status_t&) { on_bus_data(); }, {}, {}},
         herding_dds::Batching::kOn);
   }
   for (std::uint32_t id : config_.comm.start_with_dogs) {
@@ -124,7 +121,7 @@ RuntimeStats AgentRuntime::stats() const {
 
 PeerTracker AgentRuntime::peers() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return tracker_;
+  return host_.peers();
 }
 
 void AgentRuntime::run() {
@@ -143,7 +140,7 @@ void AgentRuntime::spin_once(double timeout_s) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    if (pending_ && (controller_->exchanges_signals() || in_start_barrier())) {
+    if (pending_ && (host_.exchanges_signals() || in_start_barrier())) {
       const double left_s =
           pending_wait_limit_s() -
           std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
@@ -208,7 +205,7 @@ void AgentRuntime::drain_signals() {
     if (msg.sender == self_id_) return;  // our own broadcast
     if (!info.valid_data) {
       // Key-only sample: the sender's writer lost liveliness, was deleted or disposed.
-      if (info.instance_state != DDS_IST_ALIVE && tracker_.remove(msg.sender)) {
+      if (info.instance_state != DDS_IST_ALIVE && host_.forget(msg.sender)) {
         ++stats_.peers_left;
         char line[160];
         std::snprintf(line, sizeof line,
@@ -225,9 +222,7 @@ void AgentRuntime::drain_signals() {
                   "sender " + std::to_string(msg.sender) + " tick " + std::to_string(msg.tick));
       return;
     }
-    const bool delivered = !faults_.drop_signal(signal->sender, msg.level, signal->tick,
-                                                estimated_time_s(signal->tick));
-    if (tracker_.add(*signal, delivered)) {
+    if (host_.hear(*signal, estimated_time_s(signal->tick))) {
       ++stats_.peers_joined;
       char line[128];
       std::snprintf(line, sizeof line, "[info] peer dog %u joined monotonic_s=%.6f", msg.sender,
@@ -257,8 +252,7 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
     have_session_ = true;
     session_id_ = w.session_id;
     have_answered_ = false;
-    controller_->reset();
-    tracker_.forget_after(w.tick);  // signals of the old session's later ticks
+    host_.start_session(w.tick);
     pending_ = w;
     pending_since_ = now;
     last_tick_ = w.tick;
@@ -321,7 +315,7 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
     return std::chrono::duration<double>(now - pending_since_).count() >=
            config_.comm.startup_peer_wait_s;
   }
-  if (!controller_->exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
+  if (!host_.exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
   // Lockstep determinism: decide tick k on every live peer's signal of tick k - 1. Each peer
   // sent it before its command of k - 1, which the world had before it published k, so it is
   // on its way; a dead peer is dropped by liveliness within the lease, and the timeout bounds
@@ -329,7 +323,7 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // A peer that is live on the bus but not heard yet (it joined a moment ago, its first signal
   // is on its way) counts too: the reader's alive writers, minus our own.
   const std::uint64_t prev = pending_->tick - 1;
-  if (tracker_.has_all(prev) && tracker_.count_at(prev) >= live_peer_writers()) return true;
+  if (host_.peers().has_all(prev) && host_.peers().count_at(prev) >= live_peer_writers()) return true;
   return std::chrono::duration<double>(now - pending_since_).count() >=
          config_.comm.peer_wait_timeout_s;
 }
@@ -337,10 +331,13 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
 bool AgentRuntime::in_start_barrier() const {
   if (!pending_ || have_answered_) return false;
   const bool peers_missing =
-      controller_->exchanges_signals() && start_peers_ > 0 && live_peer_writers() < start_peers_;
+      host_.exchanges_signals() && start_peers_ > 0 && live_peer_writers() < start_peers_;
   const bool readers_missing = config_.comm.command_readers > 0 &&
                                command_writer_.matched_readers() < config_.comm.command_readers;
-  return peers_missing || readers_missing;
+  const bool signal_readers_missing =
+      signal_writer_ && config_.comm.signal_readers > 0 &&
+      signal_writer_->matched_readers() < start_peers_ + config_.comm.signal_readers;
+  return peers_missing || readers_missing || signal_readers_missing;
 }
 
 double AgentRuntime::pending_wait_limit_s() const {
@@ -360,71 +357,45 @@ std::size_t AgentRuntime::live_peer_writers() const {
 void AgentRuntime::answer(SteadyClock::time_point now) {
   const WorldSnapshot w = std::move(*pending_);
   pending_.reset();
-  std::vector<immune_core::PeerSignal> peers;
-  if (controller_->exchanges_signals()) {
-    if (w.tick > 0 && have_answered_) {
-      const auto missing = tracker_.missing(w.tick - 1);
-      const std::size_t heard = tracker_.count_at(w.tick - 1);
-      const std::size_t live = live_peer_writers();
-      if (!missing.empty() || heard < live) {
-        ++stats_.peer_wait_timeouts;
-        std::string who;
-        for (std::uint32_t id : missing) {
-          who += " " + std::to_string(id) + " (heard ticks " + tracker_.heard_range(id) + ")";
-        }
-        if (heard < live) who += " (+" + std::to_string(live - heard) + " live but unheard)";
-        diag_->drop("lockstep.peer_wait_timeout",
-                    "tick " + std::to_string(w.tick) + " decided without the tick " +
-                        std::to_string(w.tick - 1) + " signal of peer(s)" + who);
+  if (host_.exchanges_signals() && w.tick > 0 && have_answered_) {
+    const auto missing = host_.peers().missing(w.tick - 1);
+    const std::size_t heard = host_.peers().count_at(w.tick - 1);
+    const std::size_t live = live_peer_writers();
+    if (!missing.empty() || heard < live) {
+      ++stats_.peer_wait_timeouts;
+      std::string who;
+      for (std::uint32_t id : missing) {
+        who += " " + std::to_string(id) + " (heard ticks " + host_.peers().heard_range(id) + ")";
       }
-    }
-    tracker_.forget_after(w.tick);  // stale future ticks (e.g. of a previous session)
-    peers = tracker_.signals_for(w.tick);
-    // Peers are the dogs of this world: a signal from any other id (a stray process, a wrong
-    // --robot-id) never reaches the strategy. Checked against this tick's state, which holds
-    // every dog that could have sent a tick k-1 signal.
-    peers.erase(std::remove_if(peers.begin(), peers.end(),
-                               [&](const immune_core::PeerSignal& p) {
-                                 const RobotSnapshot* r = w.find(p.sender);
-                                 if (r != nullptr && r->role == Role::kDog) return false;
-                                 diag_->drop("immune_signal.unknown_sender",
-                                             "sender " + std::to_string(p.sender) +
-                                                 " is no dog in the WorldState of tick " +
-                                                 std::to_string(w.tick));
-                                 return true;
-                               }),
-                peers.end());
-  }
-  for (std::uint32_t id : controller_->robot_ids()) {
-    // Its command is a stop; say so, or a wrong id looks like a robot that will not move.
-    if (w.find(id) == nullptr) {
-      diag_->drop("world_state.own_robot_absent",
-                  "robot " + std::to_string(id) + " is not in the WorldState of tick " +
-                      std::to_string(w.tick) +
-                      " (not spawned yet, despawned, or a wrong robot id): it is told to stop");
+      if (heard < live) who += " (+" + std::to_string(live - heard) + " live but unheard)";
+      diag_->drop("lockstep.peer_wait_timeout",
+                  "tick " + std::to_string(w.tick) + " decided without the tick " +
+                      std::to_string(w.tick - 1) + " signal of peer(s)" + who);
     }
   }
-  std::vector<RobotCommand> commands;
-  std::vector<immune_core::PeerSignal> signals;
   const auto decide_start = SteadyClock::now();
-  try {
-    commands = controller_->decide(w, *arena_, peers, &signals);
-    // Timed so a benchmark can tell the decisions from the bus in a lockstep round.
-    stats_.decide_s += std::chrono::duration<double>(SteadyClock::now() - decide_start).count();
-  } catch (const std::exception& e) {
-    diag_->drop("strategy.exception", e.what());
-    commands.clear();
-    signals.clear();
-    for (std::uint32_t id : controller_->robot_ids()) commands.push_back({id, {}});
+  ControllerHost::Answer a = host_.answer(w, *arena_);
+  // Timed so a benchmark can tell the decisions from the bus in a lockstep round.
+  stats_.decide_s += std::chrono::duration<double>(SteadyClock::now() - decide_start).count();
+  for (std::uint32_t sender : a.unknown_senders) {
+    diag_->drop("immune_signal.unknown_sender", "sender " + std::to_string(sender) +
+                                                    " is no dog in the WorldState of tick " +
+                                                    std::to_string(w.tick));
   }
+  for (std::uint32_t id : a.absent_robots) {
+    // Its command is a stop; say so, or a wrong id looks like a robot that will not move.
+    diag_->drop("world_state.own_robot_absent",
+                "robot " + std::to_string(id) + " is not in the WorldState of tick " +
+                    std::to_string(w.tick) +
+                    " (not spawned yet, despawned, or a wrong robot id): it is told to stop");
+  }
+  if (!a.error.empty()) diag_->drop("strategy.exception", a.error);
+  std::vector<RobotCommand> commands = std::move(a.commands);
+  std::vector<immune_core::PeerSignal> signals = std::move(a.signals);
   // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2):
   // on loopback they are then in each peer's socket before the world can publish k + 1, so a
   // peer never decides k + 1 on part of our broadcast. Measured: sending the commands first
   // did not shorten the round and broke the bit-identical lockstep test.
-  for (immune_core::PeerSignal& s : signals) {
-    s.sender = self_id_;
-    s.tick = w.tick;
-  }
   publish_signals(&signals);
   publish(commands, w.tick);
   have_answered_ = true;

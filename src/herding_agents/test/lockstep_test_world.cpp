@@ -1,6 +1,7 @@
 // Test-only lockstep test world (point kinematics, no physics): publishes ArenaInfo and
 // WorldState tick k, waits until every robot with a live controller has answered tick k (or a
-// deadline), applies unicycle kinematics, pens sheep that reach the zone, repeats. It follows
+// deadline), steps herding_control's PointWorld (the workspace's one kinematic world: unicycle
+// kinematics, overlaps, walls, sheep penned in the zone), repeats. It follows
 // docs/architecture.md's lockstep protocol so agent processes can be tested over real DDS
 // before (and besides) ode_world.
 //
@@ -27,15 +28,17 @@
 #include "herding_dds/shutdown.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_control/point_world.hpp"
 #include "herding_msgs/msgs.hpp"
 
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
+namespace hc = herding_control;
+
 struct Robot {
-  herding_msgs::RobotState state{};
-  bool penned = false;
+  herding_msgs::RobotState state{};  // the start pose
   bool live = false;         // its command instance has a live writer
   bool has_command = false;  // of the current tick
   double linear = 0.0, angular = 0.0;
@@ -107,6 +110,19 @@ int main(int argc, char** argv) {
   }
   const auto zone = parse_numbers(zone_text, 3, "--zone");
   const auto arena_v = parse_numbers(arena_text, 4, "--arena");
+  hc::PointWorldConfig world_config;
+  world_config.dt_s = dt_s;
+  world_config.dog_max_linear_mps = dog_speed;
+  world_config.sheep_max_linear_mps = sheep_speed;
+  world_config.max_angular_radps = 12.0;
+  world_config.arena.bounds = {arena_v[0], arena_v[1], arena_v[2], arena_v[3]};
+  world_config.arena.zone.centre_m = {zone[0], zone[1]};
+  world_config.arena.zone.radius_m = zone[2];
+  hc::PointWorld world(world_config);
+  for (const auto& [id, r] : robots) {
+    world.spawn(id, r.state.role == herding_msgs::kRoleDog ? hc::Role::kDog : hc::Role::kSheep,
+                r.state.x, r.state.y, r.state.yaw);
+  }
 
   herding_dds::Participant participant;
   herding_dds::Writer<herding_msgs::WorldState> world_writer(
@@ -159,7 +175,12 @@ int main(int argc, char** argv) {
   std::vector<herding_msgs::RobotState> states;
   auto publish = [&] {
     states.clear();
-    for (auto& kv : robots) states.push_back(kv.second.state);
+    for (const auto& r : world.snapshot().robots) {
+      states.push_back({r.id,
+                        r.role == hc::Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep,
+                        r.position_m.x(), r.position_m.y(), r.yaw_rad, r.linear_mps,
+                        r.angular_radps, r.alive});
+    }
     herding_msgs::WorldState w{};
     w.tick = tick;
     w.stamp = herding_msgs::to_time(static_cast<double>(tick) * dt_s);
@@ -233,34 +254,23 @@ int main(int argc, char** argv) {
         opened != 0 ? SteadyClock::time_point(SteadyClock::duration(opened)) : SteadyClock::now();
     rounds_us.push_back(std::chrono::duration<double, std::micro>(round_end - tick_start).count());
     command_reader.disarm();  // after a deadline miss the gate of this tick is still armed
-    // Apply and step (unicycle, speed-clipped, clamped into the arena; penned sheep freeze).
-    for (auto& [id, r] : robots) {
-      double v = r.has_command ? r.linear : 0.0;  // no command: brake
-      double w = r.has_command ? r.angular : 0.0;
-      const double vmax = r.state.role == herding_msgs::kRoleDog ? dog_speed : sheep_speed;
-      v = std::clamp(v, -vmax, vmax);
-      w = std::clamp(w, -12.0, 12.0);
-      if (r.penned) v = w = 0.0;
+    // Apply (no command of this tick: brake) and step the point world.
+    const hc::WorldSnapshot before = world.snapshot();
+    for (const auto& [id, r] : robots) {
+      const hc::Twist twist = r.has_command ? hc::Twist{r.linear, r.angular} : hc::Twist{};
       if (trace) {
+        const hc::RobotSnapshot* b = before.find(id);
         std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n", (unsigned long long)tick, id,
-                     r.state.x, r.state.y, v, w);
+                     b->position_m.x(), b->position_m.y(), twist.linear_mps, twist.angular_radps);
       }
-      r.state.yaw = std::remainder(r.state.yaw + w * dt_s, 2.0 * M_PI);
-      r.state.x =
-          std::clamp(r.state.x + v * std::cos(r.state.yaw) * dt_s, arena.x_min, arena.x_max);
-      r.state.y =
-          std::clamp(r.state.y + v * std::sin(r.state.yaw) * dt_s, arena.y_min, arena.y_max);
-      r.state.linear_velocity = v;
-      r.state.angular_velocity = w;
-      if (r.state.role == herding_msgs::kRoleSheep &&
-          std::hypot(r.state.x - zone[0], r.state.y - zone[1]) <= zone[2]) {
-        r.penned = true;
-      }
+      world.set_command(id, twist);
     }
+    world.step();
     ++tick;
     all_penned = true;
     for (auto& kv : robots) {
-      if (kv.second.state.role == herding_msgs::kRoleSheep && !kv.second.penned) all_penned = false;
+      if (kv.second.state.role == herding_msgs::kRoleSheep && !world.penned(kv.first))
+        all_penned = false;
     }
     if (all_penned && !run_on) break;
     const double spent_s = std::chrono::duration<double>(SteadyClock::now() - tick_start).count();

@@ -206,6 +206,11 @@ AgentConfig parse_agent_config(const std::string& text, const std::string& file)
       if (readers != std::floor(readers)) m.fail(n, key, "expected a whole number");
       cc.command_readers = static_cast<std::uint32_t>(readers);
     });
+    m.on("signal_readers", [&](const YAML::Node& n, const std::string& key) {
+      const double readers = m.as_real(n, key, 0.0, 1000.0);
+      if (readers != std::floor(readers)) m.fail(n, key, "expected a whole number");
+      cc.signal_readers = static_cast<std::uint32_t>(readers);
+    });
     m.on("start_with_dogs", [&](const YAML::Node& list, const std::string& key) {
       if (!list.IsSequence()) m.fail(list, key, "expected a list of robot ids");
       for (std::size_t i = 0; i < list.size(); ++i) {

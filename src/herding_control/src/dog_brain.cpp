@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "immune_core/registry.hpp"
+
 namespace herding_control {
 
 DogBrain::DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrategy> strategy,
@@ -12,6 +14,12 @@ DogBrain::DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrat
       faults_(config.perception, config.faults, mix_seed(config.seed, robot_id, 1)),
       controller_(config.control),
       robot_radius_m_(config.control.robot_radius_m) {}
+
+std::unique_ptr<DogBrain> DogBrain::make(std::uint32_t robot_id, const AgentConfig& config) {
+  return std::make_unique<DogBrain>(
+      robot_id, immune_core::make_dog_strategy(config.strategy.name, config.strategy.params),
+      config);
+}
 
 immune_core::Observation DogBrain::observe(const WorldSnapshot& world,
                                            const ArenaSnapshot& arena) const {
@@ -68,6 +76,7 @@ std::vector<RobotCommand> DogBrain::decide(const WorldSnapshot& world, const Are
       heartbeat.sender = id;
       heartbeat.tick = world.tick;
       heartbeat.level = immune_core::SignalLevel::kAllocation;
+      heartbeat.target_sheep_id = decision.target_sheep_id;
       signals->push_back(heartbeat);
     }
   }

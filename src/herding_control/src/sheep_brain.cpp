@@ -16,6 +16,14 @@ SheepBrain::SheepBrain(std::vector<std::uint32_t> robot_ids, const ModelFactory&
   for (std::uint32_t id : ids_) models_[id] = make_model(id);
 }
 
+std::unique_ptr<SheepBrain> SheepBrain::make(std::vector<std::uint32_t> robot_ids,
+                                             const AgentConfig& config) {
+  return std::make_unique<SheepBrain>(
+      std::move(robot_ids),
+      [&](std::uint32_t id) { return make_seeded_sheep_model(config.sheep_model, config.seed, id); },
+      config);
+}
+
 void SheepBrain::reset() {
   for (auto& kv : models_) kv.second->reset();
   last_time_s_ = -1.0;

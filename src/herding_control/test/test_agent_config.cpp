@@ -110,6 +110,8 @@ TEST(AgentConfig, StartBarrierCommandReaders) {
   EXPECT_EQ(parse_agent_config("", "a.yaml").comm.command_readers, 0u);
   EXPECT_EQ(error_of("comm: {command_readers: 1.5}").key(), "comm.command_readers");
   EXPECT_EQ(error_of("comm: {command_readers: -1}").key(), "comm.command_readers");
+  EXPECT_EQ(parse_agent_config("comm: {signal_readers: 1}", "a.yaml").comm.signal_readers, 1u);
+  EXPECT_EQ(error_of("comm: {signal_readers: 0.5}").key(), "comm.signal_readers");
 }
 
 // Tests that YAML syntax errors carry the line of the problem.

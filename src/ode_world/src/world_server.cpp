@@ -162,6 +162,7 @@ struct WorldServer::Impl {
       }
       if (!ctl.alive) {
         ctl.alive = true;
+        awaited_spawned.erase(c.robot_id);
         if (!ctl.seen) {
           event(herding_msgs::event::kControllerJoined, c.robot_id,
                 "first command for robot " + std::to_string(c.robot_id));
@@ -216,12 +217,14 @@ struct WorldServer::Impl {
           world.spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x,
                       c.y, c.yaw);
           in_zone[c.robot_id] = false;
+          if (!controllers[c.robot_id].alive) awaited_spawned.insert(c.robot_id);
           event(herding_msgs::event::kRobotJoined, c.robot_id, who + " spawned");
           break;
         case herding_msgs::control::kDespawn:
           world.despawn(c.robot_id);
           in_zone.erase(c.robot_id);
           pending.erase(c.robot_id);
+          awaited_spawned.erase(c.robot_id);
           event(herding_msgs::event::kRobotLeft, c.robot_id, who + " despawned");
           break;
         case herding_msgs::control::kFail:
@@ -257,6 +260,9 @@ struct WorldServer::Impl {
       for (auto id : awaited_at_start) {
         if (world.has_robot(id)) ids.insert(id);
       }
+    }
+    for (auto id : awaited_spawned) {
+      if (world.has_robot(id)) ids.insert(id);
     }
     return ids;
   }
@@ -332,6 +338,7 @@ struct WorldServer::Impl {
         }
         ++stats.deadline_misses;
         if (starting) awaited_at_start.clear();
+        for (auto id : missing) awaited_spawned.erase(id);  // waited for once, not again
         event(herding_msgs::event::kCommandDeadlineMissed, 0,
               "tick " + std::to_string(tick) + ": no command from robots " + join_ids(missing) +
                   " within " + std::to_string(limit_s) + " s");
@@ -478,6 +485,11 @@ struct WorldServer::Impl {
   std::uint32_t session_id = 0;
   std::map<std::uint32_t, Controller> controllers;
   std::set<std::uint32_t> awaited_at_start;
+  // Robots spawned by WorldControl whose controller has not answered yet: lockstep waits for
+  // their first command (bounded by the deadline) as it waits for expected controllers at the
+  // start, so a dog that joins later starts on the same tick however long its process takes
+  // to come up, and a run does not depend on that timing.
+  std::set<std::uint32_t> awaited_spawned;
   std::map<std::uint32_t, herding_msgs::VelocityCommand> pending;
   std::vector<PendingControl> controls;
   std::map<std::uint32_t, bool> in_zone;

@@ -46,6 +46,14 @@ class EpisodeMonitor {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   void note_decision(std::uint32_t dog_id, double time_s, std::uint32_t target_sheep_id,
                      bool motion_level);
+  // A dog's ImmuneSignal of `tick`, the one source of every per-dog decision figure in both
+  // engines: an allocation-level signal (the heartbeat of a strategy that broadcasts nothing
+  // included) names the sheep it chose; a motion-level one with a chosen antibody says it
+  // cooperates on that sheep. Held until the world state of a later tick is observed, so a
+  // row of tick k always shows what the dogs decided up to tick k - 1, whether the signal came
+  // before or after the state of tick k (over DDS both orders happen at tick 0).
+  void note_signal(std::uint32_t dog_id, std::uint64_t tick, bool motion_level,
+                   std::uint32_t target_sheep_id, std::int32_t chosen_antibody);
   // A free-form event for events.jsonl (kind e.g. "robot_failed", "child_exited").
   void note_event(double time_s, const std::string& kind, const nlohmann::json& detail = {});
   // Ends the episode for a reason other than success/time limit.
@@ -92,6 +100,15 @@ class EpisodeMonitor {
     bool motion = false;
   };
   std::map<std::uint32_t, RobotTrack> tracks_;
+  struct HeldSignal {
+    std::uint64_t tick;
+    std::uint32_t dog_id;
+    bool motion_level;
+    std::uint32_t target_sheep_id;
+    std::int32_t chosen_antibody;
+  };
+  std::vector<HeldSignal> held_signals_;  // note_signal() until a later tick is observed
+  void apply_signals_before(std::uint64_t tick);
   struct Phase {
     std::string name;
     double start_s, end_s;

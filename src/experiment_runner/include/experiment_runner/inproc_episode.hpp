@@ -1,9 +1,10 @@
-// One episode in one process, without DDS: ode_world's World library (engine "ode") or a
-// kinematic point-robot world (engine "point", holonomic, no physics: for fast Monte Carlo),
-// stepped in lockstep with immune_core's dog strategies and sheep models. Same scenario, same
+// One episode in one process, without DDS: ode_world's World library (engine "ode") or the
+// kinematic point world (engine "point", no physics: for fast Monte Carlo), stepped in
+// lockstep with the agents' own controllers (herding_control), configured by the same agent
+// files a DDS episode gives dog_agent and sheep_agent. Perception, faults, the heading law and
+// peer signalling are therefore the agents' code, not a copy; the parity test
+// (test_engine_parity) holds the two engines to the same trajectories. Same scenario, same
 // judging (EpisodeMonitor) and the same result files as a DDS episode, minus bus.mcap.
-// Perception (range, noise, dropout), comm-loss windows (dropped peer signals) and timed
-// events (fail, revive, spawn, despawn) are applied here as the agents apply them.
 #pragma once
 
 #include <functional>
@@ -20,10 +21,6 @@ struct InprocEpisodeOptions {
   bool write_trajectories = true;  // false: summary.json only (batch)
   std::function<bool()> interrupted = [] { return false; };
 };
-
-// False when the package was built without immune_core/ode_world (then run_inproc_episode
-// returns outcome error saying so).
-bool inproc_available();
 
 EpisodeResult run_inproc_episode(const Scenario& scenario, const InprocEpisodeOptions& options);
 

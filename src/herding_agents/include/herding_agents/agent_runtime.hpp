@@ -19,7 +19,7 @@
 
 #include "herding_control/agent_config.hpp"
 #include "herding_agents/bus_diagnostics.hpp"
-#include "herding_control/fault_schedule.hpp"
+#include "herding_control/controller_host.hpp"
 #include "herding_control/peer_tracker.hpp"
 #include "herding_control/robot_controller.hpp"
 #include "herding_agents/sample_validator.hpp"
@@ -34,7 +34,7 @@ namespace herding_agents {
 // The control library's types the runtime carries over the bus.
 using herding_control::AgentConfig;
 using herding_control::ArenaSnapshot;
-using herding_control::FaultSchedule;
+using herding_control::ControllerHost;
 using herding_control::PeerTracker;
 using herding_control::RobotCommand;
 using herding_control::RobotController;
@@ -103,11 +103,9 @@ class AgentRuntime {
   double estimated_time_s(std::uint64_t tick) const;
 
   AgentConfig config_;
-  std::unique_ptr<RobotController> controller_;
   BusDiagnostics* diag_;
   SampleValidator validator_;
-  FaultSchedule faults_;
-  PeerTracker tracker_;
+  ControllerHost host_;  // the controller and its peers' signals, as in-process runs host them
   std::uint32_t self_id_;
   std::size_t start_peers_ = 0;  // other dogs of comm.start_with_dogs
 

@@ -61,6 +61,10 @@ struct CommConfig {
   // has the commands of the first ticks too (a reader that matches late never gets what was
   // written before). 0: no wait.
   std::uint32_t command_readers = 0;
+  // Dogs: likewise until the ImmuneSignal writer has matched, besides the other dogs of
+  // start_with_dogs, this many readers (experiment_runner asks for 1, its recorder, whose
+  // per-dog decision figures come from these signals and would miss the first ones).
+  std::uint32_t signal_readers = 0;
 };
 
 // A timed fault window [start_s, end_s) in sim time (WorldState stamp).

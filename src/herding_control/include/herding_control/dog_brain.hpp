@@ -19,9 +19,15 @@ class DogBrain : public RobotController {
  public:
   DogBrain(std::uint32_t robot_id, std::unique_ptr<immune_core::DogStrategy> strategy,
            const AgentConfig& config);
+  // The dog the agent configuration describes: config.strategy from the registry (plugins
+  // loaded), as dog_agent and the in-process engine both build it. Throws
+  // std::invalid_argument for an unknown strategy or a refused parameter.
+  static std::unique_ptr<DogBrain> make(std::uint32_t robot_id, const AgentConfig& config);
 
   // A dog missing from the world or failed (alive false) stands still and broadcasts an empty
   // allocation signal (a heartbeat: peers still hear it every tick and it claims no sheep).
+  // A strategy that broadcasts nothing (greedy) sends the heartbeat too, carrying the sheep it
+  // decided on, so whoever listens (the runner's metrics) learns its allocation from the bus.
   std::vector<RobotCommand> decide(const WorldSnapshot& world, const ArenaSnapshot& arena,
                                    const std::vector<immune_core::PeerSignal>& peers,
                                    std::vector<immune_core::PeerSignal>* signals) override;

@@ -23,6 +23,11 @@ class SheepBrain : public RobotController {
   // `make_model` is called once per robot id (so each sheep has its own state and stream).
   SheepBrain(std::vector<std::uint32_t> robot_ids, const ModelFactory& make_model,
              const AgentConfig& config);
+  // The sheep the agent configuration describes: config.sheep_model for every robot, each
+  // seeded by make_seeded_sheep_model, as sheep_agent and the in-process engine both build
+  // them. Throws std::invalid_argument for an unknown model or a refused parameter.
+  static std::unique_ptr<SheepBrain> make(std::vector<std::uint32_t> robot_ids,
+                                          const AgentConfig& config);
 
   // A sheep missing from the world or failed is told to stand still.
   std::vector<RobotCommand> decide(const WorldSnapshot& world, const ArenaSnapshot& arena,

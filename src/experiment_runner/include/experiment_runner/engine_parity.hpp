@@ -1,0 +1,40 @@
+// Whether the in-process engine gives the deployed system's results: one scenario seed run by
+// run_inproc_episode (ODE) and by run_dds_episode (separate processes, lockstep), and their
+// results compared field by field. Both run the same World library and the same controllers
+// on the same inputs in the same order, and ODE is deterministic for a given build (no
+// threads, its RNG seeded per world), so the expected agreement is exact: equal outcome, time
+// to herd, entry times, per-dog paths and allocation switches, and equal trajectory rows.
+// Any difference is a divergence between the engines, not noise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "experiment_runner/dds_episode.hpp"
+#include "experiment_runner/scenario.hpp"
+
+namespace experiment_runner {
+
+struct ParityResult {
+  std::uint64_t seed = 0;
+  std::string strategy;
+  Outcome inproc = Outcome::kError, dds = Outcome::kError;
+  std::vector<std::string> differences;  // empty: the engines agree
+  bool agree() const { return differences.empty(); }
+};
+
+// Differences between two episode folders' summary.json and trajectories.csv, ignoring what
+// describes the run rather than the episode (mode, engine, wall and CPU times). Each reads
+// "<file>: <field>: <a> vs <b>"; at most `limit` of them.
+std::vector<std::string> compare_episode_results(const std::string& dir_a,
+                                                 const std::string& dir_b,
+                                                 std::size_t limit = 20);
+
+// Runs `seed` with `strategy` (empty: the scenario's) in both engines under
+// `out_dir`/<strategy>_seed<N>/{inproc,dds}. `dds` supplies executables and timeouts.
+ParityResult check_engine_parity(const Scenario& scenario, std::uint64_t seed,
+                                 const std::string& strategy, const std::string& out_dir,
+                                 const DdsEpisodeOptions& dds);
+
+}  // namespace experiment_runner

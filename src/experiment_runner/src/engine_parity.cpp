@@ -1,0 +1,113 @@
+#include "experiment_runner/engine_parity.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment_runner/inproc_episode.hpp"
+
+namespace experiment_runner {
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// What describes how an episode was run, not what happened in it.
+const std::set<std::string>& run_keys() {
+  static const std::set<std::string> keys = {"mode",    "engine", "wall_time_s", "realtime_factor",
+                                             "cpu_s",   "wall_phases_s"};
+  return keys;
+}
+
+void compare_json(const std::string& path, const nlohmann::json& a, const nlohmann::json& b,
+                  std::vector<std::string>* out, std::size_t limit) {
+  if (out->size() >= limit) return;
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
+    for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+    for (const auto& k : keys) {
+      if (path.empty() && run_keys().count(k)) continue;
+      const std::string sub = path.empty() ? k : path + "." + k;
+      if (!a.contains(k) || !b.contains(k)) {
+        out->push_back("summary.json: " + sub + ": only in " + (a.contains(k) ? "first" : "second"));
+      } else {
+        compare_json(sub, a[k], b[k], out, limit);
+      }
+      if (out->size() >= limit) return;
+    }
+    return;
+  }
+  if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      compare_json(path + "[" + std::to_string(i) + "]", a[i], b[i], out, limit);
+    }
+    return;
+  }
+  if (a != b) out->push_back("summary.json: " + path + ": " + a.dump() + " vs " + b.dump());
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> compare_episode_results(const std::string& dir_a,
+                                                 const std::string& dir_b, std::size_t limit) {
+  std::vector<std::string> out;
+  compare_json("", nlohmann::json::parse(read_text(dir_a + "/summary.json")),
+               nlohmann::json::parse(read_text(dir_b + "/summary.json")), &out, limit);
+  const auto a = lines_of(read_text(dir_a + "/trajectories.csv"));
+  const auto b = lines_of(read_text(dir_b + "/trajectories.csv"));
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()) && out.size() < limit; ++i) {
+    const std::string la = i < a.size() ? a[i] : "<none>";
+    const std::string lb = i < b.size() ? b[i] : "<none>";
+    if (la != lb) {
+      out.push_back("trajectories.csv: line " + std::to_string(i + 1) + ": " + la + " vs " + lb);
+    }
+  }
+  return out;
+}
+
+ParityResult check_engine_parity(const Scenario& s, std::uint64_t seed,
+                                 const std::string& strategy, const std::string& out_dir,
+                                 const DdsEpisodeOptions& dds) {
+  ParityResult r;
+  r.seed = seed;
+  r.strategy = strategy.empty() ? s.dogs.strategy : strategy;
+  const std::string dir = out_dir + "/" + r.strategy + "_seed" + std::to_string(seed);
+  InprocEpisodeOptions in;
+  in.episode.seed = seed;
+  in.episode.strategy = strategy;
+  in.out_dir = dir + "/inproc";
+  in.engine = "ode";
+  r.inproc = run_inproc_episode(s, in).outcome;
+  DdsEpisodeOptions d = dds;
+  d.episode.seed = seed;
+  d.episode.strategy = strategy;
+  d.episode.realtime = false;
+  d.out_dir = dir + "/dds";
+  r.dds = run_dds_episode(s, d).outcome;
+  if (r.inproc == Outcome::kError || r.dds == Outcome::kError ||
+      r.inproc == Outcome::kChildFailed || r.dds == Outcome::kChildFailed) {
+    r.differences.push_back(std::string("an engine failed: in-process ") + to_string(r.inproc) +
+                            ", DDS " + to_string(r.dds) + " (see " + dir + ")");
+    return r;
+  }
+  r.differences = compare_episode_results(in.out_dir, d.out_dir);
+  return r;
+}
+
+}  // namespace experiment_runner

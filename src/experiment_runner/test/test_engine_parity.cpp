@@ -1,0 +1,121 @@
+// The in-process engine against the deployed system: the same scenario seeds run in one
+// process and as DDS processes in lockstep must give identical results (engine_parity.hpp
+// says why exactness is the right bar).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment_runner/engine_parity.hpp"
+#include "experiment_runner/inproc_episode.hpp"
+
+namespace er = experiment_runner;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string out_dir(const std::string& name) {
+  return ::testing::TempDir() + "/parity_" + std::to_string(::getpid()) + "_" + name;
+}
+
+er::Scenario parity_scenario(const std::string& file) {
+  return er::load_scenario(std::string(PARITY_DIR) + "/" + file);
+}
+
+nlohmann::json summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+er::DdsEpisodeOptions dds_options() {
+  er::DdsEpisodeOptions o;
+  o.verbose = false;
+  o.record = false;
+  return o;
+}
+
+const std::vector<std::string> kStrategies = {"immune", "immune-dynamic", "greedy", "strombom"};
+
+// Runs every built-in strategy on `file` for seeds 1..3 and expects identical results.
+void expect_parity(const std::string& file) {
+  const er::Scenario s = parity_scenario(file);
+  const std::string dir = out_dir(s.name);
+  for (const auto& strategy : kStrategies) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const er::ParityResult r = er::check_engine_parity(s, seed, strategy, dir, dds_options());
+      std::string why;
+      for (const auto& d : r.differences) why += "\n  " + d;
+      EXPECT_TRUE(r.agree()) << file << " " << strategy << " seed " << seed << ":" << why;
+    }
+  }
+}
+
+}  // namespace
+
+// Tests that noisy perception, a limited detection range, a sensor-noise window and lost
+// signals give the same episode in process and over DDS, for every built-in strategy.
+TEST(EngineParity, NoisyPerceptionAndLimitedRange) { expect_parity("noisy_limited_range.yaml"); }
+
+// Tests that a dog that fails (an obstacle only the dogs that perceive it avoid) and comes
+// back gives the same episode in process and over DDS.
+TEST(EngineParity, DogFailure) { expect_parity("dog_failure.yaml"); }
+
+// Tests that a sheep joining mid-episode, with a seeded sheep model, gives the same episode in
+// process and over DDS (the seeds of the sheep models are derived once, by the agents' code).
+TEST(EngineParity, JoiningSheepWithSeededModel) { expect_parity("sheep_joins.yaml"); }
+
+// Tests that greedy dogs' allocation switches come from what they decided, identically in
+// both engines, and are not the zero an empty heartbeat used to report over DDS.
+TEST(EngineParity, GreedyAllocationSwitchesAreCountedOverDds) {
+  const er::Scenario s = parity_scenario("noisy_limited_range.yaml");
+  const std::string dir = out_dir("greedy_switches");
+  int switches = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto r = er::check_engine_parity(s, seed, "greedy", dir, dds_options());
+    ASSERT_TRUE(r.agree()) << r.differences.front();
+    const std::string base = dir + "/greedy_seed" + std::to_string(seed);
+    const int dds = summary(base + "/dds")["allocation_switches_total"].get<int>();
+    EXPECT_EQ(dds, summary(base + "/inproc")["allocation_switches_total"].get<int>());
+    for (const auto& [name, dog] : summary(base + "/dds")["dogs"].items()) {
+      EXPECT_FALSE(dog["allocation_switches"].is_null()) << name;
+    }
+    switches += dds;
+  }
+  EXPECT_GT(switches, 0) << "greedy never switched in 3 noisy episodes: no target on the bus?";
+}
+
+// Tests that the comparison catches a change on one side only: the DDS agents perceive with
+// other noise than the in-process run, which must show as a difference.
+TEST(EngineParity, APerceptionChangeOnOneSideIsCaught) {
+  er::Scenario s = parity_scenario("noisy_limited_range.yaml");
+  const std::string dir = out_dir("one_sided");
+  er::InprocEpisodeOptions in;
+  in.episode.seed = 1;
+  in.out_dir = dir + "/inproc";
+  ASSERT_NE(er::run_inproc_episode(s, in).outcome, er::Outcome::kError);
+  s.dogs.perception.bearing_noise_std_rad *= 1.01;
+  er::DdsEpisodeOptions d = dds_options();
+  d.episode.seed = 1;
+  d.out_dir = dir + "/dds";
+  ASSERT_NE(er::run_dds_episode(s, d).outcome, er::Outcome::kError);
+  EXPECT_FALSE(er::compare_episode_results(in.out_dir, d.out_dir).empty());
+}
+
+// Tests that the comparison reads every trajectory row exactly: one changed digit is a
+// difference, and identical folders have none.
+TEST(EngineParity, ComparisonIsExact) {
+  const std::string a = out_dir("exact_a"), b = out_dir("exact_b");
+  for (const auto& d : {a, b}) {
+    fs::create_directories(d);
+    std::ofstream(d + "/summary.json") << R"({"outcome":"success","ticks":3,"wall_time_s":1})";
+  }
+  std::ofstream(a + "/trajectories.csv") << "tick,x\n0,0.100000001\n";
+  std::ofstream(b + "/trajectories.csv") << "tick,x\n0,0.100000002\n";
+  EXPECT_EQ(er::compare_episode_results(a, b).size(), 1u);
+  std::ofstream(b + "/trajectories.csv") << "tick,x\n0,0.100000001\n";
+  EXPECT_TRUE(er::compare_episode_results(a, b).empty()) << "wall_time_s is not the episode";
+}
