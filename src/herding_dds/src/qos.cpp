@@ -9,6 +9,7 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
   dds_qos_t* q = qos_.get();
   int depth = 1;
   dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+  dds_reliability_kind_t reliability = DDS_RELIABILITY_RELIABLE;
   switch (profile) {
     case QosProfile::kState:
       depth = 4;
@@ -30,9 +31,13 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
     case QosProfile::kEvents:
       depth = 256;
       break;
+    case QosProfile::kSensorData:
+      depth = 1;
+      reliability = DDS_RELIABILITY_BEST_EFFORT;
+      break;
   }
   if (options.depth > 0) depth = options.depth;
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_reliability(q, reliability, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, durability);
   if (durability == DDS_DURABILITY_TRANSIENT_LOCAL) {

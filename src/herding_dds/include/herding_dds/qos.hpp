@@ -12,6 +12,9 @@ enum class QosProfile {
   kSignals,   // ImmuneSignal: reliable, keep last 1 per (dog, level), transient-local
   kLatched,   // ArenaInfo: reliable, transient-local, keep last 1 (late joiners get it)
   kEvents,    // EpisodeEvent: reliable, keep last 256, volatile
+  // ROS 2 robots' odometry and poses: best-effort, keep last 1, volatile. A best-effort reader
+  // matches both sensor-data (best-effort) and default-QoS (reliable) publishers.
+  kSensorData,
 };
 
 struct QosOptions {

@@ -10,6 +10,26 @@ namespace herding_dds {
 template <typename T>
 struct TypeSupport;
 
+// A message type with T erased: for code that handles topics of several types alike (a
+// recorder of serialized samples).
+class TopicType {
+ public:
+  TopicType() = default;  // no type: name() is empty
+  template <typename T>
+  static TopicType of() {
+    return TopicType(TypeSupport<T>::descriptor());
+  }
+  // The DDS type name, e.g. "herding_msgs::msg::dds_::WorldState_".
+  const char* name() const { return descriptor_ ? descriptor_->m_typename : ""; }
+  const dds_topic_descriptor_t* descriptor() const { return descriptor_; }
+  bool operator==(const TopicType& other) const { return descriptor_ == other.descriptor_; }
+  bool operator!=(const TopicType& other) const { return descriptor_ != other.descriptor_; }
+
+ private:
+  explicit TopicType(const dds_topic_descriptor_t* descriptor) : descriptor_(descriptor) {}
+  const dds_topic_descriptor_t* descriptor_ = nullptr;
+};
+
 // Wraps a std::vector (or any contiguous range) as an idlc sequence for writing, without a copy.
 // The sequence does not own the buffer (_release false); keep the range alive while writing.
 template <typename Seq, typename Range>
