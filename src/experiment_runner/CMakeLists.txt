@@ -7,10 +7,10 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)
+find_package(herding_recording REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 # The in-process engine needs the world library and the algorithms; without them the package
 # still builds (multi-process runs, recording, scenarios) and `--inproc` says what is missing.
@@ -18,10 +18,6 @@ find_package(immune_core QUIET)
 find_package(ode_world QUIET)
 
 add_library(experiment_runner SHARED
-  src/mcap_writer.cpp
-  src/mcap_reader.cpp
-  src/cdr_decoder.cpp
-  src/bus_recorder.cpp
   src/scenario.cpp
   src/episode_monitor.cpp
   src/result_writer.cpp
@@ -50,7 +46,7 @@ target_include_directories(experiment_runner PUBLIC
 target_link_libraries(experiment_runner
   PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
          yaml-cpp Threads::Threads
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE herding_recording::herding_recording)
 
 add_executable(experiment_runner_exe apps/experiment_runner.cpp)
 set_target_properties(experiment_runner_exe PROPERTIES OUTPUT_NAME experiment_runner)
@@ -63,10 +59,6 @@ herding_export(TARGETS experiment_runner
   DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")
 
 if(BUILD_TESTING)
-  herding_add_gtest(test_mcap_reader SOURCES test/test_mcap_reader.cpp
-    LIBRARIES experiment_runner TIMEOUT 60)
-  herding_add_gtest(test_bus_recorder SOURCES test/test_bus_recorder.cpp
-    LIBRARIES experiment_runner DOMAIN_ID 70 TIMEOUT 60)
   herding_add_gtest(test_scenario SOURCES test/test_scenario.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
   target_compile_definitions(test_scenario PRIVATE
@@ -80,15 +72,14 @@ if(BUILD_TESTING)
   # The DDS batch test runs 2 jobs: domains 72 and 73 (73 is taken by no other test).
   herding_add_gtest(test_batch SOURCES test/test_batch.cpp
     LIBRARIES experiment_runner DOMAIN_ID 72 TIMEOUT 170)
+  # bus.mcap is checked with herding_recording's MCAP reader and CDR decoder (test support).
   herding_add_gtest(test_run_cli SOURCES test/test_run_cli.cpp
-    LIBRARIES experiment_runner DOMAIN_ID 71 TIMEOUT 170)
+    LIBRARIES experiment_runner herding_recording::testing DOMAIN_ID 71 TIMEOUT 170)
   foreach(_t test_batch test_run_cli)
     target_compile_definitions(${_t} PRIVATE
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
       EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   endforeach()
-  herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
-    LIBRARIES experiment_runner TIMEOUT 60)
 endif()
 
 find_package(benchmark QUIET)

@@ -9,6 +9,7 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
+  <depend>herding_recording</depend>
   <depend>immune_core</depend>
   <depend>ode_world</depend>
   <!-- dog_agent / sheep_agent are started as processes (DDS episodes) -->
@@ -16,7 +17,6 @@
   <depend>libyaml-cpp-dev</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>libcli11-dev</depend>
-  <depend>zlib1g-dev</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>libgtest-dev</test_depend>
   <test_depend>herding_agents</test_depend>

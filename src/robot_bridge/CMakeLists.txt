@@ -6,6 +6,7 @@ herding_package()
 find_package(CycloneDDS REQUIRED)
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)
+find_package(herding_recording REQUIRED)
 find_package(ode_world REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -33,6 +34,33 @@ idlc_generate(TARGET robot_bridge_idl FILES ${_idl_files}
 get_target_property(_generated robot_bridge_idl INTERFACE_SOURCES)
 set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
 
+# Self-contained IDL of each ROS 2 type the bridge speaks (includes inlined, in dependency
+# order), for the omgidl schemas of --record's MCAP channels. Regenerated when an .idl changes.
+set(_time ${_herding_msgs_idl}/builtin_interfaces/msg/Time.idl)
+set(_g ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs/msg)
+set(_header ${_time} ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs/msg/Header.idl)
+set(_pose ${_g}/Point.idl ${_g}/Quaternion.idl ${_g}/Pose.idl)
+set(_schema_std_msgs_Bool ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs/msg/Bool.idl)
+set(_schema_geometry_msgs_Twist ${_g}/Vector3.idl ${_g}/Twist.idl)
+set(_schema_geometry_msgs_PoseStamped ${_header} ${_pose} ${_g}/PoseStamped.idl)
+set(_schema_nav_msgs_Odometry ${_header} ${_pose} ${_g}/PoseWithCovariance.idl ${_g}/Vector3.idl
+    ${_g}/Twist.idl ${_g}/TwistWithCovariance.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/idl/nav_msgs/msg/Odometry.idl)
+set(_inc "struct Schema { const char* name; const char* text; };\nconstexpr Schema kSchemas[] = {\n")
+foreach(_t std_msgs_Bool geometry_msgs_Twist geometry_msgs_PoseStamped nav_msgs_Odometry)
+  set(_text "")
+  foreach(_f ${_schema_${_t}})
+    file(READ ${_f} _part)
+    string(REGEX REPLACE "#include[^\n]*\n" "" _part "${_part}")
+    string(APPEND _text "${_part}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
+  endforeach()
+  string(REGEX REPLACE "^([a-z_]+_msgs)_(.*)$" "\\1::msg::dds_::\\2_" _name ${_t})
+  string(APPEND _inc "  {\"${_name}\", R\"idl(${_text})idl\"},\n")
+endforeach()
+string(APPEND _inc "};\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/schemas/ros2_idl_schemas.inc "${_inc}")
+
 set(_warn -Wall -Wextra -Wpedantic -Werror)
 
 # The bridge library: configuration, wire frames, safety, tracking, transports, the bridge.
@@ -40,15 +68,17 @@ add_library(robot_bridge SHARED ${_generated}
   src/fleet_config.cpp src/wire_frames.cpp src/sequence_tracker.cpp src/safety_filter.cpp
   src/fleet_tracker.cpp src/udp_socket.cpp src/radio_link.cpp
   src/udp_fleet_link.cpp src/ros2_types.cpp
-  src/ros2_fleet.cpp src/bridge.cpp)
+  src/ros2_fleet.cpp src/bridge_topics.cpp src/bridge.cpp)
 add_dependencies(robot_bridge robot_bridge_idl_generate)
 target_include_directories(robot_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(robot_bridge PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds
+                                          herding_recording::herding_recording
                                           CycloneDDS::ddsc Threads::Threads
                                    PRIVATE yaml-cpp ZLIB::ZLIB)
+target_include_directories(robot_bridge PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/schemas)
 target_compile_options(robot_bridge PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${_warn}>)
 add_library(robot_bridge::robot_bridge ALIAS robot_bridge)
 
@@ -72,7 +102,8 @@ install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION lib/${PROJE
 install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION bin)
 
 herding_export(TARGETS robot_bridge robot_bridge_emulator
-               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_msgs" "ode_world" "Threads")
+               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_msgs" "herding_recording" "ode_world"
+                            "Threads")
 foreach(_t ${_ros_idl})
   get_filename_component(_dir ${_t} DIRECTORY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${_t}.h DESTINATION include/${_dir})
@@ -110,8 +141,15 @@ if(BUILD_TESTING)
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
         "ROBOT_BRIDGE_DEFAULT_AGENTS_DIR=${_install_root}/herding_agents/lib/herding_agents")
+  herding_add_gtest(test_record SOURCES test/test_record.cpp REALTIME
+    LIBRARIES robot_bridge herding_recording::testing DOMAIN_ID 104 TIMEOUT 90
+    ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
+        "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
+        "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
+  herding_add_gtest(test_bridge_topics SOURCES test/test_bridge_topics.cpp
+    LIBRARIES robot_bridge herding_recording::testing)
   foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
-             test_physical_scenario)
+             test_physical_scenario test_record test_bridge_topics)
     target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()

@@ -9,6 +9,7 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
+  <depend>herding_recording</depend>
   <depend>ode_world</depend>
   <depend>cyclonedds-dev</depend>
   <depend>libyaml-cpp-dev</depend>

@@ -12,13 +12,13 @@
 #include <sstream>
 #include <thread>
 
-#include "experiment_runner/bus_recorder.hpp"
 #include "experiment_runner/process_supervisor.hpp"
 #include "experiment_runner/result_writer.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
+#include "herding_recording/bus_recorder.hpp"
 
 namespace experiment_runner {
 
@@ -182,7 +182,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
                          {{"robot", r ? r->name : std::to_string(e.robot_id)}});
     }
   };
-  RecorderTaps taps;
+  herding_recording::RecorderTaps taps;
   taps.on_world_state = [&](const hm::WorldState& w) {
     WorldObs obs;
     obs.tick = w.tick;
@@ -216,9 +216,11 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       monitor.note_decision(sig.sender, monitor.time_s(), sig.target_sheep_id, true);
     }
   };
-  std::optional<BusRecorder> recorder;
+  std::optional<herding_recording::BusRecorder> recorder;
   try {
-    recorder.emplace(participant, o.record ? o.out_dir + "/bus.mcap" : std::string(), taps);
+    recorder.emplace(participant, o.record ? o.out_dir + "/bus.mcap" : std::string(),
+                     herding_recording::herding_topics(taps),
+                     herding_recording::BusRecorderOptions{"experiment_runner"});
   } catch (const std::exception& e) {
     for (const auto& exit : sup.stop_all()) reaped.push_back(exit);
     return finish(Outcome::kError, std::string("bus recorder: ") + e.what());

@@ -12,12 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiment_runner/cdr_decoder.hpp"
 #include "experiment_runner/inproc_episode.hpp"
-#include "experiment_runner/mcap_reader.hpp"
 #include "experiment_runner/process_supervisor.hpp"
+#include "herding_recording/testing/cdr_decoder.hpp"
+#include "herding_recording/testing/mcap_reader.hpp"
 
 namespace er = experiment_runner;
+namespace hr = herding_recording;
 namespace fs = std::filesystem;
 
 namespace {
@@ -107,7 +108,7 @@ TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
   EXPECT_EQ(wait_exit(pid, 20), 130);
   const auto j = read_json(out + "/summary.json");
   EXPECT_EQ(j["outcome"], "interrupted");
-  const auto f = er::McapReader::read(out + "/bus.mcap");
+  const auto f = hr::McapReader::read(out + "/bus.mcap");
   EXPECT_TRUE(f.complete);
   EXPECT_EQ(f.channels.size(), 7u);
   EXPECT_TRUE(fs::exists(out + "/config/world.yaml"));
@@ -196,7 +197,7 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
   }
   // The real episode's recording: every message decodes with nothing but its channel's
   // schema, and what it says agrees with the episode (ticks in order, only its robots).
-  const auto f = er::McapReader::read(out + "/bus.mcap");
+  const auto f = hr::McapReader::read(out + "/bus.mcap");
   EXPECT_TRUE(f.complete);
   EXPECT_GT(f.messages.size(), 100u);
   std::map<std::string, std::size_t> per_topic;
@@ -205,7 +206,7 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
     const auto& ch = f.channels.at(m.channel_id);
     const auto& schema = f.schemas.at(ch.schema_id);
     nlohmann::json d;
-    ASSERT_NO_THROW(d = er::CdrDecoder(schema.data).decode(schema.name, m.data)) << ch.topic;
+    ASSERT_NO_THROW(d = hr::CdrDecoder(schema.data).decode(schema.name, m.data)) << ch.topic;
     ++per_topic[ch.topic];
     if (ch.topic == "/herding/world_state") {
       EXPECT_GE(d["tick"].get<std::uint64_t>(), last_tick);  // republished ticks repeat

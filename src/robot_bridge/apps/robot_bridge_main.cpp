@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   bool check_only = false;
   double duration_s = 0.0;
   double stats_period_s = 10.0;
+  std::string record_path;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--domain-id", domain_id, "DDS domain id (default: ROS_DOMAIN_ID)")
       ->check(CLI::Range(0, 232));
@@ -48,6 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--stats-period-s", stats_period_s, "print counters this often (0: never)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--record", record_path,
+                 "record the bus (herding topics, e-stop, ROS 2 robots' topics) to this MCAP "
+                 "file, written as FILE.partial and renamed when the bridge stops");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
     herding_dds::ShutdownSignal shutdown;  // before any DDS entity or thread
     robot_bridge::BridgeOptions options;
     if (domain_id >= 0) options.domain_id = static_cast<std::uint32_t>(domain_id);
+    options.record_path = record_path;
     robot_bridge::Bridge bridge(config, options);
     print_summary(config);
     bridge.start();
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
         const auto s = bridge.stats();
         std::fprintf(stderr,
                      "robot_bridge: world_states %llu commands %llu vision ok %llu dropped %llu "
-                     "radio %llu watchdog %llu geofence %llu estop %s\n",
+                     "radio %llu watchdog %llu geofence %llu estop %s recorded %llu\n",
                      static_cast<unsigned long long>(s.world_states),
                      static_cast<unsigned long long>(s.commands),
                      static_cast<unsigned long long>(s.link.accepted),
@@ -91,12 +96,13 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(s.link.radio_sent),
                      static_cast<unsigned long long>(s.safety.watchdog_stops),
                      static_cast<unsigned long long>(s.safety.geofence_stops),
-                     s.estop_engaged ? "ENGAGED" : "clear");
+                     s.estop_engaged ? "ENGAGED" : "clear",
+                     static_cast<unsigned long long>(s.recorded_messages));
       }
     }
     const bool failed = bridge.failed();
-    bridge.stop();
-    if (failed) return 1;
+    bridge.stop();  // closes the recording: a signal loses nothing
+    if (failed || bridge.failed()) return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "robot_bridge: %s\n", e.what());
     return 1;

@@ -9,6 +9,8 @@
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
+#include "herding_recording/bus_recorder.hpp"
+#include "robot_bridge/bridge_topics.hpp"
 #include "robot_bridge/ros2_fleet.hpp"
 #include "robot_bridge/ros2_types.hpp"
 
@@ -48,6 +50,15 @@ struct Bridge::Impl {
       options.log = [](const std::string& m) {
         std::fprintf(stderr, "robot_bridge: %s\n", m.c_str());
       };
+    }
+    if (!options.record_path.empty()) {
+      // A participant of its own: the recorder's readers keep deeper histories than the
+      // bridge's topics, and one topic cannot have two QoS in one participant. Created before
+      // anything is published, so the recording starts with the first sample.
+      recorder_participant = std::make_unique<herding_dds::Participant>(make_participant(options));
+      recorder = std::make_unique<herding_recording::BusRecorder>(
+          *recorder_participant, options.record_path, bridge_topics(c),
+          herding_recording::BusRecorderOptions{"robot_bridge"});
     }
     if (c.has_transport(Transport::kUdp)) link = std::make_unique<UdpFleetLink>(c.udp);
     if (c.has_transport(Transport::kRos2)) {
@@ -230,6 +241,12 @@ struct Bridge::Impl {
         send_outputs(safety.update(t));
       }
       if (tick_due && t - last_world_state_s > 1.5 * period_s) publish_world_state(t);
+      // What is recorded reaches the file twice a second, so a killed bridge keeps it; a
+      // recording error (a full disk) stops the bridge like any other failure.
+      if (recorder && t - last_flush_s >= 0.5) {
+        recorder->flush();
+        last_flush_s = t;
+      }
       (void)tokens;
     }
   }
@@ -246,6 +263,9 @@ struct Bridge::Impl {
   herding_dds::WaitSet waitset;
   std::unique_ptr<UdpFleetLink> link;
   std::unique_ptr<Ros2Fleet> ros2;
+  std::unique_ptr<herding_dds::Participant> recorder_participant;
+  std::unique_ptr<herding_recording::BusRecorder> recorder;  // deleted before its participant
+  double last_flush_s = 0.0;                                 // control thread only
 
   mutable std::mutex mutex;  // guards everything below
   FleetTracker tracker;
@@ -285,13 +305,26 @@ void Bridge::stop() {
   impl_->waitset.wake();
   if (impl_->camera_thread.joinable()) impl_->camera_thread.join();
   if (impl_->control_thread.joinable()) impl_->control_thread.join();
-  // Leave every robot commanded to zero.
-  const std::lock_guard<std::mutex> lock(impl_->mutex);
-  impl_->safety.set_estop(true, impl_->now());
-  try {
-    impl_->send_outputs(impl_->safety.update(impl_->now()));
-  } catch (const std::exception& e) {
-    impl_->options.log(std::string("final stop frame failed: ") + e.what());
+  {
+    // Leave every robot commanded to zero.
+    const std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->safety.set_estop(true, impl_->now());
+    try {
+      impl_->send_outputs(impl_->safety.update(impl_->now()));
+    } catch (const std::exception& e) {
+      impl_->options.log(std::string("final stop frame failed: ") + e.what());
+    }
+  }
+  // After the final Twists, so the recording ends with them.
+  if (impl_->recorder) {
+    try {
+      impl_->recorder->stop();
+      impl_->options.log("recorded " + std::to_string(impl_->recorder->stats().messages) +
+                         " messages to " + impl_->options.record_path);
+    } catch (const std::exception& e) {
+      impl_->options.log(std::string("recording failed: ") + e.what());
+      impl_->failed.store(true);
+    }
   }
 }
 
@@ -306,6 +339,7 @@ BridgeStats Bridge::stats() const {
   s.tracker = impl_->tracker.counters();
   s.safety = impl_->safety.counters();
   s.estop_engaged = impl_->safety.estop_engaged();
+  if (impl_->recorder) s.recorded_messages = impl_->recorder->stats().messages;
   return s;
 }
 

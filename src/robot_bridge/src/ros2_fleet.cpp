@@ -1,65 +1,18 @@
 #include "robot_bridge/ros2_fleet.hpp"
 
-#include <array>
-
-#include "herding_dds/error.hpp"
 #include "herding_dds/qos.hpp"
-#include "herding_dds/topic.hpp"
+#include "herding_dds/reader.hpp"
 #include "herding_dds/writer.hpp"
 #include "robot_bridge/ros2_types.hpp"
 
 namespace robot_bridge {
 
-namespace {
-
-// A best-effort, keep-last-1 reader (herding_dds' profiles are all reliable).
-template <typename T>
-class BestEffortReader {
- public:
-  BestEffortReader(const herding_dds::Participant& participant, const std::string& topic_name)
-      : topic_(participant, topic_name, herding_dds::Qos(herding_dds::QosProfile::kState)) {
-    std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)> qos(dds_create_qos(), dds_delete_qos);
-    dds_qset_reliability(qos.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
-    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
-    dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
-    const dds_entity_t r =
-        dds_create_reader(participant.handle(), topic_.handle(), qos.get(), nullptr);
-    herding_dds::check(r, ("dds_create_reader(" + topic_name + ")").c_str());
-    reader_ = herding_dds::Entity(r);
-  }
-  template <typename Visitor>
-  std::size_t take(Visitor&& visit) {
-    constexpr std::size_t kBatch = 8;
-    std::size_t total = 0;
-    for (;;) {
-      std::array<void*, kBatch> samples{};
-      std::array<dds_sample_info_t, kBatch> infos;
-      const dds_return_t n = herding_dds::check(
-          dds_take(reader_.handle(), samples.data(), infos.data(), kBatch, kBatch), "dds_take");
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (infos[i].valid_data) {
-          visit(*static_cast<const T*>(samples[i]));
-          ++total;
-        }
-      }
-      if (n > 0) dds_return_loan(reader_.handle(), samples.data(), n);
-      if (static_cast<std::size_t>(n) < kBatch) return total;
-    }
-  }
-  dds_entity_t handle() const { return reader_.handle(); }
-
- private:
-  herding_dds::Topic<T> topic_;
-  herding_dds::Entity reader_;
-};
-
-}  // namespace
-
 struct Ros2Fleet::Robot {
   std::uint32_t id;
   PoseSource source;
-  std::unique_ptr<BestEffortReader<Odometry>> odom;
-  std::unique_ptr<BestEffortReader<PoseStamped>> pose;
+  // Best-effort (kSensorData): matches both sensor-data and default-QoS publishers.
+  std::unique_ptr<herding_dds::Reader<Odometry>> odom;
+  std::unique_ptr<herding_dds::Reader<PoseStamped>> pose;
   std::unique_ptr<herding_dds::Writer<Twist>> cmd_vel;
 };
 
@@ -71,11 +24,11 @@ Ros2Fleet::Ros2Fleet(const herding_dds::Participant& participant,
     r->id = rc.id;
     r->source = rc.pose_source;
     if (rc.pose_source == PoseSource::kOdometry) {
-      r->odom = std::make_unique<BestEffortReader<Odometry>>(participant,
-                                                             ros2_topic(rc.ros_namespace, "odom"));
+      r->odom = std::make_unique<herding_dds::Reader<Odometry>>(
+          participant, ros2_topic(rc.ros_namespace, "odom"), herding_dds::QosProfile::kSensorData);
     } else {
-      r->pose = std::make_unique<BestEffortReader<PoseStamped>>(
-          participant, ros2_topic(rc.ros_namespace, "pose"));
+      r->pose = std::make_unique<herding_dds::Reader<PoseStamped>>(
+          participant, ros2_topic(rc.ros_namespace, "pose"), herding_dds::QosProfile::kSensorData);
     }
     r->cmd_vel = std::make_unique<herding_dds::Writer<Twist>>(
         participant, ros2_topic(rc.ros_namespace, "cmd_vel"), herding_dds::QosProfile::kCommands);
@@ -97,7 +50,7 @@ std::size_t Ros2Fleet::take(const std::function<void(const Ros2Measurement&)>& v
   std::size_t n = 0;
   for (const auto& r : robots_) {
     if (r->odom) {
-      n += r->odom->take([&](const Odometry& o) {
+      n += r->odom->take_valid([&](const Odometry& o) {
         Ros2Measurement m;
         m.robot_id = r->id;
         const auto& p = o.pose.pose;
@@ -109,7 +62,7 @@ std::size_t Ros2Fleet::take(const std::function<void(const Ros2Measurement&)>& v
         visit(m);
       });
     } else {
-      n += r->pose->take([&](const PoseStamped& s) {
+      n += r->pose->take_valid([&](const PoseStamped& s) {
         Ros2Measurement m;
         m.robot_id = r->id;
         m.x_m = s.pose.position.x;

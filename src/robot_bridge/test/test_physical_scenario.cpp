@@ -3,11 +3,7 @@
 //   fleet_emulator <-UDP-> robot_bridge <-DDS-> dog_agent x2, sheep_agent
 // The test only watches WorldState and judges the episode like the scenario does (sheep inside
 // the zone for hold_time_s). Fails when herding_agents' executables are not installed.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,12 +14,13 @@
 #include <sstream>
 #include <thread>
 
+#include "child_process.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_msgs/msgs.hpp"
 
-extern char** environ;
-
 namespace {
+
+using robot_bridge_test::Child;
 
 std::string env_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
@@ -31,58 +28,6 @@ std::string env_or(const char* name, const std::string& fallback) {
 }
 
 bool executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
-
-// A child process with its output in a log file; terminated (SIGTERM, then SIGKILL) on scope exit.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& log) : log_(log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~Child() { stop(); }
-  bool running() {
-    if (pid_ <= 0) return false;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      return false;
-    }
-    return true;
-  }
-  void stop() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    for (int i = 0; i < 100; ++i) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-  std::string log_tail() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    const std::string t = s.str();
-    return t.size() > 1500 ? t.substr(t.size() - 1500) : t;
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::string log_;
-};
 
 }  // namespace
 

@@ -71,11 +71,14 @@ TEST(Ros2Fleet, DrivesRosRobotsOverDds) {
   Ros2Fleet fleet(participant, {a, b});
   ASSERT_EQ(fleet.size(), 2u);
 
-  // The "robot" side, with ROS 2's default QoS (reliable) for odom and cmd_vel.
-  herding_dds::Writer<Odometry> odom(participant, "rt/dog1/odom", herding_dds::QosProfile::kState);
-  herding_dds::Writer<PoseStamped> pose(participant, "rt/mocap/dog2/pose",
+  // The "robot" side, with ROS 2's default QoS (reliable) for odom and cmd_vel, in a
+  // participant of its own as a robot's process would be (one topic cannot have two QoS in one
+  // participant, and the fleet's odom readers are best-effort).
+  herding_dds::Participant robot_side;
+  herding_dds::Writer<Odometry> odom(robot_side, "rt/dog1/odom", herding_dds::QosProfile::kState);
+  herding_dds::Writer<PoseStamped> pose(robot_side, "rt/mocap/dog2/pose",
                                         herding_dds::QosProfile::kState);
-  herding_dds::Reader<Twist> cmd_vel(participant, "rt/dog1/cmd_vel",
+  herding_dds::Reader<Twist> cmd_vel(robot_side, "rt/dog1/cmd_vel",
                                      herding_dds::QosProfile::kCommands);
   ASSERT_TRUE(odom.wait_for_readers(1, 5.0));
   ASSERT_TRUE(pose.wait_for_readers(1, 5.0));

@@ -30,6 +30,9 @@ struct BridgeOptions {
   std::optional<std::uint32_t> domain_id;  // default: ROS_DOMAIN_ID
   // Warnings and state changes; default: stderr.
   std::function<void(const std::string&)> log;
+  // Non-empty: records bridge_topics() to this MCAP file from construction to stop(), written
+  // as `record_path`.partial and renamed when stop() closes it.
+  std::string record_path;
 };
 
 struct BridgeStats {
@@ -42,6 +45,7 @@ struct BridgeStats {
   TrackerCounters tracker;
   SafetyCounters safety;
   bool estop_engaged = false;
+  std::uint64_t recorded_messages = 0;  // with record_path
 };
 
 class Bridge {
@@ -53,7 +57,8 @@ class Bridge {
   Bridge& operator=(const Bridge&) = delete;
 
   void start();
-  // Stops both threads after sending a last all-zero radio frame / Twists. Idempotent.
+  // Stops both threads after sending a last all-zero radio frame / Twists, then closes the
+  // recording. Idempotent.
   void stop();
 
   BridgeStats stats() const;

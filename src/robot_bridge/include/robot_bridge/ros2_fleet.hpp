@@ -1,7 +1,7 @@
 // Transport (a): ROS 2 robots on the same DDS domain, driven with no code on the robot. Per
 // robot it reads rt/<ns>/odom (nav_msgs/Odometry) or rt/<ns>/pose (geometry_msgs/PoseStamped)
-// best-effort, which matches both sensor-data and default-QoS publishers, and writes
-// rt/<ns>/cmd_vel (geometry_msgs/Twist) reliable, which every subscriber QoS matches.
+// best-effort (herding_dds kSensorData), which matches both sensor-data and default-QoS publishers,
+// and writes rt/<ns>/cmd_vel (geometry_msgs/Twist) reliable, which every subscriber QoS matches.
 // Poses are taken as given in the arena frame (the odom / mocap frame must be the arena's).
 #pragma once
 

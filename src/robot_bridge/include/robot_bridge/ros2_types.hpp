@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "geometry_msgs/msg/Twist.h"
@@ -24,6 +25,11 @@ constexpr const char* kEStopTopic = "rt/herding/estop";
 
 // rt/<ns>/<name> for a ROS 2 namespace ("robot1", "/robot1" or "" for none).
 std::string ros2_topic(const std::string& ros_namespace, const std::string& name);
+
+// Self-contained OMG IDL text of one of the types above by its DDS type name (e.g.
+// "std_msgs::msg::dds_::Bool_"), every type it uses included: MCAP's `omgidl` schema for
+// --record. Empty for an unknown name.
+std::string_view ros2_idl_schema(std::string_view dds_type_name);
 
 // Yaw (rad, about +z) of a quaternion, and the quaternion of a yaw.
 double yaw_of(double qx, double qy, double qz, double qw);

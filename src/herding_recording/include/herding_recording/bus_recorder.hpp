@@ -1,8 +1,8 @@
-// Records every herding topic to MCAP with the serialized samples exactly as they crossed the
-// wire (CDR with its 4-byte encapsulation header, taken with dds_takecdr). Channels use the
+// Records DDS topics to MCAP with the serialized samples exactly as they crossed the wire (CDR
+// with its 4-byte encapsulation header, from herding_dds::SerializedReader). Channels use the
 // ROS 2 topic names (the DDS name without "rt/", e.g. "/herding/world_state"), as rosbag2 and
 // Foxglove show them; the DDS name is kept in the channel metadata ("dds_topic"). Schemas are
-// herding_msgs' self-contained omgidl texts.
+// the topics' self-contained omgidl texts (RecordedTopic).
 //
 // Samples are taken and written where they arrive, in the readers' data-available listeners
 // on Cyclone's receive thread: a thread of our own woken per sample cost a thread wake-up per
@@ -11,43 +11,38 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "herding_dds/participant.hpp"
-#include "herding_msgs/msgs.hpp"
+#include "herding_recording/recorded_topic.hpp"
 
-namespace experiment_runner {
+namespace herding_recording {
 
 class McapWriter;
-
-// "rt/herding/world_state" -> "/herding/world_state" (names without "rt/" get a leading "/").
-std::string ros_topic_name(const std::string& dds_topic);
 
 struct RecorderStats {
   std::uint64_t messages = 0;
   std::uint64_t bytes = 0;
 };
 
-// Decoded copies of what is recorded, called on the receive thread after the sample is
-// written, outside the recorder's lock (a tap may write to the bus). Valid samples only.
-struct RecorderTaps {
-  std::function<void(const herding_msgs::WorldState&)> on_world_state;
-  std::function<void(const herding_msgs::ImmuneSignal&)> on_immune_signal;
+struct BusRecorderOptions {
+  std::string library = "herding_recording";  // the MCAP Header's library: who recorded
+  int depth = 256;  // history of every reader (see RecordedTopic::profile)
 };
 
 class BusRecorder {
  public:
-  // Creates a reader for every topic of herding_msgs on `participant` and writes to
-  // `mcap_path` (empty: no file, taps only). Give the recorder a participant without other
-  // readers or writers of WorldState, VelocityCommand, ImmuneSignal or Clock: its readers keep
-  // a deeper history than the applications' topics, and Cyclone refuses one topic with two
-  // QoS in one participant. Recording starts at once.
+  // Creates a reader for every topic of `topics` on `participant` and writes to `mcap_path`
+  // (empty: no file, taps only), as `mcap_path`.partial renamed when stop() closes it. Give
+  // the recorder a participant without other readers or writers of those topics: its readers
+  // keep a deeper history than the applications', and Cyclone refuses one topic with two QoS
+  // in one participant. Throws std::invalid_argument for a topic listed twice or, when
+  // recording to a file, without a schema. Recording starts at once.
   BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
-              RecorderTaps taps = {});
+              std::vector<RecordedTopic> topics, BusRecorderOptions options = {});
   ~BusRecorder();  // stop()s
   BusRecorder(const BusRecorder&) = delete;
   BusRecorder& operator=(const BusRecorder&) = delete;
@@ -55,8 +50,8 @@ class BusRecorder {
   // Writes what is buffered to the file, so a killed process keeps it (call it now and then:
   // the runner does, twice a second).
   void flush();
-  // Takes what is pending, closes the MCAP file (summary, footer); no tap is called after it
-  // returns. Idempotent.
+  // Takes what is pending, closes the MCAP file (summary, footer, rename); no tap is called
+  // after it returns. Idempotent.
   void stop();
   // Readers currently matched to at least one writer, summed over topics.
   std::uint32_t matched_writers() const;
@@ -64,12 +59,11 @@ class BusRecorder {
   // Takes and writes what is pending now, from the caller's thread (tests, final drain).
   void drain();
 
-  struct Channel;  // one typed reader (implementation detail)
+  struct Channel;  // one topic's reader (implementation detail)
 
  private:
   void take(Channel& channel);
 
-  RecorderTaps taps_;
   std::unique_ptr<McapWriter> writer_;
   // Declared before the readers, whose deletion waits for running listeners.
   mutable std::mutex mutex_;  // writer_, stats_, open_, error_, bytes_
@@ -84,4 +78,4 @@ class BusRecorder {
   std::vector<std::unique_ptr<Channel>> channels_;
 };
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

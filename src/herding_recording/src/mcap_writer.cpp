@@ -1,4 +1,4 @@
-#include "experiment_runner/mcap_writer.hpp"
+#include "herding_recording/mcap_writer.hpp"
 
 #include <zlib.h>
 
@@ -7,9 +7,9 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "experiment_runner/mcap_format.hpp"
+#include "herding_recording/mcap_format.hpp"
 
-namespace experiment_runner {
+namespace herding_recording {
 
 namespace mcap {
 std::uint32_t crc32(std::uint32_t crc, const void* data, std::size_t size) {
@@ -311,4 +311,4 @@ void McapWriter::close() {
   }
 }
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-namespace experiment_runner {
+namespace herding_recording {
 
 struct McapWriterOptions {
   // No profile: the "ros2" profile implies ros2msg/ros2idl schemas, and ours are omgidl (which
   // Foxglove reads with cdr messages under any profile).
   std::string profile;
-  std::string library = "experiment_runner";
+  std::string library = "herding_recording";  // the Header's library: who wrote the file
   std::size_t chunk_size_bytes = 256 * 1024;
   std::uint64_t flush_interval_ns = 500'000'000;  // 0.5 s of log time
 };
@@ -95,4 +95,4 @@ class McapWriter {
   std::uint64_t start_ns_ = 0, end_ns_ = 0;
 };
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

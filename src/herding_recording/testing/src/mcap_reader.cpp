@@ -1,13 +1,13 @@
-#include "experiment_runner/mcap_reader.hpp"
+#include "herding_recording/testing/mcap_reader.hpp"
 
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <set>
 
-#include "experiment_runner/mcap_format.hpp"
+#include "herding_recording/mcap_format.hpp"
 
-namespace experiment_runner {
+namespace herding_recording {
 
 namespace {
 
@@ -162,9 +162,9 @@ McapFile McapReader::parse(const std::vector<std::uint8_t>& bytes, const std::st
   if (bytes.size() < kMagicSize || std::memcmp(bytes.data(), mcap::kMagic, kMagicSize) != 0) {
     throw McapFormatError(name + ": does not start with the MCAP magic");
   }
-  const bool end_magic = bytes.size() >= 2 * kMagicSize &&
-                         std::memcmp(bytes.data() + bytes.size() - kMagicSize, mcap::kMagic,
-                                     kMagicSize) == 0;
+  const bool end_magic =
+      bytes.size() >= 2 * kMagicSize &&
+      std::memcmp(bytes.data() + bytes.size() - kMagicSize, mcap::kMagic, kMagicSize) == 0;
   const std::size_t body_end = end_magic ? bytes.size() - kMagicSize : bytes.size();
   bool truncated = false;
   const auto records = split(bytes.data() + kMagicSize, body_end - kMagicSize, kMagicSize, name,
@@ -323,4 +323,4 @@ McapFile McapReader::parse(const std::vector<std::uint8_t>& bytes, const std::st
   return file;
 }
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

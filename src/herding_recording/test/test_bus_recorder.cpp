@@ -1,17 +1,18 @@
-#include "experiment_runner/bus_recorder.hpp"
+#include "herding_recording/bus_recorder.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <mutex>
 #include <thread>
 
-#include "experiment_runner/cdr_decoder.hpp"
-#include "experiment_runner/mcap_reader.hpp"
 #include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
+#include "herding_recording/testing/cdr_decoder.hpp"
+#include "herding_recording/testing/mcap_reader.hpp"
 
-namespace er = experiment_runner;
+namespace hr = herding_recording;
 namespace hm = herding_msgs;
 using herding_dds::QosProfile;
 
@@ -41,12 +42,11 @@ TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
   herding_dds::Participant recorder_participant;
   herding_dds::Participant p;
   {
-    er::BusRecorder rec(recorder_participant, path);
+    hr::BusRecorder rec(recorder_participant, path, hr::herding_topics());
     herding_dds::Writer<hm::WorldState> ws(p, hm::topics::kWorldState, QosProfile::kState);
     herding_dds::Writer<hm::VelocityCommand> cmd(p, hm::topics::kVelocityCommand,
                                                  QosProfile::kCommands);
-    herding_dds::Writer<hm::ImmuneSignal> sig(p, hm::topics::kImmuneSignal,
-                                              QosProfile::kSignals);
+    herding_dds::Writer<hm::ImmuneSignal> sig(p, hm::topics::kImmuneSignal, QosProfile::kSignals);
     herding_dds::Writer<hm::EpisodeEvent> ev(p, hm::topics::kEpisodeEvent, QosProfile::kEvents);
     herding_dds::Writer<hm::ArenaInfo> arena(p, hm::topics::kArenaInfo, QosProfile::kLatched);
     ASSERT_TRUE(ws.wait_for_readers(1, 5.0));
@@ -109,7 +109,7 @@ TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
         << rec.stats().messages;
     rec.stop();
   }
-  const auto f = er::McapReader::read(path);
+  const auto f = hr::McapReader::read(path);
   EXPECT_TRUE(f.complete);
   ASSERT_EQ(f.channels.size(), 7u);
   std::map<std::string, int> per_topic;
@@ -121,7 +121,7 @@ TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
     ASSERT_GE(m.data.size(), 4u);
     EXPECT_EQ(m.data[0], 0x00);  // CDR_LE encapsulation header as on the wire
     EXPECT_EQ(m.data[1], 0x01);
-    const er::CdrDecoder d(schema.data);
+    const hr::CdrDecoder d(schema.data);
     nlohmann::json j;
     ASSERT_NO_THROW(j = d.decode(schema.name, m.data)) << ch.topic;
     ++per_topic[ch.topic];
@@ -149,9 +149,68 @@ TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
   std::remove(path.c_str());
 }
 
-// Tests that the DDS name maps onto the ROS 2 name Foxglove and rosbag2 show.
-TEST(BusRecorder, UsesRosTopicNames) {
-  EXPECT_EQ(er::ros_topic_name("rt/herding/world_state"), "/herding/world_state");
-  EXPECT_EQ(er::ros_topic_name("rt/clock"), "/clock");
-  EXPECT_EQ(er::ros_topic_name("plain"), "/plain");
+// Tests that taps get the recorded samples decoded, also without a file, and that only the
+// tapped topics reach them.
+TEST(BusRecorder, HandsRecordedSamplesToTaps) {
+  herding_dds::Participant recorder_participant;
+  herding_dds::Participant p;
+  std::mutex mutex;
+  std::vector<std::uint64_t> ticks;
+  std::vector<std::int32_t> targets;
+  hr::RecorderTaps taps;
+  taps.on_world_state = [&](const hm::WorldState& s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ticks.push_back(s.tick);
+  };
+  taps.on_immune_signal = [&](const hm::ImmuneSignal& s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    targets.push_back(s.target_sheep_id);
+  };
+  hr::BusRecorder rec(recorder_participant, "", hr::herding_topics(taps));
+  herding_dds::Writer<hm::WorldState> ws(p, hm::topics::kWorldState, QosProfile::kState);
+  herding_dds::Writer<hm::ImmuneSignal> sig(p, hm::topics::kImmuneSignal, QosProfile::kSignals);
+  herding_dds::Writer<hm::Clock> clock(p, hm::topics::kClock, QosProfile::kState);
+  ASSERT_TRUE(ws.wait_for_readers(1, 5.0));
+  ASSERT_TRUE(sig.wait_for_readers(1, 5.0));
+  ASSERT_TRUE(clock.wait_for_readers(1, 5.0));
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    hm::WorldState s{};
+    s.tick = k;
+    ws.write(s);
+    clock.write(hm::Clock{});
+  }
+  hm::ImmuneSignal is{};
+  is.target_sheep_id = 12;
+  sig.write(is);
+  ASSERT_TRUE(wait_until([&] { return rec.stats().messages >= 11; }, 10.0));
+  rec.stop();
+  EXPECT_EQ(ticks, (std::vector<std::uint64_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(targets, std::vector<std::int32_t>{12});
+}
+
+// Tests that a topic listed twice, or one without a schema when recording to a file, is a
+// clear error naming the topic (and that a file-less recorder needs no schemas).
+TEST(BusRecorder, RejectsDuplicateTopicsAndMissingSchemas) {
+  herding_dds::Participant participant;
+  auto topics = hr::herding_topics();
+  topics.push_back(topics.front());
+  try {
+    hr::BusRecorder rec(participant, "", topics);
+    FAIL() << "duplicate accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rt/herding/world_state listed twice"), std::string::npos)
+        << e.what();
+  }
+  std::vector<hr::RecordedTopic> no_schema = {
+      hr::recorded_topic<hm::Clock>(hm::topics::kClock, QosProfile::kState, "")};
+  try {
+    hr::BusRecorder rec(participant, temp_path("no_schema.mcap"), no_schema);
+    FAIL() << "missing schema accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no omgidl schema for herding_msgs::msg::dds_::Clock_ "
+                                         "(topic rt/clock)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(hr::BusRecorder(participant, "", no_schema));
 }

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace experiment_runner {
+namespace herding_recording {
 
 class CdrError : public std::runtime_error {
  public:
@@ -38,9 +38,9 @@ class CdrDecoder {
 
  private:
   struct TypeRef {
-    std::string name;        // primitive name or scoped struct name
-    bool sequence = false;   // sequence<name>
-    std::size_t array = 0;   // fixed array length (0: none)
+    std::string name;       // primitive name or scoped struct name
+    bool sequence = false;  // sequence<name>
+    std::size_t array = 0;  // fixed array length (0: none)
   };
   struct Member {
     std::string name;
@@ -57,4 +57,4 @@ class CdrDecoder {
   std::map<std::string, Struct> structs_;
 };
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

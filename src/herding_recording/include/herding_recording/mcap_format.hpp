@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace experiment_runner {
+namespace herding_recording {
 namespace mcap {
 
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
@@ -72,4 +72,4 @@ inline void append_record(std::vector<std::uint8_t>* out, std::uint8_t opcode,
 }
 
 }  // namespace mcap
-}  // namespace experiment_runner
+}  // namespace herding_recording

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace experiment_runner {
+namespace herding_recording {
 
 class McapFormatError : public std::runtime_error {
  public:
@@ -55,4 +55,4 @@ class McapReader {
   static McapFile parse(const std::vector<std::uint8_t>& bytes, const std::string& name);
 };
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

@@ -1,4 +1,4 @@
-#include "experiment_runner/mcap_reader.hpp"
+#include "herding_recording/testing/mcap_reader.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -7,10 +7,10 @@
 #include <fstream>
 #include <iterator>
 
-#include "experiment_runner/mcap_format.hpp"
-#include "experiment_runner/mcap_writer.hpp"
+#include "herding_recording/mcap_format.hpp"
+#include "herding_recording/mcap_writer.hpp"
 
-namespace er = experiment_runner;
+namespace hr = herding_recording;
 
 namespace {
 std::string temp_path(const std::string& name) {
@@ -23,9 +23,9 @@ std::vector<std::uint8_t> slurp(const std::string& path) {
 // Writes 3 channels x 200 messages in small chunks.
 std::string write_sample(const std::string& name, std::size_t chunk_bytes = 2048) {
   const std::string path = temp_path(name);
-  er::McapWriterOptions o;
+  hr::McapWriterOptions o;
   o.chunk_size_bytes = chunk_bytes;
-  er::McapWriter w(path, o);
+  hr::McapWriter w(path, o);
   const auto s1 = w.add_schema("pkg::msg::dds_::A_", "omgidl", "module pkg { struct A_ {}; };");
   const auto s2 = w.add_schema("pkg::msg::dds_::B_", "omgidl", "x");
   EXPECT_EQ(w.add_schema("pkg::msg::dds_::A_", "omgidl", "module pkg { struct A_ {}; };"), s1);
@@ -50,10 +50,10 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
   const auto path = write_sample("roundtrip.mcap");
   const auto bytes = slurp(path);
   ASSERT_GE(bytes.size(), 16u);
-  EXPECT_EQ(0, std::memcmp(bytes.data(), er::mcap::kMagic, 8));
-  EXPECT_EQ(0, std::memcmp(bytes.data() + bytes.size() - 8, er::mcap::kMagic, 8));
+  EXPECT_EQ(0, std::memcmp(bytes.data(), hr::mcap::kMagic, 8));
+  EXPECT_EQ(0, std::memcmp(bytes.data() + bytes.size() - 8, hr::mcap::kMagic, 8));
 
-  const auto f = er::McapReader::read(path);
+  const auto f = hr::McapReader::read(path);
   EXPECT_TRUE(f.complete);
   EXPECT_TRUE(f.has_summary);
   EXPECT_EQ(f.profile, "");  // omgidl schemas are outside the ros2 profile
@@ -73,13 +73,13 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
   EXPECT_EQ(f.messages[3].sequence, 1u);
 
   ASSERT_FALSE(f.opcodes.empty());
-  EXPECT_EQ(f.opcodes.front(), er::mcap::kHeader);
-  EXPECT_EQ(f.opcodes.back(), er::mcap::kFooter);
-  const auto data_end = std::find(f.opcodes.begin(), f.opcodes.end(), er::mcap::kDataEnd);
+  EXPECT_EQ(f.opcodes.front(), hr::mcap::kHeader);
+  EXPECT_EQ(f.opcodes.back(), hr::mcap::kFooter);
+  const auto data_end = std::find(f.opcodes.begin(), f.opcodes.end(), hr::mcap::kDataEnd);
   ASSERT_NE(data_end, f.opcodes.end());
-  EXPECT_EQ(std::count(data_end, f.opcodes.end(), er::mcap::kChunk), 0);
-  EXPECT_GT(std::count(data_end, f.opcodes.end(), er::mcap::kChunkIndex), 0);
-  EXPECT_GT(std::count(data_end, f.opcodes.end(), er::mcap::kSummaryOffset), 0);
+  EXPECT_EQ(std::count(data_end, f.opcodes.end(), hr::mcap::kChunk), 0);
+  EXPECT_GT(std::count(data_end, f.opcodes.end(), hr::mcap::kChunkIndex), 0);
+  EXPECT_GT(std::count(data_end, f.opcodes.end(), hr::mcap::kSummaryOffset), 0);
   std::remove(path.c_str());
 }
 
@@ -88,7 +88,7 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
 TEST(McapReader, DetectsCorruptionByCrc) {
   const auto path = write_sample("crc.mcap");
   const auto good = slurp(path);
-  const auto f = er::McapReader::parse(good, "good");
+  const auto f = hr::McapReader::parse(good, "good");
   ASSERT_TRUE(f.complete);
 
   // A message payload byte (inside the first chunk's records).
@@ -98,29 +98,29 @@ TEST(McapReader, DetectsCorruptionByCrc) {
   ASSERT_NE(it, bad.end());
   it[4] = 0x55;
   try {
-    er::McapReader::parse(bad, "bad");
+    hr::McapReader::parse(bad, "bad");
     FAIL() << "corrupt chunk accepted";
-  } catch (const er::McapFormatError& e) {
+  } catch (const hr::McapFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("chunk CRC"), std::string::npos) << e.what();
   }
 
   // The Header's library string: outside any chunk, only the data-section CRC sees it.
   bad = good;
-  const std::string lib = "experiment_runner";
+  const std::string lib = "herding_recording";
   auto jt = std::search(bad.begin(), bad.end(), lib.begin(), lib.end());
   ASSERT_NE(jt, bad.end());
   *jt = 'X';
   try {
-    er::McapReader::parse(bad, "bad");
+    hr::McapReader::parse(bad, "bad");
     FAIL() << "corrupt data section accepted";
-  } catch (const er::McapFormatError& e) {
+  } catch (const hr::McapFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("data section CRC"), std::string::npos) << e.what();
   }
 
   // A byte in the summary (the last Statistics/ChunkIndex region, just before the footer).
   bad = good;
   bad[bad.size() - 8 - 29 - 40] ^= 0x01;
-  EXPECT_THROW(er::McapReader::parse(bad, "bad"), er::McapFormatError);
+  EXPECT_THROW(hr::McapReader::parse(bad, "bad"), hr::McapFormatError);
   std::remove(path.c_str());
 }
 
@@ -129,10 +129,10 @@ TEST(McapReader, DetectsCorruptionByCrc) {
 TEST(McapReader, ReadsTruncatedFileUpToLastCompleteRecord) {
   const auto path = write_sample("trunc.mcap");
   auto bytes = slurp(path);
-  const auto full = er::McapReader::parse(bytes, "full");
+  const auto full = hr::McapReader::parse(bytes, "full");
   // Cut in the middle of the data section.
   bytes.resize(bytes.size() / 2);
-  const auto f = er::McapReader::parse(bytes, "cut");
+  const auto f = hr::McapReader::parse(bytes, "cut");
   EXPECT_FALSE(f.complete);
   EXPECT_GT(f.messages.size(), 100u);
   EXPECT_LT(f.messages.size(), full.messages.size());
@@ -145,9 +145,9 @@ TEST(McapReader, ReadsTruncatedFileUpToLastCompleteRecord) {
 TEST(McapReader, RejectsBadMagicAndFraming) {
   std::vector<std::uint8_t> junk = {'n', 'o', 't', ' ', 'm', 'c', 'a', 'p', 0, 0};
   try {
-    er::McapReader::parse(junk, "junk.mcap");
+    hr::McapReader::parse(junk, "junk.mcap");
     FAIL();
-  } catch (const er::McapFormatError& e) {
+  } catch (const hr::McapFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("junk.mcap"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("magic"), std::string::npos);
   }
@@ -155,7 +155,7 @@ TEST(McapReader, RejectsBadMagicAndFraming) {
   auto bytes = slurp(path);
   // The Header record length (bytes 9..16) made huge while both magics stay intact.
   bytes[9 + 6] = 0x7f;
-  EXPECT_THROW(er::McapReader::parse(bytes, "framing"), er::McapFormatError);
+  EXPECT_THROW(hr::McapReader::parse(bytes, "framing"), hr::McapFormatError);
   std::remove(path.c_str());
 }
 
@@ -166,18 +166,18 @@ TEST(McapWriter, FileHasItsNameOnlyWhenClosed) {
   const std::string path = temp_path("atomic.mcap");
   std::ofstream(path) << "an older recording";
   {
-    er::McapWriter w(path);
+    hr::McapWriter w(path);
     const auto c = w.add_channel(0, "/a", "cdr");
     const std::uint8_t payload[4] = {0, 1, 0, 0};
     w.write_message(c, 1, 1, payload, sizeof(payload));
     w.flush();
     EXPECT_EQ(slurp(path).size(), std::strlen("an older recording"));  // untouched so far
-    EXPECT_FALSE(er::McapReader::parse(slurp(w.partial_path()), "partial").complete);
+    EXPECT_FALSE(hr::McapReader::parse(slurp(w.partial_path()), "partial").complete);
     w.close();
     std::ifstream gone(w.partial_path());
     EXPECT_FALSE(gone.good());
   }
-  const auto f = er::McapReader::read(path);
+  const auto f = hr::McapReader::read(path);
   EXPECT_TRUE(f.complete);
   EXPECT_EQ(f.messages.size(), 1u);
   std::remove(path.c_str());

@@ -1,10 +1,10 @@
-#include "experiment_runner/cdr_decoder.hpp"
+#include "herding_recording/testing/cdr_decoder.hpp"
 
 #include <cctype>
 #include <cstring>
 #include <set>
 
-namespace experiment_runner {
+namespace herding_recording {
 
 namespace {
 
@@ -58,10 +58,9 @@ std::vector<Token> tokenize(const std::string& s) {
 
 const std::map<std::string, std::size_t>& primitive_sizes() {
   static const std::map<std::string, std::size_t> kSizes = {
-      {"boolean", 1}, {"char", 1},    {"octet", 1},  {"int8", 1},   {"uint8", 1},
-      {"int16", 2},   {"uint16", 2},  {"short", 2},  {"int32", 4},  {"uint32", 4},
-      {"long", 4},    {"float", 4},   {"int64", 8},  {"uint64", 8}, {"double", 8},
-      {"string", 4},
+      {"boolean", 1}, {"char", 1},   {"octet", 1},  {"int8", 1},   {"uint8", 1}, {"int16", 2},
+      {"uint16", 2},  {"short", 2},  {"int32", 4},  {"uint32", 4}, {"long", 4},  {"float", 4},
+      {"int64", 8},   {"uint64", 8}, {"double", 8}, {"string", 4},
   };
   return kSizes;
 }
@@ -84,7 +83,8 @@ class CdrDecoder::Stream {
   const std::uint8_t* take(std::size_t n) {
     if (pos_ + n > size_) {
       throw CdrError("payload too short: need " + std::to_string(n) + " bytes at offset " +
-                     std::to_string(pos_ + 4) + ", have " + std::to_string(size_ - std::min(pos_, size_)));
+                     std::to_string(pos_ + 4) + ", have " +
+                     std::to_string(size_ - std::min(pos_, size_)));
     }
     const std::uint8_t* q = p_ + pos_;
     pos_ += n;
@@ -250,8 +250,8 @@ CdrDecoder::CdrDecoder(const std::string& idl_text) {
       } else {
         ref.name = resolve(tn, pending_scopes[k]);
         if (ref.name.empty()) {
-          throw CdrError("IDL line " + std::to_string(m.line) + ": unknown type '" +
-                         m.type_name + "' of member '" + m.name + "'");
+          throw CdrError("IDL line " + std::to_string(m.line) + ": unknown type '" + m.type_name +
+                         "' of member '" + m.name + "'");
         }
       }
       s.members.push_back({m.name, ref});
@@ -346,4 +346,4 @@ nlohmann::json CdrDecoder::decode(const std::string& type_name, const std::uint8
   return out;
 }
 
-}  // namespace experiment_runner
+}  // namespace herding_recording

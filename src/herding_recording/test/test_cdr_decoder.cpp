@@ -1,4 +1,4 @@
-#include "experiment_runner/cdr_decoder.hpp"
+#include "herding_recording/testing/cdr_decoder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "herding_msgs/msgs.hpp"
 
-namespace er = experiment_runner;
+namespace hr = herding_recording;
 
 namespace {
 // Hand-written XCDR1 little-endian writer (the layout the decoder must agree with).
@@ -34,7 +34,7 @@ struct Out {
 // (uint64, nested Time, uint8, uint32 after padding, string) decodes to its field values.
 TEST(CdrDecoder, DecodesEpisodeEventWithAlignment) {
   const std::string type = "herding_msgs::msg::dds_::EpisodeEvent_";
-  const er::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
+  const hr::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
   ASSERT_TRUE(d.has_struct(type.c_str()));
   Out o;
   o.put<std::uint64_t>(42);
@@ -56,7 +56,7 @@ TEST(CdrDecoder, DecodesEpisodeEventWithAlignment) {
 // are reported as a mismatch instead of being ignored.
 TEST(CdrDecoder, DecodesSequencesAndRejectsWrongSizes) {
   const std::string type = "herding_msgs::msg::dds_::WorldState_";
-  const er::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
+  const hr::CdrDecoder d{std::string(herding_msgs::idl_schema(type))};
   Out o;
   o.put<std::uint64_t>(9);
   o.put<std::int32_t>(0);
@@ -81,31 +81,31 @@ TEST(CdrDecoder, DecodesSequencesAndRejectsWrongSizes) {
 
   auto longer = o.b;
   longer.insert(longer.end(), 16, 0);
-  EXPECT_THROW(d.decode(type, longer), er::CdrError);
+  EXPECT_THROW(d.decode(type, longer), hr::CdrError);
   auto shorter = o.b;
   shorter.resize(shorter.size() - 10);
-  EXPECT_THROW(d.decode(type, shorter), er::CdrError);
+  EXPECT_THROW(d.decode(type, shorter), hr::CdrError);
   auto big_endian = o.b;
   big_endian[1] = 0x00;
-  EXPECT_THROW(d.decode(type, big_endian), er::CdrError);
+  EXPECT_THROW(d.decode(type, big_endian), hr::CdrError);
 }
 
 // Tests that every herding_msgs schema parses, and that IDL the decoder cannot read
 // correctly (XCDR2 extensibility, unknown member types) is an error naming the line.
 TEST(CdrDecoder, ParsesAllSchemasAndRejectsUnsupportedIdl) {
-  for (const char* t : {"WorldState_", "VelocityCommand_", "ImmuneSignal_", "ArenaInfo_",
-                        "Clock_", "EpisodeEvent_", "WorldControl_"}) {
+  for (const char* t : {"WorldState_", "VelocityCommand_", "ImmuneSignal_", "ArenaInfo_", "Clock_",
+                        "EpisodeEvent_", "WorldControl_"}) {
     const std::string type = std::string("herding_msgs::msg::dds_::") + t;
     const auto idl = herding_msgs::idl_schema(type);
     ASSERT_FALSE(idl.empty()) << type;
-    const er::CdrDecoder d{std::string(idl)};
+    const hr::CdrDecoder d{std::string(idl)};
     EXPECT_TRUE(d.has_struct(type)) << type;
   }
   try {
-    er::CdrDecoder d("module m {\n @appendable struct S { long x; };\n};");
+    hr::CdrDecoder d("module m {\n @appendable struct S { long x; };\n};");
     FAIL();
-  } catch (const er::CdrError& e) {
+  } catch (const hr::CdrError& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(er::CdrDecoder("module m { struct S { Foo x; }; };"), er::CdrError);
+  EXPECT_THROW(hr::CdrDecoder("module m { struct S { Foo x; }; };"), hr::CdrError);
 }

@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+project(herding_recording VERSION 0.1.0 LANGUAGES C CXX)
+
+find_package(herding_cmake REQUIRED)
+herding_package()
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+
+find_package(herding_dds REQUIRED)
+find_package(herding_msgs REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+# What ships: the MCAP writer and the bus recorder.
+add_library(herding_recording SHARED
+  src/mcap_writer.cpp src/recorded_topic.cpp src/bus_recorder.cpp)
+target_include_directories(herding_recording PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(herding_recording
+  PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds Threads::Threads
+  PRIVATE ZLIB::ZLIB)
+add_library(herding_recording::herding_recording ALIAS herding_recording)
+
+# Test support, for this package's and other packages' tests (colcon builds each package on
+# its own, so another package's test can only link what is installed): the MCAP reader and the
+# schema-only CDR decoder that check a recording as a tool knowing only the file would. A
+# static archive that no shipped library or program links; find_package(herding_recording)
+# offers it as herding_recording::testing.
+add_library(herding_recording_testing STATIC
+  testing/src/mcap_reader.cpp testing/src/cdr_decoder.cpp)
+target_include_directories(herding_recording_testing PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(herding_recording_testing PUBLIC herding_recording nlohmann_json::nlohmann_json)
+set_target_properties(herding_recording_testing PROPERTIES EXPORT_NAME testing)
+add_library(herding_recording::testing ALIAS herding_recording_testing)
+install(DIRECTORY testing/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+herding_export(TARGETS herding_recording herding_recording_testing
+  DEPENDENCIES "herding_dds" "herding_msgs" "nlohmann_json 3" "Threads")
+
+if(BUILD_TESTING)
+  herding_add_gtest(test_mcap_reader SOURCES test/test_mcap_reader.cpp
+    LIBRARIES herding_recording_testing TIMEOUT 60)
+  herding_add_gtest(test_cdr_decoder SOURCES test/test_cdr_decoder.cpp
+    LIBRARIES herding_recording_testing TIMEOUT 60)
+  herding_add_gtest(test_recorded_topic SOURCES test/test_recorded_topic.cpp
+    LIBRARIES herding_recording_testing TIMEOUT 60)
+  herding_add_gtest(test_bus_recorder SOURCES test/test_bus_recorder.cpp
+    LIBRARIES herding_recording_testing DOMAIN_ID 70 TIMEOUT 60)
+endif()

@@ -1,0 +1,59 @@
+// What a BusRecorder records: one DDS topic, its type, the QoS profile its writers use, and the
+// self-contained omgidl schema that makes the recorded CDR readable from the file alone.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "herding_dds/qos.hpp"
+#include "herding_dds/serialized_reader.hpp"
+#include "herding_dds/type_support.hpp"
+#include "herding_msgs/msgs.hpp"
+
+namespace herding_recording {
+
+// "rt/herding/world_state" -> "/herding/world_state" (names without "rt/" get a leading "/"):
+// MCAP channels carry the ROS 2 names that rosbag2 and Foxglove show.
+std::string ros_topic_name(const std::string& dds_topic);
+
+struct RecordedTopic {
+  std::string dds_topic;
+  herding_dds::TopicType type;
+  // The profile of the topic's writers, which the recorder's reader must match. The recorder
+  // raises its history depth (BusRecorderOptions::depth): it must not lose samples the
+  // application keeps only the latest of.
+  herding_dds::QosProfile profile = herding_dds::QosProfile::kState;
+  // OMG IDL of type.name() with every type it uses (MCAP's `omgidl` schema encoding).
+  std::string schema_idl;
+  // Called with every recorded sample that has data, after it is written, on the receive
+  // thread and outside the recorder's lock (it may write to the bus). Optional.
+  std::function<void(const herding_dds::SerializedSample&)> tap;
+};
+
+// A topic of the generated type T; `tap`, when set, gets every recorded sample decoded.
+template <typename T>
+RecordedTopic recorded_topic(std::string dds_topic, herding_dds::QosProfile profile,
+                             std::string schema_idl, std::function<void(const T&)> tap = {}) {
+  RecordedTopic topic{
+      std::move(dds_topic), herding_dds::TopicType::of<T>(), profile, std::move(schema_idl), {}};
+  if (tap) {
+    topic.tap = [tap = std::move(tap)](const herding_dds::SerializedSample& sample) {
+      sample.decode<T>(tap);
+    };
+  }
+  return topic;
+}
+
+// Decoded copies of herding topics as they are recorded (see RecordedTopic::tap).
+struct RecorderTaps {
+  std::function<void(const herding_msgs::WorldState&)> on_world_state;
+  std::function<void(const herding_msgs::ImmuneSignal&)> on_immune_signal;
+};
+
+// Every herding_msgs topic, each with the profile its writers use and herding_msgs' schema;
+// WorldState and ImmuneSignal go to `taps` too.
+std::vector<RecordedTopic> herding_topics(const RecorderTaps& taps = {});
+
+}  // namespace herding_recording

@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>herding_recording</name>
+  <version>0.1.0</version>
+  <description>Records DDS topics to MCAP as they crossed the wire (serialized CDR with omgidl schemas, written atomically): the experiment runner's bus.mcap and robot_bridge's fleet recordings. A test-support library (MCAP reader, schema-only CDR decoder) checks recordings in tests.</description>
+  <maintainer email="dev@herding.local">herding developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>herding_cmake</buildtool_depend>
+  <depend>herding_dds</depend>
+  <depend>herding_msgs</depend>
+  <depend>zlib1g-dev</depend>
+  <!-- the test-support library's decoder returns JSON -->
+  <depend>nlohmann-json3-dev</depend>
+  <test_depend>libgtest-dev</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

@@ -1,0 +1,147 @@
+#include "herding_recording/bus_recorder.hpp"
+
+#include <chrono>
+#include <set>
+#include <stdexcept>
+
+#include "herding_dds/serialized_reader.hpp"
+#include "herding_recording/mcap_writer.hpp"
+
+namespace herding_recording {
+
+namespace {
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+herding_dds::QosOptions deep(int depth) {
+  herding_dds::QosOptions o;
+  o.depth = depth;
+  return o;
+}
+}  // namespace
+
+struct BusRecorder::Channel {
+  Channel(const herding_dds::Participant& p, const RecordedTopic& t, int depth)
+      : tap(t.tap), reader(p, t.dds_topic, t.type, t.profile, deep(depth)) {}
+  std::function<void(const herding_dds::SerializedSample&)> tap;
+  herding_dds::SerializedReader reader;
+  std::uint16_t channel_id = 0;
+};
+
+BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
+                         std::vector<RecordedTopic> topics, BusRecorderOptions options) {
+  std::set<std::string> seen;
+  for (const RecordedTopic& t : topics) {
+    if (!seen.insert(t.dds_topic).second) {
+      throw std::invalid_argument("bus recorder: topic " + t.dds_topic + " listed twice");
+    }
+    if (!mcap_path.empty() && t.schema_idl.empty()) {
+      throw std::invalid_argument("bus recorder: no omgidl schema for " +
+                                  std::string(t.type.name()) + " (topic " + t.dds_topic + ")");
+    }
+  }
+  if (!mcap_path.empty()) {
+    McapWriterOptions mcap;
+    mcap.library = options.library;
+    writer_ = std::make_unique<McapWriter>(mcap_path, mcap);
+  }
+  for (const RecordedTopic& t : topics) {
+    auto ch = std::make_unique<Channel>(participant, t, options.depth);
+    if (writer_) {
+      const auto schema = writer_->add_schema(t.type.name(), "omgidl", t.schema_idl);
+      ch->channel_id = writer_->add_channel(schema, ros_topic_name(t.dds_topic), "cdr",
+                                            {{"dds_topic", t.dds_topic}});
+    }
+    channels_.push_back(std::move(ch));
+  }
+  // Listeners last: they use every member. What arrived before is taken at once.
+  for (auto& ch : channels_) {
+    Channel* c = ch.get();
+    c->reader.listen(herding_dds::ReaderCallbacks{[this, c] { take(*c); }, {}, {}, {}});
+  }
+  drain();
+}
+
+BusRecorder::~BusRecorder() {
+  try {
+    stop();
+  } catch (...) {
+  }
+}
+
+void BusRecorder::take(Channel& ch) {
+  std::vector<herding_dds::SerializedSample> to_tap;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!open_) return;
+    try {
+      const std::uint64_t now = wall_ns();
+      ch.reader.take([&](herding_dds::SerializedSample& sample) {
+        if (!sample.valid_data()) return;  // an instance state change: nothing on the wire
+        if (writer_) {
+          sample.copy_to(&bytes_);
+          const std::uint64_t publish =
+              sample.source_timestamp_ns() > 0 ? sample.source_timestamp_ns() : now;
+          writer_->write_message(ch.channel_id, now, publish, bytes_.data(), bytes_.size());
+        }
+        ++stats_.messages;
+        stats_.bytes += sample.size();
+        if (ch.tap) to_tap.push_back(std::move(sample));
+      });
+    } catch (const std::exception& e) {
+      // Never into Cyclone's thread; flush() and stop() report it.
+      if (error_.empty()) error_ = e.what();
+    }
+  }
+  if (to_tap.empty()) return;  // untapped topics never wait for a running tap
+  std::lock_guard<std::recursive_mutex> lock(tap_mutex_);
+  for (const herding_dds::SerializedSample& sample : to_tap) {
+    if (!taps_on_) break;
+    try {
+      ch.tap(sample);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> l(mutex_);
+      if (error_.empty()) error_ = std::string("recorder tap: ") + e.what();
+    }
+  }
+}
+
+void BusRecorder::drain() {
+  for (auto& ch : channels_) take(*ch);
+}
+
+void BusRecorder::flush() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!error_.empty()) throw std::runtime_error("bus recorder: " + error_);
+  if (writer_) writer_->flush();
+}
+
+void BusRecorder::stop() {
+  {
+    std::lock_guard<std::recursive_mutex> lock(tap_mutex_);
+    if (!taps_on_ && !open_) return;
+    taps_on_ = false;
+  }
+  drain();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!open_) return;
+  open_ = false;
+  if (writer_) writer_->close();
+  writer_.reset();
+  if (!error_.empty()) throw std::runtime_error("bus recorder: " + error_);
+}
+
+std::uint32_t BusRecorder::matched_writers() const {
+  std::uint32_t total = 0;
+  for (const auto& ch : channels_) total += ch->reader.matched_writers();
+  return total;
+}
+
+RecorderStats BusRecorder::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+}  // namespace herding_recording
