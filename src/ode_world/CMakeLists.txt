@@ -7,7 +7,7 @@ herding_package()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(urdfdom REQUIRED)
-find_package(yaml-cpp REQUIRED)
+find_package(herding_config REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(ode_world SHARED
@@ -20,15 +20,15 @@ add_library(ode_world::ode_world ALIAS ode_world)
 target_include_directories(ode_world PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# ODE, urdfdom, yaml-cpp and Eigen stay out of the public headers.
-target_link_libraries(ode_world PRIVATE PkgConfig::ODE urdfdom::urdfdom_model yaml-cpp
-                                        Eigen3::Eigen)
+# ODE, urdfdom and Eigen stay out of the public headers; ConfigError is herding_config's.
+target_link_libraries(ode_world PUBLIC herding_config::herding_config
+                                PRIVATE PkgConfig::ODE urdfdom::urdfdom_model Eigen3::Eigen)
 target_compile_definitions(ode_world PRIVATE
   ODE_WORLD_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/ode_world")
 
 install(DIRECTORY urdf config DESTINATION ${CMAKE_INSTALL_DATADIR}/ode_world)
 
-herding_export(TARGETS ode_world DEPENDENCIES "urdfdom" "yaml-cpp")
+herding_export(TARGETS ode_world DEPENDENCIES "urdfdom" "herding_config")
 # herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
 # the config also repeats that lookup (needed if the library is ever built static).
 file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
@@ -36,7 +36,7 @@ file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
 find_dependency(PkgConfig)
 pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
 find_dependency(urdfdom)
-find_dependency(yaml-cpp)
+find_dependency(herding_config)
 include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
 ")
 
@@ -58,8 +58,7 @@ find_package(herding_msgs REQUIRED)
 find_package(CLI11 REQUIRED)
 add_library(ode_world_server SHARED src/server_config.cpp src/world_server.cpp)
 add_library(ode_world::ode_world_server ALIAS ode_world_server)
-target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs
-                                       PRIVATE yaml-cpp)
+target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs)
 install(TARGETS ode_world_server
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_executable(ode_world_exe apps/ode_world_main.cpp)

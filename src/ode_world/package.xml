@@ -13,7 +13,7 @@
   <depend>liburdfdom-dev</depend>
   <depend>liburdfdom-headers-dev</depend>
   <depend>libconsole-bridge-dev</depend>
-  <depend>yaml-cpp</depend>
+  <depend>herding_config</depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
   <depend>libcli11-dev</depend>

@@ -42,7 +42,7 @@ TEST(ServerConfig, ReadsRobotsAndClock) {
 TEST(ServerConfig, BadInputNamesFileLineAndKey) {
   const std::string unknown = error_of("clock: {mode: lockstep}\nspeed: 3\n");
   EXPECT_NE(unknown.find("server.yaml:2:"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("'speed'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("server.yaml:2:1: speed: unknown key"), std::string::npos) << unknown;
   const std::string mode = error_of("clock:\n  mode: fast\n");
   EXPECT_NE(mode.find("server.yaml:2:"), std::string::npos) << mode;
   EXPECT_NE(mode.find("clock.mode"), std::string::npos) << mode;
@@ -56,7 +56,9 @@ TEST(ServerConfig, BadInputNamesFileLineAndKey) {
   const std::string missing = error_of("robots:\n  - {id: 1, role: dog, x_m: 0}\n");
   EXPECT_NE(missing.find("robots[0].y_m"), std::string::npos) << missing;
   const std::string negative = error_of("clock: {command_deadline_s: -1}\n");
-  EXPECT_NE(negative.find("must be > 0"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("clock.command_deadline_s: out of range: expected a number > 0"),
+            std::string::npos)
+      << negative;
   const std::string type = error_of("max_ticks: many\n");
   EXPECT_NE(type.find("max_ticks"), std::string::npos) << type;
   const std::string syntax = error_of("robots: [\n");

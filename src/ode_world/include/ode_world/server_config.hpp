@@ -35,7 +35,7 @@ struct ServerConfig {
 };
 
 // Loads a server YAML; a relative `world:` path is resolved against the file's directory.
-// Throws ConfigError "file:line:column: key 'k': problem" (or the world file's own error).
+// Throws ConfigError "file:line:column: key: problem" (or the world file's own error).
 ServerConfig load_server_config(const std::string& path);
 ServerConfig parse_server_config(const std::string& yaml_text, const std::string& source_name,
                                  const std::string& base_dir);

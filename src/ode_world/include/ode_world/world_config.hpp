@@ -4,19 +4,17 @@
 
 #include <cstdint>
 #include <map>
-#include <stdexcept>
 #include <string>
 
+#include "herding_config/config_error.hpp"
 #include "ode_world/arena.hpp"
 #include "ode_world/robot_model.hpp"
 
 namespace ode_world {
 
-// Thrown by load_world_config; what() is "file:line:column: key 'a.b': problem".
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Thrown by load_world_config (and every other configuration reader of the workspace);
+// what() is "file:line:column: key: problem", the key a dotted path such as "physics.rate_hz".
+using ConfigError = herding_config::ConfigError;
 
 // kExact: dWorldStep (direct LCP per island: exact, symmetric) for islands of up to
 // exact_island_max_robots robots, dWorldQuickStep for bigger piles (the direct solver's cost

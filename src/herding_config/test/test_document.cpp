@@ -1,0 +1,54 @@
+#include "herding_config/document.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+using herding_config::ConfigError;
+using herding_config::Document;
+
+// Tests that a YAML syntax error is a ConfigError with the file and the line of the problem.
+TEST(Document, SyntaxErrorNamesFileAndLine) {
+  try {
+    Document::parse("a: 1\nb: {c: 1\n", "s.yaml");
+    FAIL() << "parsed";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "s.yaml");
+    EXPECT_GE(e.line(), 2);
+    EXPECT_EQ(e.key(), "");
+    EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
+  }
+}
+
+// Tests that hostile nesting is an error, not a crash.
+TEST(Document, DeepNestingIsAnError) {
+  EXPECT_THROW(Document::parse(std::string(100000, '[') + std::string(100000, ']'), "d.yaml"),
+               ConfigError);
+}
+
+// Tests that an empty file has a null root and that the root's key is empty.
+TEST(Document, EmptyFileHasNullRoot) {
+  const Document d = Document::parse("", "e.yaml");
+  EXPECT_TRUE(d.root().is_null());
+  EXPECT_EQ(d.root().key(), "");
+}
+
+// Tests that a missing file names its path and the format, and that a loaded file resolves
+// relative paths against its folder.
+TEST(Document, LoadsFilesAndResolvesPathsAgainstTheirFolder) {
+  try {
+    Document::load("/nonexistent/x.yaml", "test configuration");
+    FAIL() << "loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open test configuration");
+  }
+  const std::string path = ::testing::TempDir() + "herding_config_document.yaml";
+  std::ofstream(path) << "model: robot.urdf\nabs: /etc/robot.urdf\n";
+  const Document d = Document::load(path, "test configuration");
+  const std::string dir = path.substr(0, path.find_last_of('/'));
+  EXPECT_EQ(d.root().get("model").path(), dir + "/robot.urdf");
+  EXPECT_EQ(d.root().get("abs").path(), "/etc/robot.urdf");
+  EXPECT_EQ(d.file(), path);
+  std::remove(path.c_str());
+}
