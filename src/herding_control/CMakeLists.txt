@@ -5,7 +5,7 @@ find_package(herding_cmake REQUIRED)
 herding_package()
 find_package(immune_core REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
+find_package(herding_config REQUIRED)
 
 # The control library links no DDS and no physics: the DDS runtime (herding_agents) and the
 # in-process engine (experiment_runner) both run it, so a change here changes both paths.
@@ -21,11 +21,10 @@ add_library(herding_control SHARED
 target_include_directories(herding_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_control
-  PUBLIC immune_core::immune_core Eigen3::Eigen
-  PRIVATE yaml-cpp)
+  PUBLIC immune_core::immune_core Eigen3::Eigen herding_config::herding_config)
 add_library(herding_control::herding_control ALIAS herding_control)
 
-herding_export(TARGETS herding_control DEPENDENCIES "immune_core" "Eigen3 3.3")
+herding_export(TARGETS herding_control DEPENDENCIES "immune_core" "Eigen3 3.3" "herding_config")
 
 if(BUILD_TESTING)
   foreach(_t agent_config perception_model fault_schedule heading_controller peer_tracker

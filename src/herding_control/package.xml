@@ -8,7 +8,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>immune_core</depend>
-  <depend>yaml-cpp</depend>
+  <depend>herding_config</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -26,7 +26,7 @@ TEST(AgentsCli, BadInputExitsTwoWithMessage) {
   const std::string err = tmp("bad.err");
   const std::string bad = write_file("bad.yaml", "seed: 1\ncontrol:\n  max_speed: 3\n");
   EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", bad, "--robot-id", "1"}, "", err), 20.0), 2);
-  EXPECT_NE(slurp(err).find(bad + ":3: control.max_speed: unknown key"), std::string::npos)
+  EXPECT_NE(slurp(err).find(bad + ":3:3: control.max_speed: unknown key"), std::string::npos)
       << slurp(err);
   const std::string good = write_file("good.yaml", "strategy: {name: immune, params: {nope: 1}}\n");
   EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", good, "--robot-id", "1"}, "", err), 20.0), 2);
@@ -39,5 +39,5 @@ TEST(AgentsCli, BadInputExitsTwoWithMessage) {
   EXPECT_NE(slurp(err).find("cannot load strategy plugin"), std::string::npos) << slurp(err);
   EXPECT_EQ(wait_exit(spawn({env("HERDING_SHEEP_AGENT"), "--config", good, "--robot-ids", "1,x"}, "", err), 20.0), 2);
   EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", "/nonexistent.yaml", "--robot-id", "1"}, "", err), 20.0), 2);
-  EXPECT_NE(slurp(err).find("/nonexistent.yaml:0: <file>: cannot open"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("/nonexistent.yaml: cannot open agent configuration"), std::string::npos) << slurp(err);
 }

@@ -60,7 +60,7 @@ ConfigError error_of(const std::string& text) {
     return e;
   }
   ADD_FAILURE() << "no ConfigError for:\n" << text;
-  return ConfigError("", 0, "", "");
+  return ConfigError("", 0, 0, "", "");
 }
 
 // Tests that an unknown key is an error naming the file, its line and the full key.
@@ -69,7 +69,10 @@ TEST(AgentConfig, UnknownKeyNamesFileLineKey) {
   EXPECT_EQ(e.file(), "bad.yaml");
   EXPECT_EQ(e.line(), 4);
   EXPECT_EQ(e.key(), "perception.bearing_noise");
-  EXPECT_NE(std::string(e.what()).find("bad.yaml:4: perception.bearing_noise"), std::string::npos);
+  EXPECT_EQ(e.column(), 3);
+  EXPECT_NE(std::string(e.what()).find("bad.yaml:4:3: perception.bearing_noise: unknown key"),
+            std::string::npos)
+      << e.what();
 }
 
 // Tests that wrong types, out-of-range values and inconsistent windows are errors with the key.
@@ -85,7 +88,9 @@ TEST(AgentConfig, BadValuesAreErrors) {
   EXPECT_EQ(error_of("faults: [{end_s: 1}]").key(), "faults[0].start_s");
   EXPECT_EQ(error_of("faults: [{start_s: 0, end_s: 1, drop: 1}]").key(), "faults[0].drop");
   EXPECT_EQ(error_of("format_version: 2").key(), "format_version");
-  EXPECT_EQ(error_of("- 1\n- 2").key(), "<root>");
+  const auto root = error_of("- 1\n- 2");
+  EXPECT_EQ(root.key(), "");  // the file's top level
+  EXPECT_EQ(root.message(), "expected a map, got a list");
   EXPECT_EQ(error_of("seed: 1\nseed: 2").key(), "seed");
 }
 
@@ -115,8 +120,9 @@ TEST(AgentConfig, StartBarrierCommandReaders) {
 // Tests that YAML syntax errors carry the line of the problem.
 TEST(AgentConfig, SyntaxErrorHasLine) {
   const auto e = error_of("seed: 1\nperception: {detection_range_m: 1\n");
-  EXPECT_EQ(e.key(), "<yaml>");
+  EXPECT_EQ(e.key(), "");  // the file as a whole
   EXPECT_GE(e.line(), 2);
+  EXPECT_NE(e.message().find("not valid YAML"), std::string::npos) << e.what();
 }
 
 // Tests that a missing file is a ConfigError naming the path, and a real file is read.

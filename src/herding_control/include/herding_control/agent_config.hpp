@@ -3,26 +3,16 @@
 
 #include <cstdint>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "herding_config/config_error.hpp"
+
 namespace herding_control {
 
-// A bad configuration: what() reads "<file>:<line>: <key>: <what was expected>".
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(const std::string& file, int line, const std::string& key,
-              const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  // 1-based, 0 when unknown
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
-};
+// A bad configuration: what() reads "<file>:<line>:<column>: <key>: <what was expected>", the
+// error of every configuration file of the workspace.
+using ConfigError = herding_config::ConfigError;
 
 // How a robot sees the others (Section 4.1: azimuth and distance of what is in range).
 struct PerceptionConfig {
