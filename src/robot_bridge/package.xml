@@ -11,7 +11,7 @@
   <depend>herding_msgs</depend>
   <depend>ode_world</depend>
   <depend>cyclonedds-dev</depend>
-  <depend>libyaml-cpp-dev</depend>
+  <depend>herding_config</depend>
   <depend>zlib</depend>
   <build_depend>cyclonedds-tools</build_depend>
   <build_depend>libcli11-dev</build_depend>

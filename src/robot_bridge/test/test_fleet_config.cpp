@@ -77,13 +77,14 @@ TEST(FleetConfig, RejectsBadValues) {
   };
   const Case cases[] = {
       {"robots: []\n", "robots"},
-      {"bridge: {rate_hz: 1}\n", "key 'robots': missing"},
+      {"bridge: {rate_hz: 1}\n", "fleet.yaml:1:1: robots: missing (required)"},
       {"robots:\n  - {id: 1, role: cat, transport: udp}\n", "expected dog or sheep"},
       {"robots:\n  - {id: 1, role: dog, transport: wifi}\n", "expected ros2 or udp"},
       {"robots:\n  - {id: 1, role: dog, transport: udp}\n  - {id: 1, role: dog, transport: udp}\n",
        "duplicate robot id 1"},
       {"robots:\n  - {id: -3, role: dog, transport: udp}\n", "robots[0].id"},
-      {"robots:\n  - {id: 1.5, role: dog, transport: udp}\n", "expected an integer"},
+      {"robots:\n  - {id: 1.5, role: dog, transport: udp}\n",
+       "robots[0].id: expected a whole number"},
       {"robots:\n  - {id: 1, role: dog, transport: ros2}\n", "robots[0].namespace"},
       {"robots:\n  - {id: 1, role: dog, transport: ros2, namespace: '9bad'}\n",
        "not a valid ROS 2 namespace"},
@@ -104,8 +105,8 @@ TEST(FleetConfig, RejectsBadValues) {
       {"emulator: {start_poses: {1: [0, 0]}}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
        "[x_m, y_m, yaw_rad]"},
       {"robots: {id: 1}\n", "non-empty list"},
-      {"robots:\n  - [1, 2]\n", "expected a mapping"},
-      {"robots:\n  - {id: 1, role: dog, transport: udp\n", "YAML syntax error"},
+      {"robots:\n  - [1, 2]\n", "fleet.yaml:2:5: robots[0]: expected a map, got a list"},
+      {"robots:\n  - {id: 1, role: dog, transport: udp\n", "not valid YAML"},
       {"a: &x [*x]\n", "fleet.yaml"},
   };
   for (const Case& c : cases) {

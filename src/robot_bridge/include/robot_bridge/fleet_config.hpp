@@ -5,17 +5,16 @@
 
 #include <cstdint>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "herding_config/config_error.hpp"
+
 namespace robot_bridge {
 
-// what() is "file:line:column: key 'a.b': problem".
-class FleetConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// what() is "file:line:column: key: problem", the key a dotted path such as
+// "robots[0].limits.max_linear_mps": the error of every configuration file of the workspace.
+using FleetConfigError = herding_config::ConfigError;
 
 enum class Role : std::uint8_t { kDog, kSheep };
 enum class Transport : std::uint8_t { kRos2, kUdp };
@@ -96,7 +95,7 @@ struct UdpLinkConfig {
   // Non-empty: radio frames go to this serial device (raw 8N1) instead of radio_target.
   std::string radio_serial_device;
   int radio_serial_baud = 115200;
-  bool allow_non_loopback = false;            // addresses other than 127.0.0.0/8 need this
+  bool allow_non_loopback = false;  // addresses other than 127.0.0.0/8 need this
 };
 
 struct BridgeConfig {
