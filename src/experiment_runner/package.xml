@@ -13,6 +13,7 @@
   <depend>ode_world</depend>
   <!-- dog_agent / sheep_agent are started as processes (DDS episodes) -->
   <exec_depend>herding_agents</exec_depend>
+  <depend>herding_config</depend>
   <depend>libyaml-cpp-dev</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>libcli11-dev</depend>

@@ -12,22 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "herding_config/config_error.hpp"
+
 namespace experiment_runner {
 
-// what(): "<file>:<line>:<column>: <key>: <message>".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& file, int line, int column, const std::string& key,
-                const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  // 1-based, 0 if unknown
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
-};
+// what(): "<file>:<line>:<column>: <key>: <message>": the error of every configuration file of
+// the workspace, so a world file named by a scenario fails the same way.
+using ScenarioError = herding_config::ConfigError;
 
 enum class Role { kDog, kSheep };
 const char* to_string(Role role);
