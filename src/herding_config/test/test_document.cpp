@@ -1,5 +1,7 @@
 #include "herding_config/document.hpp"
 
+#include "error_of.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,15 +12,12 @@ using herding_config::Document;
 
 // Tests that a YAML syntax error is a ConfigError with the file and the line of the problem.
 TEST(Document, SyntaxErrorNamesFileAndLine) {
-  try {
-    Document::parse("a: 1\nb: {c: 1\n", "s.yaml");
-    FAIL() << "parsed";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.file(), "s.yaml");
-    EXPECT_GE(e.line(), 2);
-    EXPECT_EQ(e.key(), "");
-    EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
-  }
+  const ConfigError e =
+      herding_config::test::error_of([] { Document::parse("a: 1\nb: {c: 1\n", "s.yaml"); });
+  EXPECT_EQ(e.file(), "s.yaml");
+  EXPECT_GE(e.line(), 2);
+  EXPECT_EQ(e.key(), "");
+  EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
 }
 
 // Tests that hostile nesting is an error, not a crash.
@@ -37,12 +36,10 @@ TEST(Document, EmptyFileHasNullRoot) {
 // Tests that a missing file names its path and the format, and that a loaded file resolves
 // relative paths against its folder.
 TEST(Document, LoadsFilesAndResolvesPathsAgainstTheirFolder) {
-  try {
-    Document::load("/nonexistent/x.yaml", "test configuration");
-    FAIL() << "loaded";
-  } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open test configuration");
-  }
+  EXPECT_STREQ(herding_config::test::error_of([] {
+                 Document::load("/nonexistent/x.yaml", "test configuration");
+               }).what(),
+               "/nonexistent/x.yaml: cannot open test configuration");
   const std::string path = ::testing::TempDir() + "herding_config_document.yaml";
   std::ofstream(path) << "model: robot.urdf\nabs: /etc/robot.urdf\n";
   const Document d = Document::load(path, "test configuration");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "herding_config/document.hpp"
 
 using herding_config::ConfigError;
@@ -39,13 +40,7 @@ void read(const Node& root, Settings* s) {
 
 ConfigError error_of(const std::string& yaml) {
   Settings s;
-  try {
-    read(Document::parse(yaml, "m.yaml").root(), &s);
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << yaml;
-  return ConfigError("", 0, 0, "", "");
+  return herding_config::test::error_of([&] { read(Document::parse(yaml, "m.yaml").root(), &s); });
 }
 }  // namespace
 

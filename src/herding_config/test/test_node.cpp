@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "herding_config/document.hpp"
 
 using herding_config::ConfigError;
@@ -10,17 +11,11 @@ using herding_config::Node;
 using herding_config::Range;
 
 namespace {
-// The error of `read` on the root of `yaml`, or a failure when there is none.
+// The error of `read` on the root of `yaml`.
 template <typename F>
 ConfigError error_of(const std::string& yaml, F read) {
   const Document d = Document::parse(yaml, "n.yaml");
-  try {
-    read(d.root());
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << yaml;
-  return ConfigError("", 0, 0, "", "");
+  return herding_config::test::error_of([&] { read(d.root()); });
 }
 }  // namespace
 
