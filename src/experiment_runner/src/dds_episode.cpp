@@ -273,10 +273,34 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   Outcome forced = Outcome::kRunning;
   std::string reason;
   auto last_flush = Clock::now();
+  // The world waits for START (clock.wait_for_start) until the recorder has matched, on its
+  // own side, every writer of the episode's start: a volatile reader that matches a writer
+  // late never gets what it wrote before, and the first ticks' states, commands and dog
+  // signals were missing from records and judging (seen in the parity test and under load).
+  std::size_t dogs_at_start = 0;
+  for (const auto* d : s.dogs_list()) dogs_at_start += d->present_at_start ? 1 : 0;
+  const bool wait_for_start = o.episode.recorded && !o.episode.realtime;
+  std::optional<Clock::time_point> start_sent_at;
+  auto recorder_ready = [&] {
+    return recorder->matched_writers(hm::topics::kWorldState) >= 1 &&
+           recorder->matched_writers(hm::topics::kVelocityCommand) >= dogs_at_start + 1 &&
+           recorder->matched_writers(hm::topics::kImmuneSignal) >= dogs_at_start &&
+           control.matched_readers() >= 1;
+  };
+  bool starting = true;
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (monitor.finished()) break;
+      starting = !got_first;
+      // Sent again until tick 0 arrives (the world's reader may match late too).
+      if (wait_for_start && !got_first &&
+          (!start_sent_at || seconds_since(*start_sent_at) > 0.1) && recorder_ready()) {
+        hm::WorldControl start{};
+        start.action = hm::control::kStart;
+        control.write(start);
+        start_sent_at = Clock::now();
+      }
       if (o.interrupted()) {
         forced = Outcome::kInterrupted;
         reason = "interrupted (Ctrl-C): every child stopped, partial results kept";
@@ -292,7 +316,14 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       const double quiet_s = seconds_since(last_progress);
       if (!got_first && quiet_s > o.startup_timeout_s) {
         forced = Outcome::kError;
-        reason = "no WorldState within " + std::to_string(o.startup_timeout_s) + " s of start";
+        reason = "no WorldState within " + std::to_string(o.startup_timeout_s) +
+                 " s of start (recorder matched " +
+                 std::to_string(recorder->matched_writers(hm::topics::kWorldState)) +
+                 " world, " +
+                 std::to_string(recorder->matched_writers(hm::topics::kVelocityCommand)) +
+                 " command and " +
+                 std::to_string(recorder->matched_writers(hm::topics::kImmuneSignal)) +
+                 " signal writers)";
         break;
       }
       if (got_first && quiet_s > o.stall_timeout_s) {
@@ -302,7 +333,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
         break;
       }
     }
-    waitset.wait(0.05);
+    waitset.wait(starting ? 0.002 : 0.05);  // start-up: START goes out as soon as it can
     // A killed runner keeps everything up to the last flush: flush twice a second.
     if (seconds_since(last_flush) > 0.5) {
       try {

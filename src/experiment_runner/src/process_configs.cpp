@@ -147,6 +147,9 @@ ProcessConfigs ProcessConfigs::make(const Scenario& s, const EpisodeOptions& o,
     y << YAML::Key << "mode" << YAML::Value << (o.realtime ? "realtime" : "lockstep");
     y << YAML::Key << "command_deadline_s" << YAML::Value << 1.0;
     y << YAML::Key << "startup_timeout_s" << YAML::Value << 30.0;
+    // With the runner recording, tick 0 waits for its START: it sends it once its recorder has
+    // matched every writer, so the recording (and the judging) has the episode from tick 0.
+    if (o.recorded && !o.realtime) y << YAML::Key << "wait_for_start" << YAML::Value << true;
     y << YAML::EndMap;
     // A little past the limit: the runner ends the episode, the world must not stop first.
     y << YAML::Key << "max_ticks" << YAML::Value << tick_at(s, s.time_limit_s) + 50;

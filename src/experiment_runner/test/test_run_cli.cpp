@@ -258,3 +258,19 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
             2);
   EXPECT_FALSE(fs::exists(bad_out));
 }
+
+// Tests that `experiment_runner parity` runs a user's scenario in both engines and reports
+// them identical (exit 0), as a user checks their own scenario.
+TEST(RunCli, ParityCommandFindsBothEnginesIdentical) {
+  const std::string out = tmp("parity"), log = tmp("parity.log");
+  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "parity",
+                           std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml", "--seeds", "1",
+                           "--strategies", "immune,greedy", "--out", out},
+                          {}, log);
+  EXPECT_EQ(wait_exit(pid, 60), 0);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("2 of 2 episodes identical in both engines"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(out + "/greedy_seed1/dds/summary.json"));
+  EXPECT_TRUE(fs::exists(out + "/greedy_seed1/inproc/trajectories.csv"));
+}

@@ -28,6 +28,7 @@ struct BusRecorder::Channel {
   std::function<void(const herding_dds::SerializedSample&)> tap;
   herding_dds::SerializedReader reader;
   std::uint16_t channel_id = 0;
+  std::string dds_topic;
 };
 
 BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
@@ -54,6 +55,7 @@ BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std:
       ch->channel_id = writer_->add_channel(schema, ros_topic_name(t.dds_topic), "cdr",
                                             {{"dds_topic", t.dds_topic}});
     }
+    ch->dds_topic = t.dds_topic;
     channels_.push_back(std::move(ch));
   }
   // Listeners last: they use every member. What arrived before is taken at once.
@@ -137,6 +139,13 @@ std::uint32_t BusRecorder::matched_writers() const {
   std::uint32_t total = 0;
   for (const auto& ch : channels_) total += ch->reader.matched_writers();
   return total;
+}
+
+std::uint32_t BusRecorder::matched_writers(const std::string& dds_topic) const {
+  for (const auto& ch : channels_) {
+    if (ch->dds_topic == dds_topic) return ch->reader.matched_writers();
+  }
+  return 0;
 }
 
 RecorderStats BusRecorder::stats() const {

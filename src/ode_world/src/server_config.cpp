@@ -20,6 +20,7 @@ void read_clock(const Node& n, ServerConfig* c) {
       .real("startup_timeout_s", &c->startup_timeout_s, Range::above(0))
       .real("republish_s", &c->republish_s, Range::above(0))
       .real("realtime_factor", &c->realtime_factor, Range::above(0))
+      .boolean("wait_for_start", &c->wait_for_start)
       .read();
 }
 

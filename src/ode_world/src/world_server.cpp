@@ -196,8 +196,28 @@ struct WorldServer::Impl {
   }
 
   void drain_controls() {
-    control_reader.take_valid(
-        [&](const herding_msgs::WorldControl& c) { controls.push_back({c}); });
+    control_reader.take_valid([&](const herding_msgs::WorldControl& c) {
+      if (c.action == herding_msgs::control::kStart) {
+        start_received = true;
+      } else {
+        controls.push_back({c});
+      }
+    });
+  }
+
+  // clock.wait_for_start: tick 0 is published only once the runner says START (it waits until
+  // its recorder has matched every writer, so nothing of the episode is missing from it).
+  void wait_for_start() {
+    const auto give_up = SteadyClock::now() + std::chrono::duration<double>(config.startup_timeout_s);
+    for (;;) {
+      drain_controls();
+      if (start_received || stopping.load()) return;
+      if (SteadyClock::now() > give_up) {
+        throw WorldError("no WorldControl START within clock.startup_timeout_s = " +
+                         std::to_string(config.startup_timeout_s) + " s");
+      }
+      waitset.wait(0.05);
+    }
   }
 
   void apply_controls() {
@@ -385,6 +405,7 @@ struct WorldServer::Impl {
   }
 
   void run_lockstep() {
+    if (config.wait_for_start) wait_for_start();
     command_reader.set_on_open([this] { on_commands_complete(); });
     for (;;) {
       double wait_s = 0.0;
@@ -490,6 +511,7 @@ struct WorldServer::Impl {
   // start, so a dog that joins later starts on the same tick however long its process takes
   // to come up, and a run does not depend on that timing.
   std::set<std::uint32_t> awaited_spawned;
+  bool start_received = false;  // a WorldControl START (clock.wait_for_start)
   std::map<std::uint32_t, herding_msgs::VelocityCommand> pending;
   std::vector<PendingControl> controls;
   std::map<std::uint32_t, bool> in_zone;

@@ -58,6 +58,7 @@ constexpr uint8_t kSpawn = herding_msgs_msg_WorldControl_Constants_SPAWN;
 constexpr uint8_t kDespawn = herding_msgs_msg_WorldControl_Constants_DESPAWN;
 constexpr uint8_t kFail = herding_msgs_msg_WorldControl_Constants_FAIL;
 constexpr uint8_t kRevive = herding_msgs_msg_WorldControl_Constants_REVIVE;
+constexpr uint8_t kStart = herding_msgs_msg_WorldControl_Constants_START;
 }  // namespace control
 
 // ROS 2 topic names on the wire (rmw_cyclonedds: "rt/" + the ROS name).

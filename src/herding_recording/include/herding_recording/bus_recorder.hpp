@@ -55,6 +55,8 @@ class BusRecorder {
   void stop();
   // Readers currently matched to at least one writer, summed over topics.
   std::uint32_t matched_writers() const;
+  // Writers of one topic this recorder's reader has matched (0 for a topic not recorded).
+  std::uint32_t matched_writers(const std::string& dds_topic) const;
   RecorderStats stats() const;
   // Takes and writes what is pending now, from the caller's thread (tests, final drain).
   void drain();
