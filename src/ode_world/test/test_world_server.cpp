@@ -267,6 +267,7 @@ TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
   for (uint64_t k = 0; k < 10; ++k) {
     if (k == 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));  // controls arrive
     command(1, k, 0.0, 0.0);
+    command(9, k, 0.0, 0.0);  // sheep 9's controller (dropped while it is not in the world)
     auto s = next_state(2.0, k + 1);
     ASSERT_TRUE(s);
     seen[s->first] = s->second;
@@ -297,4 +298,29 @@ TEST_F(WorldServerTest, MissedDeadlinesAreReported) {
   int misses = 0;
   for (const auto& e : events()) misses += e.kind == herding_msgs::event::kCommandDeadlineMissed;
   EXPECT_GE(misses, 4);
+}
+
+// Tests that lockstep waits for the first command of a robot spawned by WorldControl, as it
+// waits for the expected controllers at tick 0, so a controller that comes up slowly still
+// starts on the tick after the spawn.
+TEST_F(WorldServerTest, LockstepWaitsForASpawnedRobotsFirstCommand) {
+  start_world(kOneDogOneSheep);
+  ASSERT_TRUE(next_state(20.0, 0));
+  ASSERT_TRUE(control_.wait_for_readers(1, 20.0)) << "ode_world never subscribed to world_control";
+  control_.write(herding_msgs::WorldControl{1, herding_msgs::control::kSpawn, 9,
+                                            herding_msgs::kRoleSheep, 0.5, -0.5, 0});
+  command(1, 0, 0.0, 0.0);
+  command(2, 0, 0.0, 0.0);
+  ASSERT_TRUE(next_state(2.0, 1));
+  command(1, 1, 0.0, 0.0);
+  command(2, 1, 0.0, 0.0);
+  auto s = next_state(2.0, 2);
+  ASSERT_TRUE(s);
+  ASSERT_NE(find(s->second, 9), nullptr) << "sheep 9 not spawned at tick 1";
+  command(1, 2, 0.0, 0.0);
+  command(2, 2, 0.0, 0.0);
+  // Sheep 9 has not answered tick 2: the world holds it (the deadline here is 5 s).
+  EXPECT_FALSE(next_state(0.3, 3)) << "stepped past a spawned robot's first tick without it";
+  command(9, 2, 0.0, 0.0);
+  EXPECT_TRUE(next_state(2.0, 3)) << "its first command did not complete the tick";
 }
