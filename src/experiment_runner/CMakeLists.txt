@@ -6,6 +6,7 @@ herding_package()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 
 find_package(herding_dds REQUIRED)
+find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -48,7 +49,8 @@ target_include_directories(experiment_runner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(experiment_runner
-  PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
+  PUBLIC herding_geometry::herding_geometry herding_msgs::herding_msgs herding_dds::herding_dds
+         nlohmann_json::nlohmann_json
          yaml-cpp Threads::Threads
   PRIVATE ZLIB::ZLIB)
 
@@ -60,7 +62,7 @@ install(FILES ../../tools/plot_episode.py ../../tools/plot_batch.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/experiment_runner/tools OPTIONAL)
 
 herding_export(TARGETS experiment_runner
-  DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")
+  DEPENDENCIES "herding_geometry" "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")
 
 if(BUILD_TESTING)
   herding_add_gtest(test_mcap_reader SOURCES test/test_mcap_reader.cpp

@@ -8,6 +8,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
+  <depend>herding_geometry</depend>
   <depend>herding_msgs</depend>
   <depend>immune_core</depend>
   <depend>ode_world</depend>

@@ -3,6 +3,7 @@ project(herding_control VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(herding_cmake REQUIRED)
 herding_package()
+find_package(herding_geometry REQUIRED)
 find_package(immune_core REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -21,11 +22,11 @@ add_library(herding_control SHARED
 target_include_directories(herding_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_control
-  PUBLIC immune_core::immune_core Eigen3::Eigen
+  PUBLIC herding_geometry::herding_geometry immune_core::immune_core Eigen3::Eigen
   PRIVATE yaml-cpp)
 add_library(herding_control::herding_control ALIAS herding_control)
 
-herding_export(TARGETS herding_control DEPENDENCIES "immune_core" "Eigen3 3.3")
+herding_export(TARGETS herding_control DEPENDENCIES "herding_geometry" "immune_core" "Eigen3 3.3")
 
 if(BUILD_TESTING)
   foreach(_t agent_config perception_model fault_schedule heading_controller peer_tracker

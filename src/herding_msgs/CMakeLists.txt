@@ -5,6 +5,7 @@ find_package(herding_cmake REQUIRED)
 herding_package()
 find_package(CycloneDDS REQUIRED)
 find_package(herding_dds REQUIRED)
+find_package(herding_geometry REQUIRED)
 
 set(_types RobotState WorldState VelocityCommand ImmuneSignal ArenaInfo Clock EpisodeEvent WorldControl)
 set(_idl ${CMAKE_CURRENT_SOURCE_DIR}/idl/builtin_interfaces/msg/Time.idl)
@@ -45,18 +46,19 @@ string(APPEND _inc "};\n")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/schemas/idl_schemas.inc "${_inc}")
 
 # Compile the generated C once into a real library instead of into every consumer.
-add_library(herding_msgs SHARED ${_generated} src/idl_schema.cpp)
+add_library(herding_msgs SHARED ${_generated} src/idl_schema.cpp src/arena_info_builder.cpp)
 add_dependencies(herding_msgs herding_msgs_idl_generate)
 target_include_directories(herding_msgs PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(herding_msgs PUBLIC CycloneDDS::ddsc herding_dds::herding_dds)
+target_link_libraries(herding_msgs PUBLIC CycloneDDS::ddsc herding_dds::herding_dds
+                                          herding_geometry::herding_geometry)
 target_include_directories(herding_msgs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/schemas)
 set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
 add_library(herding_msgs::herding_msgs ALIAS herding_msgs)
 
-herding_export(TARGETS herding_msgs DEPENDENCIES "CycloneDDS" "herding_dds")
+herding_export(TARGETS herding_msgs DEPENDENCIES "CycloneDDS" "herding_dds" "herding_geometry")
 foreach(_t ${_types})
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/herding_msgs/msg/${_t}.h DESTINATION include/herding_msgs/msg)
 endforeach()
@@ -68,6 +70,8 @@ if(BUILD_TESTING)
   herding_add_gtest(test_msg_idl_agreement SOURCES test/test_msg_idl_agreement.cpp
     LIBRARIES herding_msgs
     ENV "HERDING_MSGS_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  herding_add_gtest(test_arena_info_builder SOURCES test/test_arena_info_builder.cpp
+    LIBRARIES herding_msgs)
   add_executable(msgs_roundtrip_peer test/msgs_roundtrip_peer.cpp)
   target_link_libraries(msgs_roundtrip_peer PRIVATE herding_msgs)
   herding_add_gtest(test_msgs_roundtrip SOURCES test/test_msgs_roundtrip.cpp

@@ -2,12 +2,13 @@
 <package format="3">
   <name>herding_msgs</name>
   <version>0.1.0</version>
-  <description>Message types of the herding workspace in IDL (ROS 2 rmw_cyclonedds naming), compiled by idlc into an installed library, with the equivalent ROS 2 .msg files.</description>
+  <description>Message types of the herding workspace in IDL (ROS 2 rmw_cyclonedds naming), compiled by idlc into an installed library, with the equivalent ROS 2 .msg files, and the one ArenaInfo builder (from herding_geometry's arena).</description>
   <maintainer email="dev@herding.local">herding developers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
+  <depend>herding_geometry</depend>
   <depend>cyclonedds-dev</depend>
   <build_depend>cyclonedds-tools</build_depend>
   <test_depend>libgtest-dev</test_depend>

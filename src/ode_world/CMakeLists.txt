@@ -9,9 +9,9 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(herding_geometry REQUIRED)
 
 add_library(ode_world SHARED
-  src/arena.cpp
   src/diff_drive.cpp
   src/robot_model.cpp
   src/world.cpp
@@ -20,29 +20,19 @@ add_library(ode_world::ode_world ALIAS ode_world)
 target_include_directories(ode_world PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# ODE, urdfdom, yaml-cpp and Eigen stay out of the public headers.
-target_link_libraries(ode_world PRIVATE PkgConfig::ODE urdfdom::urdfdom_model yaml-cpp
+# ODE, urdfdom, yaml-cpp and Eigen stay out of the public headers; the arena and Role are
+# herding_geometry's.
+target_link_libraries(ode_world PUBLIC herding_geometry::herding_geometry
+                                PRIVATE PkgConfig::ODE urdfdom::urdfdom_model yaml-cpp
                                         Eigen3::Eigen)
 target_compile_definitions(ode_world PRIVATE
   ODE_WORLD_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/ode_world")
 
 install(DIRECTORY urdf config DESTINATION ${CMAKE_INSTALL_DATADIR}/ode_world)
 
-herding_export(TARGETS ode_world DEPENDENCIES "urdfdom" "yaml-cpp")
-# herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
-# the config also repeats that lookup (needed if the library is ever built static).
-file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
-"include(CMakeFindDependencyMacro)
-find_dependency(PkgConfig)
-pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
-find_dependency(urdfdom)
-find_dependency(yaml-cpp)
-include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
-")
-
 if(BUILD_TESTING)
   set(_data ${CMAKE_CURRENT_SOURCE_DIR})
-  foreach(_t test_robot_model test_diff_drive test_arena test_world_config test_world)
+  foreach(_t test_robot_model test_diff_drive test_world_config test_world)
     herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES ode_world::ode_world
                       ENV "ODE_WORLD_SHARE_DIR=${_data}")
     target_compile_definitions(${_t} PRIVATE ODE_WORLD_SOURCE_DIR="${_data}")
@@ -60,8 +50,6 @@ add_library(ode_world_server SHARED src/server_config.cpp src/world_server.cpp)
 add_library(ode_world::ode_world_server ALIAS ode_world_server)
 target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs
                                        PRIVATE yaml-cpp)
-install(TARGETS ode_world_server
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_executable(ode_world_exe apps/ode_world_main.cpp)
 set_target_properties(ode_world_exe PROPERTIES OUTPUT_NAME ode_world)
 target_link_libraries(ode_world_exe PRIVATE ode_world_server CLI11::CLI11)
@@ -78,3 +66,20 @@ if(BUILD_TESTING)
     LIBRARIES ode_world_server DOMAIN_ID 21 TIMEOUT 180
     ENV "ODE_WORLD_SHARE_DIR=${CMAKE_CURRENT_SOURCE_DIR}" "ODE_WORLD_EXE=$<TARGET_FILE:ode_world_exe>")
 endif()
+
+# Both libraries are exported: robot_bridge's tests run a WorldServer next to the bridge.
+herding_export(TARGETS ode_world ode_world_server
+               DEPENDENCIES "herding_geometry" "urdfdom" "yaml-cpp" "herding_dds" "herding_msgs")
+# herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
+# the config also repeats that lookup (needed if the library is ever built static).
+file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
+"include(CMakeFindDependencyMacro)
+find_dependency(PkgConfig)
+pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+find_dependency(herding_geometry)
+find_dependency(urdfdom)
+find_dependency(yaml-cpp)
+find_dependency(herding_dds)
+find_dependency(herding_msgs)
+include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
+")

@@ -14,6 +14,7 @@
   <depend>liburdfdom-headers-dev</depend>
   <depend>libconsole-bridge-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>herding_geometry</depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
   <depend>libcli11-dev</depend>

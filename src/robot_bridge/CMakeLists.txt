@@ -5,6 +5,7 @@ find_package(herding_cmake REQUIRED)
 herding_package()
 find_package(CycloneDDS REQUIRED)
 find_package(herding_dds REQUIRED)
+find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(ode_world REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -46,7 +47,8 @@ target_include_directories(robot_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(robot_bridge PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds
+target_link_libraries(robot_bridge PUBLIC herding_geometry::herding_geometry
+                                          herding_msgs::herding_msgs herding_dds::herding_dds
                                           CycloneDDS::ddsc Threads::Threads
                                    PRIVATE yaml-cpp ZLIB::ZLIB)
 target_compile_options(robot_bridge PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${_warn}>)
@@ -72,7 +74,8 @@ install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION lib/${PROJE
 install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION bin)
 
 herding_export(TARGETS robot_bridge robot_bridge_emulator
-               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_msgs" "ode_world" "Threads")
+               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_geometry" "herding_msgs" "ode_world"
+                            "Threads")
 foreach(_t ${_ros_idl})
   get_filename_component(_dir ${_t} DIRECTORY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${_t}.h DESTINATION include/${_dir})

@@ -25,8 +25,6 @@ ScenarioError::ScenarioError(const std::string& file, int line, int column, cons
       line_(line),
       key_(key) {}
 
-const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
-
 const char* to_string(EventKind kind) {
   switch (kind) {
     case EventKind::kFail:
@@ -204,9 +202,10 @@ Region read_region(MapReader& parent, const std::string& k, const YAML::Node& n)
   return g;
 }
 
-CircleSpec read_circle(const std::string& file, const YAML::Node& n, const std::string& path) {
+herding_geometry::Circle read_circle(const std::string& file, const YAML::Node& n,
+                                     const std::string& path) {
   MapReader r(file, n, path);
-  CircleSpec c;
+  herding_geometry::Circle c;
   c.x_m = r.real("x_m", true, 0, -kBig, kBig);
   c.y_m = r.real("y_m", true, 0, -kBig, kBig);
   c.radius_m = r.real("radius_m", true, 0, 1e-6, kBig);

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "herding_geometry/angle.hpp"
+
 namespace herding_control {
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
+using herding_geometry::wrap_angle;
 
 Twist HeadingController::track_velocity(double yaw_rad,
                                         const Eigen::Vector2d& velocity_mps) const {

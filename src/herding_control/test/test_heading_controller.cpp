@@ -51,10 +51,3 @@ TEST(HeadingController, TracksPoint) {
   t = h.track_velocity(0.0, {NAN, 0.0});
   EXPECT_EQ(t.linear_mps, 0.0);
 }
-
-// Tests that angles wrap into (-pi, pi].
-TEST(HeadingController, WrapsAngles) {
-  EXPECT_NEAR(wrap_angle(3 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(wrap_angle(-M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(wrap_angle(0.5 - 4 * M_PI), 0.5, 1e-12);
-}

@@ -3,6 +3,6 @@ float64 x_min        # m
 float64 x_max        # m
 float64 y_min        # m
 float64 y_max        # m
-Wall[] walls
+Wall[] walls         # inner faces, closed counter-clockwise polygon
 Circle safety_zone
-Circle[] obstacles
+Circle[] obstacles   # upright cylinders

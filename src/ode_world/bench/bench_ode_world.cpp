@@ -142,7 +142,7 @@ void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver
   c.physics.solver = solver;
   const int side = grid_side(n);
   const double half = 0.5 * kSpacing * side + 0.1;
-  c.arena = ode_world::ArenaConfig{};
+  c.arena = herding_geometry::ArenaConfig{};
   c.arena.x_min_m = c.arena.y_min_m = -half;
   c.arena.x_max_m = c.arena.y_max_m = half;
   c.arena.safety_zone = {0, 0, 0.25};

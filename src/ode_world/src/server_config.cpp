@@ -47,7 +47,7 @@ class Parser : public YamlReader {
 
   void parse_robots(const YAML::Node& robots, ServerConfig* c) const {
     if (!robots.IsSequence()) fail(robots, "robots", "expected a list");
-    const Arena arena(c->world.arena);
+    const herding_geometry::Arena arena(c->world.arena);
     std::set<std::uint32_t> ids;
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const std::string key = "robots[" + std::to_string(i) + "]";

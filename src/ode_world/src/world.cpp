@@ -15,8 +15,6 @@
 
 namespace ode_world {
 
-const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
-
 const char* to_string(DriveState state) {
   switch (state) {
     case DriveState::kDriving:
@@ -110,7 +108,7 @@ RobotState state_of(const Robot& r);
 
 struct World::Impl {
   WorldConfig config;
-  Arena arena;
+  herding_geometry::Arena arena;
   std::map<std::string, std::shared_ptr<const RobotModel>> models;
   std::string default_model;
   LogSink log = [](LogLevel level, const std::string& text) {
@@ -173,7 +171,7 @@ struct World::Impl {
   }
 
   void build_arena() {
-    const ArenaConfig& a = arena.config();
+    const herding_geometry::ArenaConfig& a = arena.config();
     const double h = a.wall_height_m;
     const double t = a.wall_thickness_m;
     const double cx = 0.5 * (a.x_min_m + a.x_max_m);
@@ -201,7 +199,7 @@ struct World::Impl {
         for (double y : {a.y_min_m, a.y_max_m}) box(s, s, x, y, M_PI / 4);
       }
     }
-    for (const Obstacle& o : a.obstacles) {
+    for (const herding_geometry::Obstacle& o : a.obstacles) {
       dGeomID g = dCreateCylinder(space, o.circle.radius_m, o.height_m);
       dGeomSetPosition(g, o.circle.x_m, o.circle.y_m, 0.5 * o.height_m);
       add_static(g, mu);
@@ -853,7 +851,7 @@ MassReport World::mass_report(std::uint32_t id) const {
 
 std::uint64_t ode_lcp_warning_count() { return g_lcp_warnings.load(std::memory_order_relaxed); }
 
-const Arena& World::arena() const { return impl_->arena; }
+const herding_geometry::Arena& World::arena() const { return impl_->arena; }
 const WorldConfig& World::config() const { return impl_->config; }
 
 }  // namespace ode_world

@@ -118,12 +118,12 @@ class Parser : public YamlReader {
   }
 
  private:
-  Circle circle(const YAML::Node& n, const std::string& key,
-                const std::set<std::string>& extra) const {
+  herding_geometry::Circle circle(const YAML::Node& n, const std::string& key,
+                                  const std::set<std::string>& extra) const {
     std::set<std::string> allowed{"x_m", "y_m", "radius_m"};
     allowed.insert(extra.begin(), extra.end());
     map_keys(n, key, allowed);
-    Circle c;
+    herding_geometry::Circle c;
     for (const char* k : {"x_m", "y_m", "radius_m"}) {
       if (!n[k]) fail(n, key + "." + k, "missing");
     }
@@ -133,7 +133,7 @@ class Parser : public YamlReader {
     return c;
   }
 
-  void parse_arena(const YAML::Node& n, ArenaConfig* a) const {
+  void parse_arena(const YAML::Node& n, herding_geometry::ArenaConfig* a) const {
     map_keys(n, "arena",
              {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_height_m", "wall_thickness_m",
               "corner_triangle_m", "safety_zone", "obstacles"});
@@ -152,19 +152,18 @@ class Parser : public YamlReader {
       a->obstacles.clear();
       for (std::size_t i = 0; i < obs.size(); ++i) {
         const std::string key = "arena.obstacles[" + std::to_string(i) + "]";
-        Obstacle o;
+        herding_geometry::Obstacle o;
         o.circle = circle(obs[i], key, {"height_m"});
         positive(obs[i], key, "height_m", &o.height_m);
         a->obstacles.push_back(o);
       }
     }
     try {
-      Arena check(*a);
+      herding_geometry::Arena check(*a);
     } catch (const std::invalid_argument& e) {
       fail(n, "arena", e.what());
     }
   }
-
 };
 
 }  // namespace

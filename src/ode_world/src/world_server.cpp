@@ -13,6 +13,7 @@
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
 
 namespace ode_world {
@@ -83,30 +84,8 @@ struct WorldServer::Impl {
   }
 
   void publish_arena() {
-    const ArenaConfig& a = world.arena().config();
-    herding_msgs::ArenaInfo info{};
-    info.x_min = a.x_min_m;
-    info.x_max = a.x_max_m;
-    info.y_min = a.y_min_m;
-    info.y_max = a.y_max_m;
-    const double t = a.wall_thickness_m, h = a.wall_height_m, c = a.corner_triangle_m;
-    walls = {{a.x_min_m, a.y_min_m, a.x_max_m, a.y_min_m, t, h},
-             {a.x_max_m, a.y_min_m, a.x_max_m, a.y_max_m, t, h},
-             {a.x_max_m, a.y_max_m, a.x_min_m, a.y_max_m, t, h},
-             {a.x_min_m, a.y_max_m, a.x_min_m, a.y_min_m, t, h}};
-    if (c > 0) {  // the corner triangles' hypotenuses
-      walls.push_back({a.x_min_m + c, a.y_min_m, a.x_min_m, a.y_min_m + c, t, h});
-      walls.push_back({a.x_max_m - c, a.y_min_m, a.x_max_m, a.y_min_m + c, t, h});
-      walls.push_back({a.x_max_m, a.y_max_m - c, a.x_max_m - c, a.y_max_m, t, h});
-      walls.push_back({a.x_min_m, a.y_max_m - c, a.x_min_m + c, a.y_max_m, t, h});
-    }
-    obstacles.clear();
-    for (const auto& o : a.obstacles)
-      obstacles.push_back({o.circle.x_m, o.circle.y_m, o.circle.radius_m});
-    info.walls = herding_dds::borrow_sequence<herding_msgs::WallSeq>(walls);
-    info.safety_zone = {a.safety_zone.x_m, a.safety_zone.y_m, a.safety_zone.radius_m};
-    info.obstacles = herding_dds::borrow_sequence<herding_msgs::CircleSeq>(obstacles);
-    arena_writer.write(info);
+    const herding_msgs::ArenaInfoBuilder info(world.arena());
+    arena_writer.write(info.message());
   }
 
   void publish_state() {
@@ -482,8 +461,6 @@ struct WorldServer::Impl {
   std::vector<PendingControl> controls;
   std::map<std::uint32_t, bool> in_zone;
   std::vector<herding_msgs::RobotState> robots;
-  std::vector<herding_msgs::Wall> walls;
-  std::vector<herding_msgs::Circle> obstacles;
   ServerStats stats;
   std::atomic<bool> stopping{false};
 };

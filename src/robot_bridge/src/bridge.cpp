@@ -8,6 +8,7 @@
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "robot_bridge/ros2_fleet.hpp"
 #include "robot_bridge/ros2_types.hpp"
@@ -69,26 +70,8 @@ struct Bridge::Impl {
   }
 
   void publish_arena() {
-    const ArenaConfig& a = config.arena;
-    const double h = 0.5 * a.wall_thickness_m;
-    std::vector<herding_msgs::Wall> walls = {{a.x_min_m - h, a.y_min_m - h, a.x_max_m + h,
-                                              a.y_min_m - h, a.wall_thickness_m, a.wall_height_m},
-                                             {a.x_max_m + h, a.y_min_m - h, a.x_max_m + h,
-                                              a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
-                                             {a.x_max_m + h, a.y_max_m + h, a.x_min_m - h,
-                                              a.y_max_m + h, a.wall_thickness_m, a.wall_height_m},
-                                             {a.x_min_m - h, a.y_max_m + h, a.x_min_m - h,
-                                              a.y_min_m - h, a.wall_thickness_m, a.wall_height_m}};
-    std::vector<herding_msgs::Circle> obstacles;
-    herding_msgs::ArenaInfo info{};
-    info.x_min = a.x_min_m;
-    info.x_max = a.x_max_m;
-    info.y_min = a.y_min_m;
-    info.y_max = a.y_max_m;
-    info.walls = herding_dds::borrow_sequence<herding_msgs::WallSeq>(walls);
-    info.safety_zone = {a.safety_zone.x_m, a.safety_zone.y_m, a.safety_zone.radius_m};
-    info.obstacles = herding_dds::borrow_sequence<herding_msgs::CircleSeq>(obstacles);
-    arena_writer.write(info);
+    const herding_msgs::ArenaInfoBuilder info{herding_geometry::Arena(config.arena)};
+    arena_writer.write(info.message());
   }
 
   // Caller holds the mutex.

@@ -9,12 +9,12 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "robot_bridge/radio_link.hpp"
 
 namespace robot_bridge {
 
-const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
 const char* to_string(Transport transport) {
   return transport == Transport::kRos2 ? "ros2" : "udp";
 }

@@ -26,8 +26,7 @@ FleetEmulator::FleetEmulator(const FleetConfig& fleet, const ode_world::WorldCon
     } else {
       line_x += 0.15;
     }
-    world_->spawn(r.id, r.role == Role::kDog ? ode_world::Role::kDog : ode_world::Role::kSheep,
-                  pose.x_m, pose.y_m, pose.yaw_rad);
+    world_->spawn(r.id, r.role, pose.x_m, pose.y_m, pose.yaw_rad);
     firmware_.push_back({r.id, r.wheel_separation_m});
   }
 }

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "herding_geometry/angle.hpp"
+
 namespace robot_bridge {
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
+using herding_geometry::wrap_angle;
 
 FleetTracker::FleetTracker(const std::vector<RobotConfig>& robots, int stale_frames,
                            double stale_timeout_s)

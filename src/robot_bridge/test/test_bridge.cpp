@@ -153,7 +153,7 @@ TEST_F(BridgeTest, VisionBecomesWorldState) {
   while (!arena_ok && Clock::now() < deadline2) {
     arena.take_valid([&](const herding_msgs::ArenaInfo& a) {
       EXPECT_DOUBLE_EQ(a.x_max, 1.1);
-      EXPECT_EQ(a.walls._length, 4u);
+      EXPECT_EQ(a.walls._length, 8u);  // four sides, four corner-triangle faces
       EXPECT_DOUBLE_EQ(a.safety_zone.radius, 0.25);
       arena_ok = true;
     });

@@ -9,6 +9,7 @@
 
 #include "herding_dds/reader.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_geometry/angle.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "robot_bridge/bridge.hpp"
 #include "robot_bridge/fleet_emulator.hpp"
@@ -68,7 +69,7 @@ TEST(EndToEnd, DrivesEmulatedRobotToGoal) {
         const double dx = goal_x - r.x, dy = goal_y - r.y;
         const double dist = std::hypot(dx, dy);
         if (dist < 0.04) reached = true;
-        const double heading_error = wrap_angle(std::atan2(dy, dx) - r.yaw);
+        const double heading_error = herding_geometry::wrap_angle(std::atan2(dy, dx) - r.yaw);
         herding_msgs::VelocityCommand c{};
         c.robot_id = 1;
         c.tick = ws.tick;

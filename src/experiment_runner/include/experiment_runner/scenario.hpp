@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "herding_geometry/arena.hpp"
+#include "herding_geometry/role.hpp"
+
 namespace experiment_runner {
 
 // what(): "<file>:<line>:<column>: <key>: <message>".
@@ -29,8 +32,8 @@ class ScenarioError : public std::runtime_error {
   std::string key_;
 };
 
-enum class Role { kDog, kSheep };
-const char* to_string(Role role);
+// The workspace's one Role (herding_geometry); to_string(Role) comes with it.
+using herding_geometry::Role;
 
 struct Pose {
   double x_m = 0.0;
@@ -40,10 +43,6 @@ struct Pose {
 
 struct Region {
   double x_min_m = 0.0, x_max_m = 0.0, y_min_m = 0.0, y_max_m = 0.0;
-};
-
-struct CircleSpec {
-  double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
 };
 
 struct RobotSpec {
@@ -105,8 +104,8 @@ struct Scenario {
   // Arena: the MiroSot field by default.
   double x_min_m = -1.1, x_max_m = 1.1, y_min_m = -0.9, y_max_m = 0.9;
   double wall_height_m = 0.05, wall_thickness_m = 0.025, corner_triangle_m = 0.07;
-  std::vector<CircleSpec> obstacles;
-  CircleSpec zone{0.75, 0.5, 0.25};
+  std::vector<herding_geometry::Circle> obstacles;
+  herding_geometry::Circle zone{0.75, 0.5, 0.25};
   std::string robot_urdf;  // empty: ode_world's shipped MiroSot model
   // Strategy plugins, loaded when the scenario is (their names are checked with the built-ins):
   // a path made absolute against the scenario's folder, or a bare file name that dlopen() finds

@@ -31,7 +31,4 @@ class HeadingController {
   ControlConfig config_;
 };
 
-// Angle wrapped into (-pi, pi].
-double wrap_angle(double angle_rad);
-
 }  // namespace herding_control

@@ -7,11 +7,13 @@
 
 #include <Eigen/Core>
 
+#include "herding_geometry/role.hpp"
 #include "immune_core/types.hpp"
 
 namespace herding_control {
 
-enum class Role : std::uint8_t { kDog = 0, kSheep = 1 };
+// The workspace's one Role (herding_geometry).
+using herding_geometry::Role;
 
 struct RobotSnapshot {
   std::uint32_t id = 0;

@@ -14,15 +14,16 @@
 #include <string>
 #include <vector>
 
-#include "ode_world/arena.hpp"
+#include "herding_geometry/arena.hpp"
+#include "herding_geometry/role.hpp"
 #include "ode_world/diff_drive.hpp"
 #include "ode_world/robot_model.hpp"
 #include "ode_world/world_config.hpp"
 
 namespace ode_world {
 
-enum class Role : std::uint8_t { kDog, kSheep };
-const char* to_string(Role role);
+// The workspace's one Role (herding_geometry); to_string(Role) comes with it.
+using herding_geometry::Role;
 
 enum class DriveState : std::uint8_t {
   kDriving,  // following the last accepted command
@@ -118,7 +119,7 @@ class World {
   std::optional<RobotState> robot_state(std::uint32_t id) const;
   MassReport mass_report(std::uint32_t id) const;
 
-  const Arena& arena() const;
+  const herding_geometry::Arena& arena() const;
   const WorldConfig& config() const;
 
  private:

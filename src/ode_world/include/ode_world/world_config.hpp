@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ode_world/arena.hpp"
+#include "herding_geometry/arena.hpp"
 #include "ode_world/robot_model.hpp"
 
 namespace ode_world {
@@ -67,7 +67,7 @@ struct WorldConfig {
   PhysicsConfig physics;
   ContactConfig contact;
   DriveConfig drive;
-  ArenaConfig arena;
+  herding_geometry::ArenaConfig arena;
   // Robot models by name; default_model names the one spawn() uses when none is given.
   // Empty models: {"mirosot": the URDF shipped in share/ode_world/urdf}.
   std::map<std::string, ModelConfig> models;

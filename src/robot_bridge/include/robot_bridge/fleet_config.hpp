@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "herding_geometry/arena.hpp"
+#include "herding_geometry/role.hpp"
+
 namespace robot_bridge {
 
 // what() is "file:line:column: key 'a.b': problem".
@@ -17,11 +20,11 @@ class FleetConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Role : std::uint8_t { kDog, kSheep };
+// The workspace's one Role (herding_geometry); to_string(Role) comes with it.
+using herding_geometry::Role;
 enum class Transport : std::uint8_t { kRos2, kUdp };
 enum class PoseSource : std::uint8_t { kOdometry, kPoseStamped };
 
-const char* to_string(Role role);
 const char* to_string(Transport transport);
 
 struct RobotLimits {
@@ -41,23 +44,6 @@ struct RobotConfig {
   // UDP robots: twist -> wheel speeds (radio frames carry wheel surface speeds).
   double wheel_separation_m = 0.06;
   RobotLimits limits;
-};
-
-struct Circle {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double radius_m = 0.0;
-};
-
-struct ArenaConfig {
-  // MiroSot middle league field, inside of the walls (REP-103 world frame).
-  double x_min_m = -1.1;
-  double x_max_m = 1.1;
-  double y_min_m = -0.9;
-  double y_max_m = 0.9;
-  double wall_thickness_m = 0.025;
-  double wall_height_m = 0.05;
-  Circle safety_zone{0.8, 0.0, 0.25};
 };
 
 struct Geofence {
@@ -125,7 +111,8 @@ struct EmulatorConfig {
 struct FleetConfig {
   std::string source;  // file the configuration came from (for messages)
   BridgeConfig bridge;
-  ArenaConfig arena;
+  // The same arena as ode_world's (same keys), published as the same ArenaInfo.
+  herding_geometry::ArenaConfig arena;
   SafetyConfig safety;
   UdpLinkConfig udp;
   EmulatorConfig emulator;

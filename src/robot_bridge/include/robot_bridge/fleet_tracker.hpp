@@ -65,7 +65,4 @@ class FleetTracker {
   TrackerCounters counters_;
 };
 
-// Wraps an angle to (-pi, pi].
-double wrap_angle(double angle_rad);
-
 }  // namespace robot_bridge

@@ -1,9 +1,11 @@
-#include "ode_world/arena.hpp"
+#include "herding_geometry/arena.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
-namespace ode_world {
+namespace herding_geometry {
 
 namespace {
 void require(bool ok, const std::string& what) {
@@ -61,4 +63,23 @@ bool Arena::hits_obstacle(double x_m, double y_m, double margin_m) const {
   return false;
 }
 
-}  // namespace ode_world
+std::vector<WallFace> Arena::walls() const {
+  const ArenaConfig& a = config_;
+  const double c = a.corner_triangle_m;
+  // Corner points of the octagon (a rectangle when c == 0), counter-clockwise from the bottom
+  // side's start; with c == 0 consecutive corner points coincide and are merged.
+  const std::vector<std::pair<double, double>> points = {
+      {a.x_min_m + c, a.y_min_m}, {a.x_max_m - c, a.y_min_m}, {a.x_max_m, a.y_min_m + c},
+      {a.x_max_m, a.y_max_m - c}, {a.x_max_m - c, a.y_max_m}, {a.x_min_m + c, a.y_max_m},
+      {a.x_min_m, a.y_max_m - c}, {a.x_min_m, a.y_min_m + c}};
+  const std::size_t step = c > 0 ? 1 : 2;
+  std::vector<WallFace> faces;
+  for (std::size_t i = 0; i < points.size(); i += step) {
+    const auto& from = points[i];
+    const auto& to = points[(i + 1) % points.size()];
+    faces.push_back({from.first, from.second, to.first, to.second});
+  }
+  return faces;
+}
+
+}  // namespace herding_geometry
