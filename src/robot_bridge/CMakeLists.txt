@@ -113,8 +113,12 @@ if(BUILD_TESTING)
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
         "ROBOT_BRIDGE_DEFAULT_AGENTS_DIR=${_install_root}/herding_agents/lib/herding_agents")
+  # The bridge and ode_world's server side by side, each from its own configuration format.
+  herding_add_gtest(test_arena_agreement SOURCES test/test_arena_agreement.cpp
+    LIBRARIES robot_bridge ode_world::ode_world_server DOMAIN_ID 104
+    ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
   foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
-             test_physical_scenario)
+             test_physical_scenario test_arena_agreement)
     target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()

@@ -48,12 +48,7 @@ int main(int argc, char** argv) {
     if (!world_path.empty()) {
       world = ode_world::load_world_config(world_path);
     } else {
-      world.arena.x_min_m = fleet.arena.x_min_m;
-      world.arena.x_max_m = fleet.arena.x_max_m;
-      world.arena.y_min_m = fleet.arena.y_min_m;
-      world.arena.y_max_m = fleet.arena.y_max_m;
-      world.arena.safety_zone = {fleet.arena.safety_zone.x_m, fleet.arena.safety_zone.y_m,
-                                 fleet.arena.safety_zone.radius_m};
+      world.arena = fleet.arena;  // walls, corners and obstacles as the bridge publishes them
     }
     robot_bridge::FleetEmulator emulator(fleet, world);
     std::fprintf(stderr,

@@ -182,6 +182,26 @@ void parse_limits(const Parser& p, const YAML::Node& node, const std::string& ke
   p.get(node, key, "max_angular_accel_radps2", &limits->max_angular_accel_radps2, 0.0, 1e4, true);
 }
 
+// arena.obstacles: [{x_m, y_m, radius_m, height_m (optional)}], as in ode_world's world file.
+void parse_obstacles(const Parser& p, const YAML::Node& list, herding_geometry::ArenaConfig* a) {
+  if (!list.IsSequence()) p.fail(list, "arena.obstacles", "expected a list");
+  const double big = 1e4;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "arena.obstacles[" + std::to_string(i) + "]";
+    const YAML::Node o = list[i];
+    p.expect_map(o, key, {"x_m", "y_m", "radius_m", "height_m"});
+    for (const char* k : {"x_m", "y_m", "radius_m"}) {
+      if (!o[k]) p.fail(o, key + "." + k, "missing");
+    }
+    herding_geometry::Obstacle obstacle;
+    p.get(o, key, "x_m", &obstacle.circle.x_m, -big, big);
+    p.get(o, key, "y_m", &obstacle.circle.y_m, -big, big);
+    p.get(o, key, "radius_m", &obstacle.circle.radius_m, 0.0, big, true);
+    p.get(o, key, "height_m", &obstacle.height_m, 0.0, 10.0, true);
+    a->obstacles.push_back(obstacle);
+  }
+}
+
 }  // namespace
 
 void validate(const FleetConfig& c, const std::string& where) {
@@ -189,6 +209,11 @@ void validate(const FleetConfig& c, const std::string& where) {
   if (c.robots.empty()) fail("key 'robots': at least one robot is required");
   if (c.arena.x_min_m >= c.arena.x_max_m) fail("key 'arena': x_min_m must be < x_max_m");
   if (c.arena.y_min_m >= c.arena.y_max_m) fail("key 'arena': y_min_m must be < y_max_m");
+  try {
+    const herding_geometry::Arena arena(c.arena);  // the checks ode_world applies to its arena
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("key 'arena': ") + e.what());
+  }
   const Geofence& g = c.safety.geofence;
   if (g.x_min_m >= g.x_max_m || g.y_min_m >= g.y_max_m) {
     fail("key 'safety.geofence': empty fence (min must be < max; margin too large?)");
@@ -239,14 +264,16 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     if (const YAML::Node n = root["arena"]) {
       p.expect_map(n, "arena",
                    {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "wall_thickness_m", "wall_height_m",
-                    "safety_zone"});
+                    "corner_triangle_m", "safety_zone", "obstacles"});
       const double big = 1e4;
       p.get(n, "arena", "x_min_m", &c.arena.x_min_m, -big, big);
       p.get(n, "arena", "x_max_m", &c.arena.x_max_m, -big, big);
       p.get(n, "arena", "y_min_m", &c.arena.y_min_m, -big, big);
       p.get(n, "arena", "y_max_m", &c.arena.y_max_m, -big, big);
-      p.get(n, "arena", "wall_thickness_m", &c.arena.wall_thickness_m, 0.0, 10.0);
-      p.get(n, "arena", "wall_height_m", &c.arena.wall_height_m, 0.0, 10.0);
+      p.get(n, "arena", "wall_thickness_m", &c.arena.wall_thickness_m, 0.0, 10.0, true);
+      p.get(n, "arena", "wall_height_m", &c.arena.wall_height_m, 0.0, 10.0, true);
+      p.get(n, "arena", "corner_triangle_m", &c.arena.corner_triangle_m, 0.0, 10.0);
+      if (const YAML::Node obstacles = n["obstacles"]) parse_obstacles(p, obstacles, &c.arena);
       if (const YAML::Node z = n["safety_zone"]) {
         p.expect_map(z, "arena.safety_zone", {"x_m", "y_m", "radius_m"});
         p.get(z, "arena.safety_zone", "x_m", &c.arena.safety_zone.x_m, -big, big);

@@ -131,3 +131,43 @@ TEST(FleetConfig, ResolvesEmulatorWorldPath) {
                                     "fleet.yaml", "/etc/herding");
   EXPECT_EQ(c.emulator.world_config, "/etc/herding/w.yaml");
 }
+
+// Tests that the arena takes ode_world's keys (corner triangles, obstacles with an optional
+// height), and that a bad obstacle or an impossible corner is an error naming its key.
+TEST(FleetConfig, ArenaTakesCornersAndObstaclesLikeTheWorldFile) {
+  const auto c = parse_fleet_config(std::string("arena:\n  corner_triangle_m: 0.05\n"
+                                                "  obstacles:\n"
+                                                "    - {x_m: -0.3, y_m: 0.1, radius_m: 0.05}\n"
+                                                "    - {x_m: 0.2, y_m: -0.3, radius_m: 0.07, "
+                                                "height_m: 0.1}\n") +
+                                        kMinimal,
+                                    "fleet.yaml");
+  EXPECT_DOUBLE_EQ(c.arena.corner_triangle_m, 0.05);
+  ASSERT_EQ(c.arena.obstacles.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.arena.obstacles[0].circle.y_m, 0.1);
+  EXPECT_DOUBLE_EQ(c.arena.obstacles[0].height_m, 0.05);  // ode_world's default
+  EXPECT_DOUBLE_EQ(c.arena.obstacles[1].circle.radius_m, 0.07);
+  EXPECT_DOUBLE_EQ(c.arena.obstacles[1].height_m, 0.1);
+  const auto d = parse_fleet_config(kMinimal, "fleet.yaml");
+  EXPECT_DOUBLE_EQ(d.arena.corner_triangle_m, 0.07);  // the MiroSot field, as in ode_world
+  EXPECT_TRUE(d.arena.obstacles.empty());
+
+  struct Case {
+    const char* yaml;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"arena: {obstacles: {x_m: 0}}\n", "key 'arena.obstacles': expected a list"},
+      {"arena: {obstacles: [{x_m: 0, y_m: 0}]}\n", "key 'arena.obstacles[0].radius_m': missing"},
+      {"arena: {obstacles: [{x_m: 0, y_m: 0, radius_m: -1}]}\n",
+       "key 'arena.obstacles[0].radius_m': value -1 out of range"},
+      {"arena: {obstacles: [{x_m: 0, y_m: 0, radius_m: 0.1, colour: red}]}\n",
+       "key 'arena.obstacles[0].colour': unknown key"},
+      {"arena: {corner_triangle_m: 1.0}\n", "key 'arena': arena: corner_triangle_m"},
+      {"arena: {wall_thickness_m: 0}\n", "key 'arena.wall_thickness_m'"},
+  };
+  for (const Case& k : cases) {
+    const std::string e = error_of(std::string(k.yaml) + kMinimal);
+    EXPECT_NE(e.find(k.expect), std::string::npos) << "yaml:\n" << k.yaml << "error: " << e;
+  }
+}
