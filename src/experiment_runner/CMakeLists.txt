@@ -6,6 +6,7 @@ herding_package()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 
 find_package(herding_dds REQUIRED)
+find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(herding_recording REQUIRED)
 find_package(herding_config REQUIRED)
@@ -41,8 +42,9 @@ target_include_directories(experiment_runner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(experiment_runner
-  PUBLIC herding_control::herding_control immune_core::immune_core herding_msgs::herding_msgs
-         herding_dds::herding_dds nlohmann_json::nlohmann_json herding_config::herding_config
+  PUBLIC herding_control::herding_control immune_core::immune_core herding_geometry::herding_geometry
+         herding_msgs::herding_msgs herding_dds::herding_dds nlohmann_json::nlohmann_json
+         herding_config::herding_config
          yaml-cpp Threads::Threads
   PRIVATE herding_recording::herding_recording)
 
@@ -54,8 +56,8 @@ install(FILES ../../tools/plot_episode.py ../../tools/plot_batch.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/experiment_runner/tools OPTIONAL)
 
 herding_export(TARGETS experiment_runner
-  DEPENDENCIES "herding_control" "immune_core" "herding_dds" "herding_msgs" "herding_config"
-               "yaml-cpp" "nlohmann_json 3" "Threads")
+  DEPENDENCIES "herding_control" "immune_core" "herding_geometry" "herding_dds" "herding_msgs"
+               "herding_config" "yaml-cpp" "nlohmann_json 3" "Threads")
 
 if(BUILD_TESTING)
   herding_add_gtest(test_scenario SOURCES test/test_scenario.cpp

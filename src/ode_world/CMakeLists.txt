@@ -8,10 +8,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(urdfdom REQUIRED)
 find_package(herding_config REQUIRED)
+find_package(herding_geometry REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(ode_world SHARED
-  src/arena.cpp
   src/diff_drive.cpp
   src/robot_model.cpp
   src/world.cpp
@@ -22,29 +22,19 @@ add_library(ode_world::ode_world ALIAS ode_world)
 target_include_directories(ode_world PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# ODE, urdfdom and Eigen stay out of the public headers; ConfigError is herding_config's.
+# ODE, urdfdom and Eigen stay out of the public headers; ConfigError is herding_config's, the
+# arena and Role are herding_geometry's.
 target_link_libraries(ode_world PUBLIC herding_config::herding_config
+                                       herding_geometry::herding_geometry
                                 PRIVATE PkgConfig::ODE urdfdom::urdfdom_model Eigen3::Eigen)
 target_compile_definitions(ode_world PRIVATE
   ODE_WORLD_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/ode_world")
 
 install(DIRECTORY urdf config DESTINATION ${CMAKE_INSTALL_DATADIR}/ode_world)
 
-herding_export(TARGETS ode_world DEPENDENCIES "urdfdom" "herding_config")
-# herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
-# the config also repeats that lookup (needed if the library is ever built static).
-file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
-"include(CMakeFindDependencyMacro)
-find_dependency(PkgConfig)
-pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
-find_dependency(urdfdom)
-find_dependency(herding_config)
-include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
-")
-
 if(BUILD_TESTING)
   set(_data ${CMAKE_CURRENT_SOURCE_DIR})
-  foreach(_t test_robot_model test_diff_drive test_arena test_world_config test_world)
+  foreach(_t test_robot_model test_diff_drive test_world_config test_world)
     herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES ode_world::ode_world
                       ENV "ODE_WORLD_SHARE_DIR=${_data}")
     target_compile_definitions(${_t} PRIVATE ODE_WORLD_SOURCE_DIR="${_data}")
@@ -61,8 +51,6 @@ find_package(CLI11 REQUIRED)
 add_library(ode_world_server SHARED src/world_server.cpp)
 add_library(ode_world::ode_world_server ALIAS ode_world_server)
 target_link_libraries(ode_world_server PUBLIC ode_world herding_dds::herding_dds herding_msgs::herding_msgs)
-install(TARGETS ode_world_server
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_executable(ode_world_exe apps/ode_world_main.cpp)
 set_target_properties(ode_world_exe PROPERTIES OUTPUT_NAME ode_world)
 target_link_libraries(ode_world_exe PRIVATE ode_world_server CLI11::CLI11)
@@ -79,3 +67,21 @@ if(BUILD_TESTING)
     LIBRARIES ode_world_server DOMAIN_ID 21 TIMEOUT 180
     ENV "ODE_WORLD_SHARE_DIR=${CMAKE_CURRENT_SOURCE_DIR}" "ODE_WORLD_EXE=$<TARGET_FILE:ode_world_exe>")
 endif()
+
+# Both libraries are exported: robot_bridge's tests run a WorldServer next to the bridge.
+herding_export(TARGETS ode_world ode_world_server
+               DEPENDENCIES "herding_config" "herding_geometry" "urdfdom" "herding_dds"
+                            "herding_msgs")
+# herding_export can only find_dependency() CMake packages; ODE comes through pkg-config, so
+# the config also repeats that lookup (needed if the library is ever built static).
+file(WRITE ${PROJECT_BINARY_DIR}/ode_worldConfig.cmake
+"include(CMakeFindDependencyMacro)
+find_dependency(PkgConfig)
+pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+find_dependency(herding_config)
+find_dependency(herding_geometry)
+find_dependency(urdfdom)
+find_dependency(herding_dds)
+find_dependency(herding_msgs)
+include(\"\${CMAKE_CURRENT_LIST_DIR}/ode_worldTargets.cmake\")
+")

@@ -5,6 +5,7 @@ find_package(herding_cmake REQUIRED)
 herding_package()
 find_package(CycloneDDS REQUIRED)
 find_package(herding_dds REQUIRED)
+find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(herding_recording REQUIRED)
 find_package(ode_world REQUIRED)
@@ -74,7 +75,8 @@ target_include_directories(robot_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(robot_bridge PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds
+target_link_libraries(robot_bridge PUBLIC herding_geometry::herding_geometry
+                                          herding_msgs::herding_msgs herding_dds::herding_dds
                                           herding_recording::herding_recording
                                           CycloneDDS::ddsc Threads::Threads
                                           herding_config::herding_config
@@ -103,8 +105,8 @@ install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION lib/${PROJE
 install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION bin)
 
 herding_export(TARGETS robot_bridge robot_bridge_emulator
-               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_msgs" "herding_recording"
-                            "herding_config" "ode_world"
+               DEPENDENCIES "CycloneDDS" "herding_dds" "herding_geometry" "herding_msgs"
+                            "herding_recording" "herding_config" "ode_world"
                             "Threads")
 foreach(_t ${_ros_idl})
   get_filename_component(_dir ${_t} DIRECTORY)
@@ -150,8 +152,12 @@ if(BUILD_TESTING)
         "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
   herding_add_gtest(test_bridge_topics SOURCES test/test_bridge_topics.cpp
     LIBRARIES robot_bridge herding_recording::testing)
+  # The bridge and ode_world's server side by side, each from its own configuration format.
+  herding_add_gtest(test_arena_agreement SOURCES test/test_arena_agreement.cpp
+    LIBRARIES robot_bridge ode_world::ode_world_server DOMAIN_ID 105
+    ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
   foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
-             test_physical_scenario test_record test_bridge_topics)
+             test_physical_scenario test_record test_bridge_topics test_arena_agreement)
     target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()

@@ -13,7 +13,6 @@
 
 namespace experiment_runner {
 
-const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
 
 const char* to_string(EventKind kind) {
   switch (kind) {
@@ -113,8 +112,8 @@ Region read_region(const Node& n) {
   return g;
 }
 
-CircleSpec read_circle(const Node& n) {
-  CircleSpec c;
+herding_geometry::Circle read_circle(const Node& n) {
+  herding_geometry::Circle c;
   MapSchema(n)
       .real("x_m", &c.x_m)
       .required()

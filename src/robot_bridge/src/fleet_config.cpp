@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "herding_config/document.hpp"
 #include "herding_config/map_schema.hpp"
@@ -12,7 +14,6 @@
 
 namespace robot_bridge {
 
-const char* to_string(Role role) { return role == Role::kDog ? "dog" : "sheep"; }
 const char* to_string(Transport transport) {
   return transport == Transport::kRos2 ? "ros2" : "udp";
 }
@@ -87,8 +88,9 @@ void read_arena(const Node& n, ArenaConfig* a) {
       .real("x_max_m", &a->x_max_m, Range::between(-kBig, kBig))
       .real("y_min_m", &a->y_min_m, Range::between(-kBig, kBig))
       .real("y_max_m", &a->y_max_m, Range::between(-kBig, kBig))
-      .real("wall_thickness_m", &a->wall_thickness_m, Range::between(0, 10))
-      .real("wall_height_m", &a->wall_height_m, Range::between(0, 10))
+      .real("wall_thickness_m", &a->wall_thickness_m, Range::above_up_to(0, 10))
+      .real("wall_height_m", &a->wall_height_m, Range::above_up_to(0, 10))
+      .real("corner_triangle_m", &a->corner_triangle_m, Range::between(0, 10))
       .section("safety_zone",
                [&](const Node& z) {
                  Circle& c = a->safety_zone;
@@ -97,6 +99,24 @@ void read_arena(const Node& n, ArenaConfig* a) {
                      .real("y_m", &c.y_m, Range::between(-kBig, kBig))
                      .real("radius_m", &c.radius_m, Range::above_up_to(0, kBig))
                      .read();
+               })
+      // As in ode_world's world file: [{x_m, y_m, radius_m, height_m (optional)}].
+      .section("obstacles",
+               [&](const Node& list) {
+                 a->obstacles.clear();
+                 for (const Node& o : list.items()) {
+                   herding_geometry::Obstacle obstacle;
+                   MapSchema(o)
+                       .real("x_m", &obstacle.circle.x_m, Range::between(-kBig, kBig))
+                       .required()
+                       .real("y_m", &obstacle.circle.y_m, Range::between(-kBig, kBig))
+                       .required()
+                       .real("radius_m", &obstacle.circle.radius_m, Range::above_up_to(0, kBig))
+                       .required()
+                       .real("height_m", &obstacle.height_m, Range::above_up_to(0, 10))
+                       .read();
+                   a->obstacles.push_back(obstacle);
+                 }
                })
       .read();
 }
@@ -239,6 +259,11 @@ void validate(const FleetConfig& c, const std::string& where) {
   if (c.robots.empty()) fail("robots", "at least one robot is required");
   if (c.arena.x_min_m >= c.arena.x_max_m) fail("arena", "x_min_m must be < x_max_m");
   if (c.arena.y_min_m >= c.arena.y_max_m) fail("arena", "y_min_m must be < y_max_m");
+  try {
+    const herding_geometry::Arena arena(c.arena);  // the checks ode_world applies to its arena
+  } catch (const std::invalid_argument& e) {
+    fail("arena", e.what());
+  }
   const Geofence& g = c.safety.geofence;
   if (g.x_min_m >= g.x_max_m || g.y_min_m >= g.y_max_m) {
     fail("safety.geofence", "empty fence (min must be < max; margin too large?)");
