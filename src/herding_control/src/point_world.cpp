@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "herding_control/heading_controller.hpp"
+#include "herding_geometry/angle.hpp"
 
 namespace herding_control {
 
@@ -26,7 +26,7 @@ void PointWorld::spawn(std::uint32_t id, Role role, double x_m, double y_m, doub
   Body b;
   b.role = role;
   b.position_m = {x_m, y_m};
-  b.yaw_rad = wrap_angle(yaw_rad);
+  b.yaw_rad = herding_geometry::wrap_angle(yaw_rad);
   keep_inside(&b);
   robots_[id] = b;
 }
@@ -65,7 +65,7 @@ void PointWorld::step() {
     b.velocity.linear_mps = std::clamp(b.command.linear_mps, -vmax, vmax);
     b.velocity.angular_radps =
         std::clamp(b.command.angular_radps, -config_.max_angular_radps, config_.max_angular_radps);
-    b.yaw_rad = wrap_angle(b.yaw_rad + b.velocity.angular_radps * dt);
+    b.yaw_rad = herding_geometry::wrap_angle(b.yaw_rad + b.velocity.angular_radps * dt);
     b.position_m += b.velocity.linear_mps * dt * Eigen::Vector2d(std::cos(b.yaw_rad),
                                                                   std::sin(b.yaw_rad));
   }

@@ -11,6 +11,10 @@ namespace {
 using herding_config::MapSchema;
 using herding_config::Node;
 using herding_config::Range;
+using herding_geometry::Arena;
+using herding_geometry::ArenaConfig;
+using herding_geometry::Circle;
+using herding_geometry::Obstacle;
 
 void read_clock(const Node& n, ServerConfig* c) {
   MapSchema(n)

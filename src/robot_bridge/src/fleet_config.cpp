@@ -35,6 +35,8 @@ namespace {
 using herding_config::MapSchema;
 using herding_config::Node;
 using herding_config::Range;
+using herding_geometry::ArenaConfig;
+using herding_geometry::Circle;
 
 bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0; }
 
