@@ -19,7 +19,8 @@ add_library(herding_control SHARED
   src/dog_brain.cpp
   src/sheep_brain.cpp
   src/controller_host.cpp
-  src/point_world.cpp)
+  src/point_world.cpp
+  src/point_robot_harness.cpp)
 target_include_directories(herding_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_control
@@ -29,9 +30,15 @@ add_library(herding_control::herding_control ALIAS herding_control)
 
 herding_export(TARGETS herding_control DEPENDENCIES "immune_core" "Eigen3 3.3")
 
+# docs/immune_model.md section 10: the strategies over random starts on the harness.
+find_package(CLI11 REQUIRED)
+add_executable(harness_sweep apps/harness_sweep.cpp)
+target_link_libraries(harness_sweep PRIVATE herding_control CLI11::CLI11)
+install(TARGETS harness_sweep RUNTIME DESTINATION lib/${PROJECT_NAME})
+
 if(BUILD_TESTING)
   foreach(_t agent_config perception_model fault_schedule heading_controller peer_tracker
-             dog_brain sheep_brain world_snapshot)
+             dog_brain sheep_brain world_snapshot point_robot_harness strategy_behaviour)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES herding_control TIMEOUT 60)
   endforeach()
 endif()

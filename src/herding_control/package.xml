@@ -10,6 +10,7 @@
   <depend>immune_core</depend>
   <depend>yaml-cpp</depend>
   <depend>eigen</depend>
+  <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -19,7 +19,6 @@ add_library(immune_core SHARED
   src/strombom_dog.cpp
   src/paper_sheep.cpp
   src/strombom_sheep.cpp
-  src/point_robot_harness.cpp
   src/plugin_loader.cpp
 )
 add_library(immune_core::immune_core ALIAS immune_core)
@@ -30,16 +29,9 @@ target_link_libraries(immune_core PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS})
 
 herding_export(TARGETS immune_core DEPENDENCIES "Eigen3 3.3")
 
-# docs/immune_model.md section 10: strategies over random starts in the point-robot harness.
-find_package(CLI11 REQUIRED)
-add_executable(harness_sweep apps/harness_sweep.cpp)
-target_link_libraries(harness_sweep PRIVATE immune_core CLI11::CLI11)
-install(TARGETS harness_sweep RUNTIME DESTINATION lib/${PROJECT_NAME})
-
 if(BUILD_TESTING)
   foreach(_t parameters registry antigen potential_field immune_network idiotypic_coupling
-             immune_memory immune_dog greedy_dog strombom_dog paper_sheep strombom_sheep
-             point_robot_harness)
+             immune_memory immune_dog greedy_dog strombom_dog paper_sheep strombom_sheep)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES immune_core TIMEOUT 60)
   endforeach()
   # A plugin built only for the test: loading it must register its strategy.

@@ -8,7 +8,6 @@
   <buildtool_depend>cmake</buildtool_depend>
   <build_depend>herding_cmake</build_depend>
   <depend>eigen</depend>
-  <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
   <build_depend>benchmark</build_depend>
   <export>

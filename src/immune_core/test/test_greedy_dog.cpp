@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
 #include "immune_core/greedy_dog.hpp"
-#include "immune_core/paper_sheep.hpp"
-#include "immune_core/point_robot_harness.hpp"
 
 namespace immune_core {
 namespace {
@@ -24,14 +22,6 @@ TEST(GreedyDog, ChasesNearestSheepOutsideTheZone) {
   EXPECT_TRUE(d.signals.empty());
   EXPECT_GT(d.velocity_mps.norm(), 0.0);
   EXPECT_LE(d.velocity_mps.norm(), 0.5 + 1e-12);
-}
-
-// Tests that one greedy dog pens one sheep (it shares the immune dog's driving).
-TEST(GreedyDog, PensOneSheep) {
-  PointRobotHarness h;
-  h.add_dog(1, {-0.8, -0.6}, std::make_unique<GreedyDog>());
-  h.add_sheep(10, {-0.2, 0.1}, std::make_unique<PaperSheep>());
-  EXPECT_TRUE(h.run_until_all_in_zone(60.0));
 }
 
 }  // namespace

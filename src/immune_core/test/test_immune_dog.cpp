@@ -1,16 +1,14 @@
-// Behaviour of the immune dog on the point-robot harness: the paper's reported behaviour
-// (Section 4.4, Figs. 8-9), re-allocation, the memory's secondary response and the dynamic
-// variant's stability.
+// Unit behaviour of the immune dog on hand-built observations: the coupling, the motion level,
+// the memory's secondary response, stale peers. Its behaviour in closed loop (Section 4.4,
+// Figs. 8-9, re-allocation, the dynamic variant's stability) is tested on the agents' control
+// path, in herding_control's test_strategy_behaviour.
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 
 #include "immune_core/immune_dog.hpp"
-#include "immune_core/paper_sheep.hpp"
-#include "immune_core/point_robot_harness.hpp"
 
 namespace immune_core {
 namespace {
@@ -24,112 +22,26 @@ ImmuneDogParams params_without_memory(bool dynamic = false) {
   return p;
 }
 
-// The Fig. 8/9 setting on our arena: D2 is close behind S2, D1 is between the sheep and
-// (slightly) nearer S2 than S1.
-void add_fig8(PointRobotHarness* h, const ImmuneDogParams& p, bool with_d2 = true) {
-  h->add_dog(kD1, {-0.3, 0.0}, std::make_unique<ImmuneDog>(p));
-  if (with_d2) h->add_dog(kD2, {0.05, -0.78}, std::make_unique<ImmuneDog>(p));
-  h->add_sheep(kS1, {-0.8, 0.4}, std::make_unique<PaperSheep>());
-  h->add_sheep(kS2, {0.1, -0.4}, std::make_unique<PaperSheep>());
-}
-
-// Tests that one dog brings one sheep into the zone from every start on a grid of sheep and
-// dog positions covering the arena (corners and walls included).
-TEST(ImmuneDog, OneDogBringsOneSheepInFromEveryGridStart) {
-  int runs = 0;
-  for (double sx = -0.9; sx <= 0.95; sx += 0.45) {
-    for (double sy = -0.7; sy <= 0.75; sy += 0.35) {
-      for (double dx = -1.0; dx <= 1.05; dx += 0.5) {
-        for (double dy = -0.8; dy <= 0.85; dy += 0.8) {
-          const Eigen::Vector2d s(sx, sy), d(dx, dy);
-          HarnessConfig c;
-          if (c.zone.contains(s) || (s - d).norm() < 0.1) continue;
-          PointRobotHarness h(c);
-          h.add_dog(kD1, d, std::make_unique<ImmuneDog>());
-          h.add_sheep(kS1, s, std::make_unique<PaperSheep>());
-          EXPECT_TRUE(h.run_until_all_in_zone(60.0))
-              << "sheep from (" << sx << ", " << sy << "), dog from (" << dx << ", " << dy
-              << ") ends at (" << h.sheep_position(kS1).transpose() << ")";
-          ++runs;
-        }
-      }
-    }
-  }
-  EXPECT_GT(runs, 100);
-}
-
-// Tests the Fig. 8/9 episode: during T1 D2 takes S2 and D1 takes S1 although S2 is nearer to
-// D1; S2 reaches the zone first; then both dogs work S1, cooperating at the motion level
-// whenever S1 has flanks (it is not cornered), and bring it in.
-TEST(ImmuneDog, Fig8AllocationThenCooperation) {
-  PointRobotHarness h;
-  add_fig8(&h, ImmuneDogParams{});
-  const Eigen::Vector2d d1 = h.dog_position(kD1);
-  ASSERT_LT((d1 - h.sheep_position(kS2)).norm(), (d1 - h.sheep_position(kS1)).norm());
-
-  const PotentialField field;
-  int t1_ticks = 0, t1_right = 0, t2_ticks = 0, t2_on_s1 = 0, t2_flanked = 0, t2_coop = 0;
-  h.set_decision_hook([&](std::uint32_t id, const Observation& obs, const Decision& d) {
-    if (obs.tick < 2) return;  // peers' first signals arrive at tick 1
-    if (!h.sheep_in_zone(kS2)) {
-      ++t1_ticks;
-      const std::uint32_t expected = id == kD1 ? kS1 : kS2;
-      if (d.target_sheep_id == expected && d.level == SignalLevel::kAllocation) ++t1_right;
-    } else if (!h.sheep_in_zone(kS1)) {
-      ++t2_ticks;
-      if (d.target_sheep_id == kS1) ++t2_on_s1;
-      if (!field.cornered(h.sheep_position(kS1), obs.zone.centre_m, obs.arena)) {
-        ++t2_flanked;
-        if (d.target_sheep_id == kS1 && d.level == SignalLevel::kMotion) ++t2_coop;
-      }
-    }
-  });
-  ASSERT_TRUE(h.run_until_all_in_zone(60.0));
-  EXPECT_LT(h.sheep_in_zone_time_s(kS2), h.sheep_in_zone_time_s(kS1));
-  ASSERT_GT(t1_ticks, 50);
-  ASSERT_GT(t2_flanked, 50);
-  EXPECT_GT(double(t1_right) / t1_ticks, 0.95) << t1_right << " of " << t1_ticks;
-  EXPECT_GT(double(t2_on_s1) / t2_ticks, 0.99) << t2_on_s1 << " of " << t2_ticks;
-  EXPECT_GT(double(t2_coop) / t2_flanked, 0.95) << t2_coop << " of " << t2_flanked;
-}
-
-// Tests that the allocation comes from the coupling: without D2's signals D1 would chase S2
-// (it is nearer), with them it chases S1.
-TEST(ImmuneDog, SuppressionByPeerChangesTheAllocation) {
-  PointRobotHarness h;
-  add_fig8(&h, params_without_memory());
-  ImmuneDog alone(params_without_memory());
-  const Observation o1 = h.observe_dog(kD1);
-  EXPECT_EQ(alone.decide(o1, {}).target_sheep_id, kS2);
-  h.step();
-  h.step();
-  EXPECT_EQ(h.last_decision(kD1).target_sheep_id, kS1);
-  EXPECT_EQ(h.last_decision(kD2).target_sheep_id, kS2);
-}
-
-// Tests that removing a dog mid-run makes the remaining dog re-allocate: D1, suppressed off
-// S2 by D2, takes S2 within a few ticks once D2 is gone, and still brings both sheep in.
-TEST(ImmuneDog, RemovingADogMakesTheOtherReallocate) {
-  PointRobotHarness h;
-  add_fig8(&h, params_without_memory());
-  for (int i = 0; i < 3; ++i) h.step();
-  ASSERT_EQ(h.last_decision(kD1).target_sheep_id, kS1);
-  h.remove_dog(kD2);
-  for (int i = 0; i < 3; ++i) h.step();
-  EXPECT_EQ(h.last_decision(kD1).target_sheep_id, kS2);
-  EXPECT_TRUE(h.run_until_all_in_zone(90.0));
+// The Fig. 8/9 setting on our arena as dog `self` sees it: D2 is close behind S2, D1 is
+// between the sheep and (slightly) nearer S2 than S1.
+Observation fig8_observation(std::uint32_t self, std::uint64_t tick) {
+  const Eigen::Vector2d d1(-0.3, 0.0), d2(0.05, -0.78);
+  Observation o;
+  o.tick = tick;
+  o.time_s = 0.02 * static_cast<double>(tick);
+  o.self_id = self;
+  o.position_m = self == kD1 ? d1 : d2;
+  o.dogs = {{self == kD1 ? kD2 : kD1, self == kD1 ? d2 : d1}};
+  o.sheep = {{kS1, {-0.8, 0.4}}, {kS2, {0.1, -0.4}}};
+  return o;
 }
 
 // Tests that a peer whose signal is older than peer_timeout_ticks no longer couples: a dog
 // that vanished without a word stops suppressing the others.
 TEST(ImmuneDog, StalePeerSignalsAreIgnored) {
-  PointRobotHarness h;
-  add_fig8(&h, params_without_memory());
-  h.step();
-  const Observation o2 = h.observe_dog(kD2);
   ImmuneDog d2(params_without_memory());
-  const PeerSignal sig = d2.decide(o2, {}).signals.at(0);
-  Observation o1 = h.observe_dog(kD1);
+  const PeerSignal sig = d2.decide(fig8_observation(kD2, 1), {}).signals.at(0);
+  Observation o1 = fig8_observation(kD1, 1);
   ImmuneDog d1(params_without_memory());
   o1.tick = sig.tick + 1;
   EXPECT_EQ(d1.decide(o1, {sig}).target_sheep_id, kS1);
@@ -361,31 +273,6 @@ TEST(ImmuneDog, MemoryCarriesOverThroughAFile) {
   EXPECT_TRUE(d.from_memory);
   EXPECT_EQ(d.target_sheep_id, first.target_sheep_id);
   std::remove(path.c_str());
-}
-
-int count_switches(bool dynamic, double duration_s) {
-  PointRobotHarness h;
-  add_fig8(&h, params_without_memory(dynamic));
-  std::map<std::uint32_t, std::pair<int, int>> last;
-  int switches = 0;
-  h.set_decision_hook([&](std::uint32_t id, const Observation&, const Decision& d) {
-    const std::pair<int, int> now{static_cast<int>(d.level), d.chosen_antibody};
-    auto it = last.find(id);
-    if (it != last.end() && it->second != now) ++switches;
-    last[id] = now;
-  });
-  while (h.time_s() < duration_s && !h.all_sheep_in_zone()) h.step();
-  return switches;
-}
-
-// Tests that the dynamic (Farmer/Ishiguro) variant keeps its choice: on the same run it
-// switches antibodies far less often than the static eq. 1.
-TEST(ImmuneDog, DynamicVariantSwitchesLessOften) {
-  const int static_switches = count_switches(false, 20.0);
-  const int dynamic_switches = count_switches(true, 20.0);
-  EXPECT_GT(static_switches, 50);
-  EXPECT_LT(dynamic_switches, static_switches / 2)
-      << "static " << static_switches << ", dynamic " << dynamic_switches;
 }
 
 // Tests that the affinities decide() broadcasts (computed with the shared repulsion sum) are

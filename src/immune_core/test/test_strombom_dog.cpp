@@ -2,9 +2,7 @@
 
 #include <cmath>
 
-#include "immune_core/point_robot_harness.hpp"
 #include "immune_core/strombom_dog.hpp"
-#include "immune_core/strombom_sheep.hpp"
 
 namespace immune_core {
 namespace {
@@ -99,18 +97,6 @@ TEST(StrombomDog, TiedOutliersGoByIdStably) {
     EXPECT_EQ(dog.decide(o, {}).target_sheep_id, 11u);
     EXPECT_EQ(dog.last_mode(), StrombomDog::Mode::kCollect);
   }
-}
-
-// Tests that the Stroembom shepherd pens a small Stroembom flock on the harness.
-TEST(StrombomDog, PensAStrombomFlock) {
-  PointRobotHarness h;
-  h.add_dog(1, {-1.0, -0.8}, std::make_unique<StrombomDog>());
-  StrombomSheepParams sp;
-  sp.seed = 3;
-  h.add_sheep(10, {-0.3, -0.1}, std::make_unique<StrombomSheep>(sp));
-  sp.seed = 4;
-  h.add_sheep(11, {-0.2, -0.2}, std::make_unique<StrombomSheep>(sp));
-  EXPECT_TRUE(h.run_until_all_in_zone(120.0));
 }
 
 }  // namespace

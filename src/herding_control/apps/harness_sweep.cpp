@@ -1,16 +1,19 @@
-// harness_sweep: success rate of the registered dog strategies over random starts in the
-// kinematic point-robot harness (no physics, no DDS), the table of docs/immune_model.md
-// section 10. It answers "which strategy herds more often, before any physics" in seconds.
+// harness_sweep: success rate of the registered dog strategies over random starts on the
+// point-robot harness (the agents' control path on the kinematic point world; no physics, no
+// DDS), the table of docs/immune_model.md section 10. It answers "which strategy herds more
+// often, before any physics" in seconds.
 //
 //   harness_sweep [--runs 100] [--seed 42] [--time-limit-s 90]
 //                 [--strategies immune,immune-dynamic,greedy,strombom]
 //                 [--cell 2x2:paper]...   (dogs x sheep : sheep model; default: the doc's four)
 //
-// Protocol: HarnessConfig defaults (arena, zone, speeds, 50 Hz), strategies and sheep from the
-// registry with default parameters, one std::mt19937 stream per cell seeded --seed, dogs
-// uniform in x in [-1, 1], y in [-0.8, 0.8], sheep the same but at least 0.35 m from the zone
-// centre; every strategy of a cell gets the same starts. Success: every sheep in the zone
-// within the time limit.
+// Protocol: HarnessConfig defaults (arena, zone, speeds, 50 Hz, the agents' default perception
+// and heading controller), strategies from the registry with default parameters, sheep from
+// the registry seeded per robot as sheep_agent seeds them (make_seeded_sheep_model, agent
+// seed 1), one std::mt19937 stream per cell seeded --seed, dogs uniform in x in [-1, 1],
+// y in [-0.8, 0.8], sheep the same but at least 0.35 m from the zone centre, every robot
+// facing the zone centre; every strategy of a cell gets the same starts. Success: every sheep
+// in the zone within the time limit.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -21,7 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "immune_core/point_robot_harness.hpp"
+#include "herding_control/point_robot_harness.hpp"
+#include "herding_control/sheep_brain.hpp"
 #include "immune_core/registry.hpp"
 
 namespace {
@@ -86,7 +90,7 @@ int main(int argc, char** argv) {
     for (const auto& s : strategies) immune_core::make_dog_strategy(s);
     for (const auto& c : cells) immune_core::make_sheep_model(c.sheep_model);
 
-    const immune_core::HarnessConfig config;
+    const herding_control::HarnessConfig config;
     std::printf("| dogs x sheep | %s |\n|---|",
                 [&] {
                   std::string h;
@@ -115,14 +119,16 @@ int main(int argc, char** argv) {
         int ok = 0;
         double time_sum_s = 0.0;
         for (const auto& s : starts) {
-          immune_core::PointRobotHarness h(config);
+          herding_control::PointRobotHarness h(config);
           for (int d = 0; d < cell.dogs; ++d) {
             h.add_dog(static_cast<std::uint32_t>(1 + d), s.dogs_m[static_cast<std::size_t>(d)],
                       immune_core::make_dog_strategy(strategy));
           }
           for (int k = 0; k < cell.sheep; ++k) {
-            h.add_sheep(static_cast<std::uint32_t>(100 + k), s.sheep_m[static_cast<std::size_t>(k)],
-                        immune_core::make_sheep_model(cell.sheep_model));
+            const auto id = static_cast<std::uint32_t>(100 + k);
+            h.add_sheep(id, s.sheep_m[static_cast<std::size_t>(k)],
+                        herding_control::make_seeded_sheep_model({cell.sheep_model, {}},
+                                                                 config.sheep_agent.seed, id));
           }
           if (h.run_until_all_in_zone(time_limit_s)) {
             ++ok;
