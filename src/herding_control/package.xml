@@ -11,6 +11,7 @@
   <depend>immune_core</depend>
   <depend>herding_config</depend>
   <depend>eigen</depend>
+  <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>
