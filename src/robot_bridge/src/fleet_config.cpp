@@ -264,7 +264,9 @@ void validate(const FleetConfig& c, const std::string& where) {
   try {
     const herding_geometry::Arena arena(c.arena);  // the checks ode_world applies to its arena
   } catch (const std::invalid_argument& e) {
-    fail("arena", e.what());
+    std::string what = e.what();  // herding_geometry names the section itself
+    if (what.rfind("arena: ", 0) == 0) what.erase(0, 7);
+    fail("arena", what);
   }
   const Geofence& g = c.safety.geofence;
   if (g.x_min_m >= g.x_max_m || g.y_min_m >= g.y_max_m) {

@@ -158,14 +158,15 @@ TEST(FleetConfig, ArenaTakesCornersAndObstaclesLikeTheWorldFile) {
     const char* expect;
   };
   const Case cases[] = {
-      {"arena: {obstacles: {x_m: 0}}\n", "key 'arena.obstacles': expected a list"},
-      {"arena: {obstacles: [{x_m: 0, y_m: 0}]}\n", "key 'arena.obstacles[0].radius_m': missing"},
+      {"arena: {obstacles: {x_m: 0}}\n", "fleet.yaml:1:20: arena.obstacles: expected a list"},
+      {"arena: {obstacles: [{x_m: 0, y_m: 0}]}\n",
+       "fleet.yaml:1:21: arena.obstacles[0].radius_m: missing"},
       {"arena: {obstacles: [{x_m: 0, y_m: 0, radius_m: -1}]}\n",
-       "key 'arena.obstacles[0].radius_m': value -1 out of range"},
+       "fleet.yaml:1:48: arena.obstacles[0].radius_m: out of range"},
       {"arena: {obstacles: [{x_m: 0, y_m: 0, radius_m: 0.1, colour: red}]}\n",
-       "key 'arena.obstacles[0].colour': unknown key"},
-      {"arena: {corner_triangle_m: 1.0}\n", "key 'arena': arena: corner_triangle_m"},
-      {"arena: {wall_thickness_m: 0}\n", "key 'arena.wall_thickness_m'"},
+       "fleet.yaml:1:53: arena.obstacles[0].colour: unknown key"},
+      {"arena: {corner_triangle_m: 1.0}\n", "fleet.yaml: arena: corner_triangle_m must be"},
+      {"arena: {wall_thickness_m: 0}\n", "arena.wall_thickness_m: out of range"},
   };
   for (const Case& k : cases) {
     const std::string e = error_of(std::string(k.yaml) + kMinimal);
