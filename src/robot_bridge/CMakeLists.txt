@@ -33,8 +33,6 @@ idlc_generate(TARGET robot_bridge_idl FILES ${_idl_files}
 get_target_property(_generated robot_bridge_idl INTERFACE_SOURCES)
 set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
 
-set(_warn -Wall -Wextra -Wpedantic -Werror)
-
 # The bridge library: configuration, wire frames, safety, tracking, transports, the bridge.
 add_library(robot_bridge SHARED ${_generated}
   src/fleet_config.cpp src/wire_frames.cpp src/sequence_tracker.cpp src/safety_filter.cpp
@@ -49,7 +47,6 @@ target_include_directories(robot_bridge PUBLIC
 target_link_libraries(robot_bridge PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds
                                           CycloneDDS::ddsc Threads::Threads
                                    PRIVATE yaml-cpp ZLIB::ZLIB)
-target_compile_options(robot_bridge PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${_warn}>)
 add_library(robot_bridge::robot_bridge ALIAS robot_bridge)
 
 # The fleet emulator (ODE world behind the camera/radio protocol), a library of its own so the
@@ -58,16 +55,13 @@ add_library(robot_bridge_emulator SHARED src/fleet_emulator.cpp)
 target_include_directories(robot_bridge_emulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(robot_bridge_emulator PUBLIC robot_bridge ode_world::ode_world)
-target_compile_options(robot_bridge_emulator PRIVATE ${_warn})
 add_library(robot_bridge::robot_bridge_emulator ALIAS robot_bridge_emulator)
 
 add_executable(robot_bridge_node apps/robot_bridge_main.cpp)
 set_target_properties(robot_bridge_node PROPERTIES OUTPUT_NAME robot_bridge)
 target_link_libraries(robot_bridge_node PRIVATE robot_bridge CLI11::CLI11)
-target_compile_options(robot_bridge_node PRIVATE ${_warn})
 add_executable(fleet_emulator apps/fleet_emulator_main.cpp)
 target_link_libraries(fleet_emulator PRIVATE robot_bridge_emulator CLI11::CLI11)
-target_compile_options(fleet_emulator PRIVATE ${_warn})
 install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(TARGETS robot_bridge_node fleet_emulator RUNTIME DESTINATION bin)
 
@@ -85,7 +79,6 @@ if(BUILD_TESTING)
   foreach(_t test_fleet_config test_wire_frames test_sequence_tracker test_safety_filter
              test_fleet_tracker test_radio_link)
     herding_add_gtest(${_t} SOURCES test/${_t}.cpp LIBRARIES robot_bridge)
-    target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()
   herding_add_gtest(test_udp_fleet_link SOURCES test/test_udp_fleet_link.cpp
@@ -112,11 +105,9 @@ if(BUILD_TESTING)
         "ROBOT_BRIDGE_DEFAULT_AGENTS_DIR=${_install_root}/herding_agents/lib/herding_agents")
   foreach(_t test_udp_fleet_link test_ros2_fleet test_bridge test_fleet_emulator test_end_to_end
              test_physical_scenario)
-    target_compile_options(${_t} PRIVATE ${_warn})
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()
 endif()
 
 herding_add_benchmark(bench_robot_bridge SOURCES bench/bench_robot_bridge.cpp
                       LIBRARIES robot_bridge)
-target_compile_options(bench_robot_bridge PRIVATE ${_warn})

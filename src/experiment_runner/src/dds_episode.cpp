@@ -75,7 +75,9 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
     for (const ChildExit& e : reaped) note_cpu(e.name, e.user_cpu_s, e.system_cpu_s);
     rusage self{};
     if (getrusage(RUSAGE_SELF, &self) == 0) {
-      auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+      auto seconds = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+      };
       note_cpu("experiment_runner", seconds(self.ru_utime) - seconds(self_at_start.ru_utime),
                seconds(self.ru_stime) - seconds(self_at_start.ru_stime));
     }

@@ -99,7 +99,9 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
 }
 
 namespace {
-double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; }
+double seconds(const timeval& t) {
+  return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+}
 
 ChildExit make_exit(const std::string& name, pid_t pid, int status, const rusage& usage,
                     bool expected) {

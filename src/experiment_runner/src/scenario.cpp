@@ -468,7 +468,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       MapReader rr(source_name, list[i], k);
       if (rr.has("count")) {
         const auto count = rr.whole("count", true, 0, 1, 10000);
-        const auto first = rr.whole("first_id", true, 0, 1, 4294967295.0 - count);
+        const auto first =  // count <= 10000, exact in a double
+            rr.whole("first_id", true, 0, 1, 4294967295.0 - static_cast<double>(count));
         const Role role = read_role(rr, "role");
         const std::string prefix = rr.text("name_prefix", false, role == Role::kDog ? "D" : "S");
         const Region region = read_region(rr, "region", rr.get("region", true));

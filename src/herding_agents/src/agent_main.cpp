@@ -58,13 +58,13 @@ std::vector<std::uint32_t> parse_ids(const std::string& text) {
 }
 
 void print_exit_stats(const RuntimeStats& s, const BusDiagnostics& diagnostics, const char* what) {
+  // %llu is unsigned long long, which std::uint64_t need not be.
+  const auto llu = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
   std::fprintf(stderr,
                "[info] %s exiting: ticks=%llu resends=%llu skipped=%llu peer_wait_timeouts=%llu "
                "sessions=%llu peers_joined=%llu peers_left=%llu decide_us=%.1f dropped{%s}\n",
-               what, (unsigned long long)s.ticks_answered, (unsigned long long)s.resends,
-               (unsigned long long)s.ticks_skipped, (unsigned long long)s.peer_wait_timeouts,
-               (unsigned long long)s.sessions, (unsigned long long)s.peers_joined,
-               (unsigned long long)s.peers_left,
+               what, llu(s.ticks_answered), llu(s.resends), llu(s.ticks_skipped),
+               llu(s.peer_wait_timeouts), llu(s.sessions), llu(s.peers_joined), llu(s.peers_left),
                s.ticks_answered ? s.decide_s / static_cast<double>(s.ticks_answered) * 1e6 : 0.0,
                diagnostics.summary().c_str());
 }

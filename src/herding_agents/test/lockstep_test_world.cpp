@@ -242,8 +242,8 @@ int main(int argc, char** argv) {
       w = std::clamp(w, -12.0, 12.0);
       if (r.penned) v = w = 0.0;
       if (trace) {
-        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n", (unsigned long long)tick, id,
-                     r.state.x, r.state.y, v, w);
+        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n",
+                     static_cast<unsigned long long>(tick), id, r.state.x, r.state.y, v, w);
       }
       r.state.yaw = std::remainder(r.state.yaw + w * dt_s, 2.0 * M_PI);
       r.state.x =
@@ -270,14 +270,15 @@ int main(int argc, char** argv) {
   }
   if (trace) std::fclose(trace);
   std::printf("RESULT penned=%d tick=%llu time_s=%.3f deadline_misses=%llu\n", all_penned ? 1 : 0,
-              (unsigned long long)tick, static_cast<double>(tick) * dt_s,
-              (unsigned long long)deadline_misses);
+              static_cast<unsigned long long>(tick), static_cast<double>(tick) * dt_s,
+              static_cast<unsigned long long>(deadline_misses));
   if (stats && !rounds_us.empty()) {
     std::vector<double> r = rounds_us;
     std::sort(r.begin(), r.end());
-    auto pct = [&](double p) { return r[std::min(r.size() - 1, std::size_t(p * r.size()))]; };
+    const double n = static_cast<double>(r.size());  // a sample count, exact in a double
+    auto pct = [&](double p) { return r[std::min(r.size() - 1, std::size_t(p * n))]; };
     double mean = 0;
-    for (double x : r) mean += x / r.size();
+    for (double x : r) mean += x / n;
     std::printf("ROUND n=%zu p50_us=%.1f p90_us=%.1f p99_us=%.1f mean_us=%.1f\n", r.size(),
                 pct(0.5), pct(0.9), pct(0.99), mean);
   }

@@ -49,7 +49,7 @@ struct Bus {
   void publish(std::uint64_t tick, std::uint32_t session = 1) {
     herding_msgs::WorldState w{};
     w.tick = tick;
-    w.stamp = herding_msgs::to_time(0.02 * tick);
+    w.stamp = herding_msgs::to_time(0.02 * static_cast<double>(tick));
     w.session_id = session;
     w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(robots);
     world.write(w);

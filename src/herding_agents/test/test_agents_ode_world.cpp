@@ -260,7 +260,8 @@ TEST(AgentsOdeWorld, TwoDogsOneSheepPenInZoneDeterministically) {
     const Outcome o = episode.run(kHold_s, kWallLimit_s, [](double, const auto&) {});
     episode.stop_all();
     std::printf("[ode_world episode %d] penned=%d at sim %.2f s, last tick %llu, wall %.2f s\n",
-                run, o.penned ? 1 : 0, o.penned_at_s, (unsigned long long)o.last_tick, o.wall_s);
+                run, o.penned ? 1 : 0, o.penned_at_s, static_cast<unsigned long long>(o.last_tick),
+                o.wall_s);
     EXPECT_TRUE(o.penned) << "sheep not held in the zone by sim t=" << o.last_time_s
                           << " s; trajectory:\n"
                           << o.trajectory << episode.logs();
@@ -315,7 +316,7 @@ TEST(AgentsOdeWorld, KilledDogDetectedWithinLeaseSurvivorPens) {
       "[ode_world episode, dog 2 killed at sim %.2f s, sheep %.2f m from the zone] "
       "penned=%d at sim %.2f s, last tick %llu, wall %.2f s\n",
       killed_sim_s, sheep_to_zone_at_kill_m, o.penned ? 1 : 0, o.penned_at_s,
-      (unsigned long long)o.last_tick, o.wall_s);
+      static_cast<unsigned long long>(o.last_tick), o.wall_s);
   ASSERT_GT(killed_wall_s, 0.0) << "the episode ended before the kill at sim " << kKillAt_s
                                 << " s; trajectory:\n"
                                 << o.trajectory << episode.logs();

@@ -1,6 +1,7 @@
 # Shared conventions of the herding workspace (the role ament_cmake plays in ROS 2).
 #
 #   herding_package()                      C++17, RelWithDebInfo by default, strict warnings
+#                                          (-DHERDING_WARNINGS_AS_ERRORS=OFF to keep going)
 #   herding_export(TARGETS t... [DEPENDENCIES "Pkg [args]"...])
 #                                          install targets + headers, write <pkg>Config.cmake
 #   herding_add_gtest(name SOURCES s... [LIBRARIES l...] [DOMAIN_ID n] [TIMEOUT s] [ENV k=v...])
@@ -21,9 +22,22 @@ macro(herding_package)
   # environment (colcon installs each package in its own prefix).
   set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
   set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
-  # Warnings apply to our own code only; generated and third-party code opts out per target.
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
-                      $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
+  # The one place warning flags are set for all our code. Generated code (idlc's C) opts out
+  # per source with -w; third-party headers come in through imported targets as -isystem.
+  # -Wshadow and -Wconversion catch the bugs a controller hides best (a local shadowing a
+  # member, a double silently truncated to int); -Wnon-virtual-dtor an interface deleted
+  # through its base.
+  option(HERDING_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI keeps this ON)" ON)
+  set(_herding_c_warnings -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+  set(_herding_cxx_warnings ${_herding_c_warnings} -Wold-style-cast -Wnon-virtual-dtor)
+  if(HERDING_WARNINGS_AS_ERRORS)
+    list(APPEND _herding_c_warnings -Werror)
+    list(APPEND _herding_cxx_warnings -Werror)
+  endif()
+  add_compile_options("$<$<COMPILE_LANGUAGE:C>:${_herding_c_warnings}>"
+                      "$<$<COMPILE_LANGUAGE:CXX>:${_herding_cxx_warnings}>")
+  # build/<pkg>/compile_commands.json, which tools/lint merges for clang-tidy.
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
   include(CTest)
 endmacro()
 

@@ -51,7 +51,7 @@ TEST(Liveliness, KilledWriterIsReportedWithinLease) {
   }
   ASSERT_TRUE(lost.load()) << "liveliness loss never reported";
   const double delay_s =
-      (lost_at_ns.load() - killed_at.time_since_epoch().count()) * 1e-9;
+      static_cast<double>(lost_at_ns.load() - killed_at.time_since_epoch().count()) * 1e-9;
   EXPECT_LE(delay_s, kLease_s + kMargin_s);
   EXPECT_EQ(alive.load(), 0);
 }

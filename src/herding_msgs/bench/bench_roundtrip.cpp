@@ -77,7 +77,8 @@ int ping(const char* ping_topic, const char* pong_topic, QosProfile profile, int
     }
   }
   std::sort(rtt_us.begin(), rtt_us.end());
-  const double mean = std::accumulate(rtt_us.begin(), rtt_us.end(), 0.0) / rtt_us.size();
+  const double mean =
+      std::accumulate(rtt_us.begin(), rtt_us.end(), 0.0) / static_cast<double>(rtt_us.size());
   std::printf("%.2f %.2f %.2f\n", rtt_us[rtt_us.size() / 2], rtt_us[rtt_us.size() * 99 / 100], mean);
   return 0;
 }

@@ -22,7 +22,7 @@ static dds_return_t ok(dds_return_t rc, const char* what) {
 static double now_us(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+  return (double)t.tv_sec * 1e6 + (double)t.tv_nsec / 1e3;
 }
 static int by_value(const void* a, const void* b) {
   const double x = *(const double*)a, y = *(const double*)b;

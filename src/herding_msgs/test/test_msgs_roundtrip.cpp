@@ -70,9 +70,10 @@ pid_t RoundTrip::pid_ = 0;
 TEST_F(RoundTrip, WorldState) {
   std::vector<herding_msgs::RobotState> robots(20);
   for (size_t i = 0; i < robots.size(); ++i) {
+    const double k = static_cast<double>(i);  // a robot index, exact in a double
     robots[i] = {static_cast<uint32_t>(i + 1),
                  i % 2 ? herding_msgs::kRoleSheep : herding_msgs::kRoleDog,
-                 0.1 * i, -0.05 * i, 0.3 - 0.01 * i, 0.2, -0.7, i != 3};
+                 0.1 * k, -0.05 * k, 0.3 - 0.01 * k, 0.2, -0.7, i != 3};
   }
   herding_msgs::WorldState ws{};
   ws.tick = 123456789012ull;

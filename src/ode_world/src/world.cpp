@@ -573,17 +573,17 @@ void World::Impl::build(Robot& r, double x_m, double y_m, double yaw_rad) {
     for (const Shape& s : b.shapes) {
       // Wheels and skids touch only the floor (they sit under the chassis footprint): fewer
       // geoms in the broad phase.
-      dSpaceID space = s.material == Material::kBody ? w.space : nullptr;
+      dSpaceID geom_space = s.material == Material::kBody ? w.space : nullptr;
       dGeomID g = nullptr;
       switch (s.type) {
         case ShapeType::kBox:
-          g = dCreateBox(space, s.size_m.x, s.size_m.y, s.size_m.z);
+          g = dCreateBox(geom_space, s.size_m.x, s.size_m.y, s.size_m.z);
           break;
         case ShapeType::kCylinder:
-          g = dCreateCylinder(space, s.size_m.x, s.size_m.z);
+          g = dCreateCylinder(geom_space, s.size_m.x, s.size_m.z);
           break;
         case ShapeType::kSphere:
-          g = dCreateSphere(space, s.size_m.x);
+          g = dCreateSphere(geom_space, s.size_m.x);
           break;
       }
       dGeomSetBody(g, body);

@@ -139,7 +139,7 @@ struct WorldServer::Impl {
   void warn(const std::string& what) { std::fprintf(stderr, "ode_world: %s\n", what.c_str()); }
 
   // Takes every command sample; in lockstep keeps those of `tick`, in real time the latest.
-  void drain_commands(std::uint64_t tick, bool lockstep) {
+  void drain_commands(std::uint64_t tick, bool in_lockstep) {
     for (const auto& sample : command_reader.take_collected()) {
       const herding_msgs::VelocityCommand& c = sample.data;
       const dds_sample_info_t& info = sample.info;
@@ -168,7 +168,7 @@ struct WorldServer::Impl {
         }
         ctl.seen = true;
       }
-      if (!lockstep || c.tick == tick) {
+      if (!in_lockstep || c.tick == tick) {
         pending[c.robot_id] = c;
       } else if (c.tick < tick) {
         ++stats.stale_commands;

@@ -52,7 +52,9 @@ VisionFrame frame_of(int robots, std::uint32_t n) {
   f.sequence = f.frame_number = n;
   f.capture_time_ns = n * 20000000ull;
   for (int i = 0; i < robots; ++i) {
-    f.detections.push_back({static_cast<std::uint32_t>(i + 1), 0.1f * i, 0.0f, 0.0f});
+    // i < a few dozen robots: exact in a float.
+    f.detections.push_back(
+        {static_cast<std::uint32_t>(i + 1), 0.1f * static_cast<float>(i), 0.0f, 0.0f});
   }
   return f;
 }
