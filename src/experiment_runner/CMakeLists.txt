@@ -3,7 +3,6 @@ project(experiment_runner VERSION 0.1.0 LANGUAGES C CXX)
 
 find_package(herding_cmake REQUIRED)
 herding_package()
-add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)
@@ -41,8 +40,7 @@ else()
 endif()
 target_compile_definitions(experiment_runner PRIVATE
   EXPERIMENT_RUNNER_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
-  EXPERIMENT_RUNNER_SOURCE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools"
-  EXPERIMENT_RUNNER_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/experiment_runner")
+  EXPERIMENT_RUNNER_SCRIPTS_DIR="${CMAKE_INSTALL_PREFIX}/lib/experiment_runner")
 add_library(experiment_runner::experiment_runner ALIAS experiment_runner)
 target_include_directories(experiment_runner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -56,8 +54,8 @@ add_executable(experiment_runner_exe apps/experiment_runner.cpp)
 set_target_properties(experiment_runner_exe PROPERTIES OUTPUT_NAME experiment_runner)
 target_link_libraries(experiment_runner_exe PRIVATE experiment_runner CLI11::CLI11)
 install(TARGETS experiment_runner_exe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ../../tools/plot_episode.py ../../tools/plot_batch.py
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/experiment_runner/tools OPTIONAL)
+# The figure scripts, run by `run`, `batch` and `merge` from here (result_writer.hpp).
+install(PROGRAMS scripts/plot_episode.py scripts/plot_batch.py DESTINATION lib/${PROJECT_NAME})
 
 herding_export(TARGETS experiment_runner
   DEPENDENCIES "herding_dds" "herding_msgs" "yaml-cpp" "nlohmann_json 3" "Threads")

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
                   "override episode.start_jitter_m (random shift of fixed start poses per seed)")
       ->check(CLI::Range(0.0, 1.0));
   run->add_flag("--quiet", quiet, "no summary on stdout (batch children)");
-  run->add_flag("--no-figures", no_figures, "skip tools/plot_episode.py");
+  run->add_flag("--no-figures", no_figures, "skip plot_episode.py");
   run->add_flag("--no-trajectories", no_traj, "in-process: write summary.json only");
 
   auto* batch =
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   batch->add_option("--engine", b_engine, "in-process engine override: ode or point")
       ->check(CLI::IsMember({"ode", "point"}));
   batch->add_flag("--dds", b_dds, "run episodes as DDS processes (default: in-process)");
-  batch->add_flag("--no-figures", b_no_fig, "skip tools/plot_batch.py");
+  batch->add_flag("--no-figures", b_no_fig, "skip plot_batch.py");
 
   auto* configs = app.add_subcommand(
       "configs",
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   bool m_no_fig = false;
   merge->add_option("dirs", m_dirs, "batch output folders")->required();
   merge->add_option("--out", m_out, "output folder (default: the first folder)");
-  merge->add_flag("--no-figures", m_no_fig, "skip tools/plot_batch.py");
+  merge->add_flag("--no-figures", m_no_fig, "skip plot_batch.py");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
         r = er::run_dds_episode(s, o);
       }
       if (!no_figures && r.outcome != er::Outcome::kError && !no_traj) {
-        er::ResultWriter(out_dir).plot(er::find_tool("plot_episode.py"));
+        er::ResultWriter(out_dir).plot(er::find_plot_script("plot_episode.py"));
       }
       if (!quiet) {
         std::cout << r.report;
@@ -241,12 +241,7 @@ int main(int argc, char** argv) {
       const auto res = er::merge_batches({o.out_dir}, o.out_dir);
       std::cout << er::results_table_markdown(res);
       if (!b_no_fig) {
-        const std::string script = er::find_tool("plot_batch.py");
-        if (!script.empty()) {
-          std::system(("/usr/bin/python3 '" + script + "' '" + o.out_dir + "' > '" + o.out_dir +
-                       "/plot.log' 2>&1")
-                          .c_str());
-        }
+        er::run_plot_script(er::find_plot_script("plot_batch.py"), o.out_dir);
       }
       std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir
                 << "/comparison.png\n";
@@ -257,12 +252,7 @@ int main(int argc, char** argv) {
       const auto res = er::merge_batches(m_dirs, out);
       std::cout << er::results_table_markdown(res);
       if (!m_no_fig) {
-        const std::string script = er::find_tool("plot_batch.py");
-        if (!script.empty()) {
-          std::system(
-              ("/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plot.log' 2>&1")
-                  .c_str());
-        }
+        er::run_plot_script(er::find_plot_script("plot_batch.py"), out);
       }
       return 0;
     }

@@ -1,6 +1,10 @@
 #include "experiment_runner/result_writer.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +15,8 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+
+extern char** environ;
 
 namespace experiment_runner {
 
@@ -52,30 +58,61 @@ void ResultWriter::write_episode(const EpisodeMonitor& monitor, const nlohmann::
   write_atomic("summary.json", summary.dump(2) + "\n");
 }
 
-std::string find_tool(const std::string& name) {
-  std::vector<std::string> candidates;
-  if (const char* d = std::getenv("HERDING_TOOLS_DIR")) candidates.push_back(std::string(d) + "/" + name);
-  candidates.push_back(std::string(EXPERIMENT_RUNNER_SOURCE_TOOLS_DIR) + "/" + name);
-  candidates.push_back(std::string(EXPERIMENT_RUNNER_INSTALL_SHARE_DIR) + "/tools/" + name);
-  for (const auto& c : candidates) {
-    if (::access(c.c_str(), R_OK) == 0) return c;
-  }
-  return "";
+std::string find_plot_script(const std::string& name) {
+  // Only the install tree: a source-tree path would run whatever checkout the binary was
+  // built from, not the scripts installed with it.
+  const std::string path = std::string(EXPERIMENT_RUNNER_SCRIPTS_DIR) + "/" + name;
+  return ::access(path.c_str(), R_OK) == 0 ? path : "";
 }
 
-bool ResultWriter::plot(const std::string& script_path) const {
+bool run_plot_script(const std::string& script_path, const std::string& dir) {
   if (script_path.empty()) {
-    std::cerr << "experiment_runner: plot script not found; no figures\n";
+    std::cerr << "experiment_runner: plot script not found in " << EXPERIMENT_RUNNER_SCRIPTS_DIR
+              << "; no figures\n";
     return false;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script_path + "' '" + dir_ + "' > '" + dir_ +
-                          "/plot.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  // An argument vector, no shell: the folder (named after the scenario) is data, never code.
+  std::string python = "/usr/bin/python3", script = script_path, folder = dir;
+  char* const argv[] = {python.data(), script.data(), folder.data(), nullptr};
+  const std::string log_path = dir + "/plot.log";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // The runner may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal); the
+  // plot must still stop on Ctrl-C.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, argv[0], &actions, &attr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) {
-    std::cerr << "experiment_runner: figures failed (see " << dir_ << "/plot.log)\n";
+    std::cerr << "experiment_runner: cannot start " << python << " " << script_path << ": "
+              << std::strerror(rc) << "; no figures\n";
+    return false;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "experiment_runner: figures failed (see " << log_path << ")\n";
     return false;
   }
   return true;
+}
+
+bool ResultWriter::plot(const std::string& script_path) const {
+  return run_plot_script(script_path, dir_);
 }
 
 }  // namespace experiment_runner

@@ -26,9 +26,10 @@ std::string tmp(const std::string& name) {
 }
 pid_t spawn(const std::vector<std::string>& argv,
             const std::map<std::string, std::string>& env = {},
-            const std::string& log = "/dev/null") {
+            const std::string& log = "/dev/null", const std::string& cwd = "") {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
     for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
     std::vector<char*> a;
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
@@ -258,4 +259,29 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
                       30),
             2);
   EXPECT_FALSE(fs::exists(bad_out));
+}
+
+// Tests that a scenario name with shell metacharacters stays a folder name: the figures are
+// drawn in results/<name>/figures and the command hidden in the name never runs.
+TEST(RunCli, ScenarioNameWithShellMetacharactersRunsNothing) {
+  ASSERT_TRUE(er::inproc_available())
+      << "built without the in-process engine (immune_core/ode_world missing)";
+  const std::string cwd = tmp("metachar");
+  fs::create_directories(cwd);
+  const std::string name = "x';touch F;'";
+  std::string yaml = slurp(std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml");
+  const std::string key = "name: paper_1dog_1sheep";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), "name: \"" + name + "\"");
+  std::ofstream(cwd + "/scenario.yaml") << yaml;
+  const std::string log = tmp("metachar.log");
+  EXPECT_EQ(
+      wait_exit(spawn({EXPERIMENT_RUNNER_EXE, "run", "scenario.yaml", "--inproc"}, {}, log, cwd),
+                120),
+      0)
+      << slurp(log);
+  EXPECT_FALSE(fs::exists(cwd + "/F")) << "the scenario name was run as a shell command";
+  const std::string out = cwd + "/results/" + name;
+  EXPECT_TRUE(fs::exists(out + "/summary.json")) << slurp(log);
+  EXPECT_TRUE(fs::exists(out + "/figures/trajectories.png")) << slurp(out + "/plot.log");
 }

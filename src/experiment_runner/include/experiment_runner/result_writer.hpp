@@ -19,8 +19,7 @@ class ResultWriter {
   void write_atomic(const std::string& name, const std::string& content) const;
   // summary.json (with `extra` merged in), trajectories.csv, events.jsonl.
   void write_episode(const EpisodeMonitor& monitor, const nlohmann::json& extra = {}) const;
-  // Runs tools/plot_episode.py on the folder (figures/); returns false (and says why on
-  // stderr) when python3/matplotlib or the script is unavailable. Never throws.
+  // run_plot_script(script_path, dir()): plot_episode.py writes the folder's figures/.
   bool plot(const std::string& script_path) const;
 
   const std::string& dir() const { return dir_; }
@@ -32,8 +31,13 @@ class ResultWriter {
 // Writes any file atomically (same scheme as ResultWriter::write_atomic).
 void write_file_atomic(const std::string& path, const std::string& content);
 
-// tools/plot_episode.py / plot_batch.py: $HERDING_TOOLS_DIR, then the source tree this was
-// built from, then the install share folder. Empty if not found.
-std::string find_tool(const std::string& name);
+// plot_episode.py / plot_batch.py as installed with this package (lib/experiment_runner/).
+// Empty if not found.
+std::string find_plot_script(const std::string& name);
+
+// Runs `/usr/bin/python3 script_path dir` without a shell, output to dir/plot.log, and waits
+// for it. Returns false (and says why on stderr) when the script is missing, python3 cannot
+// start or the script fails (e.g. no matplotlib). Never throws.
+bool run_plot_script(const std::string& script_path, const std::string& dir);
 
 }  // namespace experiment_runner

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures of one episode folder written by `experiment_runner run`.
 
-    /usr/bin/python3 tools/plot_episode.py RESULTS_DIR
+    /usr/bin/python3 install/experiment_runner/lib/experiment_runner/plot_episode.py RESULTS_DIR
 
 Reads summary.json and trajectories.csv, writes RESULTS_DIR/figures/:
   trajectories.{png,svg}  paths of every robot in the arena with the safety zone (paper Fig. 8)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Comparison figure of a batch folder written by `experiment_runner batch` / `merge`.
 
-    /usr/bin/python3 tools/plot_batch.py BATCH_DIR
+    /usr/bin/python3 install/experiment_runner/lib/experiment_runner/plot_batch.py BATCH_DIR
 
 Reads results.json, writes BATCH_DIR/comparison.{png,svg}: success rate with its 95% Wilson
 interval per strategy, and the distribution of time to herd (successful episodes).
