@@ -29,7 +29,8 @@ ShutdownSignal::ShutdownSignal() {
 
 ShutdownSignal::~ShutdownSignal() {
   g_exiting.store(true);
-  pthread_kill(thread_.native_handle(), SIGTERM);
+  // Wakes the sigwait above (SIGTERM is blocked in that thread), it does not kill the thread.
+  pthread_kill(thread_.native_handle(), SIGTERM);  // NOLINT(bugprone-bad-signal-to-kill-thread)
   thread_.join();
   g_exiting.store(false);
 }
