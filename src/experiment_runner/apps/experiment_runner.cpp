@@ -36,9 +36,10 @@ int exit_code(er::Outcome o) {
       return 4;
   }
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+// The program; main() turns an exception it lets through (command-line or signal set-up)
+// into a message and exit code 4 instead of std::terminate.
+int run_main(int argc, char** argv) {
   // First, before any thread or DDS entity: Ctrl-C becomes an orderly stop.
   herding_dds::ShutdownSignal shutdown;
   auto interrupted = [&] { return shutdown.requested(); };
@@ -270,4 +271,16 @@ int main(int argc, char** argv) {
     return 4;
   }
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "experiment_runner: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "experiment_runner: unknown exception\n";
+  }
+  return 4;
 }

@@ -52,9 +52,9 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
   return v;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() turns an exception it lets through (a bad --zone or --arena, a DDS
+// failure) into a message and exit code 2 instead of std::terminate.
+int run_main(int argc, char** argv) {
   herding_dds::ShutdownSignal shutdown;
   CLI::App app{"lockstep_test_world: test-only point-kinematics lockstep world"};
   std::vector<std::string> dogs, sheep;
@@ -284,4 +284,16 @@ int main(int argc, char** argv) {
   }
   std::fflush(stdout);
   return all_penned ? 0 : 3;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lockstep_test_world: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "lockstep_test_world: unknown exception\n");
+  }
+  return 2;
 }

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   }
   double* rtt = malloc(sizeof(double) * (size_t)n);
   for (int i = -n / 10; i < n; ++i) {
-    out.tick = (uint64_t)(i + n);
+    out.tick = (uint64_t)((int64_t)i + n); /* i >= -n / 10: never negative */
     const double t0 = now_us();
     ok(dds_write(w, &out), "write");
     for (;;) {
