@@ -3,7 +3,6 @@ project(herding_recording VERSION 0.1.0 LANGUAGES C CXX)
 
 find_package(herding_cmake REQUIRED)
 herding_package()
-add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 
 find_package(herding_dds REQUIRED)
 find_package(herding_msgs REQUIRED)

@@ -76,9 +76,10 @@ int run_parity(const std::string& scenario_path, const std::string& strategies_t
             << "/)\n";
   return agreed == total ? 0 : 1;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+// The program; main() turns an exception it lets through (command-line or signal set-up)
+// into a message and exit code 4 instead of std::terminate.
+int run_main(int argc, char** argv) {
   // First, before any thread or DDS entity: Ctrl-C becomes an orderly stop.
   herding_dds::ShutdownSignal shutdown;
   auto interrupted = [&] { return shutdown.requested(); };
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
                   "override episode.start_jitter_m (random shift of fixed start poses per seed)")
       ->check(CLI::Range(0.0, 1.0));
   run->add_flag("--quiet", quiet, "no summary on stdout (batch children)");
-  run->add_flag("--no-figures", no_figures, "skip tools/plot_episode.py");
+  run->add_flag("--no-figures", no_figures, "skip plot_episode.py");
   run->add_flag("--no-trajectories", no_traj, "in-process: write summary.json only");
 
   auto* batch =
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
   batch->add_option("--engine", b_engine, "in-process engine override: ode or point")
       ->check(CLI::IsMember({"ode", "point"}));
   batch->add_flag("--dds", b_dds, "run episodes as DDS processes (default: in-process)");
-  batch->add_flag("--no-figures", b_no_fig, "skip tools/plot_batch.py");
+  batch->add_flag("--no-figures", b_no_fig, "skip plot_batch.py");
 
   auto* configs = app.add_subcommand(
       "configs",
@@ -147,7 +148,7 @@ int main(int argc, char** argv) {
   bool m_no_fig = false;
   merge->add_option("dirs", m_dirs, "batch output folders")->required();
   merge->add_option("--out", m_out, "output folder (default: the first folder)");
-  merge->add_flag("--no-figures", m_no_fig, "skip tools/plot_batch.py");
+  merge->add_flag("--no-figures", m_no_fig, "skip plot_batch.py");
 
   auto* parity = app.add_subcommand(
       "parity",
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
         r = er::run_dds_episode(s, o);
       }
       if (!no_figures && r.outcome != er::Outcome::kError && !no_traj) {
-        er::ResultWriter(out_dir).plot(er::find_tool("plot_episode.py"));
+        er::ResultWriter(out_dir).plot(er::find_plot_script("plot_episode.py"));
       }
       if (!quiet) {
         std::cout << r.report;
@@ -297,12 +298,7 @@ int main(int argc, char** argv) {
       const auto res = er::merge_batches({o.out_dir}, o.out_dir);
       std::cout << er::results_table_markdown(res);
       if (!b_no_fig) {
-        const std::string script = er::find_tool("plot_batch.py");
-        if (!script.empty()) {
-          std::system(("/usr/bin/python3 '" + script + "' '" + o.out_dir + "' > '" + o.out_dir +
-                       "/plot.log' 2>&1")
-                          .c_str());
-        }
+        er::run_plot_script(er::find_plot_script("plot_batch.py"), o.out_dir);
       }
       std::cout << "table: " << o.out_dir << "/table.md, figure: " << o.out_dir
                 << "/comparison.png\n";
@@ -317,12 +313,7 @@ int main(int argc, char** argv) {
       const auto res = er::merge_batches(m_dirs, out);
       std::cout << er::results_table_markdown(res);
       if (!m_no_fig) {
-        const std::string script = er::find_tool("plot_batch.py");
-        if (!script.empty()) {
-          std::system(
-              ("/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plot.log' 2>&1")
-                  .c_str());
-        }
+        er::run_plot_script(er::find_plot_script("plot_batch.py"), out);
       }
       return 0;
     }
@@ -340,4 +331,16 @@ int main(int argc, char** argv) {
     return 4;
   }
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "experiment_runner: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "experiment_runner: unknown exception\n";
+  }
+  return 4;
 }

@@ -55,9 +55,9 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
   return v;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() turns an exception it lets through (a bad --zone or --arena, a DDS
+// failure) into a message and exit code 2 instead of std::terminate.
+int run_main(int argc, char** argv) {
   herding_dds::ShutdownSignal shutdown;
   CLI::App app{"lockstep_test_world: test-only point-kinematics lockstep world"};
   std::vector<std::string> dogs, sheep;
@@ -260,7 +260,7 @@ int main(int argc, char** argv) {
       const hc::Twist twist = r.has_command ? hc::Twist{r.linear, r.angular} : hc::Twist{};
       if (trace) {
         const hc::RobotSnapshot* b = before.find(id);
-        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n", (unsigned long long)tick, id,
+        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n", static_cast<unsigned long long>(tick), id,
                      b->position_m.x(), b->position_m.y(), twist.linear_mps, twist.angular_radps);
       }
       world.set_command(id, twist);
@@ -280,17 +280,30 @@ int main(int argc, char** argv) {
   }
   if (trace) std::fclose(trace);
   std::printf("RESULT penned=%d tick=%llu time_s=%.3f deadline_misses=%llu\n", all_penned ? 1 : 0,
-              (unsigned long long)tick, static_cast<double>(tick) * dt_s,
-              (unsigned long long)deadline_misses);
+              static_cast<unsigned long long>(tick), static_cast<double>(tick) * dt_s,
+              static_cast<unsigned long long>(deadline_misses));
   if (stats && !rounds_us.empty()) {
     std::vector<double> r = rounds_us;
     std::sort(r.begin(), r.end());
-    auto pct = [&](double p) { return r[std::min(r.size() - 1, std::size_t(p * r.size()))]; };
+    const double n = static_cast<double>(r.size());  // a sample count, exact in a double
+    auto pct = [&](double p) { return r[std::min(r.size() - 1, std::size_t(p * n))]; };
     double mean = 0;
-    for (double x : r) mean += x / r.size();
+    for (double x : r) mean += x / n;
     std::printf("ROUND n=%zu p50_us=%.1f p90_us=%.1f p99_us=%.1f mean_us=%.1f\n", r.size(),
                 pct(0.5), pct(0.9), pct(0.99), mean);
   }
   std::fflush(stdout);
   return all_penned ? 0 : 3;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lockstep_test_world: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "lockstep_test_world: unknown exception\n");
+  }
+  return 2;
 }

@@ -22,7 +22,7 @@ static dds_return_t ok(dds_return_t rc, const char* what) {
 static double now_us(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+  return (double)t.tv_sec * 1e6 + (double)t.tv_nsec / 1e3;
 }
 static int by_value(const void* a, const void* b) {
   const double x = *(const double*)a, y = *(const double*)b;
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   }
   double* rtt = malloc(sizeof(double) * (size_t)n);
   for (int i = -n / 10; i < n; ++i) {
-    out.tick = (uint64_t)(i + n);
+    out.tick = (uint64_t)((int64_t)i + n); /* i >= -n / 10: never negative */
     const double t0 = now_us();
     ok(dds_write(w, &out), "write");
     for (;;) {
