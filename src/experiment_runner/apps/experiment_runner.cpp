@@ -181,7 +181,18 @@ int main(int argc, char** argv) {
         o.out_dir = out_dir;
         o.engine = engine;
         o.write_trajectories = !no_traj;
-        o.interrupted = interrupted;
+        // The episode polls this once per tick, the first time as its loop begins: that is
+        // announced (as the DDS run announces its started children), so whoever watches the
+        // log (a user, test_run_cli's Ctrl-C test) knows the episode is running. The flag is
+        // read before the line is written, so a Ctrl-C sent on seeing the line always lands
+        // after the first tick.
+        bool announced = false;
+        o.interrupted = [&] {
+          const bool stop = interrupted();
+          if (!announced && !quiet) std::cerr << "experiment_runner: in-process episode running\n";
+          announced = true;
+          return stop;
+        };
         r = er::run_inproc_episode(s, o);
       } else {
         er::DdsEpisodeOptions o;

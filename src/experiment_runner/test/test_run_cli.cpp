@@ -70,6 +70,15 @@ std::string slurp(const std::string& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+// Waits until the file at `path` holds `text` (true) or `timeout_s` passes (false).
+bool wait_for_text(const std::string& path, const std::string& text, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (slurp(path).find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
 }  // namespace
 
 // Tests that a bad scenario stops everything before it starts: exit code 2, the error names
@@ -92,20 +101,20 @@ TEST(RunCli, BadScenarioStartsNothing) {
 // The children here are stand-ins that never publish, so the test needs no other package.
 TEST(RunCli, CtrlCOverDdsStopsChildrenAndKeepsResults) {
   const std::string stay = script("stay.sh", "exec sleep 1234");
-  const std::string out = tmp("ctrlc_dds");
+  const std::string out = tmp("ctrlc_dds"), log = tmp("ctrlc_dds.log");
   const pid_t pid =
       spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
              "--out", out, "--no-figures"},
             {{"HERDING_ODE_WORLD_EXE", stay},
              {"HERDING_DOG_AGENT_EXE", stay},
-             {"HERDING_SHEEP_AGENT_EXE", stay}});
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!fs::exists(out + "/logs/sheep_agent.log") && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+             {"HERDING_SHEEP_AGENT_EXE", stay}},
+            log);
+  // The runner says so once every child is started: Ctrl-C then lands in the episode.
+  const bool started = wait_for_text(log, "experiment_runner: started", 20);
   kill(pid, SIGINT);
-  EXPECT_EQ(wait_exit(pid, 20), 130);
+  const int code = wait_exit(pid, 20);
+  ASSERT_TRUE(started) << "the runner never said it started its children:\n" << slurp(log);
+  EXPECT_EQ(code, 130);
   const auto j = read_json(out + "/summary.json");
   EXPECT_EQ(j["outcome"], "interrupted");
   const auto f = hr::McapReader::read(out + "/bus.mcap");
@@ -141,13 +150,17 @@ TEST(RunCli, CrashedChildEndsEpisodeWithReport) {
 
 // Tests that Ctrl-C during an in-process run keeps readable partial results.
 TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
-  const std::string out = tmp("ctrlc_inproc");
+  const std::string out = tmp("ctrlc_inproc"), log = tmp("ctrlc_inproc.log");
   const pid_t pid =
       spawn({EXPERIMENT_RUNNER_EXE, "run", std::string(SCENARIO_DIR) + "/large_flock.yaml",
-             "--inproc", "--out", out, "--no-figures"});
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+             "--inproc", "--out", out, "--no-figures"},
+            {}, log);
+  // Said as the episode loop begins; a Ctrl-C sent after it lands after the first tick.
+  const bool running = wait_for_text(log, "experiment_runner: in-process episode running", 30);
   kill(pid, SIGINT);
-  EXPECT_EQ(wait_exit(pid, 30), 130);
+  const int code = wait_exit(pid, 30);
+  ASSERT_TRUE(running) << "the runner never said the episode runs:\n" << slurp(log);
+  EXPECT_EQ(code, 130);
   const auto j = read_json(out + "/summary.json");
   EXPECT_EQ(j["outcome"], "interrupted");
   EXPECT_GT(j["ticks"].get<int>(), 0);

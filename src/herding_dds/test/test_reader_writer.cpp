@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <string>
@@ -35,8 +36,17 @@ bool wait_until(herding_dds::Participant& p, herding_dds::Reader<Sample>& reader
 TEST(ReaderWriter, LatchedSampleReachesLateJoiner) {
   const char* argv[] = {herding_dds_test::peer_path(), "latched", "rt/test/latched", "arena-v1",
                         nullptr};
-  const int pid = herding_dds_test::spawn(argv);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the writer goes first
+  int peer_stdout = -1;
+  const int pid = herding_dds_test::spawn_reading_stdout(argv, &peer_stdout);
+  // The peer prints "ready" once its sample is written: only then does the reader exist, so
+  // the reader truly joins late (it cannot have matched the writer before the write).
+  const bool written = herding_dds_test::wait_for_line(peer_stdout, "ready", 15.0);
+  close(peer_stdout);
+  if (!written) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    FAIL() << "the writer never said it wrote the latched sample";
+  }
   herding_dds::Participant p;
   herding_dds::Reader<Sample> reader(p, "rt/test/latched", QosProfile::kLatched);
   std::string got;
