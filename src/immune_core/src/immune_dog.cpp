@@ -158,22 +158,68 @@ void ImmuneDog::judge_pending(const Observation& obs) {
   }
 }
 
+namespace {
+// The motion antibodies' ids, in the order of their affinities (Fig. 6).
+const std::vector<std::int32_t>& motion_ids() {
+  static const std::vector<std::int32_t> kIds = {0, 1, 2, 3, 4, 5, 6, 7, kStandstill};
+  return kIds;
+}
+}  // namespace
+
 Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {
+  collect_fresh_peers(obs, peers);
+  if (params_.memory_enabled) judge_pending(obs);
+
+  // --- Allocation level: one antibody "chase sheep s" per sheep outside the zone.
+  allocation_affinities(obs);
+  PeerSignal alloc = level_signal(obs, SignalLevel::kAllocation, ids_, g_);
   Decision d;
-  const Eigen::Vector2d& X = obs.position_m;
+  d.target_m = obs.position_m;
+  d.has_target = true;
+  d.has_velocity = true;  // zero unless set below
+  if (ids_.empty()) {
+    drop_motion_target();
+    d.signals.push_back(std::move(alloc));
+    return d;
+  }
+  MemoryKey alloc_key;
+  bool alloc_from_memory = false;
+  const std::int32_t chosen = choose_sheep(obs, &alloc_key, &alloc_from_memory, &alloc);
+  const std::uint32_t target = static_cast<std::uint32_t>(chosen);
+  const Eigen::Vector2d sheep_m = sheep_position(obs, target);
+  alloc.chosen_antibody = chosen;
+  alloc.target_sheep_id = target;
+  d.target_sheep_id = target;
+  if (params_.memory_enabled) remember(obs, alloc_key, chosen, target, alloc_from_memory);
+
+  if (!cooperating(obs, chosen, sheep_m)) {
+    drop_motion_target();
+    follow_field(obs, sheep_m, chosen, alloc_from_memory, &d);
+    d.signals.push_back(std::move(alloc));
+    return d;
+  }
+  // --- Motion level: a peer works the same sheep.
+  PeerSignal motion = motion_level(obs, target, sheep_m, alloc_key, &d);
+  d.signals.push_back(std::move(alloc));
+  d.signals.push_back(std::move(motion));
+  return d;
+}
+
+void ImmuneDog::collect_fresh_peers(const Observation& obs, const std::vector<PeerSignal>& peers) {
   fresh_.clear();
   for (const auto& p : peers) {
     if (p.sender == obs.self_id) continue;
     if (p.tick + static_cast<std::uint64_t>(params_.peer_timeout_ticks) < obs.tick) continue;
     fresh_.push_back(&p);
   }
-  if (params_.memory_enabled) judge_pending(obs);
+}
 
-  // --- Allocation level: one antibody "chase sheep s" per sheep outside the zone.
+void ImmuneDog::allocation_affinities(const Observation& obs) {
   // Every antibody is judged at the same X and its scene differs from the others' only in
   // goal, band and the target's own (left out) repulsion: the repulsion of everything seen
   // is summed once and each target's share taken out again, O(dogs + sheep) in all. The
   // result equals chase_affinity() (test DecisionAffinitiesEqualChaseAffinity).
+  const Eigen::Vector2d& X = obs.position_m;
   Eigen::Vector2d R_all = field_.repulsive_force_walls(X, obs.arena);
   for (const auto& dog : obs.dogs) R_all += field_.repulsive_force_point(X, dog.position_m);
   for (const auto& c : obs.obstacles) R_all += field_.repulsive_force_circle(X, c);
@@ -196,155 +242,169 @@ Decision ImmuneDog::decide(const Observation& obs, const std::vector<PeerSignal>
     ids_.push_back(static_cast<std::int32_t>(s.id));
     g_.push_back(field_.affinity(field_.finish(X, F, scene_).magnitude));
   }
-  PeerSignal alloc;
-  alloc.sender = obs.self_id;
-  alloc.tick = obs.tick;
-  alloc.level = SignalLevel::kAllocation;
-  alloc.antibody_ids = ids_;
-  alloc.affinities = g_;
-  d.target_m = X;
-  d.has_target = true;
-  d.has_velocity = true;  // zero unless set below
-  if (ids_.empty()) {
-    motion_target_ = kNoSheep;
-    motion_network_.reset();
-    d.signals.push_back(std::move(alloc));
-    return d;
-  }
+}
 
-  int chosen = -1;
-  bool alloc_from_memory = false;
-  MemoryKey alloc_key;
-  if (params_.memory_enabled) {
-    alloc_key = make_key(obs, SignalLevel::kAllocation, 0);
-    if (auto hit = memory_.recall(alloc_key, obs.tick)) {
-      auto it = std::find(ids_.begin(), ids_.end(), *hit);
-      if (it != ids_.end()) {
-        chosen = static_cast<int>(it - ids_.begin());
-        alloc_from_memory = true;
-      }
-    }
+PeerSignal ImmuneDog::level_signal(const Observation& obs, SignalLevel level,
+                                   const std::vector<std::int32_t>& antibody_ids,
+                                   const std::vector<double>& affinities) const {
+  PeerSignal signal;
+  signal.sender = obs.self_id;
+  signal.tick = obs.tick;
+  signal.level = level;
+  signal.antibody_ids = antibody_ids;
+  signal.affinities = affinities;
+  return signal;
+}
+
+std::vector<double> ImmuneDog::antigen_only_concentrations(const std::vector<double>& g) const {
+  // Secondary response: no network; the broadcast concentrations are the antigen term only.
+  std::vector<double> c(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    c[i] = params_.network.alpha * g[i] - params_.network.natural_death_rate;
   }
-  if (alloc_from_memory) {
-    // Secondary response: no network; the broadcast concentrations are the antigen term only.
-    alloc.concentrations.resize(g_.size());
-    for (std::size_t i = 0; i < g_.size(); ++i) {
-      alloc.concentrations[i] = params_.network.alpha * g_[i] - params_.network.natural_death_rate;
-    }
-  } else {
-    S_.assign(ids_.size(), 0.0);
-    coupling_.allocation_stimulation(ids_, fresh_, &S_);
-    allocation_network_.concentrations(ids_, g_, S_, obs.time_s, &A_);
-    ++network_evaluations_;
-    chosen = ImmuneNetwork::select(A_);
-    alloc.concentrations = A_;
+  return c;
+}
+
+int ImmuneDog::recall_sheep(const Observation& obs, MemoryKey* key) {
+  *key = make_key(obs, SignalLevel::kAllocation, 0);
+  if (auto hit = memory_.recall(*key, obs.tick)) {
+    auto it = std::find(ids_.begin(), ids_.end(), *hit);
+    if (it != ids_.end()) return static_cast<int>(it - ids_.begin());
   }
-  const std::uint32_t target = static_cast<std::uint32_t>(ids_[chosen]);
+  return -1;
+}
+
+std::int32_t ImmuneDog::choose_sheep(const Observation& obs, MemoryKey* key, bool* from_memory,
+                                     PeerSignal* alloc) {
+  const int recalled = params_.memory_enabled ? recall_sheep(obs, key) : -1;
+  if (recalled >= 0) {
+    *from_memory = true;
+    alloc->concentrations = antigen_only_concentrations(g_);
+    return ids_[recalled];
+  }
+  // Primary response: stimulation and suppression by the peers' allocations (eq. 2), the
+  // concentrations of eq. 1 (or the dynamic step), the highest wins.
+  S_.assign(ids_.size(), 0.0);
+  coupling_.allocation_stimulation(ids_, fresh_, &S_);
+  allocation_network_.concentrations(ids_, g_, S_, obs.time_s, &A_);
+  ++network_evaluations_;
+  alloc->concentrations = A_;
+  return ids_[ImmuneNetwork::select(A_)];
+}
+
+Eigen::Vector2d ImmuneDog::sheep_position(const Observation& obs, std::uint32_t sheep_id) const {
   Eigen::Vector2d sheep_m = Eigen::Vector2d::Zero();
   for (const auto& s : obs.sheep) {
-    if (s.id == target) sheep_m = s.position_m;
+    if (s.id == sheep_id) sheep_m = s.position_m;
   }
-  alloc.chosen_antibody = ids_[chosen];
-  alloc.target_sheep_id = target;
-  d.target_sheep_id = target;
-  if (params_.memory_enabled) {
-    remember(obs, alloc_key, ids_[chosen], target, alloc_from_memory);
-  }
+  return sheep_m;
+}
 
-  // --- Cooperation: does a peer work the same sheep?
+bool ImmuneDog::cooperating(const Observation& obs, std::int32_t chosen_sheep,
+                            const Eigen::Vector2d& sheep_m) const {
   bool cooperate = false;
   for (const PeerSignal* p : fresh_) {
-    if (p->level == SignalLevel::kAllocation && p->chosen_antibody == ids_[chosen]) {
+    if (p->level == SignalLevel::kAllocation && p->chosen_antibody == chosen_sheep) {
       cooperate = true;
     }
   }
   // A cornered sheep has no flanks to share out: each dog then drives it as if alone (the nine
   // motions' standstill held two dogs pinching a wall sheep at force balance).
-  if (cooperate && field_.cornered(sheep_m, obs.zone.centre_m, obs.arena)) cooperate = false;
-  if (!cooperate) {
-    motion_target_ = kNoSheep;
-    motion_network_.reset();
-    // One dog, one sheep: follow the field (Section 4.2).
-    const Eigen::Vector2d v = drive_velocity(obs, sheep_m);
-    d.level = SignalLevel::kAllocation;
-    d.chosen_antibody = ids_[chosen];
-    d.velocity_mps = v;
-    d.target_m = X + v * params_.lookahead_s;
-    d.from_memory = alloc_from_memory;
-    d.signals.push_back(std::move(alloc));
-    return d;
-  }
+  return cooperate && !field_.cornered(sheep_m, obs.zone.centre_m, obs.arena);
+}
 
-  // --- Motion level: the nine motions of Fig. 6.
+void ImmuneDog::drop_motion_target() {
+  motion_target_ = kNoSheep;
+  motion_network_.reset();
+}
+
+void ImmuneDog::follow_field(const Observation& obs, const Eigen::Vector2d& sheep_m,
+                             std::int32_t chosen_sheep, bool from_memory, Decision* d) const {
+  // One dog, one sheep: follow the field (Section 4.2).
+  const Eigen::Vector2d v = drive_velocity(obs, sheep_m);
+  d->level = SignalLevel::kAllocation;
+  d->chosen_antibody = chosen_sheep;
+  d->velocity_mps = v;
+  d->target_m = obs.position_m + v * params_.lookahead_s;
+  d->from_memory = from_memory;
+}
+
+PeerSignal ImmuneDog::motion_level(const Observation& obs, std::uint32_t target,
+                                   const Eigen::Vector2d& sheep_m, const MemoryKey& alloc_key,
+                                   Decision* d) {
   if (motion_target_ != target) {
     motion_network_.reset();
     motion_target_ = target;
   }
-  const double step_m = params_.max_speed_mps * params_.lookahead_s;
-  static const std::vector<std::int32_t> kMotionIds = {0, 1, 2, 3, 4, 5, 6, 7, kStandstill};
-  std::vector<double> g = motion_affinities(obs, target);
-  std::vector<int> sides(kMotionCount);
-  for (int k = 0; k < kMotionCount; ++k) {
-    sides[k] =
-        IdiotypicCoupling::flank_side(X + step_m * motion_direction(k), sheep_m, obs.zone.centre_m);
-  }
-  PeerSignal motion;
-  motion.sender = obs.self_id;
-  motion.tick = obs.tick;
-  motion.level = SignalLevel::kMotion;
+  PeerSignal motion =
+      level_signal(obs, SignalLevel::kMotion, motion_ids(), motion_affinities(obs, target));
   motion.target_sheep_id = target;
-  motion.antibody_ids = kMotionIds;
-  motion.affinities = g;
-
-  int k_chosen = -1;
-  bool motion_from_memory = false;
   MemoryKey motion_key;
-  if (params_.memory_enabled) {
-    // Same antigen as the allocation key: reuse its pattern instead of encoding again.
-    motion_key = alloc_key;
-    motion_key.level = static_cast<std::uint8_t>(SignalLevel::kMotion);
-    motion_key.target = target;
-    if (auto hit = memory_.recall(motion_key, obs.tick)) {
-      if (*hit >= 0 && *hit < kMotionCount) {
-        k_chosen = *hit;
-        motion_from_memory = true;
-      }
-    }
-  }
-  if (motion_from_memory) {
-    motion.concentrations.resize(kMotionCount);
-    for (int k = 0; k < kMotionCount; ++k) {
-      motion.concentrations[k] = params_.network.alpha * g[k] - params_.network.natural_death_rate;
-    }
-  } else {
-    S_.assign(kMotionCount, 0.0);
-    for (const PeerSignal* p : fresh_) {
-      if (p->level != SignalLevel::kMotion || p->target_sheep_id != target) continue;
-      for (const auto& dog : obs.dogs) {
-        if (dog.id == p->sender) {
-          coupling_.motion_stimulation(sides, *p, dog.position_m, step_m, sheep_m,
-                                       obs.zone.centre_m, &S_);
-        }
-      }
-    }
-    motion_network_.concentrations(kMotionIds, g, S_, obs.time_s, &A_);
-    ++network_evaluations_;
-    k_chosen = ImmuneNetwork::select(A_);
-    motion.concentrations = A_;
-  }
+  bool from_memory = false;
+  const int k_chosen =
+      choose_motion(obs, target, sheep_m, alloc_key, &motion_key, &from_memory, &motion);
   motion.chosen_antibody = k_chosen;
   if (params_.memory_enabled) {
-    remember(obs, std::move(motion_key), k_chosen, target, motion_from_memory);
+    remember(obs, std::move(motion_key), k_chosen, target, from_memory);
   }
+  const double step_m = params_.max_speed_mps * params_.lookahead_s;
   const Eigen::Vector2d dir = motion_direction(k_chosen);
-  d.level = SignalLevel::kMotion;
-  d.chosen_antibody = k_chosen;
-  d.velocity_mps = params_.max_speed_mps * dir;
-  d.target_m = X + step_m * dir;
-  d.from_memory = motion_from_memory;
-  d.signals.push_back(std::move(alloc));
-  d.signals.push_back(std::move(motion));
-  return d;
+  d->level = SignalLevel::kMotion;
+  d->chosen_antibody = k_chosen;
+  d->velocity_mps = params_.max_speed_mps * dir;
+  d->target_m = obs.position_m + step_m * dir;
+  d->from_memory = from_memory;
+  return motion;
+}
+
+int ImmuneDog::recall_motion(const Observation& obs, std::uint32_t target,
+                             const MemoryKey& alloc_key, MemoryKey* key) {
+  // Same antigen as the allocation key: reuse its pattern instead of encoding again.
+  *key = alloc_key;
+  key->level = static_cast<std::uint8_t>(SignalLevel::kMotion);
+  key->target = target;
+  if (auto hit = memory_.recall(*key, obs.tick)) {
+    if (*hit >= 0 && *hit < kMotionCount) return *hit;
+  }
+  return -1;
+}
+
+int ImmuneDog::choose_motion(const Observation& obs, std::uint32_t target,
+                             const Eigen::Vector2d& sheep_m, const MemoryKey& alloc_key,
+                             MemoryKey* key, bool* from_memory, PeerSignal* motion) {
+  const int recalled = params_.memory_enabled ? recall_motion(obs, target, alloc_key, key) : -1;
+  if (recalled >= 0) {
+    *from_memory = true;
+    motion->concentrations = antigen_only_concentrations(motion->affinities);
+    return recalled;
+  }
+  motion_stimulation(obs, target, sheep_m);
+  motion_network_.concentrations(motion_ids(), motion->affinities, S_, obs.time_s, &A_);
+  ++network_evaluations_;
+  motion->concentrations = A_;
+  return ImmuneNetwork::select(A_);
+}
+
+void ImmuneDog::motion_stimulation(const Observation& obs, std::uint32_t target,
+                                   const Eigen::Vector2d& sheep_m) {
+  // Coupled by flank: a peer's motion signal on the same sheep stimulates the motions that
+  // take this dog to the other flank and suppresses those to the peer's own.
+  const double step_m = params_.max_speed_mps * params_.lookahead_s;
+  std::vector<int> sides(kMotionCount);
+  for (int k = 0; k < kMotionCount; ++k) {
+    sides[k] = IdiotypicCoupling::flank_side(obs.position_m + step_m * motion_direction(k), sheep_m,
+                                             obs.zone.centre_m);
+  }
+  S_.assign(kMotionCount, 0.0);
+  for (const PeerSignal* p : fresh_) {
+    if (p->level != SignalLevel::kMotion || p->target_sheep_id != target) continue;
+    for (const auto& dog : obs.dogs) {
+      if (dog.id == p->sender) {
+        coupling_.motion_stimulation(sides, *p, dog.position_m, step_m, sheep_m, obs.zone.centre_m,
+                                     &S_);
+      }
+    }
+  }
 }
 
 Eigen::Vector2d ImmuneDog::drive_velocity(const Observation& obs,

@@ -90,6 +90,50 @@ class ImmuneDog : public DogStrategy {
   void remember(const Observation& obs, MemoryKey key, std::int32_t antibody, std::uint32_t target,
                 bool from_memory);
 
+  // decide()'s steps, in the order it takes them.
+  /// Keeps in fresh_ the peers' signals (not this dog's own) younger than peer_timeout_ticks.
+  void collect_fresh_peers(const Observation& obs, const std::vector<PeerSignal>& peers);
+  /// Allocation level, antigens: ids_ and g_ get one "chase sheep s" antibody per sheep
+  /// outside the zone and its affinity at the dog's position.
+  void allocation_affinities(const Observation& obs);
+  /// A signal of `level` from this dog at this tick, with its antibodies and affinities.
+  PeerSignal level_signal(const Observation& obs, SignalLevel level,
+                          const std::vector<std::int32_t>& antibody_ids,
+                          const std::vector<double>& affinities) const;
+  /// alpha * g - K: what a memory hit broadcasts instead of the network's concentrations.
+  std::vector<double> antigen_only_concentrations(const std::vector<double>& g) const;
+  /// Memory lookup at the allocation level: index in ids_ of the recalled sheep, or -1;
+  /// `key` gets the antigen's key either way.
+  int recall_sheep(const Observation& obs, MemoryKey* key);
+  /// Allocation level, choice: the sheep recalled from memory, else the highest
+  /// concentration of eqs. 1-2 with the peers' stimulation and suppression. Sets `alloc`'s
+  /// concentrations and `from_memory`; returns the chosen sheep's id.
+  std::int32_t choose_sheep(const Observation& obs, MemoryKey* key, bool* from_memory,
+                            PeerSignal* alloc);
+  Eigen::Vector2d sheep_position(const Observation& obs, std::uint32_t sheep_id) const;
+  /// True when a fresh peer's allocation chose the same sheep and that sheep has flanks.
+  bool cooperating(const Observation& obs, std::int32_t chosen_sheep,
+                   const Eigen::Vector2d& sheep_m) const;
+  /// Leaves the motion level: the next cooperation starts from a fresh motion network.
+  void drop_motion_target();
+  /// Allocation level alone: the decision follows the field towards driving `sheep_m`.
+  void follow_field(const Observation& obs, const Eigen::Vector2d& sheep_m,
+                    std::int32_t chosen_sheep, bool from_memory, Decision* d) const;
+  /// Motion level: chooses one of the nine motions while working `target`, fills `d` with
+  /// it and returns the motion signal.
+  PeerSignal motion_level(const Observation& obs, std::uint32_t target,
+                          const Eigen::Vector2d& sheep_m, const MemoryKey& alloc_key, Decision* d);
+  /// Memory lookup at the motion level: the recalled motion or -1; `key` gets its key.
+  int recall_motion(const Observation& obs, std::uint32_t target, const MemoryKey& alloc_key,
+                    MemoryKey* key);
+  /// Motion level, choice: recalled, else by the network with flank coupling.
+  int choose_motion(const Observation& obs, std::uint32_t target, const Eigen::Vector2d& sheep_m,
+                    const MemoryKey& alloc_key, MemoryKey* key, bool* from_memory,
+                    PeerSignal* motion);
+  /// S_ of the nine motions from the peers' motion signals on `target`.
+  void motion_stimulation(const Observation& obs, std::uint32_t target,
+                          const Eigen::Vector2d& sheep_m);
+
   ImmuneDogParams params_;
   PotentialField field_;
   IdiotypicCoupling coupling_;
