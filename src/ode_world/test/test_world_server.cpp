@@ -263,9 +263,10 @@ TEST_F(WorldServerTest, WorldControlChangesThePopulation) {
                                             herding_msgs::kRoleSheep, 0.5, -0.5, 0});
   control_.write(herding_msgs::WorldControl{2, herding_msgs::control::kFail, 2, 0, 0, 0, 0});
   control_.write(herding_msgs::WorldControl{6, herding_msgs::control::kDespawn, 9, 0, 0, 0, 0});
+  // Acknowledged means in the world's reader: it drains them before it steps tick 0.
+  ASSERT_TRUE(control_.wait_for_acks(10.0)) << "ode_world never acknowledged the controls";
   std::map<uint64_t, std::vector<herding_msgs::RobotState>> seen;
   for (uint64_t k = 0; k < 10; ++k) {
-    if (k == 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));  // controls arrive
     command(1, k, 0.0, 0.0);
     command(9, k, 0.0, 0.0);  // sheep 9's controller (dropped while it is not in the world)
     auto s = next_state(2.0, k + 1);
