@@ -161,7 +161,13 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
         nlohmann::json detail = {{"duration_s", e.duration_s}};
         if (r != nullptr) detail["robot"] = r->name;
         monitor.note_event(e.at_s, to_string(e.kind), detail);
-        world->apply(e, placements);
+        try {
+          world->apply(e, placements);
+        } catch (const std::exception& rejected) {
+          // As ode_world does with a WorldControl it cannot apply (a spawn onto a robot, a
+          // revive of a robot that has not failed): the episode goes on without it.
+          monitor.note_event(e.at_s, "world_control_rejected", {{"reason", rejected.what()}});
+        }
       }
       world->step();
       if (o.episode.realtime) {
