@@ -38,7 +38,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
   getrusage(RUSAGE_SELF, &self_at_start);  // this process may run several episodes
   const std::string strategy = o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy;
   EpisodeMonitor monitor(s, o.episode.seed, strategy,
-                         o.episode.realtime ? "dds-realtime" : "dds-lockstep");
+                         o.episode.realtime ? "dds-realtime" : "dds-lockstep",
+                         EpisodeMonitor::kSignalLagTicks);
   ResultWriter results(o.out_dir);
   std::filesystem::create_directories(o.out_dir + "/logs");
 

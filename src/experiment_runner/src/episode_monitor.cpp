@@ -27,8 +27,12 @@ const char* to_string(Outcome o) {
 }
 
 EpisodeMonitor::EpisodeMonitor(const Scenario& scenario, std::uint64_t seed, std::string strategy,
-                               std::string mode)
-    : scenario_(scenario), seed_(seed), strategy_(std::move(strategy)), mode_(std::move(mode)) {
+                               std::string mode, std::uint64_t signal_lag_ticks)
+    : scenario_(scenario),
+      seed_(seed),
+      strategy_(std::move(strategy)),
+      mode_(std::move(mode)),
+      signal_lag_ticks_(signal_lag_ticks) {
   csv_ = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
 }
 
@@ -95,6 +99,7 @@ void EpisodeMonitor::apply_signals_before(std::uint64_t tick) {
 }
 
 void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
+  judge_held();  // what was observed counts, up to the end
   if (finished()) return;
   outcome_ = outcome;
   reason_ = reason;
@@ -104,7 +109,30 @@ void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
 
 Outcome EpisodeMonitor::observe(const WorldObs& w) {
   if (finished()) return outcome_;
-  if (last_tick_ && w.tick <= *last_tick_) return outcome_;
+  const bool newer = held_states_.empty() ? (!last_tick_ || w.tick > *last_tick_)
+                                          : w.tick > held_states_.back().tick;
+  if (!newer) return outcome_;  // a repeat (republished tick) or out of order
+  held_states_.push_back(w);
+  std::size_t judged = 0;
+  while (judged < held_states_.size() && !finished() &&
+         held_states_[judged].tick + signal_lag_ticks_ <= w.tick) {
+    judge(held_states_[judged++]);
+  }
+  held_states_.erase(held_states_.begin(),
+                     held_states_.begin() + static_cast<std::ptrdiff_t>(judged));
+  if (finished()) held_states_.clear();
+  return outcome_;
+}
+
+void EpisodeMonitor::judge_held() {
+  for (const WorldObs& w : held_states_) {
+    if (finished()) break;
+    judge(w);
+  }
+  held_states_.clear();
+}
+
+void EpisodeMonitor::judge(const WorldObs& w) {
   if (!last_tick_) note_event(w.time_s, "started", {{"tick", w.tick}});
   apply_signals_before(w.tick);
   last_tick_ = w.tick;
@@ -201,7 +229,6 @@ Outcome EpisodeMonitor::observe(const WorldObs& w) {
     reason_ = "time limit " + std::to_string(scenario_.time_limit_s) + " s";
     note_event(w.time_s, "ended", {{"outcome", "time_limit"}});
   }
-  return outcome_;
 }
 
 nlohmann::json EpisodeMonitor::summary() const {

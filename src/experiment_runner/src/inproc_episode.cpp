@@ -97,7 +97,8 @@ EpisodeResult run_inproc_episode(const Scenario& s, const InprocEpisodeOptions& 
   const auto wall_start = Clock::now();
   const std::string engine = o.engine.empty() ? s.engine : o.engine;
   const std::string strategy = o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy;
-  EpisodeMonitor monitor(s, o.episode.seed, strategy, "inproc-" + engine);
+  EpisodeMonitor monitor(s, o.episode.seed, strategy, "inproc-" + engine,
+                         EpisodeMonitor::kSignalLagTicks);
   ResultWriter results(o.out_dir);
   EpisodeResult result;
   auto finish = [&](Outcome forced, const std::string& reason) {

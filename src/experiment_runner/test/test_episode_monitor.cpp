@@ -150,3 +150,23 @@ TEST(EpisodeMonitor, SignalsApplyInTickOrderWhateverTheirArrival) {
   EXPECT_EQ(early.summary()["dogs"]["D1"]["allocation_switches"], 1);
   EXPECT_EQ(late.summary()["dogs"]["D1"]["allocation_switches"], 1);
 }
+
+// Tests that with a signal lag a dog signal arriving several ticks behind the states still
+// counts for the tick after its own, exactly as one that came at once.
+TEST(EpisodeMonitor, LateSignalsCountWithinTheSignalLag) {
+  const auto s = scenario();
+  er::EpisodeMonitor prompt(s, 1, "greedy", "test", 5), late(s, 1, "greedy", "test", 5);
+  for (std::uint64_t k = 0; k < 12; ++k) {
+    const std::uint32_t target = k < 6 ? 11 : 12;
+    prompt.note_signal(1, k, false, target, -1);
+    prompt.observe(at(k, 0.0, 0.0));
+    late.observe(at(k, 0.0, 0.0));
+    if (k >= 3) late.note_signal(1, k - 3, false, k - 3 < 6 ? 11 : 12, -1);  // 3 ticks behind
+  }
+  for (std::uint64_t k = 9; k < 12; ++k) late.note_signal(1, k, false, 12, -1);
+  prompt.abort(er::Outcome::kInterrupted, "end");
+  late.abort(er::Outcome::kInterrupted, "end");
+  EXPECT_EQ(prompt.trajectories_csv(), late.trajectories_csv());
+  EXPECT_EQ(prompt.ticks(), 12u) << "states held for the lag are judged at the end";
+  EXPECT_EQ(late.summary()["dogs"]["D1"]["allocation_switches"], 1);
+}

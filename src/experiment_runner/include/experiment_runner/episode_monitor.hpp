@@ -35,8 +35,14 @@ const char* to_string(Outcome outcome);
 
 class EpisodeMonitor {
  public:
+  // `signal_lag_ticks`: a world state is judged only once a state this many ticks newer has
+  // been observed (or at the end), so every dog signal of the ticks before it has arrived
+  // even when the bus delivers it a few ticks behind the states of other writers (Cyclone
+  // does not order samples across writers; seen 2+ ticks behind under load). Both engines use
+  // kSignalLagTicks, so their results do not depend on arrival order; 0 judges at once.
+  static constexpr std::uint64_t kSignalLagTicks = 25;
   EpisodeMonitor(const Scenario& scenario, std::uint64_t seed, std::string strategy,
-                 std::string mode);
+                 std::string mode, std::uint64_t signal_lag_ticks = 0);
 
   // Feeds one world state (ticks in increasing order; repeats are ignored). Returns the
   // outcome so far (kRunning, kSuccess or kTimeLimit).
@@ -73,6 +79,8 @@ class EpisodeMonitor {
   std::string text_summary() const;
 
  private:
+  void judge(const WorldObs& world);  // what observe() did before states were held
+  void judge_held();                  // every held state, at once (the end)
   bool in_zone(const RobotObs& r) const;
   bool near_border(const RobotObs& r) const;
   std::string name_of(std::uint32_t id) const;
@@ -108,6 +116,8 @@ class EpisodeMonitor {
     std::int32_t chosen_antibody;
   };
   std::vector<HeldSignal> held_signals_;  // note_signal() until a later tick is observed
+  std::uint64_t signal_lag_ticks_ = 0;
+  std::vector<WorldObs> held_states_;  // observed, not judged yet (signal_lag_ticks)
   void apply_signals_before(std::uint64_t tick);
   struct Phase {
     std::string name;
