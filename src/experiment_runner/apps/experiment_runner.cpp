@@ -65,9 +65,8 @@ int run_parity(const std::string& scenario_path, const std::string& strategies_t
       if (interrupted()) return 130;
       const er::ParityResult r = er::check_engine_parity(s, seed, st, out, dds);
       ++total;
-      std::cout << st << " seed " << seed << ": in-process " << er::to_string(r.inproc)
-                << ", DDS " << er::to_string(r.dds) << ": "
-                << (r.agree() ? "identical" : "DIFFERENT") << "\n";
+      std::cout << st << " seed " << seed << ": in-process " << er::to_string(r.inproc) << ", DDS "
+                << er::to_string(r.dds) << ": " << (r.agree() ? "identical" : "DIFFERENT") << "\n";
       for (const auto& d : r.differences) std::cout << "  " << d << "\n";
       if (r.agree()) ++agreed;
     }
@@ -316,8 +315,7 @@ int run_main(int argc, char** argv) {
       return rep.failed_to_run > 0 ? 3 : 0;
     }
     if (*parity) {
-      return run_parity(p_scenario, p_strategies, p_seeds, p_first, p_jitter_m, p_out,
-                        interrupted);
+      return run_parity(p_scenario, p_strategies, p_seeds, p_first, p_jitter_m, p_out, interrupted);
     }
     if (*merge) {
       const std::string out = m_out.empty() ? m_dirs.front() : m_out;

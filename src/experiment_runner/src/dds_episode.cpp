@@ -297,8 +297,8 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
       if (monitor.finished()) break;
       starting = !got_first;
       // Sent again until tick 0 arrives (the world's reader may match late too).
-      if (wait_for_start && !got_first &&
-          (!start_sent_at || seconds_since(*start_sent_at) > 0.1) && recorder_ready()) {
+      if (wait_for_start && !got_first && (!start_sent_at || seconds_since(*start_sent_at) > 0.1) &&
+          recorder_ready()) {
         hm::WorldControl start{};
         start.action = hm::control::kStart;
         control.write(start);
@@ -321,8 +321,7 @@ EpisodeResult run_dds_episode(const Scenario& s, const DdsEpisodeOptions& o) {
         forced = Outcome::kError;
         reason = "no WorldState within " + std::to_string(o.startup_timeout_s) +
                  " s of start (recorder matched " +
-                 std::to_string(recorder->matched_writers(hm::topics::kWorldState)) +
-                 " world, " +
+                 std::to_string(recorder->matched_writers(hm::topics::kWorldState)) + " world, " +
                  std::to_string(recorder->matched_writers(hm::topics::kVelocityCommand)) +
                  " command and " +
                  std::to_string(recorder->matched_writers(hm::topics::kImmuneSignal)) +

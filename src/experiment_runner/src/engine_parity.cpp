@@ -22,8 +22,8 @@ std::string read_text(const std::string& path) {
 
 // What describes how an episode was run, not what happened in it.
 const std::set<std::string>& run_keys() {
-  static const std::set<std::string> keys = {"mode",    "engine", "wall_time_s", "realtime_factor",
-                                             "cpu_s",   "wall_phases_s"};
+  static const std::set<std::string> keys = {
+      "mode", "engine", "wall_time_s", "realtime_factor", "cpu_s", "wall_phases_s"};
   return keys;
 }
 
@@ -38,7 +38,8 @@ void compare_json(const std::string& path, const nlohmann::json& a, const nlohma
       if (path.empty() && run_keys().count(k)) continue;
       const std::string sub = path.empty() ? k : path + "." + k;
       if (!a.contains(k) || !b.contains(k)) {
-        out->push_back("summary.json: " + sub + ": only in " + (a.contains(k) ? "first" : "second"));
+        out->push_back("summary.json: " + sub + ": only in " +
+                       (a.contains(k) ? "first" : "second"));
       } else {
         compare_json(sub, a[k], b[k], out, limit);
       }
@@ -64,8 +65,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 }  // namespace
 
-std::vector<std::string> compare_episode_results(const std::string& dir_a,
-                                                 const std::string& dir_b, std::size_t limit) {
+std::vector<std::string> compare_episode_results(const std::string& dir_a, const std::string& dir_b,
+                                                 std::size_t limit) {
   std::vector<std::string> out;
   compare_json("", nlohmann::json::parse(read_text(dir_a + "/summary.json")),
                nlohmann::json::parse(read_text(dir_b + "/summary.json")), &out, limit);
@@ -81,9 +82,8 @@ std::vector<std::string> compare_episode_results(const std::string& dir_a,
   return out;
 }
 
-ParityResult check_engine_parity(const Scenario& s, std::uint64_t seed,
-                                 const std::string& strategy, const std::string& out_dir,
-                                 const DdsEpisodeOptions& dds) {
+ParityResult check_engine_parity(const Scenario& s, std::uint64_t seed, const std::string& strategy,
+                                 const std::string& out_dir, const DdsEpisodeOptions& dds) {
   ParityResult r;
   r.seed = seed;
   r.strategy = strategy.empty() ? s.dogs.strategy : strategy;

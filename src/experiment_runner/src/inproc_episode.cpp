@@ -47,8 +47,8 @@ class InprocAgents {
   // waits for a spawned robot's first command, which comes from a process that has heard
   // nothing before (docs/architecture.md, lockstep step 3).
   void start_dog(std::uint32_t id) {
-    dogs_.push_back(std::make_unique<hc::ControllerHost>(dog_config_,
-                                                         hc::DogBrain::make(id, dog_config_)));
+    dogs_.push_back(
+        std::make_unique<hc::ControllerHost>(dog_config_, hc::DogBrain::make(id, dog_config_)));
     started_.push_back(id);
   }
   bool started(std::uint32_t id) const {

@@ -16,7 +16,8 @@ namespace {
 const Placement& placement_of(const std::vector<Placement>& placements, std::uint32_t id) {
   auto it = std::find_if(placements.begin(), placements.end(),
                          [&](const Placement& p) { return p.id == id; });
-  if (it == placements.end()) throw std::runtime_error("no placement for robot " + std::to_string(id));
+  if (it == placements.end())
+    throw std::runtime_error("no placement for robot " + std::to_string(id));
   return *it;
 }
 

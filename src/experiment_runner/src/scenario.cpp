@@ -13,7 +13,6 @@
 
 namespace experiment_runner {
 
-
 const char* to_string(EventKind kind) {
   switch (kind) {
     case EventKind::kFail:

@@ -277,10 +277,10 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
 // them identical (exit 0), as a user checks their own scenario.
 TEST(RunCli, ParityCommandFindsBothEnginesIdentical) {
   const std::string out = tmp("parity"), log = tmp("parity.log");
-  const pid_t pid = spawn({EXPERIMENT_RUNNER_EXE, "parity",
-                           std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml", "--seeds", "1",
-                           "--strategies", "immune,greedy", "--out", out},
-                          {}, log);
+  const pid_t pid = spawn(
+      {EXPERIMENT_RUNNER_EXE, "parity", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
+       "--seeds", "1", "--strategies", "immune,greedy", "--out", out},
+      {}, log);
   EXPECT_EQ(wait_exit(pid, 60), 0);
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

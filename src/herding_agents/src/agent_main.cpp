@@ -10,12 +10,12 @@
 #include <thread>
 #include <vector>
 
-#include "herding_control/agent_config.hpp"
 #include "herding_agents/agent_runtime.hpp"
 #include "herding_agents/bus_diagnostics.hpp"
+#include "herding_agents/strategy_plugins.hpp"
+#include "herding_control/agent_config.hpp"
 #include "herding_control/dog_brain.hpp"
 #include "herding_control/sheep_brain.hpp"
-#include "herding_agents/strategy_plugins.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
 #include "herding_dds/shutdown.hpp"

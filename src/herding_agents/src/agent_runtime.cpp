@@ -323,7 +323,8 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // A peer that is live on the bus but not heard yet (it joined a moment ago, its first signal
   // is on its way) counts too: the reader's alive writers, minus our own.
   const std::uint64_t prev = pending_->tick - 1;
-  if (host_.peers().has_all(prev) && host_.peers().count_at(prev) >= live_peer_writers()) return true;
+  if (host_.peers().has_all(prev) && host_.peers().count_at(prev) >= live_peer_writers())
+    return true;
   return std::chrono::duration<double>(now - pending_since_).count() >=
          config_.comm.peer_wait_timeout_s;
 }

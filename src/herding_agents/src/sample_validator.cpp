@@ -8,7 +8,7 @@ namespace herding_agents {
 
 namespace {
 bool finite(double x) { return std::isfinite(x); }
-constexpr std::uint32_t kMaxRobots = 100000;   // a larger sequence is malformed
+constexpr std::uint32_t kMaxRobots = 100000;  // a larger sequence is malformed
 constexpr std::uint32_t kMaxAntibodies = 4096;
 }  // namespace
 
@@ -19,9 +19,10 @@ std::optional<WorldSnapshot> SampleValidator::world_state(
     diag_->drop("world_state.bad_stamp", "tick " + std::to_string(msg.tick));
     return std::nullopt;
   }
-  if (msg.robots._length > kMaxRobots || (msg.robots._length > 0 && msg.robots._buffer == nullptr)) {
-    diag_->drop("world_state.malformed", "robots sequence of length " +
-                                             std::to_string(msg.robots._length));
+  if (msg.robots._length > kMaxRobots ||
+      (msg.robots._length > 0 && msg.robots._buffer == nullptr)) {
+    diag_->drop("world_state.malformed",
+                "robots sequence of length " + std::to_string(msg.robots._length));
     return std::nullopt;
   }
   WorldSnapshot w;
@@ -33,13 +34,13 @@ std::optional<WorldSnapshot> SampleValidator::world_state(
     const herding_msgs::RobotState& r = msg.robots._buffer[i];
     if (!finite(r.x) || !finite(r.y) || !finite(r.yaw) || !finite(r.linear_velocity) ||
         !finite(r.angular_velocity)) {
-      diag_->drop("world_state.nan_pose", "robot " + std::to_string(r.robot_id) + " at tick " +
-                                              std::to_string(msg.tick));
+      diag_->drop("world_state.nan_pose",
+                  "robot " + std::to_string(r.robot_id) + " at tick " + std::to_string(msg.tick));
       continue;
     }
     if (r.role != herding_msgs::kRoleDog && r.role != herding_msgs::kRoleSheep) {
-      diag_->drop("world_state.unknown_role", "robot " + std::to_string(r.robot_id) + " role " +
-                                                  std::to_string(int(r.role)));
+      diag_->drop("world_state.unknown_role",
+                  "robot " + std::to_string(r.robot_id) + " role " + std::to_string(int(r.role)));
       continue;
     }
     RobotSnapshot s;
@@ -54,20 +55,18 @@ std::optional<WorldSnapshot> SampleValidator::world_state(
   }
   std::stable_sort(w.robots.begin(), w.robots.end(),
                    [](const RobotSnapshot& a, const RobotSnapshot& b) { return a.id < b.id; });
-  auto dup = std::adjacent_find(w.robots.begin(), w.robots.end(),
-                                [](const RobotSnapshot& a, const RobotSnapshot& b) {
-                                  return a.id == b.id;
-                                });
+  auto dup = std::adjacent_find(
+      w.robots.begin(), w.robots.end(),
+      [](const RobotSnapshot& a, const RobotSnapshot& b) { return a.id == b.id; });
   while (dup != w.robots.end()) {
     diag_->drop("world_state.duplicate_id", "robot " + std::to_string(dup->id));
     // Keep the first entry of that id, drop the repeats.
-    auto last = std::find_if(dup, w.robots.end(),
-                             [&](const RobotSnapshot& r) { return r.id != dup->id; });
+    auto last =
+        std::find_if(dup, w.robots.end(), [&](const RobotSnapshot& r) { return r.id != dup->id; });
     w.robots.erase(dup + 1, last);
-    dup = std::adjacent_find(w.robots.begin(), w.robots.end(),
-                             [](const RobotSnapshot& a, const RobotSnapshot& b) {
-                               return a.id == b.id;
-                             });
+    dup = std::adjacent_find(
+        w.robots.begin(), w.robots.end(),
+        [](const RobotSnapshot& a, const RobotSnapshot& b) { return a.id == b.id; });
   }
   return w;
 }
@@ -105,16 +104,16 @@ std::optional<ArenaSnapshot> SampleValidator::arena_info(const herding_msgs::Are
 
 std::optional<immune_core::PeerSignal> SampleValidator::immune_signal(
     const herding_msgs::ImmuneSignal& msg) const {
-  const std::string who = "sender " + std::to_string(msg.sender) + " tick " +
-                          std::to_string(msg.tick);
+  const std::string who =
+      "sender " + std::to_string(msg.sender) + " tick " + std::to_string(msg.tick);
   if (msg.level != herding_msgs::kLevelAllocation && msg.level != herding_msgs::kLevelMotion) {
     diag_->drop("immune_signal.unknown_level", who + " level " + std::to_string(int(msg.level)));
     return std::nullopt;
   }
   const std::uint32_t n = msg.antibody_ids._length;
   if (n > kMaxAntibodies || msg.affinities._length != n || msg.concentrations._length != n ||
-      (n > 0 && (!msg.antibody_ids._buffer || !msg.affinities._buffer ||
-                 !msg.concentrations._buffer))) {
+      (n > 0 &&
+       (!msg.antibody_ids._buffer || !msg.affinities._buffer || !msg.concentrations._buffer))) {
     diag_->drop("immune_signal.malformed", who + ": sequence lengths differ");
     return std::nullopt;
   }
@@ -122,7 +121,7 @@ std::optional<immune_core::PeerSignal> SampleValidator::immune_signal(
   s.sender = msg.sender;
   s.tick = msg.tick;
   s.level = msg.level == herding_msgs::kLevelMotion ? immune_core::SignalLevel::kMotion
-                                                   : immune_core::SignalLevel::kAllocation;
+                                                    : immune_core::SignalLevel::kAllocation;
   s.target_sheep_id = msg.target_sheep_id;
   s.chosen_antibody = msg.chosen_antibody;
   s.antibody_ids.assign(msg.antibody_ids._buffer, msg.antibody_ids._buffer + n);
@@ -149,7 +148,7 @@ herding_msgs::ImmuneSignal to_message(immune_core::PeerSignal& s) {
   herding_msgs::ImmuneSignal m{};
   m.sender = s.sender;
   m.level = s.level == immune_core::SignalLevel::kMotion ? herding_msgs::kLevelMotion
-                                                        : herding_msgs::kLevelAllocation;
+                                                         : herding_msgs::kLevelAllocation;
   m.tick = s.tick;
   m.target_sheep_id = s.target_sheep_id;
   m.antibody_ids = herding_dds::borrow_sequence<herding_msgs::Int32Seq>(s.antibody_ids);

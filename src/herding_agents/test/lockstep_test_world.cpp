@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "herding_control/point_world.hpp"
 #include "herding_dds/gated_reader.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
@@ -28,7 +29,6 @@
 #include "herding_dds/shutdown.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
-#include "herding_control/point_world.hpp"
 #include "herding_msgs/msgs.hpp"
 
 namespace {
@@ -39,8 +39,8 @@ namespace hc = herding_control;
 
 struct Robot {
   herding_msgs::RobotState state{};  // the start pose
-  bool live = false;         // its command instance has a live writer
-  bool has_command = false;  // of the current tick
+  bool live = false;                 // its command instance has a live writer
+  bool has_command = false;          // of the current tick
   double linear = 0.0, angular = 0.0;
 };
 
@@ -176,10 +176,9 @@ int run_main(int argc, char** argv) {
   auto publish = [&] {
     states.clear();
     for (const auto& r : world.snapshot().robots) {
-      states.push_back({r.id,
-                        r.role == hc::Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep,
-                        r.position_m.x(), r.position_m.y(), r.yaw_rad, r.linear_mps,
-                        r.angular_radps, r.alive});
+      states.push_back(
+          {r.id, r.role == hc::Role::kDog ? herding_msgs::kRoleDog : herding_msgs::kRoleSheep,
+           r.position_m.x(), r.position_m.y(), r.yaw_rad, r.linear_mps, r.angular_radps, r.alive});
     }
     herding_msgs::WorldState w{};
     w.tick = tick;
@@ -260,8 +259,9 @@ int run_main(int argc, char** argv) {
       const hc::Twist twist = r.has_command ? hc::Twist{r.linear, r.angular} : hc::Twist{};
       if (trace) {
         const hc::RobotSnapshot* b = before.find(id);
-        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n", static_cast<unsigned long long>(tick), id,
-                     b->position_m.x(), b->position_m.y(), twist.linear_mps, twist.angular_radps);
+        std::fprintf(trace, "%llu %u %.17g %.17g %.17g %.17g\n",
+                     static_cast<unsigned long long>(tick), id, b->position_m.x(),
+                     b->position_m.y(), twist.linear_mps, twist.angular_radps);
       }
       world.set_command(id, twist);
     }

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "herding_agents/agent_runtime.hpp"
-#include "herding_control/dog_brain.hpp"
 #include "herding_agents/sample_validator.hpp"
+#include "herding_control/dog_brain.hpp"
 #include "immune_core/registry.hpp"
 
 using namespace herding_agents;

@@ -25,19 +25,40 @@ TEST(AgentsCli, HelpDocumentsFlags) {
 TEST(AgentsCli, BadInputExitsTwoWithMessage) {
   const std::string err = tmp("bad.err");
   const std::string bad = write_file("bad.yaml", "seed: 1\ncontrol:\n  max_speed: 3\n");
-  EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", bad, "--robot-id", "1"}, "", err), 20.0), 2);
+  EXPECT_EQ(
+      wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", bad, "--robot-id", "1"}, "", err),
+                20.0),
+      2);
   EXPECT_NE(slurp(err).find(bad + ":3:3: control.max_speed: unknown key"), std::string::npos)
       << slurp(err);
   const std::string good = write_file("good.yaml", "strategy: {name: immune, params: {nope: 1}}\n");
-  EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", good, "--robot-id", "1"}, "", err), 20.0), 2);
+  EXPECT_EQ(
+      wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", good, "--robot-id", "1"}, "", err),
+                20.0),
+      2);
   EXPECT_NE(slurp(err).find("strategy.params.nope"), std::string::npos) << slurp(err);
   EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", good, "--robot-id", "1",
-                             "--strategy", "no-such"}, "", err), 20.0), 2);
+                             "--strategy", "no-such"},
+                            "", err),
+                      20.0),
+            2);
   EXPECT_NE(slurp(err).find("unknown dog strategy 'no-such'"), std::string::npos) << slurp(err);
   EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", good, "--robot-id", "1",
-                             "--plugin", "/nonexistent/libx.so"}, "", err), 20.0), 2);
+                             "--plugin", "/nonexistent/libx.so"},
+                            "", err),
+                      20.0),
+            2);
   EXPECT_NE(slurp(err).find("cannot load strategy plugin"), std::string::npos) << slurp(err);
-  EXPECT_EQ(wait_exit(spawn({env("HERDING_SHEEP_AGENT"), "--config", good, "--robot-ids", "1,x"}, "", err), 20.0), 2);
-  EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", "/nonexistent.yaml", "--robot-id", "1"}, "", err), 20.0), 2);
-  EXPECT_NE(slurp(err).find("/nonexistent.yaml: cannot open agent configuration"), std::string::npos) << slurp(err);
+  EXPECT_EQ(wait_exit(spawn({env("HERDING_SHEEP_AGENT"), "--config", good, "--robot-ids", "1,x"},
+                            "", err),
+                      20.0),
+            2);
+  EXPECT_EQ(wait_exit(spawn({env("HERDING_DOG_AGENT"), "--config", "/nonexistent.yaml",
+                             "--robot-id", "1"},
+                            "", err),
+                      20.0),
+            2);
+  EXPECT_NE(slurp(err).find("/nonexistent.yaml: cannot open agent configuration"),
+            std::string::npos)
+      << slurp(err);
 }

@@ -27,8 +27,10 @@ comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05, start_with_dogs: [1, 
                              "2,-0.9,0.3,0", "--sheep", "10,-0.5,-0.5,0", "--wait-for", "3",
                              "--max-ticks", "6000", "--min-tick-wall", "0.01", "--deadline", "0.3"},
                             out);
-  const pid_t dog1 = spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "1"}, "", log1);
-  const pid_t dog2 = spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "2"}, "", log2);
+  const pid_t dog1 =
+      spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "1"}, "", log1);
+  const pid_t dog2 =
+      spawn({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "2"}, "", log2);
   const pid_t sheep = spawn({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"});
   // Let the episode run with both dogs (they must have met), then kill dog 2.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);

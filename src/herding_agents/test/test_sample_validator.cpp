@@ -8,7 +8,8 @@
 using namespace herding_agents;
 
 namespace {
-herding_msgs::RobotState robot(std::uint32_t id, double x, std::uint8_t role = herding_msgs::kRoleSheep) {
+herding_msgs::RobotState robot(std::uint32_t id, double x,
+                               std::uint8_t role = herding_msgs::kRoleSheep) {
   herding_msgs::RobotState r{};
   r.robot_id = id;
   r.role = role;

@@ -24,9 +24,8 @@ ControllerHost::ControllerHost(const AgentConfig& config,
 
 bool ControllerHost::hear(const immune_core::PeerSignal& signal, double tick_time_s) {
   if (signal.sender == self_id_) return false;
-  const bool delivered =
-      !faults_.drop_signal(signal.sender, static_cast<std::uint8_t>(signal.level), signal.tick,
-                           tick_time_s);
+  const bool delivered = !faults_.drop_signal(
+      signal.sender, static_cast<std::uint8_t>(signal.level), signal.tick, tick_time_s);
   return tracker_.add(signal, delivered);
 }
 

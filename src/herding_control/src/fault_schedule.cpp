@@ -9,8 +9,9 @@ namespace herding_control {
 FaultSchedule::FaultSchedule(const PerceptionConfig& base, std::vector<FaultWindow> windows,
                              std::uint64_t seed)
     : base_(base), windows_(std::move(windows)), seed_(seed) {
-  std::stable_sort(windows_.begin(), windows_.end(),
-                   [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
+  std::stable_sort(
+      windows_.begin(), windows_.end(),
+      [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
 }
 
 PerceptionConfig FaultSchedule::perception_at(double time_s) const {

@@ -9,8 +9,7 @@ namespace herding_control {
 
 using herding_geometry::wrap_angle;
 
-Twist HeadingController::track_velocity(double yaw_rad,
-                                        const Eigen::Vector2d& velocity_mps) const {
+Twist HeadingController::track_velocity(double yaw_rad, const Eigen::Vector2d& velocity_mps) const {
   Twist t;
   const double speed = std::min(velocity_mps.norm(), config_.max_linear_mps);
   if (!std::isfinite(speed) || speed < 1e-9) return t;

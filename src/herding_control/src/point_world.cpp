@@ -66,8 +66,8 @@ void PointWorld::step() {
     b.velocity.angular_radps =
         std::clamp(b.command.angular_radps, -config_.max_angular_radps, config_.max_angular_radps);
     b.yaw_rad = herding_geometry::wrap_angle(b.yaw_rad + b.velocity.angular_radps * dt);
-    b.position_m += b.velocity.linear_mps * dt * Eigen::Vector2d(std::cos(b.yaw_rad),
-                                                                  std::sin(b.yaw_rad));
+    b.position_m +=
+        b.velocity.linear_mps * dt * Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad));
   }
   if (config_.resolve_overlaps) resolve_overlaps();
   for (auto& [id, b] : robots_) {
@@ -109,7 +109,8 @@ void PointWorld::keep_inside(Body* b) const {
   for (const auto& o : config_.arena.obstacles) {
     const Eigen::Vector2d d = b->position_m - o.centre_m;
     const double dist = d.norm();
-    if (dist < o.radius_m + r && dist > 1e-9) b->position_m = o.centre_m + d / dist * (o.radius_m + r);
+    if (dist < o.radius_m + r && dist > 1e-9)
+      b->position_m = o.centre_m + d / dist * (o.radius_m + r);
   }
   const auto& a = config_.arena.bounds;
   b->position_m.x() = std::clamp(b->position_m.x(), a.x_min_m + r, a.x_max_m - r);

@@ -20,7 +20,9 @@ std::unique_ptr<SheepBrain> SheepBrain::make(std::vector<std::uint32_t> robot_id
                                              const AgentConfig& config) {
   return std::make_unique<SheepBrain>(
       std::move(robot_ids),
-      [&](std::uint32_t id) { return make_seeded_sheep_model(config.sheep_model, config.seed, id); },
+      [&](std::uint32_t id) {
+        return make_seeded_sheep_model(config.sheep_model, config.seed, id);
+      },
       config);
 }
 
@@ -53,8 +55,7 @@ immune_core::SheepObservation SheepBrain::observe(std::uint32_t id, const WorldS
   return obs;
 }
 
-std::vector<RobotCommand> SheepBrain::decide(const WorldSnapshot& world,
-                                             const ArenaSnapshot& arena,
+std::vector<RobotCommand> SheepBrain::decide(const WorldSnapshot& world, const ArenaSnapshot& arena,
                                              const std::vector<immune_core::PeerSignal>&,
                                              std::vector<immune_core::PeerSignal>*) {
   double dt_s = default_dt_s_;

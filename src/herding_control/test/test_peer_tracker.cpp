@@ -7,7 +7,8 @@ using immune_core::PeerSignal;
 using immune_core::SignalLevel;
 
 namespace {
-PeerSignal sig(std::uint32_t sender, std::uint64_t tick, SignalLevel level = SignalLevel::kAllocation) {
+PeerSignal sig(std::uint32_t sender, std::uint64_t tick,
+               SignalLevel level = SignalLevel::kAllocation) {
   PeerSignal s;
   s.sender = sender;
   s.tick = tick;

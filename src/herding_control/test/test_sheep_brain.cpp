@@ -17,14 +17,13 @@ WorldSnapshot scene() {
     w.robots.push_back(r);
   };
   add(1, Role::kDog, -0.2, 0.0, 0.0);
-  add(10, Role::kSheep, 0.0, 0.0, 0.0);  // dog 0.2 m behind it
+  add(10, Role::kSheep, 0.0, 0.0, 0.0);   // dog 0.2 m behind it
   add(11, Role::kSheep, 0.9, -0.5, 0.0);  // no dog near
   return w;
 }
 SheepBrain brain(const AgentConfig& c, std::vector<std::uint32_t> ids) {
   return SheepBrain(
-      ids, [&](std::uint32_t id) { return make_seeded_sheep_model(c.sheep_model, c.seed, id); },
-      c);
+      ids, [&](std::uint32_t id) { return make_seeded_sheep_model(c.sheep_model, c.seed, id); }, c);
 }
 }  // namespace
 

@@ -16,8 +16,7 @@ void offered_deadline_missed(dds_entity_t, const dds_offered_deadline_missed_sta
 void data_available(dds_entity_t, void* arg) {
   static_cast<const ReaderCallbacks*>(arg)->on_data_available();
 }
-void subscription_matched(dds_entity_t, const dds_subscription_matched_status_t status,
-                          void* arg) {
+void subscription_matched(dds_entity_t, const dds_subscription_matched_status_t status, void* arg) {
   static_cast<const ReaderCallbacks*>(arg)->on_subscription_matched(status);
 }
 void liveliness_changed(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {

@@ -22,7 +22,8 @@ std::shared_ptr<Entity> acquire_domain(dds_domainid_t id) {
   if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
     return nullptr;  // created by someone else in this process (e.g. Cyclone's own default)
   }
-  check(domain, ("dds_create_domain(" + std::to_string(id) + ", built-in localhost config)").c_str());
+  check(domain,
+        ("dds_create_domain(" + std::to_string(id) + ", built-in localhost config)").c_str());
   auto owned = std::make_shared<Entity>(domain);
   domains[id] = owned;
   return owned;

@@ -25,7 +25,9 @@ void WaitSet::attach_reader(dds_entity_t reader, dds_attach_t token) {
   check(dds_waitset_attach(waitset_.handle(), cond, token), "dds_waitset_attach(reader)");
 }
 
-void WaitSet::wake() { check(dds_set_guardcondition(guard_.handle(), true), "dds_set_guardcondition"); }
+void WaitSet::wake() {
+  check(dds_set_guardcondition(guard_.handle(), true), "dds_set_guardcondition");
+}
 
 std::vector<dds_attach_t> WaitSet::wait(double timeout_s) {
   std::array<dds_attach_t, 16> triggered{};

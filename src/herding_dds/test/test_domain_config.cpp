@@ -40,7 +40,10 @@ TEST(DomainConfig, DomainIdComesFromRosDomainId) {
       EXPECT_NE(std::string(e.what()).find("ROS_DOMAIN_ID"), std::string::npos);
     }
   }
-  if (saved) setenv("ROS_DOMAIN_ID", keep.c_str(), 1); else unsetenv("ROS_DOMAIN_ID");
+  if (saved)
+    setenv("ROS_DOMAIN_ID", keep.c_str(), 1);
+  else
+    unsetenv("ROS_DOMAIN_ID");
 }
 
 // Tests that two domains do not see each other: a writer in one never matches a reader of

@@ -21,8 +21,10 @@ int sh(const std::string& command) {
 std::string host_config(const std::string& self, const std::string& peer) {
   return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"" + self +
          "\"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
-         "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>"
-         "<Peers><Peer address=\"" + peer + "\"/></Peers></Discovery></Domain></CycloneDDS>";
+         "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</"
+         "MaxAutoParticipantIndex>"
+         "<Peers><Peer address=\"" +
+         peer + "\"/></Peers></Discovery></Domain></CycloneDDS>";
 }
 
 class MultiHost : public ::testing::Test {
@@ -36,11 +38,14 @@ class MultiHost : public ::testing::Test {
     const int net = static_cast<int>(getpid() % 250) + 1;
     addr_a_ = "10.231." + std::to_string(net) + ".1";
     addr_b_ = "10.231." + std::to_string(net) + ".2";
-    ASSERT_EQ(sh("ip netns add " + ns_a_), 0) << "cannot create network namespaces (needs root and iproute2)";
+    ASSERT_EQ(sh("ip netns add " + ns_a_), 0)
+        << "cannot create network namespaces (needs root and iproute2)";
     ASSERT_EQ(sh("ip netns add " + ns_b_), 0);
     ASSERT_EQ(sh("ip link add " + veth_a + " netns " + ns_a_ + " type veth peer name " + veth_b +
-                 " netns " + ns_b_), 0);
-    for (const auto& [ns, dev, addr] : {std::tuple{ns_a_, veth_a, addr_a_}, std::tuple{ns_b_, veth_b, addr_b_}}) {
+                 " netns " + ns_b_),
+              0);
+    for (const auto& [ns, dev, addr] :
+         {std::tuple{ns_a_, veth_a, addr_a_}, std::tuple{ns_b_, veth_b, addr_b_}}) {
       ASSERT_EQ(sh("ip -n " + ns + " addr add " + addr + "/30 dev " + dev), 0);
       ASSERT_EQ(sh("ip -n " + ns + " link set " + dev + " up"), 0);
       ASSERT_EQ(sh("ip -n " + ns + " link set lo up"), 0);
@@ -73,7 +78,8 @@ TEST_F(MultiHost, UserConfigurationConnectsTwoHosts) {
 // Tests that the built-in configuration stays on loopback: a host using it never hears the
 // other host, even with the other host configured to reach it.
 TEST_F(MultiHost, BuiltInConfigurationDoesNotLeaveTheHost) {
-  const std::string echo = "timeout 6 " + in_host(ns_b_, addr_b_, addr_a_, "echo rt/mh/ping rt/mh/pong 3");
+  const std::string echo =
+      "timeout 6 " + in_host(ns_b_, addr_b_, addr_a_, "echo rt/mh/ping rt/mh/pong 3");
   const std::string ping = "ip netns exec " + ns_a_ + " env -u CYCLONEDDS_URI timeout 5 " +
                            herding_dds_test::peer_path() + " ping rt/mh/ping rt/mh/pong 3";
   const int rc = sh(echo + " & " + ping + "; rc=$?; wait; exit $rc");

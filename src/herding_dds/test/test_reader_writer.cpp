@@ -63,8 +63,8 @@ TEST(ReaderWriter, LatchedSampleReachesLateJoiner) {
 // Tests that samples round-trip in order through another process and that strings survive.
 TEST(ReaderWriter, RoundTripThroughAnotherProcess) {
   const int count = 50;
-  const char* argv[] = {herding_dds_test::peer_path(), "echo", "rt/test/ping", "rt/test/pong",
-                        "50", nullptr};
+  const char* argv[] = {
+      herding_dds_test::peer_path(), "echo", "rt/test/ping", "rt/test/pong", "50", nullptr};
   const int pid = herding_dds_test::spawn(argv);
   herding_dds::Participant p;
   herding_dds::Writer<Sample> ping(p, "rt/test/ping", QosProfile::kCommands);

@@ -65,7 +65,8 @@ TEST(WaitSet, SigintBecomesShutdownRequest) {
   shutdown.on_shutdown([&] { called = true; });
   kill(getpid(), SIGINT);
   const auto deadline = Clock::now() + std::chrono::seconds(2);
-  while (!called.load() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (!called.load() && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_TRUE(shutdown.requested());
   EXPECT_EQ(shutdown.signal_number(), SIGINT);
 }

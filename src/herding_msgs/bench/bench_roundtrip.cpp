@@ -79,7 +79,8 @@ int ping(const char* ping_topic, const char* pong_topic, QosProfile profile, int
   std::sort(rtt_us.begin(), rtt_us.end());
   const double mean =
       std::accumulate(rtt_us.begin(), rtt_us.end(), 0.0) / static_cast<double>(rtt_us.size());
-  std::printf("%.2f %.2f %.2f\n", rtt_us[rtt_us.size() / 2], rtt_us[rtt_us.size() * 99 / 100], mean);
+  std::printf("%.2f %.2f %.2f\n", rtt_us[rtt_us.size() / 2], rtt_us[rtt_us.size() * 99 / 100],
+              mean);
   return 0;
 }
 
@@ -87,8 +88,9 @@ int ping(const char* ping_topic, const char* pong_topic, QosProfile profile, int
 
 int main(int argc, char** argv) {
   if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-    std::printf("usage: bench_roundtrip pong\n       bench_roundtrip ping cmd|world COUNT\n"
-                "Round-trip latency of herding_dds between two processes (see docs/performance.md).\n");
+    std::printf(
+        "usage: bench_roundtrip pong\n       bench_roundtrip ping cmd|world COUNT\n"
+        "Round-trip latency of herding_dds between two processes (see docs/performance.md).\n");
     return 0;
   }
   try {
@@ -98,22 +100,23 @@ int main(int argc, char** argv) {
       if (count <= 0) throw std::invalid_argument("COUNT must be a positive integer");
       if (std::strcmp(argv[2], "cmd") == 0) {
         return ping<herding_msgs::VelocityCommand>(
-            kCmdPing, kCmdPong, QosProfile::kCommands, count,
-            [](uint64_t i) { return herding_msgs::VelocityCommand{1, i, 0.3, -0.2}; });
+            kCmdPing, kCmdPong, QosProfile::kCommands, count, [](uint64_t i) {
+              return herding_msgs::VelocityCommand{1, i, 0.3, -0.2};
+            });
       }
       if (std::strcmp(argv[2], "world") == 0) {
         static std::vector<herding_msgs::RobotState> robots(20);
         for (size_t r = 0; r < robots.size(); ++r) {
-          robots[r] = {static_cast<uint32_t>(r), herding_msgs::kRoleSheep, 0.1, 0.2, 0.3, 0, 0, true};
+          robots[r] = {
+              static_cast<uint32_t>(r), herding_msgs::kRoleSheep, 0.1, 0.2, 0.3, 0, 0, true};
         }
-        return ping<herding_msgs::WorldState>(kWorldPing, kWorldPong, QosProfile::kState, count,
-                                              [](uint64_t i) {
-                                                herding_msgs::WorldState w{};
-                                                w.tick = i;
-                                                w.robots = herding_dds::borrow_sequence<
-                                                    herding_msgs::RobotStateSeq>(robots);
-                                                return w;
-                                              });
+        return ping<herding_msgs::WorldState>(
+            kWorldPing, kWorldPong, QosProfile::kState, count, [](uint64_t i) {
+              herding_msgs::WorldState w{};
+              w.tick = i;
+              w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(robots);
+              return w;
+            });
       }
     }
     std::fprintf(stderr, "bench_roundtrip: bad arguments (try --help)\n");

@@ -31,13 +31,16 @@ static int by_value(const void* a, const void* b) {
 
 int main(int argc, char** argv) {
   if (argc < 2 || strcmp(argv[1], "--help") == 0) {
-    printf("usage: bench_roundtrip_raw pong | ping COUNT\n"
-           "Needs CYCLONEDDS_URI set to herding's loopback configuration (tools/bench/dds_roundtrip.sh).\n");
+    printf(
+        "usage: bench_roundtrip_raw pong | ping COUNT\n"
+        "Needs CYCLONEDDS_URI set to herding's loopback configuration "
+        "(tools/bench/dds_roundtrip.sh).\n");
     return argc < 2 ? 2 : 0;
   }
   const char* uri = getenv("CYCLONEDDS_URI");
   if (uri == NULL || strstr(uri, "cyclonedds_localhost.xml") == NULL) {
-    fprintf(stderr, "bench_roundtrip_raw: refusing to run without herding's loopback CYCLONEDDS_URI\n");
+    fprintf(stderr,
+            "bench_roundtrip_raw: refusing to run without herding's loopback CYCLONEDDS_URI\n");
     return 2;
   }
   const int is_ping = strcmp(argv[1], "ping") == 0;
@@ -76,8 +79,10 @@ int main(int argc, char** argv) {
     const double t0 = now_us();
     ok(dds_write(w, &out), "write");
     for (;;) {
-      if (ok(dds_waitset_wait(ws, NULL, 0, DDS_SECS(2)), "wait") == 0) fail("reply", DDS_RETCODE_TIMEOUT);
-      if (ok(dds_take(r, buf, &si, 1, 1), "take") > 0 && si.valid_data && in.tick == out.tick) break;
+      if (ok(dds_waitset_wait(ws, NULL, 0, DDS_SECS(2)), "wait") == 0)
+        fail("reply", DDS_RETCODE_TIMEOUT);
+      if (ok(dds_take(r, buf, &si, 1, 1), "take") > 0 && si.valid_data && in.tick == out.tick)
+        break;
     }
     if (i >= 0) rtt[i] = now_us() - t0;
   }

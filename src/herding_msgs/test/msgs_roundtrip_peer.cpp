@@ -18,7 +18,9 @@ template <typename T>
 struct Echo {
   Echo(herding_dds::Participant& p, const char* name, QosProfile profile)
       : in(p, ping_topic(name), profile), out(p, pong_topic(name), profile) {}
-  int pump() { return static_cast<int>(in.take_valid([&](const T& s) { out.write(s); })); }
+  int pump() {
+    return static_cast<int>(in.take_valid([&](const T& s) { out.write(s); }));
+  }
   herding_dds::Reader<T> in;
   herding_dds::Writer<T> out;
 };
@@ -46,7 +48,8 @@ int main(int argc, char** argv) {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (echoed < count && std::chrono::steady_clock::now() < give_up) {
       ws.wait(0.5);
-      echoed += world.pump() + cmd.pump() + sig.pump() + arena.pump() + clock.pump() + event.pump() + control.pump();
+      echoed += world.pump() + cmd.pump() + sig.pump() + arena.pump() + clock.pump() +
+                event.pump() + control.pump();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     return echoed >= count ? 0 : 1;

@@ -41,7 +41,7 @@ std::string read(const std::string& path) {
 
 std::string msg_type_to_idl(const std::string& t) {
   static const std::map<std::string, std::string> primitive{
-      {"bool", "boolean"}, {"uint8", "uint8"}, {"int32", "int32"}, {"uint32", "uint32"},
+      {"bool", "boolean"},  {"uint8", "uint8"},    {"int32", "int32"},  {"uint32", "uint32"},
       {"uint64", "uint64"}, {"float64", "double"}, {"string", "string"}};
   if (t.size() > 2 && t.substr(t.size() - 2) == "[]") {
     return "sequence<" + msg_type_to_idl(t.substr(0, t.size() - 2)) + ">";
@@ -112,11 +112,16 @@ struct Pair {
 // types) and constant by constant.
 TEST(MsgIdlAgreement, EveryMessageAgreesFieldByField) {
   ASSERT_FALSE(source_dir().empty()) << "HERDING_MSGS_SOURCE_DIR unset: run through ctest";
-  const Pair pairs[] = {{"RobotState", "RobotState"}, {"WorldState", "WorldState"},
-                        {"VelocityCommand", "VelocityCommand"}, {"ImmuneSignal", "ImmuneSignal"},
-                        {"Wall", "ArenaInfo"}, {"Circle", "ArenaInfo"},
-                        {"ArenaInfo", "ArenaInfo"}, {"Clock", "Clock"},
-                        {"EpisodeEvent", "EpisodeEvent"}, {"WorldControl", "WorldControl"}};
+  const Pair pairs[] = {{"RobotState", "RobotState"},
+                        {"WorldState", "WorldState"},
+                        {"VelocityCommand", "VelocityCommand"},
+                        {"ImmuneSignal", "ImmuneSignal"},
+                        {"Wall", "ArenaInfo"},
+                        {"Circle", "ArenaInfo"},
+                        {"ArenaInfo", "ArenaInfo"},
+                        {"Clock", "Clock"},
+                        {"EpisodeEvent", "EpisodeEvent"},
+                        {"WorldControl", "WorldControl"}};
   for (const auto& p : pairs) {
     SCOPED_TRACE(p.msg);
     const Definition msg = parse_msg(source_dir() + "/msg/" + p.msg + ".msg");

@@ -73,7 +73,12 @@ TEST_F(RoundTrip, WorldState) {
     const double k = static_cast<double>(i);  // a robot index, exact in a double
     robots[i] = {static_cast<uint32_t>(i + 1),
                  i % 2 ? herding_msgs::kRoleSheep : herding_msgs::kRoleDog,
-                 0.1 * k, -0.05 * k, 0.3 - 0.01 * k, 0.2, -0.7, i != 3};
+                 0.1 * k,
+                 -0.05 * k,
+                 0.3 - 0.01 * k,
+                 0.2,
+                 -0.7,
+                 i != 3};
   }
   herding_msgs::WorldState ws{};
   ws.tick = 123456789012ull;
@@ -125,20 +130,21 @@ TEST_F(RoundTrip, ImmuneSignal) {
   s.affinities = herding_dds::borrow_sequence<herding_msgs::DoubleSeq>(g);
   s.concentrations = herding_dds::borrow_sequence<herding_msgs::DoubleSeq>(a);
   s.chosen_antibody = 4;
-  round_trip<herding_msgs::ImmuneSignal>("ImmuneSignal", QosProfile::kSignals, s, [&](const auto& e) {
-    EXPECT_EQ(e.sender, 2u);
-    EXPECT_EQ(e.level, herding_msgs::kLevelMotion);
-    EXPECT_EQ(e.target_sheep_id, 11u);
-    EXPECT_EQ(e.chosen_antibody, 4);
-    ASSERT_EQ(e.antibody_ids._length, 9u);
-    ASSERT_EQ(e.affinities._length, 9u);
-    ASSERT_EQ(e.concentrations._length, 9u);
-    for (size_t i = 0; i < 9; ++i) {
-      EXPECT_EQ(e.antibody_ids._buffer[i], ids[i]);
-      EXPECT_DOUBLE_EQ(e.affinities._buffer[i], g[i]);
-      EXPECT_DOUBLE_EQ(e.concentrations._buffer[i], a[i]);
-    }
-  });
+  round_trip<herding_msgs::ImmuneSignal>("ImmuneSignal", QosProfile::kSignals, s,
+                                         [&](const auto& e) {
+                                           EXPECT_EQ(e.sender, 2u);
+                                           EXPECT_EQ(e.level, herding_msgs::kLevelMotion);
+                                           EXPECT_EQ(e.target_sheep_id, 11u);
+                                           EXPECT_EQ(e.chosen_antibody, 4);
+                                           ASSERT_EQ(e.antibody_ids._length, 9u);
+                                           ASSERT_EQ(e.affinities._length, 9u);
+                                           ASSERT_EQ(e.concentrations._length, 9u);
+                                           for (size_t i = 0; i < 9; ++i) {
+                                             EXPECT_EQ(e.antibody_ids._buffer[i], ids[i]);
+                                             EXPECT_DOUBLE_EQ(e.affinities._buffer[i], g[i]);
+                                             EXPECT_DOUBLE_EQ(e.concentrations._buffer[i], a[i]);
+                                           }
+                                         });
 }
 
 // Tests that an ArenaInfo with walls, zone and obstacles crosses two processes intact.
@@ -184,27 +190,29 @@ TEST_F(RoundTrip, EpisodeEvent) {
   ev.kind = herding_msgs::event::kSheepEnteredZone;
   ev.robot_id = 3;
   ev.detail = detail.data();
-  round_trip<herding_msgs::EpisodeEvent>("EpisodeEvent", QosProfile::kEvents, ev, [&](const auto& e) {
-    EXPECT_EQ(e.tick, 77u);
-    EXPECT_EQ(e.kind, herding_msgs::event::kSheepEnteredZone);
-    EXPECT_EQ(e.robot_id, 3u);
-    EXPECT_EQ(std::string(e.detail), detail);
-  });
+  round_trip<herding_msgs::EpisodeEvent>(
+      "EpisodeEvent", QosProfile::kEvents, ev, [&](const auto& e) {
+        EXPECT_EQ(e.tick, 77u);
+        EXPECT_EQ(e.kind, herding_msgs::event::kSheepEnteredZone);
+        EXPECT_EQ(e.robot_id, 3u);
+        EXPECT_EQ(std::string(e.detail), detail);
+      });
 }
 
 // Tests that a WorldControl crosses two processes intact.
 TEST_F(RoundTrip, WorldControl) {
-  herding_msgs::WorldControl c{500, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep,
-                               0.4, -0.3, 1.5};
-  round_trip<herding_msgs::WorldControl>("WorldControl", QosProfile::kEvents, c, [&](const auto& e) {
-    EXPECT_EQ(e.tick, 500u);
-    EXPECT_EQ(e.action, herding_msgs::control::kSpawn);
-    EXPECT_EQ(e.robot_id, 9u);
-    EXPECT_EQ(e.role, herding_msgs::kRoleSheep);
-    EXPECT_DOUBLE_EQ(e.x, 0.4);
-    EXPECT_DOUBLE_EQ(e.y, -0.3);
-    EXPECT_DOUBLE_EQ(e.yaw, 1.5);
-  });
+  herding_msgs::WorldControl c{
+      500, herding_msgs::control::kSpawn, 9, herding_msgs::kRoleSheep, 0.4, -0.3, 1.5};
+  round_trip<herding_msgs::WorldControl>("WorldControl", QosProfile::kEvents, c,
+                                         [&](const auto& e) {
+                                           EXPECT_EQ(e.tick, 500u);
+                                           EXPECT_EQ(e.action, herding_msgs::control::kSpawn);
+                                           EXPECT_EQ(e.robot_id, 9u);
+                                           EXPECT_EQ(e.role, herding_msgs::kRoleSheep);
+                                           EXPECT_DOUBLE_EQ(e.x, 0.4);
+                                           EXPECT_DOUBLE_EQ(e.y, -0.3);
+                                           EXPECT_DOUBLE_EQ(e.yaw, 1.5);
+                                         });
 }
 
 // Tests that the embedded omgidl schema of each top-level type is self-contained.
@@ -214,9 +222,11 @@ TEST(IdlSchema, SchemasAreSelfContained) {
   EXPECT_NE(world.find("struct RobotState_"), std::string_view::npos);
   EXPECT_NE(world.find("struct WorldState_"), std::string_view::npos);
   EXPECT_EQ(world.find("#include"), std::string_view::npos);
-  for (const char* t : {"VelocityCommand_", "ImmuneSignal_", "ArenaInfo_", "Clock_", "EpisodeEvent_", "WorldControl_"}) {
+  for (const char* t : {"VelocityCommand_", "ImmuneSignal_", "ArenaInfo_", "Clock_",
+                        "EpisodeEvent_", "WorldControl_"}) {
     EXPECT_NE(herding_msgs::idl_schema(std::string("herding_msgs::msg::dds_::") + t).find(t),
-              std::string_view::npos) << t;
+              std::string_view::npos)
+        << t;
   }
   EXPECT_TRUE(herding_msgs::idl_schema("nope::Nope_").empty());
 }

@@ -187,7 +187,8 @@ struct WorldServer::Impl {
   // clock.wait_for_start: tick 0 is published only once the runner says START (it waits until
   // its recorder has matched every writer, so nothing of the episode is missing from it).
   void wait_for_start() {
-    const auto give_up = SteadyClock::now() + std::chrono::duration<double>(config.startup_timeout_s);
+    const auto give_up =
+        SteadyClock::now() + std::chrono::duration<double>(config.startup_timeout_s);
     for (;;) {
       drain_controls();
       if (start_received || stopping.load()) return;

@@ -51,7 +51,8 @@ TEST(ServerConfig, BadInputNamesFileLineAndKey) {
   const std::string outside = error_of("robots:\n  - {id: 1, role: dog, x_m: 5.0, y_m: 0}\n");
   EXPECT_NE(outside.find("outside the arena"), std::string::npos) << outside;
   const std::string dup = error_of(
-      "robots:\n  - {id: 1, role: dog, x_m: 0, y_m: 0}\n  - {id: 1, role: dog, x_m: 0.3, y_m: 0}\n");
+      "robots:\n  - {id: 1, role: dog, x_m: 0, y_m: 0}\n  - {id: 1, role: dog, x_m: 0.3, y_m: "
+      "0}\n");
   EXPECT_NE(dup.find("duplicate robot id 1"), std::string::npos) << dup;
   const std::string missing = error_of("robots:\n  - {id: 1, role: dog, x_m: 0}\n");
   EXPECT_NE(missing.find("robots[0].y_m"), std::string::npos) << missing;

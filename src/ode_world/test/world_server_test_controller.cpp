@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     herding_dds::QosOptions lease;
     lease.liveliness_lease_s = 0.5;
     herding_dds::Reader<herding_msgs::WorldState> states(p, herding_msgs::topics::kWorldState,
-                                                        herding_dds::QosProfile::kState);
+                                                         herding_dds::QosProfile::kState);
     herding_dds::Writer<herding_msgs::VelocityCommand> commands(
         p, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands, lease);
     herding_dds::WaitSet ws(p);

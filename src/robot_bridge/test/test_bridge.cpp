@@ -364,7 +364,8 @@ TEST(BridgeRos2, DrivesRosRobotThroughBridge) {
     const auto deadline = Clock::now() + std::chrono::seconds(3);
     bool seen = false;
     while (!seen && Clock::now() < deadline) {
-      cmd_vel.take_valid([&](const Twist& t) { seen = seen || std::fabs(t.linear.x - linear) < 1e-9; });
+      cmd_vel.take_valid(
+          [&](const Twist& t) { seen = seen || std::fabs(t.linear.x - linear) < 1e-9; });
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return seen;

@@ -27,8 +27,7 @@ struct ParityResult {
 // Differences between two episode folders' summary.json and trajectories.csv, ignoring what
 // describes the run rather than the episode (mode, engine, wall and CPU times). Each reads
 // "<file>: <field>: <a> vs <b>"; at most `limit` of them.
-std::vector<std::string> compare_episode_results(const std::string& dir_a,
-                                                 const std::string& dir_b,
+std::vector<std::string> compare_episode_results(const std::string& dir_a, const std::string& dir_b,
                                                  std::size_t limit = 20);
 
 // Runs `seed` with `strategy` (empty: the scenario's) in both engines under

@@ -17,7 +17,7 @@ namespace experiment_runner {
 struct InprocEpisodeOptions {
   EpisodeOptions episode;
   std::string out_dir;
-  std::string engine;  // empty: the scenario's episode.engine
+  std::string engine;              // empty: the scenario's episode.engine
   bool write_trajectories = true;  // false: summary.json only (batch)
   std::function<bool()> interrupted = [] { return false; };
 };

@@ -17,12 +17,12 @@
 #include <optional>
 #include <vector>
 
-#include "herding_control/agent_config.hpp"
 #include "herding_agents/bus_diagnostics.hpp"
+#include "herding_agents/sample_validator.hpp"
+#include "herding_control/agent_config.hpp"
 #include "herding_control/controller_host.hpp"
 #include "herding_control/peer_tracker.hpp"
 #include "herding_control/robot_controller.hpp"
-#include "herding_agents/sample_validator.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"

@@ -11,8 +11,7 @@ namespace herding_control {
 
 class FaultSchedule {
  public:
-  FaultSchedule(const PerceptionConfig& base, std::vector<FaultWindow> windows,
-                std::uint64_t seed);
+  FaultSchedule(const PerceptionConfig& base, std::vector<FaultWindow> windows, std::uint64_t seed);
 
   // Base perception with the fields set by every window active at `time_s` (later-starting
   // windows win).

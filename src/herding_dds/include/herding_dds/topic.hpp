@@ -15,8 +15,7 @@ namespace herding_dds {
 template <typename T>
 class Topic {
  public:
-  Topic(const Participant& participant, const std::string& name, const Qos& qos)
-      : name_(name) {
+  Topic(const Participant& participant, const std::string& name, const Qos& qos) : name_(name) {
     const dds_entity_t t = dds_create_topic(participant.handle(), TypeSupport<T>::descriptor(),
                                             name.c_str(), qos.get(), nullptr);
     check(t, ("dds_create_topic(" + name + ")").c_str());

@@ -83,9 +83,9 @@ double to_seconds(const Time& time);
 
 }  // namespace herding_msgs
 
-#define HERDING_MSGS_TYPE_SUPPORT(CType)                                      \
-  template <>                                                                 \
-  struct herding_dds::TypeSupport<CType> {                                    \
+#define HERDING_MSGS_TYPE_SUPPORT(CType)                                        \
+  template <>                                                                   \
+  struct herding_dds::TypeSupport<CType> {                                      \
     static const dds_topic_descriptor_t* descriptor() { return &CType##_desc; } \
   };
 HERDING_MSGS_TYPE_SUPPORT(herding_msgs_msg_dds__WorldState_)

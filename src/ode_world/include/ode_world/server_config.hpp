@@ -25,14 +25,14 @@ struct SpawnSpec {
 struct ServerConfig {
   WorldConfig world;
   ClockMode clock = ClockMode::kLockstep;
-  double command_deadline_s = 1.0;   // lockstep: wall-clock wait for one tick's commands
-  double startup_timeout_s = 30.0;   // lockstep: wait for expected controllers before tick 0
-  double republish_s = 0.05;         // lockstep: WorldState resent while waiting
-  double realtime_factor = 1.0;      // realtime: sim seconds per wall second
+  double command_deadline_s = 1.0;  // lockstep: wall-clock wait for one tick's commands
+  double startup_timeout_s = 30.0;  // lockstep: wait for expected controllers before tick 0
+  double republish_s = 0.05;        // lockstep: WorldState resent while waiting
+  double realtime_factor = 1.0;     // realtime: sim seconds per wall second
   // lockstep: publish tick 0 only after a WorldControl START (within startup_timeout_s), so a
   // recorder that matched every writer first misses nothing of the episode.
   bool wait_for_start = false;
-  std::uint64_t max_ticks = 0;       // 0: until stopped
+  std::uint64_t max_ticks = 0;                      // 0: until stopped
   std::vector<std::uint32_t> expected_controllers;  // robot ids lockstep waits for at start
   std::vector<SpawnSpec> robots;
 };
