@@ -85,8 +85,7 @@ class InprocAgents {
 WorldObs to_obs(const hc::WorldSnapshot& w) {
   WorldObs obs{w.tick, w.time_s, {}};
   for (const auto& r : w.robots) {
-    obs.robots.push_back({r.id, r.role == hc::Role::kDog ? Role::kDog : Role::kSheep,
-                          r.position_m.x(), r.position_m.y(), r.yaw_rad, r.alive});
+    obs.robots.push_back({r.id, r.role, r.position_m.x(), r.position_m.y(), r.yaw_rad, r.alive});
   }
   return obs;
 }

@@ -35,8 +35,7 @@ class OdeInprocWorld : public InprocWorld {
     switch (e.kind) {
       case EventKind::kSpawn: {
         const Placement& p = placement_of(placements, id);
-        world_.spawn(id, p.role == Role::kDog ? ode_world::Role::kDog : ode_world::Role::kSheep,
-                     p.pose.x_m, p.pose.y_m, p.pose.yaw_rad);
+        world_.spawn(id, p.role, p.pose.x_m, p.pose.y_m, p.pose.yaw_rad);
         break;
       }
       case EventKind::kDespawn:
@@ -66,7 +65,7 @@ class OdeInprocWorld : public InprocWorld {
     for (const auto& r : world_.robot_states()) {
       hc::RobotSnapshot s;
       s.id = r.id;
-      s.role = r.role == ode_world::Role::kDog ? hc::Role::kDog : hc::Role::kSheep;
+      s.role = r.role;
       s.position_m = {r.x_m, r.y_m};
       s.yaw_rad = r.yaw_rad;
       s.linear_mps = r.linear_mps;
@@ -142,8 +141,7 @@ class PointInprocWorld : public InprocWorld {
     return c;
   }
   void spawn(const Placement& p) {
-    world_.spawn(p.id, p.role == Role::kDog ? hc::Role::kDog : hc::Role::kSheep, p.pose.x_m,
-                 p.pose.y_m, p.pose.yaw_rad);
+    world_.spawn(p.id, p.role, p.pose.x_m, p.pose.y_m, p.pose.yaw_rad);
   }
   hc::PointWorld world_;
 };

@@ -72,17 +72,7 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
   posix_spawn_file_actions_adddup2(&actions, fd, STDERR_FILENO);
   // Own group: a terminal Ctrl-C reaches only us; we forward it.
   posix_spawnattr_setpgroup(&attr, 0);
-  // The parent may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal);
-  // children must start with them unblocked and default.
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr,
-                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  reset_child_signals(&attr, POSIX_SPAWN_SETPGROUP);
   pid_t pid = 0;
   const int rc = ::posix_spawn(&pid, args[0], &actions, &attr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
@@ -189,6 +179,18 @@ std::string ProcessSupervisor::log_tail(const std::string& name, std::size_t lin
   std::string out;
   for (const auto& l : tail) out += "    | " + l + "\n";
   return out;
+}
+
+void reset_child_signals(posix_spawnattr_t* attr, short flags) {
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigmask(attr, &none);
+  posix_spawnattr_setsigdefault(attr, &defaults);
+  posix_spawnattr_setflags(
+      attr, static_cast<short>(flags | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF));
 }
 
 std::string find_executable(const std::string& package, const std::string& exe) {

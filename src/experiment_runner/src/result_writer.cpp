@@ -1,7 +1,8 @@
 #include "experiment_runner/result_writer.hpp"
 
+#include "experiment_runner/process_supervisor.hpp"
+
 #include <fcntl.h>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -80,18 +81,10 @@ bool run_plot_script(const std::string& script_path, const std::string& dir) {
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  // The runner may block SIGINT/SIGTERM in every thread (herding_dds::ShutdownSignal); the
-  // plot must still stop on Ctrl-C.
+  // The plot must still stop on Ctrl-C.
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  reset_child_signals(&attr);
   pid_t pid = 0;
   const int rc = ::posix_spawn(&pid, argv[0], &actions, &attr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);

@@ -3,6 +3,7 @@
 // forever: every wait has a deadline.
 #pragma once
 
+#include <spawn.h>
 #include <sys/types.h>
 
 #include <map>
@@ -63,5 +64,10 @@ class ProcessSupervisor {
 // <prefix>/lib/<package>/<exe> and <prefix>/bin/<exe> for each prefix in AMENT_PREFIX_PATH /
 // CMAKE_PREFIX_PATH and the install tree next to this program, then PATH. Empty if not found.
 std::string find_executable(const std::string& package, const std::string& exe);
+
+// Sets `attr` so a spawned child starts with SIGINT/SIGTERM unblocked and default: the runner
+// may block them in every thread (herding_dds::ShutdownSignal). `flags`: further
+// POSIX_SPAWN_* flags to set with them.
+void reset_child_signals(posix_spawnattr_t* attr, short flags = 0);
 
 }  // namespace experiment_runner
