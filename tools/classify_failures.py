@@ -1,11 +1,15 @@
 #!/usr/bin/python3
-"""Failure modes of failed harness episodes (harness_sweep --dump-failures DIR).
+"""Failure modes of failed episodes: harness_sweep --dump-failures DIR, or a batch's kept ones.
 
     tools/classify_failures.py DIR [--arena -1.1,1.1,-0.9,0.9]
+    tools/classify_failures.py BATCH_OUT/episodes      (experiment_runner batch --keep failed)
 
-Each file is one failed episode: robot positions every 0.25 s and each dog's target sheep.
+Each harness file is one failed episode: robot positions every 0.25 s and each dog's target
+sheep. A batch's episodes are folders <strategy>/seed_<n> with trajectories.csv (every tick,
+sampled here every 0.25 s) and summary.json (zone, arena, outcome; successes are skipped).
 Over the last 10 s of the episode an episode is counted under every mode that applies:
   stall       a dog moved less than 5 cm while sheep were still out (a force balance)
+  dog_wall    a stalled dog stood within 6 cm of a wall (a square robot there cannot turn)
   wall        an outside sheep stayed within 8 cm of one wall and moved less than 10 cm
   corner      an outside sheep stayed within 8 cm of two walls
   wall_chase  an outside sheep ran more than 0.5 m, at least half the time within 12 cm of a
@@ -44,8 +48,38 @@ def load(path):
     return zone, frames
 
 
+def load_episode(folder):
+    """A batch episode folder: (zone, arena, frames) sampled every 0.25 s, or None if a success."""
+    import json
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    if summary.get("success"):
+        return None
+    z, a = summary["zone"], summary["arena"]
+    zone = (z["x_m"], z["y_m"], z["radius_m"])
+    arena = (a["x_min_m"], a["x_max_m"], a["y_min_m"], a["y_max_m"])
+    frames = collections.OrderedDict()
+    ids = {}  # robot name -> id: the target column names the sheep
+    with open(os.path.join(folder, "trajectories.csv")) as f:
+        for r in csv.DictReader(f):
+            ids.setdefault(r["name"], int(r["id"]))
+            t = float(r["time_s"])
+            if abs(t / 0.25 - round(t / 0.25)) > 1e-6:
+                continue
+            target = ids.get(r["target"], -1)
+            frames.setdefault(round(t, 2), {})[int(r["id"])] = (r["role"], float(r["x_m"]),
+                                                               float(r["y_m"]), target)
+    return zone, arena, frames
+
+
 def classify(path, arena):
-    zone, frames = load(path)
+    if os.path.isdir(path):
+        loaded = load_episode(path)
+        if loaded is None:
+            return None
+        zone, arena, frames = loaded
+    else:
+        zone, frames = load(path)
     times = list(frames)
     if not times:
         return set()
@@ -62,11 +96,14 @@ def classify(path, arena):
     out = [i for i in sheep if not inside(end[i][1], end[i][2])]
     modes = set()
     first = frames[last[0]]
-    for d in dogs:
-        if math.hypot(end[d][1] - first[d][1], end[d][2] - first[d][2]) < 0.05:
-            modes.add("stall")
     def wall_m(x, y):
         return min(x - x0, x1 - x, y - y0, y1 - y)
+
+    for d in dogs:
+        if out and math.hypot(end[d][1] - first[d][1], end[d][2] - first[d][2]) < 0.05:
+            modes.add("stall")
+            if wall_m(end[d][1], end[d][2]) < 0.06:
+                modes.add("dog_wall")
 
     for s in out:
         walls = [min(frames[t][s][1] - x0, x1 - frames[t][s][1]) < 0.08 for t in last]
@@ -128,15 +165,24 @@ def main():
     a = ap.parse_args()
     arena = tuple(float(v) for v in a.arena.split(","))
     files = sorted(glob.glob(os.path.join(a.dir, "*.csv")))
-    if not files:
-        sys.exit(f"classify_failures: no *.csv in {a.dir}")
+    # A batch's episodes folder: <strategy>/seed_<n>/ named "<strategy>_<n>" below.
+    episodes = sorted(glob.glob(os.path.join(a.dir, "*", "seed_*", "summary.json")))
+    named = [(os.path.basename(f)[:-4], f) for f in files]
+    for e in episodes:
+        folder = os.path.dirname(e)
+        strategy = os.path.basename(os.path.dirname(folder))
+        named.append((f"{strategy}_{os.path.basename(folder)[5:]}", folder))
+    if not named:
+        sys.exit(f"classify_failures: no *.csv and no <strategy>/seed_<n>/summary.json in {a.dir}")
     by_group = collections.defaultdict(lambda: collections.defaultdict(list))
     totals = collections.Counter()
-    for f in files:
-        name = os.path.basename(f)[:-4]
+    for name, f in named:
         group = name.rsplit("_", 1)[0]
+        modes = classify(f, arena)
+        if modes is None:
+            continue  # a kept success (--keep all)
         totals[group] += 1
-        modes = classify(f, arena) or {"other"}
+        modes = modes or {"other"}
         for m in modes:
             by_group[group][m].append(name.rsplit("_", 1)[1])
     for group in sorted(by_group):

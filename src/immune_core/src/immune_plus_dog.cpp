@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "immune_core/paper_sheep.hpp"
+
 namespace immune_core {
 
 ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string& owner) {
@@ -38,7 +40,12 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("drive_gain_per_s", &p->drive_gain_per_s, 0.0, 1e6)
       .bind("contact_rho_0_m", &p->contact_rho_0_m, 1e-6, 100.0)
       .bind("wall_clearance_m", &p->wall_clearance_m, 0.0, 100.0)
-      .bind("aim_clearance_m", &p->aim_clearance_m, 0.0, 100.0);
+      .bind("aim_clearance_m", &p->aim_clearance_m, 0.0, 100.0)
+      .bind("approach_radius_m", &p->approach_radius_m, 0.0, 100.0)
+      .bind("approach_angle_rad", &p->approach_angle_rad, 0.0, 3.14159)
+      .bind("approach_step_rad", &p->approach_step_rad, 1e-3, 3.14159)
+      .bind("wall_escape_m", &p->wall_escape_m, 0.0, 100.0)
+      .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0);
   return b;
 }
 
@@ -118,6 +125,7 @@ void ImmunePlusDog::reset() {
   last_target_ = kNoSheep;
   progress_target_ = kNoSheep;
   exhausted_until_s_.clear();
+  approach_side_ = 0;
 }
 
 double ImmunePlusDog::group_affinity(const Observation& obs, const Eigen::Vector2d& X,
@@ -308,14 +316,88 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
   // sheep flees straight away from the dog, so this is where its flight points at the zone.
   Eigen::Vector2d u = aim_point(obs, sheep_m) - sheep_m;
   u = u.norm() > 1e-9 ? Eigen::Vector2d(u.normalized()) : Eigen::Vector2d(1, 0);
-  const Eigen::Vector2d p = sheep_m - params_.field.drive_offset_m * u;
+  const double r = params_.field.drive_offset_m;
   const double m = params_.wall_clearance_m;
-  return {std::clamp(p.x(), obs.arena.x_min_m + m, obs.arena.x_max_m - m),
-          std::clamp(p.y(), obs.arena.y_min_m + m, obs.arena.y_max_m - m)};
+  const auto fits = [&](const Eigen::Vector2d& p) {
+    return p.x() >= obs.arena.x_min_m + m && p.x() <= obs.arena.x_max_m - m &&
+           p.y() >= obs.arena.y_min_m + m && p.y() <= obs.arena.y_max_m - m;
+  };
+  const Eigen::Vector2d ideal = sheep_m - r * u;
+  const double w = params_.sheep_wall_slide_m;
+  const bool near_wall =
+      sheep_m.x() - obs.arena.x_min_m < w || obs.arena.x_max_m - sheep_m.x() < w ||
+      sheep_m.y() - obs.arena.y_min_m < w || obs.arena.y_max_m - sheep_m.y() < w;
+  if (fits(ideal) && !near_wall) return ideal;
+  // Near a wall the sheep slides along it (or bolts out of a corner) instead of fleeing
+  // straight: of the places round it where the dog fits, the one whose flight, so changed,
+  // points best at the aim. Clamping the ideal point to the walls put it inside the sheep or
+  // on the side that presses it into the wall, where it stays for good.
+  constexpr int kCandidates = 24;
+  Eigen::Vector2d best = ideal;
+  double best_score = -1e300;
+  for (int k = 0; k < kCandidates; ++k) {
+    const double a = 2.0 * M_PI * k / kCandidates;
+    const Eigen::Vector2d c = sheep_m + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (!fits(c)) continue;
+    const Eigen::Vector2d straight = (sheep_m - c).normalized();
+    Eigen::Vector2d flight, bolt = Eigen::Vector2d::Zero();
+    if (!slide_along_walls(straight, sheep_m, c, obs.arena, w, &flight, &bolt)) flight = bolt;
+    // Ties (several slides along the same wall) go to the point nearest the ideal one.
+    const double score = flight.dot(u) - 1e-3 * (c - ideal).norm();
+    if (score > best_score) {
+      best_score = score;
+      best = c;
+    }
+  }
+  if (best_score > -1e300) return best;
+  return {std::clamp(ideal.x(), obs.arena.x_min_m + m, obs.arena.x_max_m - m),
+          std::clamp(ideal.y(), obs.arena.y_min_m + m, obs.arena.y_max_m - m)};
+}
+
+Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
+                                                const Eigen::Vector2d& sheep_m,
+                                                const Eigen::Vector2d& goal) {
+  const double R = params_.approach_radius_m;
+  const Eigen::Vector2d to_dog = obs.position_m - sheep_m, to_goal = goal - sheep_m;
+  if (R <= 0.0 || to_dog.norm() < 1e-9 || to_goal.norm() < 1e-9) return goal;
+  const double dog_rad = std::atan2(to_dog.y(), to_dog.x());
+  const double delta = std::remainder(std::atan2(to_goal.y(), to_goal.x()) - dog_rad, 2 * M_PI);
+  if (std::abs(delta) <= params_.approach_angle_rad) {
+    approach_side_ = 0;
+    return goal;
+  }
+  const double m = params_.wall_clearance_m;
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(std::clamp(p.x(), obs.arena.x_min_m + m, obs.arena.x_max_m - m),
+                           std::clamp(p.y(), obs.arena.y_min_m + m, obs.arena.y_max_m - m));
+  };
+  // A point a step further round the sheep on the circle of radius R, on the side kept from
+  // the last tick.
+  const double step_rad = std::min(std::abs(delta), params_.approach_step_rad);
+  const auto round = [&](int side) {
+    const double a = dog_rad + side * step_rad;
+    return inside(sheep_m + R * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  };
+  // The shorter arc even where the walls cut it: a dog squeezing between a sheep and the wall
+  // sends it away from the wall, where the longer way round the front would drive it into it.
+  if (approach_side_ == 0) approach_side_ = delta > 0 ? 1 : -1;
+  return round(approach_side_);
+}
+
+Eigen::Vector2d ImmunePlusDog::wall_escape(const Observation& obs) const {
+  const double m = params_.wall_escape_m;
+  const Eigen::Vector2d heading(std::cos(obs.yaw_rad), std::sin(obs.yaw_rad));
+  Eigen::Vector2d inward = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d& X = obs.position_m;
+  if (X.x() - obs.arena.x_min_m < m && heading.x() < 0) inward.x() += 1;
+  if (obs.arena.x_max_m - X.x() < m && heading.x() > 0) inward.x() -= 1;
+  if (X.y() - obs.arena.y_min_m < m && heading.y() < 0) inward.y() += 1;
+  if (obs.arena.y_max_m - X.y() < m && heading.y() > 0) inward.y() -= 1;
+  return inward;
 }
 
 Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& group,
-                                     std::uint32_t target) const {
+                                     std::uint32_t target) {
   // Section 4.2's field with the sheep as the goal's anchor: F_at towards the driving point,
   // F_rep from the other dogs (rho_0) and, only at contact range (contact_rho_0_m), from the
   // group's own sheep, so the dog comes straight in behind its sheep instead of circling it.
@@ -323,7 +405,10 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   // attraction of a point near a wall. Sheep of other groups repel as discs reaching out to
   // scare_radius_m, so a passing dog does not set them off.
   const Eigen::Vector2d& X = obs.position_m;
-  const Eigen::Vector2d goal = driving_point(obs, find_sheep(obs, target)->position_m);
+  const Eigen::Vector2d inward = wall_escape(obs);
+  if (inward.norm() > 0) return 0.5 * params_.max_speed_mps * inward.normalized();
+  const Eigen::Vector2d& sheep_m = find_sheep(obs, target)->position_m;
+  const Eigen::Vector2d goal = approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
   for (const auto& dog : obs.dogs) F += field_.repulsive_force_point(X, dog.position_m);
   std::vector<bool> in_group(obs.sheep.size(), false);
@@ -395,6 +480,7 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   d.chosen_antibody = chosen;
   const std::uint32_t target = slice_target(obs, ab.groups[b], chosen);
   track_progress(obs, target);
+  if (target != last_target_) approach_side_ = 0;
   last_target_ = target;
   alloc.target_sheep_id = target;
   d.target_sheep_id = target;

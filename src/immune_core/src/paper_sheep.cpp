@@ -39,8 +39,9 @@ bool slide_along_walls(const Eigen::Vector2d& f, const Eigen::Vector2d& X,
   Eigen::Vector2d g = f;
   if ((west && g.x() < 0) || (east && g.x() > 0)) g.x() = 0;
   if ((south && g.y() < 0) || (north && g.y() > 0)) g.y() = 0;
+  const bool free = g.norm() >= 0.3 * f.norm();  // before *slid is written: f may alias it
   *slid = g;
-  if (g.norm() >= 0.3 * f.norm()) return true;
+  if (free) return true;
   const Eigen::Vector2d away = X - dog;
   double best = -1e300;
   const Eigen::Vector2d candidates[4] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "immune_core/immune_plus_dog.hpp"
+#include "immune_core/paper_sheep.hpp"
 #include "immune_core/registry.hpp"
 
 namespace immune_core {
@@ -143,6 +144,70 @@ TEST(ImmunePlusDog, PennedSheepOnTheWayMoveTheAim) {
   const Decision round = blocked.decide(o, {});
   ASSERT_EQ(round.target_sheep_id, 11u);
   EXPECT_GT(std::abs(round.velocity_mps.x()), 0.02);
+}
+
+// Tests that a dog in front of its sheep (between it and the zone) goes round it outside its
+// flight range, on the shorter side, instead of heading through it for the driving point.
+TEST(ImmunePlusDog, DogInFrontGoesRoundTheSheep) {
+  // Zone at (0.8, 0.5); sheep at (0, 0); the driving point is behind it, towards (-0.08, -0.05).
+  Observation o = scene(1, {0.3, 0.25});  // in front, a little to the zone line's left
+  o.sheep = {{11, {0.0, 0.0}}};
+  ImmunePlusDog dog;
+  const Decision d = dog.decide(o, {});
+  ASSERT_EQ(d.target_sheep_id, 11u);
+  // Straight for the driving point would go down-left through the sheep; round it goes away
+  // across its front, at its flight range.
+  const Eigen::Vector2d to_sheep = (o.sheep[0].position_m - o.position_m).normalized();
+  EXPECT_LT(d.velocity_mps.normalized().dot(to_sheep), 0.75);  // > 40 deg off the sheep
+  ImmunePlusParams straight_in;
+  straight_in.approach_radius_m = 0.0;
+  ImmunePlusDog old(straight_in);
+  EXPECT_GT(old.decide(o, {}).velocity_mps.normalized().dot(to_sheep), 0.9);
+  // A dog already behind the sheep comes straight in.
+  Observation behind = scene(1, {-0.3, -0.2});
+  behind.sheep = o.sheep;
+  ImmunePlusDog dog2;
+  const Eigen::Vector2d v = dog2.decide(behind, {}).velocity_mps;
+  EXPECT_GT(v.normalized().dot((o.sheep[0].position_m - behind.position_m).normalized()), 0.9);
+}
+
+// Tests that near walls the driving point is where the sheep's flight, sliding along a wall
+// or bolting out of a corner as PaperSheep's does, points best at the zone: for a sheep in the
+// south-west corner with the zone to the north-east, a point the dog fits in, clear of the
+// sheep, from which the sheep goes east; the ideal point clamped to the walls lay inside it.
+TEST(ImmunePlusDog, SheepInACornerIsDrivenOutAlongAWall) {
+  Observation o = scene(1, {0.0, 0.0});
+  o.zone.centre_m = {0.0, 0.0};
+  const Eigen::Vector2d sheep(-1.01, -0.85);  // 9 cm from the west wall, 5 from the south
+  o.sheep = {{11, sheep}};
+  ImmunePlusDog dog;
+  const Eigen::Vector2d p = dog.driving_point(o, sheep);
+  const double m = dog.params().wall_clearance_m;
+  EXPECT_GT(m, 0.053);  // a 7.5 cm square robot turns freely this far from a wall
+  EXPECT_GE(p.x(), o.arena.x_min_m + m - 1e-9);
+  EXPECT_GE(p.y(), o.arena.y_min_m + m - 1e-9);
+  EXPECT_GT((p - sheep).norm(), 0.09);
+  Eigen::Vector2d flight, bolt = Eigen::Vector2d::Zero();
+  if (!slide_along_walls((sheep - p).normalized(), sheep, p, o.arena, 0.1, &flight, &bolt)) {
+    flight = bolt;
+  }
+  EXPECT_GT(flight.x(), 0.2) << "driving point " << p.transpose() << " flight " << flight.transpose();
+  EXPECT_GE(flight.y(), 0.0);
+}
+
+// Tests that a dog nearer a wall than wall_escape_m while facing it backs away from it
+// (a square robot there cannot turn on the spot), and is not held when it faces away.
+TEST(ImmunePlusDog, DogFacingAWallAtContactBacksAway) {
+  Observation o = scene(1, {1.05, -0.45});
+  o.sheep = {{11, {1.05, -0.07}}};
+  o.yaw_rad = 0.4;  // facing the east wall at 1.1
+  ImmunePlusDog dog;
+  const Decision d = dog.decide(o, {});
+  EXPECT_LT(d.velocity_mps.x(), 0.0);
+  EXPECT_NEAR(d.velocity_mps.y(), 0.0, 1e-9);
+  o.yaw_rad = M_PI;  // facing away: it drives on
+  ImmunePlusDog dog2;
+  EXPECT_GT(std::abs(dog2.decide(o, {}).velocity_mps.y()), 0.05);
 }
 
 // Tests that the registry builds immune_plus and rejects an unknown parameter by name.

@@ -20,7 +20,16 @@
 // * dogs sharing a group split it laterally, each driving the rear member of its slice;
 // * the dog keeps out of the flight range of sheep it is not driving (scare_radius_m), so
 //   passing dogs do not push other sheep into walls, and a dog suppressed everywhere waits
-//   outside every sheep's flight range.
+//   outside every sheep's flight range;
+// * a dog that is not behind its sheep (seen from the sheep, more than approach_angle_rad
+//   from the driving point) goes round it at approach_radius_m instead of through its flight
+//   range: coming in from the front drove the sheep away from the zone, often into a wall
+//   (the physics failures of docs/results.md);
+// * the dog's own body: its goals keep its centre wall_clearance_m inside the walls (a 7.5 cm
+//   square robot nearer than its half-diagonal cannot turn), and a dog that is nearer than
+//   wall_escape_m to a wall while facing it backs away from it first;
+// * near a wall the driving point is where the sheep's flight, sliding along the wall as
+//   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls).
 #pragma once
 
 #include <cstdint>
@@ -51,8 +60,13 @@ struct ImmunePlusParams {
   double exhaustion_s = 3.0;
   double drive_gain_per_s = 5.0;    ///< F_at is scaled by this into a velocity
   double contact_rho_0_m = 0.1;     ///< cut-off of the own group's sheep's repulsion
-  double wall_clearance_m = 0.045;  ///< the driving point stays this far inside the walls
+  double wall_clearance_m = 0.065;  ///< the driving point stays this far inside the walls
   double aim_clearance_m = 0.08;    ///< a sheep's way into the zone passes penned ones this far
+  double approach_radius_m = 0.35;  ///< radius of the way round a sheep (0: straight in)
+  double approach_angle_rad = 1.3;  ///< within this of the driving point the dog comes in
+  double approach_step_rad = 1.047; ///< how far round the sheep the next waypoint lies
+  double wall_escape_m = 0.055;     ///< nearer a wall than this while facing it: back away
+  double sheep_wall_slide_m = 0.1;  ///< the dog's model: nearer a wall a sheep slides along it
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
   /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
@@ -79,6 +93,8 @@ class ImmunePlusDog : public DogStrategy {
   std::string name() const override { return "immune_plus"; }
   const ImmunePlusParams& params() const { return params_; }
 
+  /// Where the dog stands to drive the sheep at `sheep_m` towards its aim point in the zone.
+  Eigen::Vector2d driving_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
   /// Affinity of the antigen whose driven sheep is at `sheep_m` for a dog at X.
   double group_affinity(const Observation& obs, const Eigen::Vector2d& X,
                         const Eigen::Vector2d& sheep_m) const;
@@ -99,9 +115,13 @@ class ImmunePlusDog : public DogStrategy {
                              std::int32_t group_id) const;
   void track_progress(const Observation& obs, std::uint32_t target);
   Eigen::Vector2d aim_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
-  Eigen::Vector2d driving_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
-  Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group,
-                        std::uint32_t target) const;
+  /// Where to head for `goal` behind the sheep at `sheep_m`: the goal itself when the dog is
+  /// behind enough, else a point on the way round the sheep (the side chosen is kept).
+  Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
+                                    const Eigen::Vector2d& goal);
+  /// The inward normal of a wall nearer than wall_escape_m that the dog faces, else zero.
+  Eigen::Vector2d wall_escape(const Observation& obs) const;
+  Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group, std::uint32_t target);
   Eigen::Vector2d wait_clear(const Observation& obs) const;
   bool admits(const SheepGroup& group, int dogs) const;
 
@@ -116,6 +136,7 @@ class ImmunePlusDog : public DogStrategy {
   double progress_distance_m_ = 0.0;
   double progress_time_s_ = 0.0;
   std::map<std::uint32_t, double> exhausted_until_s_;
+  int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
 };
 
 }  // namespace immune_core
