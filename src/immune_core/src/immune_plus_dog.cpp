@@ -384,16 +384,30 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
   return round(approach_side_);
 }
 
-Eigen::Vector2d ImmunePlusDog::wall_escape(const Observation& obs) const {
+Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs,
+                                          const Eigen::Vector2d& v) const {
+  // Nearer a wall than wall_escape_m a 7.5 cm square robot cannot turn on the spot (its
+  // corners reach 5.3 cm out), and one flush with the wall cannot turn at all: facing the wall
+  // it backs straight out, beside it it drives on along the wall arcing away from it, facing
+  // away it goes where it was going but not into the wall.
   const double m = params_.wall_escape_m;
-  const Eigen::Vector2d heading(std::cos(obs.yaw_rad), std::sin(obs.yaw_rad));
-  Eigen::Vector2d inward = Eigen::Vector2d::Zero();
   const Eigen::Vector2d& X = obs.position_m;
-  if (X.x() - obs.arena.x_min_m < m && heading.x() < 0) inward.x() += 1;
-  if (obs.arena.x_max_m - X.x() < m && heading.x() > 0) inward.x() -= 1;
-  if (X.y() - obs.arena.y_min_m < m && heading.y() < 0) inward.y() += 1;
-  if (obs.arena.y_max_m - X.y() < m && heading.y() > 0) inward.y() -= 1;
-  return inward;
+  Eigen::Vector2d n = Eigen::Vector2d::Zero();  // inward normal of the walls within m
+  if (X.x() - obs.arena.x_min_m < m) n.x() += 1;
+  if (obs.arena.x_max_m - X.x() < m) n.x() -= 1;
+  if (X.y() - obs.arena.y_min_m < m) n.y() += 1;
+  if (obs.arena.y_max_m - X.y() < m) n.y() -= 1;
+  if (v.norm() < 1e-9 || n.norm() < 1e-9) return v;
+  n.normalize();
+  const Eigen::Vector2d h(std::cos(obs.yaw_rad), std::sin(obs.yaw_rad));
+  const double speed = 0.5 * params_.max_speed_mps;
+  const double facing = h.dot(n);  // -1: facing the wall, +1: facing away
+  if (facing < -0.3) return speed * n;
+  if (facing > 0.3) return v.dot(n) >= 0 ? v : Eigen::Vector2d(v - v.dot(n) * n);
+  Eigen::Vector2d along = h - facing * n;
+  along.normalize();
+  if (v.dot(along) < 0) along = -along;
+  return speed * (along + 0.6 * n).normalized();
 }
 
 Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& group,
@@ -405,8 +419,6 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   // attraction of a point near a wall. Sheep of other groups repel as discs reaching out to
   // scare_radius_m, so a passing dog does not set them off.
   const Eigen::Vector2d& X = obs.position_m;
-  const Eigen::Vector2d inward = wall_escape(obs);
-  if (inward.norm() > 0) return 0.5 * params_.max_speed_mps * inward.normalized();
   const Eigen::Vector2d& sheep_m = find_sheep(obs, target)->position_m;
   const Eigen::Vector2d goal = approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
@@ -423,7 +435,7 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   }
   const double n = F.norm();
   if (n > params_.max_speed_mps) F *= params_.max_speed_mps / n;
-  return F;
+  return wall_guard(obs, F);
 }
 
 Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
@@ -435,7 +447,7 @@ Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
     away += d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
   }
   if (away.norm() < 1e-9) return Eigen::Vector2d::Zero();
-  return params_.max_speed_mps * away.normalized();
+  return wall_guard(obs, params_.max_speed_mps * away.normalized());
 }
 
 Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {

@@ -26,8 +26,8 @@
 //   range: coming in from the front drove the sheep away from the zone, often into a wall
 //   (the physics failures of docs/results.md);
 // * the dog's own body: its goals keep its centre wall_clearance_m inside the walls (a 7.5 cm
-//   square robot nearer than its half-diagonal cannot turn), and a dog that is nearer than
-//   wall_escape_m to a wall while facing it backs away from it first;
+//   square robot nearer than its half-diagonal cannot turn); nearer than wall_escape_m a dog
+//   facing the wall backs away from it, one beside it drives on arcing away from it;
 // * near a wall the driving point is where the sheep's flight, sliding along the wall as
 //   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls).
 #pragma once
@@ -65,7 +65,7 @@ struct ImmunePlusParams {
   double approach_radius_m = 0.35;  ///< radius of the way round a sheep (0: straight in)
   double approach_angle_rad = 1.3;  ///< within this of the driving point the dog comes in
   double approach_step_rad = 1.047; ///< how far round the sheep the next waypoint lies
-  double wall_escape_m = 0.055;     ///< nearer a wall than this while facing it: back away
+  double wall_escape_m = 0.055;     ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;  ///< the dog's model: nearer a wall a sheep slides along it
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
@@ -119,8 +119,8 @@ class ImmunePlusDog : public DogStrategy {
   /// behind enough, else a point on the way round the sheep (the side chosen is kept).
   Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
                                     const Eigen::Vector2d& goal);
-  /// The inward normal of a wall nearer than wall_escape_m that the dog faces, else zero.
-  Eigen::Vector2d wall_escape(const Observation& obs) const;
+  /// The velocity `v` made drivable for the dog's square body within wall_escape_m of a wall.
+  Eigen::Vector2d wall_guard(const Observation& obs, const Eigen::Vector2d& v) const;
   Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group, std::uint32_t target);
   Eigen::Vector2d wait_clear(const Observation& obs) const;
   bool admits(const SheepGroup& group, int dogs) const;
