@@ -195,12 +195,13 @@ TEST(ImmunePlusDog, SheepInACornerIsDrivenOutAlongAWall) {
   EXPECT_GE(flight.y(), 0.0);
 }
 
-// Tests that a dog nearer a wall than wall_escape_m while facing it backs away from it
-// (a square robot there cannot turn on the spot), and is not held when it faces away.
+// Tests that a dog nearer a wall than wall_escape_m gets off it first (a square robot there
+// cannot turn on the spot): facing it, it backs away; beside it, it arcs off along it; facing
+// away, it goes on where it was going.
 TEST(ImmunePlusDog, DogFacingAWallAtContactBacksAway) {
-  Observation o = scene(1, {1.05, -0.45});
+  Observation o = scene(1, {1.064, -0.45});  // 3.6 cm from the east wall at 1.1: in contact
   o.sheep = {{11, {1.05, -0.07}}};
-  o.yaw_rad = 0.4;  // facing the east wall at 1.1
+  o.yaw_rad = 0.4;  // facing the wall
   ImmunePlusDog dog;
   const Decision d = dog.decide(o, {});
   EXPECT_LT(d.velocity_mps.x(), 0.0);
@@ -208,6 +209,11 @@ TEST(ImmunePlusDog, DogFacingAWallAtContactBacksAway) {
   o.yaw_rad = M_PI;  // facing away: it drives on
   ImmunePlusDog dog2;
   EXPECT_GT(std::abs(dog2.decide(o, {}).velocity_mps.y()), 0.05);
+  o.yaw_rad = M_PI_2;  // flush beside it: it drives on along the wall, arcing off it
+  ImmunePlusDog dog3;
+  const Eigen::Vector2d v = dog3.decide(o, {}).velocity_mps;
+  EXPECT_GT(v.y(), 0.1);
+  EXPECT_LT(v.x(), -0.05);
 }
 
 // Tests that the registry builds immune_plus and rejects an unknown parameter by name.

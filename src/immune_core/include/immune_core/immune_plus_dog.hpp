@@ -65,7 +65,7 @@ struct ImmunePlusParams {
   double approach_radius_m = 0.35;  ///< radius of the way round a sheep (0: straight in)
   double approach_angle_rad = 1.3;  ///< within this of the driving point the dog comes in
   double approach_step_rad = 1.047; ///< how far round the sheep the next waypoint lies
-  double wall_escape_m = 0.055;     ///< nearer a wall than this the dog first gets off it
+  double wall_escape_m = 0.04;      ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;  ///< the dog's model: nearer a wall a sheep slides along it
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
