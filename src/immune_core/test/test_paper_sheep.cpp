@@ -50,6 +50,23 @@ TEST(PaperSheep, SlidesAlongWallsAndBoltsFromCorners) {
   EXPECT_LT(straight.desired_velocity(o).y(), 0.0);
 }
 
+// Tests that slide_along_walls answers the same when its output is its input vector: a
+// cornered flight is reported cornered, with its bolt, not "free" (immune_plus's driving
+// point passed one vector for both and read every flight stopped by a wall as free).
+TEST(PaperSheep, WallRuleIsTheSameWithAnAliasedOutput) {
+  const ArenaBounds arena;
+  const Eigen::Vector2d X(arena.x_min_m + 0.05, arena.y_min_m + 0.05);  // in a corner
+  const Eigen::Vector2d dog = X + Eigen::Vector2d(0.05, 0.1);
+  const Eigen::Vector2d f = (X - dog).normalized();  // into both walls
+  Eigen::Vector2d slid, bolt;
+  const bool free = slide_along_walls(f, X, dog, arena, 0.1, &slid, &bolt);
+  Eigen::Vector2d same = f, same_bolt;
+  EXPECT_EQ(slide_along_walls(same, X, dog, arena, 0.1, &same, &same_bolt), free);
+  EXPECT_FALSE(free);
+  EXPECT_EQ(same, slid);
+  EXPECT_EQ(same_bolt, bolt);
+}
+
 // Tests that grazing is random but reproducible from the seed.
 TEST(PaperSheep, GrazingIsSeeded) {
   PaperSheepParams p;
