@@ -324,9 +324,9 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
   };
   const Eigen::Vector2d ideal = sheep_m - r * u;
   const double w = params_.sheep_wall_slide_m;
-  const bool near_wall =
-      sheep_m.x() - obs.arena.x_min_m < w || obs.arena.x_max_m - sheep_m.x() < w ||
-      sheep_m.y() - obs.arena.y_min_m < w || obs.arena.y_max_m - sheep_m.y() < w;
+  const bool near_wall = sheep_m.x() - obs.arena.x_min_m < w ||
+                         obs.arena.x_max_m - sheep_m.x() < w ||
+                         sheep_m.y() - obs.arena.y_min_m < w || obs.arena.y_max_m - sheep_m.y() < w;
   if (fits(ideal) && !near_wall) return ideal;
   // Near a wall the sheep slides along it (or bolts out of a corner) instead of fleeing
   // straight: of the places round it where the dog fits, the one whose flight, so changed,
@@ -355,8 +355,8 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
 }
 
 Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
-                                                const Eigen::Vector2d& sheep_m,
-                                                const Eigen::Vector2d& goal) {
+                                                 const Eigen::Vector2d& sheep_m,
+                                                 const Eigen::Vector2d& goal) {
   const double R = params_.approach_radius_m;
   const Eigen::Vector2d to_dog = obs.position_m - sheep_m, to_goal = goal - sheep_m;
   if (R <= 0.0 || to_dog.norm() < 1e-9 || to_goal.norm() < 1e-9) return goal;
@@ -384,8 +384,7 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
   return round(approach_side_);
 }
 
-Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs,
-                                          const Eigen::Vector2d& v) const {
+Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs, const Eigen::Vector2d& v) const {
   // Nearer a wall than wall_escape_m a 7.5 cm square robot cannot turn on the spot (its
   // corners reach 5.3 cm out), and one flush with the wall cannot turn at all: facing the wall
   // it backs straight out, beside it it drives on along the wall arcing away from it, facing

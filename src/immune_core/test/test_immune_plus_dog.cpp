@@ -191,7 +191,8 @@ TEST(ImmunePlusDog, SheepInACornerIsDrivenOutAlongAWall) {
   if (!slide_along_walls((sheep - p).normalized(), sheep, p, o.arena, 0.1, &flight, &bolt)) {
     flight = bolt;
   }
-  EXPECT_GT(flight.x(), 0.2) << "driving point " << p.transpose() << " flight " << flight.transpose();
+  EXPECT_GT(flight.x(), 0.2) << "driving point " << p.transpose() << " flight "
+                             << flight.transpose();
   EXPECT_GE(flight.y(), 0.0);
 }
 

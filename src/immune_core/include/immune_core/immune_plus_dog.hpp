@@ -58,15 +58,15 @@ struct ImmunePlusParams {
   double stall_window_s = 4.0;
   double stall_progress_m = 0.03;
   double exhaustion_s = 3.0;
-  double drive_gain_per_s = 5.0;    ///< F_at is scaled by this into a velocity
-  double contact_rho_0_m = 0.1;     ///< cut-off of the own group's sheep's repulsion
-  double wall_clearance_m = 0.065;  ///< the driving point stays this far inside the walls
-  double aim_clearance_m = 0.08;    ///< a sheep's way into the zone passes penned ones this far
-  double approach_radius_m = 0.35;  ///< radius of the way round a sheep (0: straight in)
-  double approach_angle_rad = 1.3;  ///< within this of the driving point the dog comes in
-  double approach_step_rad = 1.047; ///< how far round the sheep the next waypoint lies
-  double wall_escape_m = 0.04;      ///< nearer a wall than this the dog first gets off it
-  double sheep_wall_slide_m = 0.1;  ///< the dog's model: nearer a wall a sheep slides along it
+  double drive_gain_per_s = 5.0;     ///< F_at is scaled by this into a velocity
+  double contact_rho_0_m = 0.1;      ///< cut-off of the own group's sheep's repulsion
+  double wall_clearance_m = 0.065;   ///< the driving point stays this far inside the walls
+  double aim_clearance_m = 0.08;     ///< a sheep's way into the zone passes penned ones this far
+  double approach_radius_m = 0.35;   ///< radius of the way round a sheep (0: straight in)
+  double approach_angle_rad = 1.3;   ///< within this of the driving point the dog comes in
+  double approach_step_rad = 1.047;  ///< how far round the sheep the next waypoint lies
+  double wall_escape_m = 0.04;       ///< nearer a wall than this the dog first gets off it
+  double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
   /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
