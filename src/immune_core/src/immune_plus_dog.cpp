@@ -413,7 +413,8 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
                                      std::uint32_t target) {
   // Section 4.2's field with the sheep as the goal's anchor: F_at towards the driving point,
   // F_rep from the other dogs (rho_0) and, only at contact range (contact_rho_0_m), from the
-  // group's own sheep, so the dog comes straight in behind its sheep instead of circling it.
+  // group's own sheep, so once behind its sheep the dog comes straight in (approach_waypoint
+  // takes it round first when it is not).
   // Walls do not repel (the driving point is kept inside them): their repulsion balanced the
   // attraction of a point near a wall. Sheep of other groups repel as discs reaching out to
   // scare_radius_m, so a passing dog does not set them off.
