@@ -79,6 +79,21 @@ void EpisodeMonitor::note_signal(std::uint32_t dog_id, std::uint64_t tick, bool 
                                  std::uint32_t target_sheep_id, std::int32_t chosen_antibody) {
   if (finished()) return;
   held_signals_.push_back({tick, dog_id, motion_level, target_sheep_id, chosen_antibody});
+  auto [it, fresh] = signalled_through_.emplace(dog_id, tick);
+  if (!fresh) it->second = std::max(it->second, tick);
+}
+
+bool EpisodeMonitor::signals_arrived_before(const WorldObs& w) const {
+  // A dog's signals come from one reliable writer, in order: once it has signalled tick
+  // w.tick or later, all its signals before w.tick (both levels) are here.
+  for (const RobotObs& r : w.robots) {
+    if (r.role != Role::kDog || lost_dogs_.count(r.id) != 0) continue;
+    const auto first = dog_first_tick_.find(r.id);
+    if (first != dog_first_tick_.end() && first->second >= w.tick) continue;
+    const auto through = signalled_through_.find(r.id);
+    if (through == signalled_through_.end() || through->second < w.tick) return false;
+  }
+  return true;
 }
 
 void EpisodeMonitor::apply_signals_before(std::uint64_t tick) {
@@ -111,6 +126,10 @@ bool degrading(const std::string& kind) {
 void EpisodeMonitor::note_fault(const std::string& kind, std::uint64_t count, double time_s,
                                 const nlohmann::json& detail) {
   if (count == 0) return;
+  if (kind == "controller_lost" && detail.is_object() && detail.contains("robot_id") &&
+      detail["robot_id"].is_number_unsigned()) {
+    lost_dogs_.insert(detail["robot_id"].get<std::uint32_t>());
+  }
   faults_[kind] += count;
   if (fault_notes_[kind]++ >= kFaultEventsListed) return;
   nlohmann::json d = detail.is_null() ? nlohmann::json::object() : detail;
@@ -141,9 +160,13 @@ Outcome EpisodeMonitor::observe(const WorldObs& w) {
                                           : w.tick > held_states_.back().tick;
   if (!newer) return outcome_;  // a repeat (republished tick) or out of order
   held_states_.push_back(w);
+  for (const RobotObs& r : w.robots) {
+    if (r.role == Role::kDog) dog_first_tick_.emplace(r.id, w.tick);
+  }
   std::size_t judged = 0;
   while (judged < held_states_.size() && !finished() &&
-         held_states_[judged].tick + signal_lag_ticks_ <= w.tick) {
+         (held_states_[judged].tick + signal_lag_ticks_ <= w.tick ||
+          signals_arrived_before(held_states_[judged]))) {
     judge(held_states_[judged++]);
   }
   held_states_.erase(held_states_.begin(),

@@ -171,6 +171,34 @@ TEST(EpisodeMonitor, LateSignalsCountWithinTheSignalLag) {
   EXPECT_EQ(late.summary()["dogs"]["D1"]["allocation_switches"], 1);
 }
 
+// Tests that a state is judged as soon as every dog has signalled its tick, and not before:
+// a signal 40 ticks behind the states (a lost packet repaired on a loaded machine) still
+// counts for the tick after its own, as one that came at once.
+TEST(EpisodeMonitor, StatesWaitForEveryDogsSignalsNotAFixedLag) {
+  const auto s = scenario();
+  const std::uint64_t lag = er::EpisodeMonitor::kSignalLagTicks;
+  er::EpisodeMonitor prompt(s, 1, "greedy", "test", lag), late(s, 1, "greedy", "test", lag);
+  const auto signal_both = [](er::EpisodeMonitor& m, std::uint64_t k, std::uint32_t d2_target) {
+    m.note_signal(1, k, false, 11, -1);
+    m.note_signal(2, k, false, d2_target, -1);
+  };
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    prompt.observe(at(k, 0.0, 0.0));
+    signal_both(prompt, k, 12);
+    late.observe(at(k, 0.0, 0.0));
+    late.note_signal(1, k, false, 11, -1);
+    if (k >= 40) late.note_signal(2, k - 40, false, 12, -1);  // D2 40 ticks behind
+  }
+  // Judged up to the newest tick whose signals are all in (59 waits for tick 59's).
+  EXPECT_EQ(prompt.ticks(), 59u);
+  EXPECT_EQ(late.ticks(), 19u) << "0-18: D2 had signalled up to 18 when state 59 came";
+  for (std::uint64_t k = 20; k < 60; ++k) late.note_signal(2, k, false, 12, -1);
+  prompt.abort(er::Outcome::kInterrupted, "end");
+  late.abort(er::Outcome::kInterrupted, "end");
+  EXPECT_EQ(prompt.trajectories_csv(), late.trajectories_csv());
+  EXPECT_EQ(late.ticks(), 60u);
+}
+
 // Tests that partial success is reported when the flock is not all in: the fraction in the
 // zone at the end, when 50/90/100% were first in (null: never), and the count every 0.5 s.
 TEST(EpisodeMonitor, PartialSuccessFractionReachTimesAndSeries) {

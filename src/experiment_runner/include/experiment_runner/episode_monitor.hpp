@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,12 +36,15 @@ const char* to_string(Outcome outcome);
 
 class EpisodeMonitor {
  public:
-  // `signal_lag_ticks`: a world state is judged only once a state this many ticks newer has
-  // been observed (or at the end), so every dog signal of the ticks before it has arrived
-  // even when the bus delivers it a few ticks behind the states of other writers (Cyclone
-  // does not order samples across writers; seen 2+ ticks behind under load). Both engines use
-  // kSignalLagTicks, so their results do not depend on arrival order; 0 judges at once.
-  static constexpr std::uint64_t kSignalLagTicks = 25;
+  // `signal_lag_ticks`: a world state is judged once every dog in it (but one whose
+  // controller was reported lost, or that appeared in this very state) has signalled its tick
+  // or a later one, or once a state this many ticks newer has been observed, or at
+  // the end. So every dog signal of the ticks before it has arrived even when the bus
+  // delivers it behind the states of other writers (Cyclone does not order samples across
+  // writers; seen 2+ ticks behind under load, and more than 25 ticks when a lost packet was
+  // repaired on a saturated machine). Both engines use kSignalLagTicks, so their results do
+  // not depend on arrival order; 0 judges at once.
+  static constexpr std::uint64_t kSignalLagTicks = 250;
   EpisodeMonitor(const Scenario& scenario, std::uint64_t seed, std::string strategy,
                  std::string mode, std::uint64_t signal_lag_ticks = 0);
 
@@ -145,7 +149,11 @@ class EpisodeMonitor {
   std::vector<HeldSignal> held_signals_;  // note_signal() until a later tick is observed
   std::uint64_t signal_lag_ticks_ = 0;
   std::vector<WorldObs> held_states_;  // observed, not judged yet (signal_lag_ticks)
+  std::map<std::uint32_t, std::uint64_t> signalled_through_;  // dog -> newest tick signalled
+  std::map<std::uint32_t, std::uint64_t> dog_first_tick_;     // dog -> first state it was in
+  std::set<std::uint32_t> lost_dogs_;  // controller_lost faults: no more signals to wait for
   void apply_signals_before(std::uint64_t tick);
+  bool signals_arrived_before(const WorldObs& w) const;
   struct Phase {
     std::string name;
     double start_s, end_s;
