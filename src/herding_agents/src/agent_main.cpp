@@ -199,9 +199,6 @@ std::string behaviour_error(const AgentConfig& c, const char* section, const std
   return c.source + ": " + section + ".name: " + e.what();
 }
 
-// A name from the command line that differs from the file's: the file's params are for the
-// file's behaviour (any other one rejects them), so the named one runs with its defaults.
-// Returns the flag to name in errors, empty when the file's name stands.
 // The options experiment_runner gives both agents for its episode (docs/agents.md).
 void add_session_options(CLI::App& app, std::uint32_t* session, std::string* stats_path) {
   app.add_option("--session", *session,
@@ -210,6 +207,9 @@ void add_session_options(CLI::App& app, std::uint32_t* session, std::string* sta
   app.add_option("--stats", *stats_path, "write the counters as JSON to this file at exit");
 }
 
+// A name from the command line that differs from the file's: the file's params are for the
+// file's behaviour (any other one rejects them), so the named one runs with its defaults.
+// Returns the flag to name in errors, empty when the file's name stands.
 std::string override_behaviour(herding_control::BehaviourConfig* b, const std::string& name,
                                const char* option, const char* section, const char* program) {
   if (name.empty()) return "";

@@ -318,16 +318,10 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
   u = u.norm() > 1e-9 ? Eigen::Vector2d(u.normalized()) : Eigen::Vector2d(1, 0);
   const double r = params_.field.drive_offset_m;
   const double m = params_.wall_clearance_m;
-  const auto fits = [&](const Eigen::Vector2d& p) {
-    return p.x() >= obs.arena.x_min_m + m && p.x() <= obs.arena.x_max_m - m &&
-           p.y() >= obs.arena.y_min_m + m && p.y() <= obs.arena.y_max_m - m;
-  };
   const Eigen::Vector2d ideal = sheep_m - r * u;
   const double w = params_.sheep_wall_slide_m;
-  const bool near_wall = sheep_m.x() - obs.arena.x_min_m < w ||
-                         obs.arena.x_max_m - sheep_m.x() < w ||
-                         sheep_m.y() - obs.arena.y_min_m < w || obs.arena.y_max_m - sheep_m.y() < w;
-  if (fits(ideal) && !near_wall) return ideal;
+  const bool near_wall = obs.arena.inward_normals(sheep_m, w).norm() > 0;
+  if (obs.arena.contains(ideal, m) && !near_wall) return ideal;
   // Near a wall the sheep slides along it (or bolts out of a corner) instead of fleeing
   // straight: of the places round it where the dog fits, the one whose flight, so changed,
   // points best at the aim. Clamping the ideal point to the walls put it inside the sheep or
@@ -338,7 +332,7 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
   for (int k = 0; k < kCandidates; ++k) {
     const double a = 2.0 * M_PI * k / kCandidates;
     const Eigen::Vector2d c = sheep_m + r * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (!fits(c)) continue;
+    if (!obs.arena.contains(c, m)) continue;
     const Eigen::Vector2d straight = (sheep_m - c).normalized();
     Eigen::Vector2d flight, bolt = Eigen::Vector2d::Zero();
     if (!slide_along_walls(straight, sheep_m, c, obs.arena, w, &flight, &bolt)) flight = bolt;
@@ -349,9 +343,7 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
       best = c;
     }
   }
-  if (best_score > -1e300) return best;
-  return {std::clamp(ideal.x(), obs.arena.x_min_m + m, obs.arena.x_max_m - m),
-          std::clamp(ideal.y(), obs.arena.y_min_m + m, obs.arena.y_max_m - m)};
+  return best_score > -1e300 ? best : obs.arena.clamped(ideal, m);
 }
 
 Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
@@ -366,17 +358,13 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
     approach_side_ = 0;
     return goal;
   }
-  const double m = params_.wall_clearance_m;
-  const auto inside = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(std::clamp(p.x(), obs.arena.x_min_m + m, obs.arena.x_max_m - m),
-                           std::clamp(p.y(), obs.arena.y_min_m + m, obs.arena.y_max_m - m));
-  };
   // A point a step further round the sheep on the circle of radius R, on the side kept from
   // the last tick.
   const double step_rad = std::min(std::abs(delta), params_.approach_step_rad);
   const auto round = [&](int side) {
     const double a = dog_rad + side * step_rad;
-    return inside(sheep_m + R * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    return obs.arena.clamped(sheep_m + R * Eigen::Vector2d(std::cos(a), std::sin(a)),
+                             params_.wall_clearance_m);
   };
   // The shorter arc even where the walls cut it: a dog squeezing between a sheep and the wall
   // sends it away from the wall, where the longer way round the front would drive it into it.
@@ -389,13 +377,7 @@ Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs, const Eigen::V
   // corners reach 5.3 cm out), and one flush with the wall cannot turn at all: facing the wall
   // it backs straight out, beside it it drives on along the wall arcing away from it, facing
   // away it goes where it was going but not into the wall.
-  const double m = params_.wall_escape_m;
-  const Eigen::Vector2d& X = obs.position_m;
-  Eigen::Vector2d n = Eigen::Vector2d::Zero();  // inward normal of the walls within m
-  if (X.x() - obs.arena.x_min_m < m) n.x() += 1;
-  if (obs.arena.x_max_m - X.x() < m) n.x() -= 1;
-  if (X.y() - obs.arena.y_min_m < m) n.y() += 1;
-  if (obs.arena.y_max_m - X.y() < m) n.y() -= 1;
+  Eigen::Vector2d n = obs.arena.inward_normals(obs.position_m, params_.wall_escape_m);
   if (v.norm() < 1e-9 || n.norm() < 1e-9) return v;
   n.normalize();
   const Eigen::Vector2d h(std::cos(obs.yaw_rad), std::sin(obs.yaw_rad));

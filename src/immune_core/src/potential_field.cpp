@@ -71,13 +71,6 @@ double PotentialField::banded_magnitude(double F, double y) const {
   return F + params_.F_max / 2.0 - std::sqrt(std::abs(y)) * params_.F_max / 2.0;
 }
 
-namespace {
-Eigen::Vector2d clamp_into(const Eigen::Vector2d& p, const ArenaBounds& a, double m) {
-  return Eigen::Vector2d(std::clamp(p.x(), a.x_min_m + m, a.x_max_m - m),
-                         std::clamp(p.y(), a.y_min_m + m, a.y_max_m - m));
-}
-}  // namespace
-
 Eigen::Vector2d PotentialField::behind_direction(const Eigen::Vector2d& sheep,
                                                  const Eigen::Vector2d& zone_centre,
                                                  const ArenaBounds& arena) const {
@@ -87,7 +80,7 @@ Eigen::Vector2d PotentialField::behind_direction(const Eigen::Vector2d& sheep,
   // Near a wall the point behind the sheep may lie outside the arena; then "behind" is where
   // the dog can actually stand, the clamped stand-off point.
   const Eigen::Vector2d p =
-      clamp_into(sheep + params_.standoff_m * b, arena, params_.wall_margin_m) - sheep;
+      arena.clamped(sheep + params_.standoff_m * b, params_.wall_margin_m) - sheep;
   return p.norm() > 0.25 * params_.standoff_m ? Eigen::Vector2d(p.normalized()) : b;
 }
 
@@ -96,8 +89,7 @@ bool PotentialField::cornered(const Eigen::Vector2d& sheep, const Eigen::Vector2
   const Eigen::Vector2d line = zone_centre - sheep;
   if (line.norm() < 1e-9) return false;
   const Eigen::Vector2d room =
-      clamp_into(sheep - params_.standoff_m * line.normalized(), arena, params_.wall_margin_m) -
-      sheep;
+      arena.clamped(sheep - params_.standoff_m * line.normalized(), params_.wall_margin_m) - sheep;
   return room.norm() <= 0.25 * params_.standoff_m;
 }
 
@@ -124,7 +116,7 @@ Eigen::Vector2d PotentialField::driving_point(const Eigen::Vector2d& X,
   const Eigen::Vector2d b = behind_direction(sheep, zone_centre, a);
   const double w = drive_weight(X, sheep, zone_centre, a);
   const double offset_m = params_.standoff_m + w * (params_.drive_offset_m - params_.standoff_m);
-  return clamp_into(sheep + offset_m * b, a, params_.wall_margin_m);
+  return a.clamped(sheep + offset_m * b, params_.wall_margin_m);
 }
 
 FieldSample PotentialField::evaluate(const Eigen::Vector2d& X, const FieldScene& scene) const {

@@ -4,6 +4,7 @@
 // yaw counter-clockwise from +x), SI units, metres and seconds.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -30,8 +31,24 @@ struct ArenaBounds {
   double x_max_m = 1.1;
   double y_min_m = -0.9;
   double y_max_m = 0.9;
-  bool contains(const Eigen::Vector2d& p) const {
-    return p.x() >= x_min_m && p.x() <= x_max_m && p.y() >= y_min_m && p.y() <= y_max_m;
+  /// Whether p lies at least margin_m inside every wall.
+  bool contains(const Eigen::Vector2d& p, double margin_m = 0.0) const {
+    return p.x() >= x_min_m + margin_m && p.x() <= x_max_m - margin_m &&
+           p.y() >= y_min_m + margin_m && p.y() <= y_max_m - margin_m;
+  }
+  /// p moved the shortest way to at least margin_m inside every wall.
+  Eigen::Vector2d clamped(const Eigen::Vector2d& p, double margin_m) const {
+    return {std::clamp(p.x(), x_min_m + margin_m, x_max_m - margin_m),
+            std::clamp(p.y(), y_min_m + margin_m, y_max_m - margin_m)};
+  }
+  /// The sum of the inward unit normals of the walls nearer p than within_m (zero: none).
+  Eigen::Vector2d inward_normals(const Eigen::Vector2d& p, double within_m) const {
+    Eigen::Vector2d n = Eigen::Vector2d::Zero();
+    if (p.x() - x_min_m < within_m) n.x() += 1;
+    if (x_max_m - p.x() < within_m) n.x() -= 1;
+    if (p.y() - y_min_m < within_m) n.y() += 1;
+    if (y_max_m - p.y() < within_m) n.y() -= 1;
+    return n;
   }
 };
 
