@@ -2,7 +2,7 @@
 """Failure modes of failed episodes: harness_sweep --dump-failures DIR, or a batch's kept ones.
 
     tools/classify_failures.py DIR [--arena -1.1,1.1,-0.9,0.9]
-    tools/classify_failures.py BATCH_OUT/episodes      (experiment_runner batch --keep failed)
+    tools/classify_failures.py BATCH_OUT [--exits]     (experiment_runner batch --keep failed)
 
 Each harness file is one failed episode: robot positions every 0.25 s and each dog's target
 sheep. A batch's episodes are folders <strategy>/seed_<n> with trajectories.csv (every tick,
@@ -21,6 +21,8 @@ Over the last 10 s of the episode an episode is counted under every mode that ap
   switching   the dogs changed target more than once per second on average (whole episode)
   slow        sheep still entered the zone in the last 20 % of the episode (more time helps)
   near_zone   an outside sheep ended within 0.1 m of the zone's edge
+  left_zone   a sheep was in the zone and left it again (whole episode; penned sheep flee a
+              dog that comes within their flight range, one bringing another sheep in too)
 and, as a property of the start rather than of the end, under
   no_room     some sheep had less than its flight range (0.35 m) between it and the wall
               behind it (on the far side from the zone): no dog gets behind it unseen
@@ -53,8 +55,8 @@ def load_episode(folder):
     import json
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
-    if summary.get("success"):
-        return None
+    if summary.get("success") or not os.path.exists(os.path.join(folder, "trajectories.csv")):
+        return None  # a success, or a failure the batch did not keep (no --keep failed)
     z, a = summary["zone"], summary["arena"]
     zone = (z["x_m"], z["y_m"], z["radius_m"])
     arena = (a["x_min_m"], a["x_max_m"], a["y_min_m"], a["y_max_m"])
@@ -155,15 +157,75 @@ def classify(path, arena):
     count = lambda t: sum(inside(frames[t][s][1], frames[t][s][2]) for s in sheep)
     if late and count(late[-1]) > count(late[0]):
         modes.add("slow")
+    for s in sheep:
+        was_in = False
+        for t in times:
+            now_in = inside(frames[t][s][1], frames[t][s][2])
+            if was_in and not now_in:
+                modes.add("left_zone")
+            was_in = now_in
     return modes
+
+
+def exit_causes(folder):
+    """Who scared each sheep out of the zone: for every sheep_left_zone event of a kept
+    episode, the dog nearest the sheep 0.5 s before, as one of: its_driver (the dog targeting
+    it), bringing_in (a dog whose own target is within the zone radius + 0.4 m of the centre),
+    passing (a dog with a target further out), waiting (a dog with none), each with
+    "_from_zone" when that dog stood in the zone; no_dog_near (none within 0.35 m)."""
+    import json
+    causes = collections.Counter()
+    if not os.path.exists(os.path.join(folder, "trajectories.csv")):
+        return causes
+    with open(os.path.join(folder, "summary.json")) as f:
+        z = json.load(f)["zone"]
+    with open(os.path.join(folder, "events.jsonl")) as f:
+        events = [json.loads(line) for line in f if line.strip()]
+    exits = [(e["time_s"], e["detail"]["sheep"]) for e in events if e["kind"] == "sheep_left_zone"]
+    if not exits:
+        return causes
+    rows = collections.defaultdict(dict)
+    with open(os.path.join(folder, "trajectories.csv")) as f:
+        for r in csv.DictReader(f):
+            rows[round(float(r["time_s"]), 2)][r["name"]] = r
+    pos = lambda r: (float(r["x_m"]), float(r["y_m"]))
+    from_zone = lambda p: math.hypot(p[0] - z["x_m"], p[1] - z["y_m"])
+    for t, sheep in exits:
+        frame = rows.get(round(t - 0.5, 2)) or rows.get(round(t, 2))
+        if not frame or sheep not in frame:
+            continue
+        sx, sy = pos(frame[sheep])
+        dogs = [r for r in frame.values() if r["role"] == "dog"]
+        if not dogs:
+            continue
+        near = min(dogs, key=lambda r: math.hypot(pos(r)[0] - sx, pos(r)[1] - sy))
+        if near["target"] == sheep:
+            causes["its_driver"] += 1
+            continue
+        if math.hypot(pos(near)[0] - sx, pos(near)[1] - sy) >= 0.35:
+            causes["no_dog_near"] += 1
+            continue
+        target = frame.get(near["target"]) if near["target"] else None
+        if target is None:
+            kind = "waiting"
+        elif from_zone(pos(target)) < z["radius_m"] + 0.4:
+            kind = "bringing_in"
+        else:
+            kind = "passing"
+        causes[kind + ("_from_zone" if from_zone(pos(near)) < z["radius_m"] else "")] += 1
+    return causes
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
+    ap.add_argument("--exits", action="store_true",
+                    help="also attribute every exit of a sheep from the zone (batch episodes)")
     ap.add_argument("--arena", default="-1.1,1.1,-0.9,0.9")
     a = ap.parse_args()
     arena = tuple(float(v) for v in a.arena.split(","))
+    if os.path.isdir(os.path.join(a.dir, "episodes")):
+        a.dir = os.path.join(a.dir, "episodes")  # a batch's output folder
     files = sorted(glob.glob(os.path.join(a.dir, "*.csv")))
     # A batch's episodes folder: <strategy>/seed_<n>/ named "<strategy>_<n>" below.
     episodes = sorted(glob.glob(os.path.join(a.dir, "*", "seed_*", "summary.json")))
@@ -180,11 +242,21 @@ def main():
         group = name.rsplit("_", 1)[0]
         modes = classify(f, arena)
         if modes is None:
-            continue  # a kept success (--keep all)
+            continue  # a kept success (--keep all) or an episode without trajectories
         totals[group] += 1
         modes = modes or {"other"}
         for m in modes:
             by_group[group][m].append(name.rsplit("_", 1)[1])
+    if not totals:
+        print(f"classify_failures: no failed episode with trajectories in {a.dir} "
+              "(a batch keeps them with --keep failed)")
+    if a.exits:
+        causes = collections.Counter()
+        for name, f in named:
+            if os.path.isdir(f):
+                causes.update(exit_causes(f))
+        print(f"exits from the zone: {sum(causes.values())}: " +
+              ", ".join(f"{k} {v}" for k, v in causes.most_common()))
     for group in sorted(by_group):
         print(f"{group}: {totals[group]} failed")
         for m, runs in sorted(by_group[group].items(), key=lambda kv: -len(kv[1])):

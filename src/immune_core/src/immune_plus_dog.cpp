@@ -45,7 +45,9 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("approach_angle_rad", &p->approach_angle_rad, 0.0, 3.14159)
       .bind("approach_step_rad", &p->approach_step_rad, 1e-3, 3.14159)
       .bind("wall_escape_m", &p->wall_escape_m, 0.0, 100.0)
-      .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0);
+      .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0)
+      .bind("pen_clearance_m", &p->pen_clearance_m, 0.0, 100.0)
+      .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
   return b;
 }
 
@@ -372,6 +374,39 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
   return round(approach_side_);
 }
 
+Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
+                                          const Eigen::Vector2d& goal) const {
+  // A dog whose straight way to its goal crosses the pen (the zone and pen_clearance_m round
+  // it) while sheep are penned goes round it by the tangent on the goal's side: running
+  // through the zone scared penned sheep out again (most exits from the zone at 3/5).
+  const double Rp = obs.zone.radius_m + params_.pen_clearance_m;
+  if (params_.pen_clearance_m <= 0.0) return goal;
+  bool penned = false;
+  for (const auto& s : obs.sheep) penned = penned || obs.zone.contains(s.position_m);
+  const Eigen::Vector2d& C = obs.zone.centre_m;
+  const Eigen::Vector2d to_dog = obs.position_m - C, to_goal = goal - C;
+  const double dog_m = to_dog.norm();
+  if (!penned || dog_m <= Rp || to_goal.norm() <= Rp) return goal;
+  const Eigen::Vector2d d = goal - obs.position_m;
+  const double L2 = d.squaredNorm();
+  const double t = L2 > 1e-12 ? std::clamp(-to_dog.dot(d) / L2, 0.0, 1.0) : 0.0;
+  if ((to_dog + t * d).norm() >= Rp) return goal;
+  const double dog_rad = std::atan2(to_dog.y(), to_dog.x());
+  const double phi = std::acos(std::min(1.0, Rp / dog_m));
+  const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
+  const auto tangent = [&](int side) {
+    const double a = dog_rad + side * phi;
+    return Eigen::Vector2d(C + 1.05 * Rp * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  };
+  const int side = cross >= 0 ? 1 : -1;
+  const Eigen::Vector2d first = tangent(side);
+  if (obs.arena.contains(first, params_.wall_clearance_m)) return first;
+  const Eigen::Vector2d other = tangent(-side);
+  return obs.arena.contains(other, params_.wall_clearance_m)
+             ? other
+             : obs.arena.clamped(first, params_.wall_clearance_m);
+}
+
 Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs, const Eigen::Vector2d& v) const {
   // Nearer a wall than wall_escape_m a 7.5 cm square robot cannot turn on the spot (its
   // corners reach 5.3 cm out), and one flush with the wall cannot turn at all: facing the wall
@@ -402,7 +437,8 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   // scare_radius_m, so a passing dog does not set them off.
   const Eigen::Vector2d& X = obs.position_m;
   const Eigen::Vector2d& sheep_m = find_sheep(obs, target)->position_m;
-  const Eigen::Vector2d goal = approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m));
+  const Eigen::Vector2d goal =
+      pen_detour(obs, approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m)));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
   for (const auto& dog : obs.dogs) F += field_.repulsive_force_point(X, dog.position_m);
   std::vector<bool> in_group(obs.sheep.size(), false);
@@ -425,7 +461,8 @@ Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
   Eigen::Vector2d away = Eigen::Vector2d::Zero();
   for (const auto& s : obs.sheep) {
     const Eigen::Vector2d d = obs.position_m - s.position_m;
-    if (obs.zone.contains(s.position_m) || d.norm() >= params_.scare_radius_m) continue;
+    const bool skip_penned = obs.zone.contains(s.position_m) && !params_.wait_clear_of_pen;
+    if (skip_penned || d.norm() >= params_.scare_radius_m) continue;
     away += d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
   }
   if (away.norm() < 1e-9) return Eigen::Vector2d::Zero();

@@ -217,6 +217,58 @@ TEST(ImmunePlusDog, DogFacingAWallAtContactBacksAway) {
   EXPECT_LT(v.x(), -0.05);
 }
 
+// Distance from `p` to the ray from `from` along `v` (the way the dog heads).
+double ray_distance(const Eigen::Vector2d& from, const Eigen::Vector2d& v,
+                    const Eigen::Vector2d& p) {
+  const Eigen::Vector2d u = v.normalized();
+  const double t = std::max(0.0, (p - from).dot(u));
+  return (from + t * u - p).norm();
+}
+
+// Tests that a dog whose way to its sheep crosses the zone while sheep are penned there goes
+// round the zone, outside the penned sheep's flight range (0.35 m), where the dog without the
+// detour would run through it and scare them out again.
+TEST(ImmunePlusDog, PassingDogGoesRoundThePen) {
+  Observation o = scene(1, {-0.7, 0.0});
+  o.zone.centre_m = {0.0, 0.0};
+  o.sheep = {{11, {0.75, 0.05}}, {12, {0.05, 0.0}}};  // 12 is penned
+  ImmunePlusDog dog;
+  const Decision d = dog.decide(o, {});
+  ASSERT_EQ(d.target_sheep_id, 11u);
+  EXPECT_GT(ray_distance(o.position_m, d.velocity_mps, o.sheep[1].position_m), 0.35);
+  ImmunePlusParams through;
+  through.pen_clearance_m = 0.0;
+  ImmunePlusDog old(through);
+  EXPECT_LT(ray_distance(o.position_m, old.decide(o, {}).velocity_mps, o.sheep[1].position_m),
+            0.35);
+  // With nothing penned there is nothing to scare: the dog takes the straight way.
+  o.sheep.pop_back();
+  ImmunePlusDog dog2;
+  const Eigen::Vector2d v = dog2.decide(o, {}).velocity_mps;
+  ImmunePlusDog old2(through);
+  EXPECT_GT(v.normalized().dot(old2.decide(o, {}).velocity_mps.normalized()), 0.999);
+}
+
+// Tests that a dog no antigen admits moves out of the flight range of penned sheep too (one
+// waiting beside the zone scared them out), and stands where none is near.
+TEST(ImmunePlusDog, WaitingDogKeepsOutOfThePensRange) {
+  Observation o = scene(2, {0.8, 0.22});  // 3 cm outside the zone, 0.28 m from a penned sheep
+  o.sheep = {{11, {0.0, 0.0}}, {12, {0.8, 0.5}}};
+  const Eigen::Vector2d near(-0.15, -0.1);  // a better placed peer right behind sheep 11
+  o.dogs = {{1, near}};
+  ImmunePlusDog dog;
+  const Decision d = dog.decide(o, {peer_signal(o, 1, near, 11)});
+  ASSERT_EQ(d.target_sheep_id, kNoSheep);
+  EXPECT_LT(d.velocity_mps.y(), -0.1);  // away from the penned sheep
+  ImmunePlusParams old_params;
+  old_params.wait_clear_of_pen = false;
+  ImmunePlusDog old(old_params);
+  EXPECT_LT(old.decide(o, {peer_signal(o, 1, near, 11)}).velocity_mps.norm(), 1e-9);
+  o.position_m = {0.8, -0.3};  // 0.8 m from the penned sheep: it stands
+  ImmunePlusDog dog2;
+  EXPECT_LT(dog2.decide(o, {peer_signal(o, 1, near, 11)}).velocity_mps.norm(), 1e-9);
+}
+
 // Tests that the registry builds immune_plus and rejects an unknown parameter by name.
 TEST(ImmunePlusDog, RegisteredWithCheckedParameters) {
   EXPECT_EQ(make_dog_strategy("immune_plus")->name(), "immune_plus");

@@ -29,7 +29,9 @@
 //   square robot nearer than its half-diagonal cannot turn); nearer than wall_escape_m a dog
 //   facing the wall backs away from it, one beside it drives on arcing away from it;
 // * near a wall the driving point is where the sheep's flight, sliding along the wall as
-//   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls).
+//   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls);
+// * penned sheep flee a dog like any other: a dog whose way crosses the zone goes round it
+//   (pen_clearance_m outside its edge), and a waiting dog keeps out of their flight range.
 #pragma once
 
 #include <cstdint>
@@ -67,6 +69,8 @@ struct ImmunePlusParams {
   double approach_step_rad = 1.047;  ///< how far round the sheep the next waypoint lies
   double wall_escape_m = 0.04;       ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
+  double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
+  bool wait_clear_of_pen = true;     ///< a waiting dog keeps out of penned sheep's range too
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
   /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
@@ -120,6 +124,8 @@ class ImmunePlusDog : public DogStrategy {
   Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
                                     const Eigen::Vector2d& goal);
   /// The velocity `v` made drivable for the dog's square body within wall_escape_m of a wall.
+  /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen.
+  Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
   Eigen::Vector2d wall_guard(const Observation& obs, const Eigen::Vector2d& v) const;
   Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group, std::uint32_t target);
   Eigen::Vector2d wait_clear(const Observation& obs) const;
