@@ -106,6 +106,15 @@ const SeenAgent* find_sheep(const Observation& obs, std::uint32_t id) {
   return nullptr;
 }
 
+// Distance from p to the segment a-b.
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                        const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = b - a;
+  const double L2 = d.squaredNorm();
+  const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
 int index_of(const std::vector<std::int32_t>& ids, std::int32_t id) {
   const auto it = std::find(ids.begin(), ids.end(), id);
   return it == ids.end() ? -1 : static_cast<int>(it - ids.begin());
@@ -269,12 +278,10 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   const double r = obs.zone.radius_m;
   const double clear_m = params_.aim_clearance_m;
   const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
-    const Eigen::Vector2d d = p - from;
-    const double L2 = d.squaredNorm();
     for (const auto& s : obs.sheep) {
-      if (!obs.zone.contains(s.position_m)) continue;
-      const double t = L2 > 1e-12 ? std::clamp((s.position_m - from).dot(d) / L2, 0.0, 1.0) : 0;
-      if ((from + t * d - s.position_m).norm() < clear_m) return true;
+      if (obs.zone.contains(s.position_m) && segment_distance(from, p, s.position_m) < clear_m) {
+        return true;
+      }
     }
     return false;
   };
@@ -379,18 +386,15 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
   // A dog whose straight way to its goal crosses the pen (the zone and pen_clearance_m round
   // it) while sheep are penned goes round it by the tangent on the goal's side: running
   // through the zone scared penned sheep out again (most exits from the zone at 3/5).
-  const double Rp = obs.zone.radius_m + params_.pen_clearance_m;
   if (params_.pen_clearance_m <= 0.0) return goal;
+  const double Rp = obs.zone.radius_m + params_.pen_clearance_m;
   bool penned = false;
   for (const auto& s : obs.sheep) penned = penned || obs.zone.contains(s.position_m);
   const Eigen::Vector2d& C = obs.zone.centre_m;
   const Eigen::Vector2d to_dog = obs.position_m - C, to_goal = goal - C;
   const double dog_m = to_dog.norm();
   if (!penned || dog_m <= Rp || to_goal.norm() <= Rp) return goal;
-  const Eigen::Vector2d d = goal - obs.position_m;
-  const double L2 = d.squaredNorm();
-  const double t = L2 > 1e-12 ? std::clamp(-to_dog.dot(d) / L2, 0.0, 1.0) : 0.0;
-  if ((to_dog + t * d).norm() >= Rp) return goal;
+  if (segment_distance(obs.position_m, goal, C) >= Rp) return goal;
   const double dog_rad = std::atan2(to_dog.y(), to_dog.x());
   const double phi = std::acos(std::min(1.0, Rp / dog_m));
   const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();

@@ -123,9 +123,9 @@ class ImmunePlusDog : public DogStrategy {
   /// behind enough, else a point on the way round the sheep (the side chosen is kept).
   Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
                                     const Eigen::Vector2d& goal);
-  /// The velocity `v` made drivable for the dog's square body within wall_escape_m of a wall.
   /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen.
   Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
+  /// The velocity `v` made drivable for the dog's square body within wall_escape_m of a wall.
   Eigen::Vector2d wall_guard(const Observation& obs, const Eigen::Vector2d& v) const;
   Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group, std::uint32_t target);
   Eigen::Vector2d wait_clear(const Observation& obs) const;
