@@ -7,6 +7,8 @@
 #      control tick of the episode phase (start-up and teardown excluded), target <= 1/5 of (1);
 #   3. experiment_runner run scenarios/flock_10dogs_500sheep.yaml over DDS lockstep: real-time
 #      factor of the episode phase, target >= 1.
+#   4. the same two flocks with planar robots (robot_model.dynamics: planar, one body per robot
+#      on the floor plane; docs/ode_world.md "Planar robots"), same seed.
 # Each run is 20 s of sim time (1001 ticks) with random placement (seed SEED), paper sheep.
 # Prints the load average before and after: the 2 cores are shared, only the ratios travel.
 # Usage: tools/bench/scale.sh [SEED]   (after colcon build; run inside your network namespace)
@@ -27,8 +29,9 @@ py() { /usr/bin/python3 "$top/tools/bench/kinematic_flock.py" --sheep 100 --dogs
 field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))$2)" "$1"; }
 # run NAME: one DDS lockstep episode; prints "ms_per_tick realtime_factor ticks"
 run() {
-  local out=$work/$1
-  "$runner" run "$top/scenarios/$1.yaml" --seed "$seed" --out "$out" --quiet --no-figures \
+  local out=$work/$1 scenario=$top/scenarios/$1.yaml
+  [ -f "$scenario" ] || scenario=$work/$1.yaml
+  "$runner" run "$scenario" --seed "$seed" --out "$out" --quiet --no-figures \
     >"$work/$1.log" 2>&1 || { echo "$1 failed:" >&2; tail -20 "$work/$1.log" >&2; exit 1; }
   /usr/bin/python3 - "$out/summary.json" <<'PY'
 import json, sys
@@ -40,19 +43,33 @@ print(f"{run_s / ticks * 1e3:.3f} {sim_s / run_s:.3f} {ticks} {cpu}")
 PY
 }
 
+# The planar variants: the shipped scenario with one more key, written beside the episodes.
+for flock in flock_5dogs_100sheep flock_10dogs_500sheep; do
+  sed 's/^robots:$/robot_model: {dynamics: planar}\nrobots:/' "$top/scenarios/$flock.yaml" \
+    >"$work/${flock}_planar.yaml"
+  grep -q '^robot_model: {dynamics: planar}$' "$work/${flock}_planar.yaml" ||
+    { echo "could not make the planar variant of $flock" >&2; exit 1; }
+done
+
 load0=$(cut -d' ' -f1-3 /proc/loadavg)
 ref0=$(py)
 read -r tick100 rtf100 ticks100 cpu100 < <(run flock_5dogs_100sheep)
 read -r tick500 rtf500 ticks500 cpu500 < <(run flock_10dogs_500sheep)
+read -r ptick100 prtf100 pticks100 pcpu100 < <(run flock_5dogs_100sheep_planar)
+read -r ptick500 prtf500 pticks500 pcpu500 < <(run flock_10dogs_500sheep_planar)
 ref1=$(py)
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
 
 /usr/bin/python3 - "$ref0" "$ref1" "$tick100" "$rtf100" "$ticks100" "$tick500" "$rtf500" \
-  "$ticks500" "$load0" "$load1" "$cpu100" "$cpu500" <<'PY'
+  "$ticks500" "$load0" "$load1" "$cpu100" "$cpu500" \
+  "$ptick100" "$prtf100" "$pticks100" "$ptick500" "$prtf500" "$pticks500" "$pcpu100" "$pcpu500" \
+  <<'PY'
 import json, sys
 a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
 tick100, rtf100, n100, tick500, rtf500, n500 = map(float, sys.argv[3:9])
 load0, load1, cpu100, cpu500 = sys.argv[9:13]
+ptick100, prtf100, pn100, ptick500, prtf500, pn500 = map(float, sys.argv[13:19])
+pcpu100, pcpu500 = sys.argv[19:21]
 loop = (a["loop_ms"] + b["loop_ms"]) / 2
 vec = (a["vectorized_ms"] + b["vectorized_ms"]) / 2
 drift = max(a["loop_ms"], b["loop_ms"]) / min(a["loop_ms"], b["loop_ms"])
@@ -70,4 +87,13 @@ print(f"  ratio python step / DDS tick: {r:.2f}x (target >= 5: "
 print(f"DDS lockstep 10 + 500: {tick500:.3f} ms per tick over {n500:.0f} ticks, "
       f"{rtf500:.2f}x real time (target >= 1: {'met' if rtf500 >= 1 else 'NOT met'}); "
       f"cpu {cpu500}")
+for label, t100, r100, c100, t500, r500, c500 in (
+        ("wheeled", tick100, rtf100, cpu100, tick500, rtf500, cpu500),
+        ("planar", ptick100, prtf100, pcpu100, ptick500, prtf500, pcpu500)):
+    print(f"{label:8s} 5 + 100: {t100:.3f} ms per tick ({loop / t100:.2f}x the python step); "
+          f"10 + 500: {t500:.3f} ms per tick, {r500:.2f}x real time")
+    print(f"         cpu 5 + 100: {c100}")
+    print(f"         cpu 10 + 500: {c500}")
+print(f"planar against wheeled, same run: 5 + 100 tick {tick100 / ptick100:.2f}x faster, "
+      f"10 + 500 {tick500 / ptick500:.2f}x faster")
 PY

@@ -329,6 +329,8 @@ void read_robot_model(const Node& n, Scenario* s) {
       .text("left_wheel_joint", &s->left_wheel_joint)
       .text("right_wheel_joint", &s->right_wheel_joint)
       .real("radius_m", &s->robot_radius_m, Range::between(0.001, 1))
+      .choice<std::string>("dynamics", &s->robot_dynamics,
+                           {{"wheeled", "wheeled"}, {"planar", "planar"}})
       .read();
   if (s->left_wheel_joint.empty() != s->right_wheel_joint.empty()) {
     n.fail_at(s->left_wheel_joint.empty() ? "right_wheel_joint" : "left_wheel_joint",

@@ -340,6 +340,25 @@ TEST(Scenario, RobotModelIsCheckedWhenTheScenarioLoads) {
       << configs.world_model_yaml;
 }
 
+// Tests that robot_model.dynamics reaches the world as physics.robot_dynamics (wheeled unless
+// the scenario says planar) and that any other value is an error naming the key.
+TEST(Scenario, RobotDynamicsIsHandedToTheWorld) {
+  const er::Scenario wheeled = er::parse_scenario(kBase, "w.yaml");
+  const auto w =
+      er::ProcessConfigs::make(wheeled, {1, "", false, false}, er::place_robots(wheeled, 1));
+  EXPECT_NE(w.world_model_yaml.find("robot_dynamics: wheeled"), std::string::npos)
+      << w.world_model_yaml;
+  const er::Scenario planar =
+      er::parse_scenario(kBase + "robot_model: {dynamics: planar}\n", "p.yaml");
+  const auto p =
+      er::ProcessConfigs::make(planar, {1, "", false, false}, er::place_robots(planar, 1));
+  EXPECT_NE(p.world_model_yaml.find("robot_dynamics: planar"), std::string::npos)
+      << p.world_model_yaml;
+  const auto bad = expect_error(kBase + "robot_model: {dynamics: hovering}\n");
+  EXPECT_EQ(bad.key(), "robot_model.dynamics");
+  EXPECT_NE(std::string(bad.what()).find("planar"), std::string::npos) << bad.what();
+}
+
 // Tests that names are checked at load: the scenario name must be a folder name inside
 // results/ ("../../p" and "a/b" are refused), and every name valid UTF-8 without control
 // characters (a stray byte once ran a whole episode and then lost its summary).

@@ -5,13 +5,16 @@
 //              dWorldQuickStep 20 iterations, 1 ms step;
 //   World:     the ode_world library with the settings under test.
 // Robots sit on a 0.3 m grid and drive circles of 0.1 m radius (0.2 m/s, 2 rad/s), so they
-// roll all the time without touching each other.
+// roll all the time without touching each other; the Crowd cases pack them 9 cm apart and
+// drive every one at the centre, so they press into each other all the time (a dense flock).
+// Planar cases: physics.robot_dynamics planar (one body per robot on the floor plane).
 // The rtf and us_per_robot_step counters are per CPU second of this thread (Google Benchmark
 // rates use CPU time unless UseRealTime): on a shared machine the wall-clock "Time" column is
 // inflated by other processes; wall-clock rtf = simulated time per iteration / Time.
 #include <benchmark/benchmark.h>
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -135,11 +138,13 @@ void BM_Reference(benchmark::State& state) {
 // moving_every: 1 = every robot drives; 10 = every tenth drives, the rest are sent (0, 0)
 // each tick like grazing sheep (they come to rest and are auto-disabled).
 void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver,
-               int moving_every = 1) {
+               int moving_every = 1,
+               ode_world::RobotDynamics dynamics = ode_world::RobotDynamics::kWheeled) {
   const int n = static_cast<int>(state.range(0));
   ode_world::WorldConfig c;
   c.physics.rate_hz = rate_hz;
   c.physics.solver = solver;
+  c.physics.robot_dynamics = dynamics;
   const int side = grid_side(n);
   const double half = 0.5 * kSpacing * side + 0.1;
   c.arena = herding_geometry::ArenaConfig{};
@@ -176,6 +181,55 @@ void BM_World_Quick10_200Hz(benchmark::State& s) { run_world(s, 200, ode_world::
 void BM_World_Exact_200Hz_10pctMoving(benchmark::State& s) {
   run_world(s, 200, ode_world::Solver::kExact, 10);
 }
+void BM_World_Planar_200Hz(benchmark::State& s) {
+  run_world(s, 200, ode_world::Solver::kExact, 1, ode_world::RobotDynamics::kPlanar);
+}
+
+// n robots on a 9 cm grid (1.5 cm gaps), each driving at 0.2 m/s towards the centre, steered
+// back to it every tick: a jammed crowd whose contacts never rest.
+void run_crowd(benchmark::State& state, ode_world::RobotDynamics dynamics) {
+  constexpr double kCrowdSpacing = 0.09;
+  const int n = static_cast<int>(state.range(0));
+  ode_world::WorldConfig c;
+  c.physics.rate_hz = 200;
+  c.physics.robot_dynamics = dynamics;
+  const int side = grid_side(n);
+  const double half = 0.5 * kCrowdSpacing * side + 0.1;
+  c.arena = herding_geometry::ArenaConfig{};
+  c.arena.x_min_m = c.arena.y_min_m = -half;
+  c.arena.x_max_m = c.arena.y_max_m = half;
+  c.arena.safety_zone = {0, 0, 0.25};
+  ode_world::World w(c);
+  w.set_log_sink([](ode_world::LogLevel, const std::string&) {});
+  for (int i = 0; i < n; ++i) {
+    const double x = kCrowdSpacing / kSpacing * grid_coord(i % side, side);
+    const double y = kCrowdSpacing / kSpacing * grid_coord(i / side, side);
+    w.spawn(static_cast<std::uint32_t>(i), ode_world::Role::kSheep, x, y, std::atan2(-y, -x));
+  }
+  auto tick = [&] {
+    for (const ode_world::RobotState& r : w.robot_states()) {
+      double turn = std::atan2(-r.y_m, -r.x_m) - r.yaw_rad;
+      turn = std::atan2(std::sin(turn), std::cos(turn));
+      w.set_command(r.id, kLinear, std::clamp(4.0 * turn, -4.0, 4.0));
+    }
+    w.step_control_period();
+  };
+  for (int i = 0; i < 50; ++i) tick();  // 1 s: the crowd closes up
+  const double t0 = w.time_s();
+  const std::uint64_t s0 = w.physics_steps();
+  for (auto _ : state) tick();
+  state.counters["rtf"] = benchmark::Counter(w.time_s() - t0, benchmark::Counter::kIsRate);
+  state.counters["us_per_robot_step"] =
+      benchmark::Counter(static_cast<double>(w.physics_steps() - s0) * n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["robots"] = n;
+}
+void BM_World_Crowd_Wheeled_200Hz(benchmark::State& s) {
+  run_crowd(s, ode_world::RobotDynamics::kWheeled);
+}
+void BM_World_Crowd_Planar_200Hz(benchmark::State& s) {
+  run_crowd(s, ode_world::RobotDynamics::kPlanar);
+}
 
 }  // namespace
 
@@ -185,5 +239,8 @@ BENCHMARK(BM_World_Exact_1kHz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMi
 BENCHMARK(BM_World_Quick10_200Hz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_World_Exact_200Hz_10pctMoving)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_World_Planar_200Hz)->Arg(4)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_World_Crowd_Wheeled_200Hz)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_World_Crowd_Planar_200Hz)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -10,6 +10,7 @@ physics:
   auto_disable: true     # resting robots leave the step until a command or a hit wakes them
   auto_disable_time_s: 0.25
   exact_island_max_robots: 2  # bigger islands (piles) use QuickStep: exact cost is cubic
+  robot_dynamics: wheeled     # wheeled (URDF wheels on the floor) or planar (one body per robot)
 contact:
   wheel_mu: 1.0
   caster_mu: 0.0

@@ -86,8 +86,11 @@ struct Robot {
   std::vector<dGeomID> geoms;
   std::vector<GeomTag> tags;  // sized before geoms are created: pointers stay valid
   std::vector<DampedJoint> damped;
-  dJointID left = nullptr;
+  dJointID left = nullptr;  // wheel hinges (kWheeled)
   dJointID right = nullptr;
+  dJointID plane = nullptr;  // plane-2D joint with the twist motors (kPlanar)
+  // The root body's centre of mass in the root link frame: state_of reports the root link.
+  Vec3 com_in_root;
   WheelRates target;
   DriveState state = DriveState::kBraking;
   std::uint64_t last_command_step = 0;
@@ -136,6 +139,9 @@ struct World::Impl {
   std::uint64_t idle_periods_to_sleep = 13;
   std::uint64_t split_steps = 0;  // physics steps that needed the exact + quick split
   std::vector<dContactGeom> scratch;
+  // Contacts per colliding geom pair: contact.max_contacts, at most 2 for planar robots, whose
+  // box-box contacts come in pairs stacked one above the other (the same force in the plane).
+  int pair_contacts = 4;
 
   double dt_s = 0.001;
   std::uint64_t substeps = 20;
@@ -240,8 +246,7 @@ struct World::Impl {
     // A moving robot touching a resting one wakes it before the floor contacts are made.
     if (ta->robot && !awake_a) wake(*ta->robot);
     if (tb->robot && !awake_b) wake(*tb->robot);
-    const int n =
-        self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->config.contact.max_contacts);
+    const int n = self->add_contacts(a, b, std::min(ta->mu, tb->mu), self->pair_contacts);
     if (n > 0 && ta->robot && tb->robot) self->join(ta->robot->index, tb->robot->index);
   }
 
@@ -343,6 +348,10 @@ struct World::Impl {
     const double floor_mu = config.contact.floor_mu;
     for (auto& [id, r] : robots) {
       if (!dBodyIsEnabled(r->bodies[0])) continue;  // resting: ODE skips its island
+      if (r->plane) {
+        drive_planar(*r);
+        continue;
+      }
       for (std::size_t i = 0; i < r->geoms.size(); ++i) {
         dGeomID g = r->geoms[i];
         if (dBodyGetPosition(dGeomGetBody(g))[2] > r->tags[i].reach_m) continue;
@@ -358,10 +367,44 @@ struct World::Impl {
     }
     solve(dt_s);
     dJointGroupEmpty(contacts);
+    if (config.physics.robot_dynamics == RobotDynamics::kPlanar) {
+      for (auto& [id, r] : robots) level(*r);
+    }
     ++steps;
   }
 
+  // The plane-2D joint's motors act in world x, y and about z: the commanded body twist is
+  // turned into them at the current heading every physics step, which keeps the robot from
+  // sliding sideways unless pushed harder than its wheels' grip.
+  void drive_planar(Robot& r) {
+    const dReal* rot = dBodyGetRotation(r.bodies[0]);
+    const double yaw = std::atan2(rot[4], rot[0]);
+    const double radius = r.drive.wheel_radius_m();
+    const double linear_mps = 0.5 * radius * (r.target.left_radps + r.target.right_radps);
+    const double angular_radps =
+        radius * (r.target.right_radps - r.target.left_radps) / r.drive.wheel_separation_m();
+    dJointSetPlane2DXParam(r.plane, dParamVel, linear_mps * std::cos(yaw));
+    dJointSetPlane2DYParam(r.plane, dParamVel, linear_mps * std::sin(yaw));
+    dJointSetPlane2DAngleParam(r.plane, dParamVel, angular_radps);
+  }
+
+  // The plane-2D joint stops tilting rates but not the drift of the orientation itself (ODE's
+  // own plane-2D demo corrects it the same way): back to a pure yaw, no tilting rate.
+  static void level(Robot& r) {
+    if (!r.plane || !dBodyIsEnabled(r.bodies[0])) return;
+    dBodyID b = r.bodies[0];
+    const dReal* q = dBodyGetQuaternion(b);
+    const double norm = std::hypot(q[0], q[3]);
+    if (norm > 0) {
+      const dQuaternion yaw_only = {q[0] / norm, 0, 0, q[3] / norm};
+      dBodySetQuaternion(b, yaw_only);
+    }
+    const dReal* w = dBodyGetAngularVel(b);
+    dBodySetAngularVel(b, 0, 0, w[2]);
+  }
+
   void apply_wheels(Robot& r) {
+    if (r.plane) return;  // drive_planar reads the target every physics step
     const RobotModel& m = *r.model;
     dJointSetHingeParam(r.left, dParamVel, m.left_wheel_sign() * r.target.left_radps);
     dJointSetHingeParam(r.right, dParamVel, m.right_wheel_sign() * r.target.right_radps);
@@ -380,6 +423,8 @@ struct World::Impl {
   }
 
   void build(Robot& r, double x_m, double y_m, double yaw_rad);
+  void build_wheeled(Robot& r, double x_m, double y_m, double yaw_rad);
+  void build_planar(Robot& r, double x_m, double y_m, double yaw_rad);
 
   // Recreates a robot at rest at (x, y, yaw), keeping its id, role, counters and drive state
   // (a driving robot brakes until its next command).
@@ -428,6 +473,7 @@ struct World::Impl {
     r.bodies.clear();
     r.tags.clear();
     r.damped.clear();
+    r.left = r.right = r.plane = nullptr;
   }
 };
 
@@ -465,6 +511,8 @@ World::World(const WorldConfig& config) {
   w.timeout_steps =
       static_cast<std::uint64_t>(std::ceil(config.drive.command_timeout_s * p.rate_hz - 1e-9));
   w.rng_seed = static_cast<unsigned long>(p.seed);
+  w.pair_contacts =
+      p.robot_dynamics == RobotDynamics::kPlanar ? std::min(k.max_contacts, 2) : k.max_contacts;
 
   if (config.models.empty()) {
     add_model("mirosot", RobotModel::load_file(default_robot_urdf_path()));
@@ -630,8 +678,16 @@ dJointID create_joint(dWorldID world, const JointSpec& js, dBodyID child, dBodyI
 
 }  // namespace
 
-// Creates the robot's bodies, geoms and joints with its root link at (x, y, yaw) on the floor.
 void World::Impl::build(Robot& r, double x_m, double y_m, double yaw_rad) {
+  if (config.physics.robot_dynamics == RobotDynamics::kPlanar) {
+    build_planar(r, x_m, y_m, yaw_rad);
+  } else {
+    build_wheeled(r, x_m, y_m, yaw_rad);
+  }
+}
+
+// Creates the robot's bodies, geoms and joints with its root link at (x, y, yaw) on the floor.
+void World::Impl::build_wheeled(Robot& r, double x_m, double y_m, double yaw_rad) {
   const RobotModel& m = *r.model;
   RootFrame f{};
   dRFromAxisAndAngle(f.r, 0, 0, 1, yaw_rad);
@@ -668,10 +724,117 @@ void World::Impl::build(Robot& r, double x_m, double y_m, double yaw_rad) {
   }
   r.left = r.joints[m.left_wheel_joint()];
   r.right = r.joints[m.right_wheel_joint()];
+  r.com_in_root = m.bodies()[0].pose_in_root.position_m;
   // The wheel motors hold the commanded rate with at most the URDF effort limit (plus the
   // joint's own friction, which the motor replaces).
   dJointSetHingeParam(r.left, dParamFMax, m.joints()[m.left_wheel_joint()].effort_limit);
   dJointSetHingeParam(r.right, dParamFMax, m.joints()[m.right_wheel_joint()].effort_limit);
+}
+
+namespace {
+
+// Rotation of an ODE quaternion (w, x, y, z).
+void rotation_of(const Quat& q, dMatrix3 out) {
+  const dQuaternion dq = {q.w, q.x, q.y, q.z};
+  dRfromQ(out, dq);
+}
+
+// The whole robot as one body: total mass at the links' common centre of mass (in the floor
+// plane; z 0), yaw inertia about it by parallel axes. Tilting is held by the plane-2D joint, so
+// the x and y moments only need to be valid for ODE.
+BodySpec whole_body_of(const RobotModel& m) {
+  BodySpec whole;
+  double cx_m = 0.0;
+  double cy_m = 0.0;
+  for (const BodySpec& b : m.bodies()) {
+    whole.mass_kg += b.mass_kg;
+    cx_m += b.mass_kg * b.pose_in_root.position_m.x;
+    cy_m += b.mass_kg * b.pose_in_root.position_m.y;
+  }
+  cx_m /= whole.mass_kg;
+  cy_m /= whole.mass_kg;
+  double izz_kgm2 = 0.0;
+  for (const BodySpec& b : m.bodies()) {
+    dMatrix3 rot;
+    rotation_of(b.pose_in_root.orientation, rot);
+    const auto& i = b.inertia_kgm2;  // ixx, iyy, izz, ixy, ixz, iyz
+    const double inertia[3][3] = {{i[0], i[3], i[4]}, {i[3], i[1], i[5]}, {i[4], i[5], i[2]}};
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) izz_kgm2 += rot[8 + j] * inertia[j][k] * rot[8 + k];
+    }
+    const double dx = b.pose_in_root.position_m.x - cx_m;
+    const double dy = b.pose_in_root.position_m.y - cy_m;
+    izz_kgm2 += b.mass_kg * (dx * dx + dy * dy);
+  }
+  whole.inertia_kgm2 = {izz_kgm2, izz_kgm2, izz_kgm2, 0, 0, 0};
+  whole.pose_in_root.position_m = {cx_m, cy_m, 0.0};
+  return whole;
+}
+
+}  // namespace
+
+// One body for the whole robot: its bodies' total mass at their combined centre of mass, the
+// yaw inertia about it (parallel axes), every chassis shape at its zero-joint pose; wheels and
+// skids are left out since nothing but the floor touches them. The body sits at z = 0 (the
+// plane-2D joint's plane), its shapes raised to where the wheeled model holds them.
+void World::Impl::build_planar(Robot& r, double x_m, double y_m, double yaw_rad) {
+  const RobotModel& m = *r.model;
+  const BodySpec whole = whole_body_of(m);
+  const double mass_kg = whole.mass_kg;
+  const double cx_m = whole.pose_in_root.position_m.x;
+  const double cy_m = whole.pose_in_root.position_m.y;
+  RootFrame f{};
+  dRFromAxisAndAngle(f.r, 0, 0, 1, yaw_rad);
+  dQFromAxisAndAngle(f.q, 0, 0, 1, yaw_rad);
+  f.p[0] = x_m;
+  f.p[1] = y_m;
+  f.p[2] = 0.0;
+  dBodyID body = create_body(world, whole, f);
+  dBodySetGravityMode(body, 0);
+  r.bodies.push_back(body);
+  r.com_in_root = whole.pose_in_root.position_m;
+
+  std::size_t shape_count = 0;
+  for (const BodySpec& b : m.bodies()) shape_count += b.shapes.size();
+  r.tags.reserve(shape_count);
+  const double lift_m = m.rest_height_m() + 5e-4;  // the wheeled model's resting height
+  for (const BodySpec& b : m.bodies()) {
+    dMatrix3 rot;
+    rotation_of(b.pose_in_root.orientation, rot);
+    for (const Shape& s : b.shapes) {
+      if (s.material != Material::kBody) continue;
+      Shape in_whole = s;
+      const Vec3& o = s.pose_in_body.position_m;
+      const Vec3& bp = b.pose_in_root.position_m;
+      in_whole.pose_in_body.position_m = {
+          bp.x + rot[0] * o.x + rot[1] * o.y + rot[2] * o.z - cx_m,
+          bp.y + rot[4] * o.x + rot[5] * o.y + rot[6] * o.z - cy_m,
+          bp.z + rot[8] * o.x + rot[9] * o.y + rot[10] * o.z + lift_m};
+      const dQuaternion bq = {b.pose_in_root.orientation.w, b.pose_in_root.orientation.x,
+                              b.pose_in_root.orientation.y, b.pose_in_root.orientation.z};
+      const dQuaternion sq = {s.pose_in_body.orientation.w, s.pose_in_body.orientation.x,
+                              s.pose_in_body.orientation.y, s.pose_in_body.orientation.z};
+      dQuaternion q;
+      dQMultiply0(q, bq, sq);
+      in_whole.pose_in_body.orientation = {q[0], q[1], q[2], q[3]};
+      dGeomID g = create_geom(space, body, in_whole);
+      r.tags.push_back({&r, config.contact.body_mu, reach_m(in_whole)});
+      dGeomSetData(g, &r.tags.back());
+      r.geoms.push_back(g);
+    }
+  }
+
+  // The most force the wheels can put down: their motors' torque at the rim, or their grip.
+  const double grip_mu = std::min(config.contact.wheel_mu, config.contact.floor_mu);
+  const double wheel_torque_nm = m.joints()[m.left_wheel_joint()].effort_limit;
+  const double per_wheel_n = std::min(wheel_torque_nm / m.wheel_radius_m(),
+                                      0.5 * grip_mu * mass_kg * config.physics.gravity_mps2);
+  r.plane = dJointCreatePlane2D(world, nullptr);
+  dJointAttach(r.plane, body, nullptr);
+  dJointSetPlane2DXParam(r.plane, dParamFMax, 2.0 * per_wheel_n);
+  dJointSetPlane2DYParam(r.plane, dParamFMax, 2.0 * per_wheel_n);
+  dJointSetPlane2DAngleParam(r.plane, dParamFMax, per_wheel_n * m.wheel_separation_m());
+  r.joints.push_back(r.plane);
 }
 
 void World::spawn(std::uint32_t id, Role role, double x_m, double y_m, double yaw_rad,
@@ -826,7 +989,7 @@ RobotState state_of(const Robot& r) {
   const dReal* p = dBodyGetPosition(body);
   const dReal* rot = dBodyGetRotation(body);
   // The root body's axes are the root link's; only its origin is offset (centre of mass).
-  const Vec3& c = r.model->bodies()[0].pose_in_root.position_m;
+  const Vec3& c = r.com_in_root;
   double o[3];
   for (int i = 0; i < 3; ++i)
     o[i] = p[i] - (rot[i * 4 + 0] * c.x + rot[i * 4 + 1] * c.y + rot[i * 4 + 2] * c.z);

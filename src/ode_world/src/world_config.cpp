@@ -40,6 +40,8 @@ void read_physics(const Node& n, PhysicsConfig* p) {
       .boolean("auto_disable", &p->auto_disable)
       .real("auto_disable_time_s", &p->auto_disable_time_s, Range::above(0))
       .whole("exact_island_max_robots", &p->exact_island_max_robots, 1, 1000000)
+      .choice("robot_dynamics", &p->robot_dynamics,
+              {{"wheeled", RobotDynamics::kWheeled}, {"planar", RobotDynamics::kPlanar}})
       .read();
   const double ratio = p->rate_hz / p->control_rate_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {

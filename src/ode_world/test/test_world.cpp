@@ -21,11 +21,14 @@ namespace {
 const std::string kSource = ODE_WORLD_SOURCE_DIR;
 constexpr double kPi = 3.14159265358979323846;
 
-WorldConfig config_at(double rate_hz) {
+WorldConfig config_at(double rate_hz, RobotDynamics dynamics = RobotDynamics::kWheeled) {
   WorldConfig c;
   c.physics.rate_hz = rate_hz;
+  c.physics.robot_dynamics = dynamics;
   return c;
 }
+
+WorldConfig planar() { return config_at(1000.0, RobotDynamics::kPlanar); }
 
 double unwrap(double prev, double now) {
   double d = now - prev;
@@ -43,12 +46,16 @@ void drive(World& w, std::uint32_t id, double linear, double angular, double sec
   }
 }
 
-// Driving tests run at the default 1 kHz and at the 250 Hz used for the benchmark targets.
-class Driving : public testing::TestWithParam<double> {};
+// Driving tests run at the default 1 kHz and at the 250 Hz used for the benchmark targets,
+// with wheeled and with planar robots.
+class Driving : public testing::TestWithParam<std::tuple<double, RobotDynamics>> {
+ protected:
+  WorldConfig config() const { return config_at(std::get<0>(GetParam()), std::get<1>(GetParam())); }
+};
 
 // Tests that equal wheel speeds drive straight at the commanded speed within 2 %.
 TEST_P(Driving, StraightAtCommandedSpeed) {
-  World w(config_at(GetParam()));
+  World w(config());
   w.spawn(1, Role::kDog, -0.8, 0.0, 0.0);
   drive(w, 1, 0.3, 0.0, 0.5);  // accelerate
   const RobotState a = *w.robot_state(1);
@@ -62,7 +69,7 @@ TEST_P(Driving, StraightAtCommandedSpeed) {
 
 // Tests that opposite wheel speeds turn in place at the rate the geometry predicts (5 %).
 TEST_P(Driving, TurnInPlaceAtPredictedRate) {
-  World w(config_at(GetParam()));
+  World w(config());
   w.spawn(1, Role::kDog, 0.0, 0.0, 0.0);
   drive(w, 1, 0.0, 4.0, 0.5);
   double yaw = w.robot_state(1)->yaw_rad;
@@ -80,7 +87,7 @@ TEST_P(Driving, TurnInPlaceAtPredictedRate) {
 
 // Tests that a robot driven at full speed into a wall or a corner never passes it.
 TEST_P(Driving, NeverPassesWall) {
-  World w(config_at(GetParam()));
+  World w(config());
   const double half = 0.0375;
   w.spawn(1, Role::kDog, 0.7, 0.0, 0.0);
   w.spawn(2, Role::kDog, 0.0, -0.6, -kPi / 2);
@@ -98,7 +105,10 @@ TEST_P(Driving, NeverPassesWall) {
   EXPECT_GT(w.robot_state(1)->x_m, 1.1 - 2 * half);  // it did reach the wall
 }
 
-INSTANTIATE_TEST_SUITE_P(Rates, Driving, testing::Values(1000.0, 250.0));
+INSTANTIATE_TEST_SUITE_P(RatesAndDynamics, Driving,
+                         testing::Combine(testing::Values(1000.0, 250.0),
+                                          testing::Values(RobotDynamics::kWheeled,
+                                                          RobotDynamics::kPlanar)));
 
 // Tests that the bodies ODE simulates carry the URDF's masses and inertia.
 TEST(World, MassAndInertiaFromUrdf) {
@@ -111,6 +121,47 @@ TEST(World, MassAndInertiaFromUrdf) {
   EXPECT_NEAR(m.root_mass_kg, 0.44, 1e-12);
   const auto& expected = w.model().bodies()[0].inertia_kgm2;
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(m.root_inertia_kgm2[i], expected[i], 1e-15) << i;
+}
+
+// Tests that a planar robot is one body on one joint carrying the URDF's total mass, with the
+// yaw inertia of all links about their common centre of mass (parallel axes).
+TEST(World, PlanarRobotIsOneBodyWithTheWholeMass) {
+  World w(planar());
+  w.spawn(5, Role::kSheep, 0.0, 0.0, 0.3);
+  const MassReport m = w.mass_report(5);
+  EXPECT_EQ(m.body_count, 1u);
+  EXPECT_EQ(m.joint_count, 1u);
+  EXPECT_NEAR(m.total_mass_kg, w.model().total_mass_kg(), 1e-12);
+  // Each link's own yaw moment plus its mass times its squared distance from the axis: more
+  // than the chassis alone, less than every link at the footprint's edge.
+  const double chassis_izz = w.model().bodies()[0].inertia_kgm2[2];
+  const double r = w.model().footprint_radius_m();
+  EXPECT_GT(m.root_inertia_kgm2[2], chassis_izz);
+  EXPECT_LT(m.root_inertia_kgm2[2], chassis_izz + m.total_mass_kg * r * r);
+}
+
+// Tests that a planar robot stays on the floor plane, level and where spawned, reports the
+// same root-link pose as a wheeled one, and keeps its heading while driving straight for 10 s.
+TEST(World, PlanarRobotStaysLevelWhereSpawned) {
+  World wheeled(WorldConfig{});
+  World flat(planar());
+  for (World* w : {&wheeled, &flat}) w->spawn(1, Role::kDog, 0.1, -0.2, 0.7);
+  drive(wheeled, 1, 0.0, 0.0, 0.2);
+  drive(flat, 1, 0.0, 0.0, 0.2);
+  const RobotState a = *wheeled.robot_state(1);
+  const RobotState b = *flat.robot_state(1);
+  EXPECT_NEAR(a.x_m, b.x_m, 1e-3);
+  EXPECT_NEAR(a.y_m, b.y_m, 1e-3);
+  EXPECT_NEAR(a.yaw_rad, b.yaw_rad, 1e-3);
+  flat.spawn(2, Role::kDog, -0.9, -0.6, 0.0);
+  for (int i = 0; i < 500; ++i) {  // back and forth along y = -0.6 for 10 s
+    const double v = (i / 100) % 2 == 0 ? 0.15 : -0.15;
+    ASSERT_TRUE(applied(flat.set_command(2, v, 0.0)));
+    flat.step_control_period();
+  }
+  const RobotState c = *flat.robot_state(2);
+  EXPECT_NEAR(c.y_m, -0.6, 1e-3);
+  EXPECT_NEAR(c.yaw_rad, 0.0, 1e-3);
 }
 
 // Tests that robots rest on the floor where spawned, REP-103: forward along yaw, CCW positive.
@@ -453,6 +504,35 @@ TEST(World, RobotsCollideWithEachOtherAndObstacles) {
     const RobotState o = *w.robot_state(3);
     ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
   }
+}
+
+// Tests that planar robots collide like wheeled ones: head-on they never overlap, a planar
+// robot pushing a failed one moves it only as far as its grip allows, obstacles block them.
+TEST(World, PlanarRobotsCollideAndPush) {
+  WorldConfig c = planar();
+  c.arena.obstacles.push_back({{0.0, 0.5, 0.05}, 0.05});
+  World w(c);
+  w.spawn(1, Role::kDog, -0.3, 0.0, 0.0);
+  w.spawn(2, Role::kSheep, 0.3, 0.0, kPi);
+  w.spawn(3, Role::kSheep, -0.3, 0.5, 0.0);
+  w.spawn(4, Role::kDog, -0.6, -0.5, 0.0);
+  w.spawn(5, Role::kSheep, -0.45, -0.5, 0.0);
+  w.set_failed(5);
+  for (int i = 0; i < 100; ++i) {
+    for (std::uint32_t id : {1u, 2u, 3u, 4u}) w.set_command(id, 0.4, 0.0);
+    w.step_control_period();
+    const RobotState a = *w.robot_state(1);
+    const RobotState b = *w.robot_state(2);
+    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
+    const RobotState o = *w.robot_state(3);
+    ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
+    const RobotState pusher = *w.robot_state(4);
+    const RobotState pushed = *w.robot_state(5);
+    ASSERT_GT(std::hypot(pusher.x_m - pushed.x_m, pusher.y_m - pushed.y_m), 0.070) << i;
+  }
+  // Pushed, but not driven through (the wheeled test's bound): grip against equal grip.
+  EXPECT_LT(std::abs(w.robot_state(5)->x_m - -0.45), 0.5);
+  EXPECT_GT(w.robot_state(4)->x_m, -0.6 + 0.05);  // it did drive up to the failed robot
 }
 
 // Tests that another two-wheel URDF named in the configuration drives straight and turns at

@@ -37,7 +37,7 @@ TEST(WorldConfig, ShippedConfigMatchesDefaults) {
 TEST(WorldConfig, ReadsValues) {
   const WorldConfig c = parse_world_config(R"(
 physics: {rate_hz: 250, control_rate_hz: 50, seed: 7, solver: quick, auto_disable: false,
-          exact_island_max_robots: 3}
+          exact_island_max_robots: 3, robot_dynamics: planar}
 arena:
   safety_zone: {x_m: -0.5, y_m: 0.1, radius_m: 0.3}
   obstacles:
@@ -54,6 +54,7 @@ robots:
   EXPECT_EQ(c.physics.solver, Solver::kQuick);
   EXPECT_FALSE(c.physics.auto_disable);
   EXPECT_EQ(c.physics.exact_island_max_robots, 3);
+  EXPECT_EQ(c.physics.robot_dynamics, RobotDynamics::kPlanar);
   EXPECT_EQ(c.arena.safety_zone.x_m, -0.5);
   ASSERT_EQ(c.arena.obstacles.size(), 2u);
   EXPECT_EQ(c.arena.obstacles[1].height_m, 0.1);
@@ -84,6 +85,9 @@ TEST(WorldConfig, BadValuesNameKey) {
   EXPECT_NE(e.find("physics.auto_disable"), std::string::npos) << e;
   e = error_of("physics: {solver: fastest}\n");
   EXPECT_NE(e.find("physics.solver"), std::string::npos) << e;
+  e = error_of("physics: {robot_dynamics: hovering}\n");
+  EXPECT_NE(e.find("physics.robot_dynamics"), std::string::npos) << e;
+  EXPECT_NE(e.find("planar"), std::string::npos) << e;
   e = error_of("contact: {wheel_mu: .nan}\n");
   EXPECT_NE(e.find("contact.wheel_mu"), std::string::npos) << e;
   e = error_of("robots:\n  default_model: x\n  models:\n    y: {urdf: y.urdf}\n");

@@ -111,6 +111,9 @@ struct Scenario {
   std::string robot_urdf;  // empty: ode_world's shipped MiroSot model
   // The URDF's drive wheel joints; empty: ode_world finds the two wheels itself.
   std::string left_wheel_joint, right_wheel_joint;
+  // ode_world's physics.robot_dynamics: "wheeled" (the URDF's wheels on the floor) or "planar"
+  // (one body per robot on the floor plane; cheaper for dense flocks).
+  std::string robot_dynamics = "wheeled";
   // Strategy plugins, loaded when the scenario is (their names are checked with the built-ins):
   // a path made absolute against the scenario's folder, or a bare file name that dlopen() finds
   // through LD_LIBRARY_PATH. Handed to the agents as strategy.plugins.

@@ -22,6 +22,16 @@ using ConfigError = herding_config::ConfigError;
 // cost linear in rows x iterations, approximate).
 enum class Solver { kExact, kQuick };
 
+// How a robot is simulated. kWheeled: its URDF's bodies and joints, carried by its wheel hinges'
+// motors through wheel-floor friction (wheel slip, tipping, the URDF's masses per link).
+// kPlanar: one rigid body per robot (the URDF's total mass and yaw inertia, its chassis shapes)
+// held on the floor plane by ODE's plane-2D joint, whose motors follow the commanded twist with
+// at most the force the wheels can put down: no floor contacts and no wheel joints, about a
+// quarter of the solver rows per robot. Robot-robot and robot-wall contacts are the same boxes
+// in both; a dense flock is where the difference in cost shows (docs/ode_world.md, "Planar
+// robots"), the way ARGoS offers a 2-D dynamics engine beside its 3-D one.
+enum class RobotDynamics { kWheeled, kPlanar };
+
 struct PhysicsConfig {
   double rate_hz = 1000.0;        // physics steps per simulated second
   double control_rate_hz = 50.0;  // control ticks per simulated second (rate_hz / this: integer)
@@ -36,6 +46,7 @@ struct PhysicsConfig {
   // kExact only: islands (robots linked by contacts) of more robots than this are stepped with
   // QuickStep, because the exact solver's cost grows with the cube of an island's rows.
   int exact_island_max_robots = 2;
+  RobotDynamics robot_dynamics = RobotDynamics::kWheeled;
 };
 
 // Contact softness as a spring-damper, converted to ERP/CFM for the step size so that it does
