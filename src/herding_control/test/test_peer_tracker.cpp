@@ -109,3 +109,23 @@ TEST(PeerTracker, PeerPastATickIsNotMissingIt) {
   EXPECT_TRUE(t.has_all(4));
   EXPECT_EQ(t.signals_for(5).size(), 2u);  // peer 2's tick 3, peer 3's tick 4
 }
+
+// Tests that signals arriving out of (tick, level) order, as one take() may return them, are
+// used in key order, and that a second copy of a (tick, level) replaces the first.
+TEST(PeerTracker, OutOfOrderAndRepeatedSignalsKeepKeyOrder) {
+  PeerTracker t(1);
+  t.add(sig(2, 4, SignalLevel::kMotion), true);
+  t.add(sig(2, 5), true);
+  t.add(sig(2, 4), true);  // older than the newest: inserted before it
+  auto s = t.signals_for(5);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].level, SignalLevel::kAllocation);
+  EXPECT_EQ(s[1].level, SignalLevel::kMotion);
+  PeerSignal again = sig(2, 4);
+  again.chosen_antibody = 77;
+  t.add(again, true);
+  s = t.signals_for(5);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].chosen_antibody, 77);
+  EXPECT_EQ(t.heard_range(2), "4-5");
+}
