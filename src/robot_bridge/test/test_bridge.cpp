@@ -52,6 +52,11 @@ class BridgeTest : public ::testing::Test {
     config_.robots[1].id = 7;
     for (auto& r : config_.robots) r.limits = {0.5, 8.0, 1000.0, 1000.0};
     config_.safety.geofence = {-1.0, 1.0, -0.8, 0.8};
+    // The fake camera is a sleeping thread: on a loaded machine it once missed the default
+    // 5 frames (100 ms) and the robot stopped for stale vision in the middle of the watchdog
+    // test. 1 s of staleness keeps those tests about the stop they name; StaleRobotsNotAlive
+    // still sees the camera's silence within its 3 s.
+    config_.safety.stale_frames = 50;
     // Fixed ports between DDS domains' port ranges (see test_udp_fleet_link.cpp).
     config_.udp.vision_bind = {"127.0.0.1", 10090};
     config_.udp.radio_target = {"127.0.0.1", radio_.local_port()};
@@ -216,7 +221,8 @@ TEST_F(BridgeTest, CommandToRadioAndWatchdog) {
       },
       3.0);
   ASSERT_GT(stopped_s, 0.0);
-  EXPECT_GE(stopped_s - sent_s, 0.5);
+  // If another stop came first, say which: stale vision counts as went_stale.
+  EXPECT_GE(stopped_s - sent_s, 0.5) << "went_stale " << bridge_->stats().tracker.went_stale;
   EXPECT_LT(stopped_s - sent_s, 0.75);  // next 50 Hz tick after 0.5 s, with slack for load
   EXPECT_GE(bridge_->stats().safety.watchdog_stops, 1u);
 }
