@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -78,6 +79,26 @@ TEST(EngineParity, RandomZoneAndPlacement) {
   const auto j = summary(out_dir(s.name) + "/immune_seed1/dds");
   EXPECT_EQ(j["zone"]["x_m"].get<double>(), a.x_m);
   EXPECT_EQ(j["zone"]["y_m"].get<double>(), a.y_m);
+}
+
+// Tests that planar robots (one body each on the floor plane) give the same episode in process
+// and over DDS, in a start dense enough that they push each other, and that the world both
+// engines built is the planar one.
+TEST(EngineParity, PlanarRobots) {
+  const er::Scenario s = parity_scenario("planar_robots.yaml");
+  const std::string dir = out_dir(s.name);
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const er::ParityResult r = er::check_engine_parity(s, seed, "immune", dir, dds_options());
+    std::string why;
+    for (const auto& d : r.differences) why += "\n  " + d;
+    EXPECT_TRUE(r.agree()) << "seed " << seed << ":" << why;
+  }
+  for (const char* engine : {"inproc", "dds"}) {
+    std::ifstream in(dir + "/immune_seed1/" + engine + "/config/world_model.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("robot_dynamics: planar"), std::string::npos) << engine;
+  }
 }
 
 // Tests that greedy dogs' allocation switches come from what they decided, identically in
