@@ -135,23 +135,41 @@ void BM_Reference(benchmark::State& state) {
 }
 
 // ---------------------------------------------------------------- ode_world
+// A square arena of half-width half_m with the settings under test.
+ode_world::WorldConfig square_world(double half_m, double rate_hz, ode_world::Solver solver,
+                                    ode_world::RobotDynamics dynamics) {
+  ode_world::WorldConfig c;
+  c.physics.rate_hz = rate_hz;
+  c.physics.solver = solver;
+  c.physics.robot_dynamics = dynamics;
+  c.arena = herding_geometry::ArenaConfig{};
+  c.arena.x_min_m = c.arena.y_min_m = -half_m;
+  c.arena.x_max_m = c.arena.y_max_m = half_m;
+  c.arena.safety_zone = {0, 0, 0.25};
+  return c;
+}
+
+// Steps `tick` while the benchmark runs and reports the real-time factor and cost per robot.
+template <typename Tick>
+void measure(benchmark::State& state, ode_world::World& w, int n, Tick&& tick) {
+  const double t0 = w.time_s();
+  const std::uint64_t s0 = w.physics_steps();
+  for (auto _ : state) tick();
+  state.counters["rtf"] = benchmark::Counter(w.time_s() - t0, benchmark::Counter::kIsRate);
+  state.counters["us_per_robot_step"] =
+      benchmark::Counter(static_cast<double>(w.physics_steps() - s0) * n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["robots"] = n;
+}
+
 // moving_every: 1 = every robot drives; 10 = every tenth drives, the rest are sent (0, 0)
 // each tick like grazing sheep (they come to rest and are auto-disabled).
 void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver,
                int moving_every = 1,
                ode_world::RobotDynamics dynamics = ode_world::RobotDynamics::kWheeled) {
   const int n = static_cast<int>(state.range(0));
-  ode_world::WorldConfig c;
-  c.physics.rate_hz = rate_hz;
-  c.physics.solver = solver;
-  c.physics.robot_dynamics = dynamics;
   const int side = grid_side(n);
-  const double half = 0.5 * kSpacing * side + 0.1;
-  c.arena = herding_geometry::ArenaConfig{};
-  c.arena.x_min_m = c.arena.y_min_m = -half;
-  c.arena.x_max_m = c.arena.y_max_m = half;
-  c.arena.safety_zone = {0, 0, 0.25};
-  ode_world::World w(c);
+  ode_world::World w(square_world(0.5 * kSpacing * side + 0.1, rate_hz, solver, dynamics));
   w.set_log_sink([](ode_world::LogLevel, const std::string&) {});
   for (int i = 0; i < n; ++i) {
     w.spawn(static_cast<std::uint32_t>(i), ode_world::Role::kSheep, grid_coord(i % side, side),
@@ -165,14 +183,7 @@ void run_world(benchmark::State& state, double rate_hz, ode_world::Solver solver
     w.step_control_period();
   };
   for (int i = 0; i < 25; ++i) tick();  // 0.5 s: resting robots fall asleep
-  const double t0 = w.time_s();
-  const std::uint64_t s0 = w.physics_steps();
-  for (auto _ : state) tick();
-  state.counters["rtf"] = benchmark::Counter(w.time_s() - t0, benchmark::Counter::kIsRate);
-  state.counters["us_per_robot_step"] =
-      benchmark::Counter(static_cast<double>(w.physics_steps() - s0) * n,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["robots"] = n;
+  measure(state, w, n, tick);
 }
 
 void BM_World_Exact_200Hz(benchmark::State& s) { run_world(s, 200, ode_world::Solver::kExact); }
@@ -190,16 +201,9 @@ void BM_World_Planar_200Hz(benchmark::State& s) {
 void run_crowd(benchmark::State& state, ode_world::RobotDynamics dynamics) {
   constexpr double kCrowdSpacing = 0.09;
   const int n = static_cast<int>(state.range(0));
-  ode_world::WorldConfig c;
-  c.physics.rate_hz = 200;
-  c.physics.robot_dynamics = dynamics;
   const int side = grid_side(n);
-  const double half = 0.5 * kCrowdSpacing * side + 0.1;
-  c.arena = herding_geometry::ArenaConfig{};
-  c.arena.x_min_m = c.arena.y_min_m = -half;
-  c.arena.x_max_m = c.arena.y_max_m = half;
-  c.arena.safety_zone = {0, 0, 0.25};
-  ode_world::World w(c);
+  ode_world::World w(
+      square_world(0.5 * kCrowdSpacing * side + 0.1, 200, ode_world::Solver::kExact, dynamics));
   w.set_log_sink([](ode_world::LogLevel, const std::string&) {});
   for (int i = 0; i < n; ++i) {
     const double x = kCrowdSpacing / kSpacing * grid_coord(i % side, side);
@@ -215,14 +219,7 @@ void run_crowd(benchmark::State& state, ode_world::RobotDynamics dynamics) {
     w.step_control_period();
   };
   for (int i = 0; i < 50; ++i) tick();  // 1 s: the crowd closes up
-  const double t0 = w.time_s();
-  const std::uint64_t s0 = w.physics_steps();
-  for (auto _ : state) tick();
-  state.counters["rtf"] = benchmark::Counter(w.time_s() - t0, benchmark::Counter::kIsRate);
-  state.counters["us_per_robot_step"] =
-      benchmark::Counter(static_cast<double>(w.physics_steps() - s0) * n,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["robots"] = n;
+  measure(state, w, n, tick);
 }
 void BM_World_Crowd_Wheeled_200Hz(benchmark::State& s) {
   run_crowd(s, ode_world::RobotDynamics::kWheeled);

@@ -487,50 +487,43 @@ TEST(World, FailedRobotStaysAsObstacle) {
   EXPECT_LT(std::abs(w.robot_state(2)->x_m - x2), 0.5);
 }
 
-// Tests that two robots driven head-on never overlap, and obstacles block robots.
+// Tests that two robots driven head-on never overlap, and obstacles block robots, wheeled and
+// planar.
 TEST(World, RobotsCollideWithEachOtherAndObstacles) {
-  WorldConfig c;
-  c.arena.obstacles.push_back({{0.0, 0.5, 0.05}, 0.05});
-  World w(c);
-  w.spawn(1, Role::kDog, -0.3, 0.0, 0.0);
-  w.spawn(2, Role::kSheep, 0.3, 0.0, kPi);
-  w.spawn(3, Role::kSheep, -0.3, 0.5, 0.0);
-  for (int i = 0; i < 100; ++i) {
-    for (std::uint32_t id : {1u, 2u, 3u}) w.set_command(id, 0.4, 0.0);
-    w.step_control_period();
-    const RobotState a = *w.robot_state(1);
-    const RobotState b = *w.robot_state(2);
-    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
-    const RobotState o = *w.robot_state(3);
-    ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
+  for (RobotDynamics dynamics : {RobotDynamics::kWheeled, RobotDynamics::kPlanar}) {
+    WorldConfig c = config_at(1000.0, dynamics);
+    c.arena.obstacles.push_back({{0.0, 0.5, 0.05}, 0.05});
+    World w(c);
+    w.spawn(1, Role::kDog, -0.3, 0.0, 0.0);
+    w.spawn(2, Role::kSheep, 0.3, 0.0, kPi);
+    w.spawn(3, Role::kSheep, -0.3, 0.5, 0.0);
+    for (int i = 0; i < 100; ++i) {
+      for (std::uint32_t id : {1u, 2u, 3u}) w.set_command(id, 0.4, 0.0);
+      w.step_control_period();
+      const RobotState a = *w.robot_state(1);
+      const RobotState b = *w.robot_state(2);
+      ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
+      const RobotState o = *w.robot_state(3);
+      ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
+    }
   }
 }
 
-// Tests that planar robots collide like wheeled ones: head-on they never overlap, a planar
-// robot pushing a failed one moves it only as far as its grip allows, obstacles block them.
-TEST(World, PlanarRobotsCollideAndPush) {
-  WorldConfig c = planar();
-  c.arena.obstacles.push_back({{0.0, 0.5, 0.05}, 0.05});
-  World w(c);
-  w.spawn(1, Role::kDog, -0.3, 0.0, 0.0);
-  w.spawn(2, Role::kSheep, 0.3, 0.0, kPi);
-  w.spawn(3, Role::kSheep, -0.3, 0.5, 0.0);
+// Tests that a planar robot pushing a braking (failed) one of its own mass moves it only as far
+// as their equal grip allows and never drives through it.
+TEST(World, PlanarRobotPushesOnlyWithinItsGrip) {
+  World w(planar());
   w.spawn(4, Role::kDog, -0.6, -0.5, 0.0);
   w.spawn(5, Role::kSheep, -0.45, -0.5, 0.0);
   w.set_failed(5);
   for (int i = 0; i < 100; ++i) {
-    for (std::uint32_t id : {1u, 2u, 3u, 4u}) w.set_command(id, 0.4, 0.0);
+    w.set_command(4, 0.4, 0.0);
     w.step_control_period();
-    const RobotState a = *w.robot_state(1);
-    const RobotState b = *w.robot_state(2);
-    ASSERT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.070) << "tick " << i;
-    const RobotState o = *w.robot_state(3);
-    ASSERT_GT(std::hypot(o.x_m - 0.0, o.y_m - 0.5), 0.05 + 0.0375 - 0.003) << "tick " << i;
     const RobotState pusher = *w.robot_state(4);
     const RobotState pushed = *w.robot_state(5);
     ASSERT_GT(std::hypot(pusher.x_m - pushed.x_m, pusher.y_m - pushed.y_m), 0.070) << i;
   }
-  // Pushed, but not driven through (the wheeled test's bound): grip against equal grip.
+  // Pushed, but not driven through (the wheeled test's bound).
   EXPECT_LT(std::abs(w.robot_state(5)->x_m - -0.45), 0.5);
   EXPECT_GT(w.robot_state(4)->x_m, -0.6 + 0.05);  // it did drive up to the failed robot
 }
