@@ -561,7 +561,7 @@ TEST(BridgeRos2, SendsOneTwistPerCommandOfItsRobot) {
   }
   f.cmd5.take_valid(count);
   // Each command's speed exactly once (the rate limiter may add a step between two).
-  for (int i = 1; i <= kCommands; ++i) EXPECT_EQ(twists5[10 * i], 1) << "command " << i;
+  for (int i = 1; i <= kCommands; ++i) EXPECT_EQ(twists5[10L * i], 1) << "command " << i;
   EXPECT_EQ(twists6_moving, 0);
 }
 
