@@ -593,14 +593,29 @@ struct RootFrame {
   }
 };
 
+// An ODE quaternion from ours (both w, x, y, z).
+void to_ode(const Quat& q, dQuaternion out) {
+  out[0] = q.w;
+  out[1] = q.x;
+  out[2] = q.y;
+  out[3] = q.z;
+}
+
+// Rotation matrix of a quaternion.
+void rotation_of(const Quat& q, dMatrix3 out) {
+  dQuaternion dq;
+  to_ode(q, dq);
+  dRfromQ(out, dq);
+}
+
 // A link's body, placed and with its mass, in the world.
 dBodyID create_body(dWorldID world, const BodySpec& b, const RootFrame& f) {
   dBodyID body = dBodyCreate(world);
   double p[3];
   f.to_world(b.pose_in_root.position_m, p);
   dBodySetPosition(body, p[0], p[1], p[2]);
-  const dQuaternion bq = {b.pose_in_root.orientation.w, b.pose_in_root.orientation.x,
-                          b.pose_in_root.orientation.y, b.pose_in_root.orientation.z};
+  dQuaternion bq;
+  to_ode(b.pose_in_root.orientation, bq);
   dQuaternion q;
   dQMultiply0(q, f.q, bq);
   dBodySetQuaternion(body, q);
@@ -628,8 +643,8 @@ dGeomID create_geom(dSpaceID space, dBodyID body, const Shape& s) {
   dGeomSetBody(g, body);
   dGeomSetOffsetPosition(g, s.pose_in_body.position_m.x, s.pose_in_body.position_m.y,
                          s.pose_in_body.position_m.z);
-  const dQuaternion sq = {s.pose_in_body.orientation.w, s.pose_in_body.orientation.x,
-                          s.pose_in_body.orientation.y, s.pose_in_body.orientation.z};
+  dQuaternion sq;
+  to_ode(s.pose_in_body.orientation, sq);
   dGeomSetOffsetQuaternion(g, sq);
   return g;
 }
@@ -733,12 +748,6 @@ void World::Impl::build_wheeled(Robot& r, double x_m, double y_m, double yaw_rad
 
 namespace {
 
-// Rotation of an ODE quaternion (w, x, y, z).
-void rotation_of(const Quat& q, dMatrix3 out) {
-  const dQuaternion dq = {q.w, q.x, q.y, q.z};
-  dRfromQ(out, dq);
-}
-
 // The whole robot as one body: total mass at the links' common centre of mass (in the floor
 // plane; z 0), yaw inertia about it by parallel axes. Tilting is held by the plane-2D joint, so
 // the x and y moments only need to be valid for ODE.
@@ -810,10 +819,10 @@ void World::Impl::build_planar(Robot& r, double x_m, double y_m, double yaw_rad)
           bp.x + rot[0] * o.x + rot[1] * o.y + rot[2] * o.z - cx_m,
           bp.y + rot[4] * o.x + rot[5] * o.y + rot[6] * o.z - cy_m,
           bp.z + rot[8] * o.x + rot[9] * o.y + rot[10] * o.z + lift_m};
-      const dQuaternion bq = {b.pose_in_root.orientation.w, b.pose_in_root.orientation.x,
-                              b.pose_in_root.orientation.y, b.pose_in_root.orientation.z};
-      const dQuaternion sq = {s.pose_in_body.orientation.w, s.pose_in_body.orientation.x,
-                              s.pose_in_body.orientation.y, s.pose_in_body.orientation.z};
+      dQuaternion bq;
+      dQuaternion sq;
+      to_ode(b.pose_in_root.orientation, bq);
+      to_ode(s.pose_in_body.orientation, sq);
       dQuaternion q;
       dQMultiply0(q, bq, sq);
       in_whole.pose_in_body.orientation = {q[0], q[1], q[2], q[3]};
