@@ -10,7 +10,7 @@ add_library(herding_dds SHARED
   src/error.cpp src/domain_config.cpp src/participant.cpp src/qos.cpp src/listeners.cpp
   src/waitset.cpp src/shutdown.cpp src/writer.cpp src/scheduling.cpp src/serialized_reader.cpp
   src/cdr.cpp src/writer_tracker.cpp
-  src/parent_watch.cpp src/endpoint_identity.cpp src/security.cpp)
+  src/parent_watch.cpp src/endpoint_identity.cpp src/security.cpp src/episode_channel.cpp)
 target_include_directories(herding_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)
@@ -67,6 +67,8 @@ if(BUILD_TESTING)
     LIBRARIES herding_dds_test_support DOMAIN_ID 9)
   herding_add_gtest(test_cdr SOURCES test/test_cdr.cpp LIBRARIES herding_dds_test_support)
   herding_add_gtest(test_writer_tracker SOURCES test/test_writer_tracker.cpp
+    LIBRARIES herding_dds)
+  herding_add_gtest(test_episode_channel SOURCES test/test_episode_channel.cpp
     LIBRARIES herding_dds)
   herding_add_gtest(test_security SOURCES test/test_security.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 152)

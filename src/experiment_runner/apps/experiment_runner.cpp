@@ -1,5 +1,6 @@
 // experiment_runner run|batch|merge: scenarios -> episodes -> results (docs/scenarios.md).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "experiment_runner/result_writer.hpp"
 #include "experiment_runner/scenario.hpp"
 #include "experiment_runner/slurm_job.hpp"
+#include "herding_dds/episode_channel.hpp"
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "immune_core/registry.hpp"
@@ -99,6 +101,7 @@ struct RunArgs {
   double jitter_m = -1.0;
   std::string memory_in, memory_out;
   er::SecurityChoice security;
+  bool episodes_from_stdin = false;
 };
 
 struct BatchArgs {
@@ -106,7 +109,7 @@ struct BatchArgs {
   std::string keep = "none";
   std::uint64_t seeds = 10, first = 1, carry_memory = 0;
   int jobs = 1;
-  bool dds = false, no_figures = false;
+  bool dds = false, no_figures = false, fresh_processes = false;
   double jitter_m = -1.0;
   er::SecurityChoice security;
 };
@@ -166,6 +169,11 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                   "load the dogs' immune memory base from DIR/dog_<id>.memory (overrides "
                   "dogs.memory.load)")
       ->check(CLI::ExistingDirectory);
+  run->add_flag("--episodes-from-stdin", a.episodes_from_stdin,
+                "DDS batch worker: run the episodes a batch sends on stdin, one line each "
+                "('run SEED STRATEGY OUT MEMORY_IN MEMORY_OUT', '-' for none; answered 'done "
+                "OUT'), keeping the world and the agents alive between them; --out holds their "
+                "logs");
   run->add_option("--memory-out", a.memory_out,
                   "save the dogs' memory base to DIR/dog_<id>.memory at the end (overrides "
                   "dogs.memory.save)");
@@ -188,6 +196,9 @@ CLI::App* add_batch_command(CLI::App& app, BatchArgs& a) {
   batch->add_option("--engine", a.engine, "in-process engine override: ode or point")
       ->check(CLI::IsMember({"ode", "point"}));
   batch->add_flag("--dds", a.dds, "run episodes as DDS processes (default: in-process)");
+  batch->add_flag("--fresh-processes", a.fresh_processes,
+                  "DDS: new world and agent processes for every episode (default: each job "
+                  "keeps its processes from one episode to the next)");
   add_security_options(batch, a.security);
   batch->add_flag("--no-figures", a.no_figures, "skip plot_batch.py");
   batch
@@ -273,11 +284,83 @@ void print_run_summary(const er::EpisodeResult& r, const RunArgs& a, const std::
             << (a.inproc ? "" : ", bus.mcap") << (figures ? ", figures/" : "") << ")\n";
 }
 
+// One line of a batch to its worker: "run SEED STRATEGY OUT MEMORY_IN MEMORY_OUT".
+struct WorkerEpisode {
+  std::uint64_t seed = 0;
+  std::string strategy, out_dir, memory_in, memory_out;
+};
+
+WorkerEpisode parse_worker_line(const std::string& line) {
+  std::istringstream in(line);
+  std::string verb, seed, extra;
+  WorkerEpisode e;
+  in >> verb >> seed >> e.strategy >> e.out_dir >> e.memory_in >> e.memory_out;
+  std::size_t used = 0;
+  try {
+    e.seed = std::stoull(seed, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (verb != "run" || e.memory_out.empty() || (in >> extra) || used == 0 ||
+      used != seed.size() || seed[0] == '-') {
+    throw std::invalid_argument("'" + line.substr(0, 200) +
+                                "': expected 'run SEED STRATEGY OUT MEMORY_IN MEMORY_OUT'");
+  }
+  for (std::string* dir : {&e.memory_in, &e.memory_out}) {
+    if (*dir == "-") dir->clear();
+  }
+  return e;
+}
+
+// run --episodes-from-stdin: a DDS batch's worker, one episode per line on its channel, all
+// on the processes it keeps (ReusedProcesses).
+int worker_command(const RunArgs& a, const er::Scenario& s, const std::string& out_dir,
+                   const std::function<bool()>& interrupted) {
+  er::ReusedProcesses reuse(out_dir + "/logs");
+  herding_dds::LineChannel channel(STDIN_FILENO);
+  const std::string security_dir = er::prepare_security(a.security, s);
+  for (;;) {
+    bool closed = false;
+    const auto line = channel.read_line(0.1, &closed);
+    if (closed || interrupted()) return 0;
+    if (!line) continue;
+    WorkerEpisode e;
+    try {
+      e = parse_worker_line(*line);
+      er::check_dog_strategy(s, e.strategy, "STRATEGY");
+    } catch (const std::exception& ex) {
+      std::cerr << "experiment_runner worker: " << ex.what() << "\n";
+      channel.send(std::string("error ") + ex.what());
+      return 2;
+    }
+    er::DdsEpisodeOptions o;
+    o.episode = {e.seed, e.strategy, false};
+    o.episode.memory_load_dir = absolute_or_empty(e.memory_in);
+    o.episode.memory_save_dir = absolute_or_empty(e.memory_out);
+    o.out_dir = e.out_dir;
+    o.interrupted = interrupted;
+    o.verbose = true;  // into the worker's log
+    o.security_dir = security_dir;
+    const er::EpisodeResult r = er::run_dds_episode(s, o, &reuse);
+    std::cerr << "experiment_runner worker: " << e.strategy << " seed " << e.seed << ": "
+              << er::to_string(r.outcome) << ", wall " << r.wall_time_s << " s (start-up "
+              << r.startup_s << " s, process sets " << reuse.sets_started() << ")\n";
+    channel.send("done " + e.out_dir);
+    if (r.outcome == er::Outcome::kInterrupted) return 130;
+  }
+}
+
 int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
   er::Scenario s = er::load_scenario(a.scenario_path);  // throws before anything starts
   if (!a.strategy.empty()) er::check_dog_strategy(s, a.strategy, "--strategy");
   if (a.jitter_m >= 0) s.start_jitter_m = a.jitter_m;
   const std::string out_dir = a.out_dir.empty() ? "results/" + s.name : a.out_dir;
+  if (a.episodes_from_stdin) {
+    if (a.inproc || a.realtime) {
+      throw CLI::ValidationError("--episodes-from-stdin", "runs lockstep DDS episodes only");
+    }
+    return worker_command(a, s, out_dir, interrupted);
+  }
   er::EpisodeResult r;
   const std::uint64_t the_seed = a.seed_given ? a.seed : s.seed;
   if (a.inproc) {
@@ -398,6 +481,7 @@ int batch_command(const BatchArgs& a, const std::function<bool()>& interrupted) 
   o.jobs = a.jobs;
   if (!parse_shard(a.shard, o)) return 2;
   o.inproc = !a.dds;
+  o.reuse_processes = !a.fresh_processes;
   // Made once here, not by each parallel episode.
   if (a.dds) o.security_dir = er::prepare_security(a.security, s);
   o.engine = a.engine;

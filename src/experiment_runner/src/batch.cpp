@@ -1,5 +1,6 @@
 #include "experiment_runner/batch.hpp"
 
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +24,7 @@
 #include "experiment_runner/result_writer.hpp"
 #include "experiment_runner/scenario.hpp"
 #include "herding_dds/domain_config.hpp"
+#include "herding_dds/episode_channel.hpp"
 #include "immune_core/registry.hpp"
 
 namespace experiment_runner {
@@ -367,18 +369,160 @@ std::optional<std::size_t> next_ready(const std::vector<BatchItem>& todo,
   return std::nullopt;
 }
 
-// Counts and explains an exited episode that left no herding result.
-void check_exited(const ChildExit& exit, const BatchItem& it, BatchReport& rep) {
+// Counts and explains an ended episode that left no herding result; `how` says how its run
+// ended, `log` where its run's output is.
+void check_ended(const std::string& name, const std::string& how, const std::string& log,
+                 const BatchItem& it, BatchReport& rep) {
   if (const auto j = read_summary(it.dir + "/summary.json"); !j) {
     ++rep.failed_to_run;
-    std::cerr << "\nexperiment_runner batch: episode " << exit.name
-              << " left no summary: " << exit.describe() << " (see " << it.dir << "/run.log)\n";
+    std::cerr << "\nexperiment_runner batch: episode " << name << " left no summary: " << how
+              << " (see " << log << ")\n";
   } else if (no_herding_result(*j)) {
     ++rep.failed_to_run;
-    std::cerr << "\nexperiment_runner batch: episode " << exit.name
+    std::cerr << "\nexperiment_runner batch: episode " << name
               << " ended without a herding result: outcome " << text(*j, "outcome", "(none)")
-              << ", " << text(*j, "reason", exit.describe()) << " (see " << it.dir
-              << "/run.log; rerunning the batch retries it)\n";
+              << ", " << text(*j, "reason", how) << " (see " << log
+              << "; rerunning the batch retries it)\n";
+  }
+}
+
+void check_exited(const ChildExit& exit, const BatchItem& it, BatchReport& rep) {
+  check_ended(exit.name, exit.describe(), it.dir + "/run.log", it, rep);
+}
+
+// The worker's part of the command line of a DDS episode: security and start jitter.
+void add_dds_episode_args(const BatchOptions& o, std::vector<std::string>* argv) {
+  if (o.start_jitter_m >= 0) {
+    argv->push_back("--start-jitter-m");
+    argv->push_back(std::to_string(o.start_jitter_m));
+  }
+  if (o.security_dir.empty()) {
+    argv->push_back("--insecure");
+  } else {
+    argv->insert(argv->end(), {"--secure", o.security_dir});
+  }
+}
+
+// One `experiment_runner run --episodes-from-stdin` of a DDS batch with reused processes: it
+// keeps a world and agents on its own domain and runs the episodes sent on its channel.
+struct BatchWorker {
+  std::string name, log;
+  std::optional<herding_dds::LineChannel> channel;
+  int domain_id = -1;
+  std::optional<std::size_t> item;  // the episode it runs
+};
+
+// DDS batch, reused processes: J workers, each given its next episode when it reports the last
+// one done ("run SEED STRATEGY DIR MEMORY_IN MEMORY_OUT", "-" for none; answer "done DIR").
+// A worker that dies loses at most its episode (no summary: the batch counts it and a rerun
+// retries it); the next episode starts a new worker. Workers that die before finishing any
+// episode, twice per job, end the batch: something is wrong with every start.
+void run_reused(const BatchOptions& o, const std::vector<BatchItem>& todo, BatchReport& rep,
+                JobDomains& domains, Progress& progress, std::size_t done, Clock::time_point start) {
+  ProcessSupervisor sup;
+  std::vector<BatchWorker> workers(static_cast<std::size_t>(o.jobs));
+  std::set<std::string> unfinished;
+  for (const auto& it : todo) unfinished.insert(it.dir);
+  std::vector<char> launched(todo.size(), 0);
+  std::size_t next = 0, started = 0, barren_deaths = 0;
+  fs::create_directories(o.out_dir + "/workers");
+  auto finish_item = [&](BatchWorker& w, const std::string& how) {
+    const BatchItem& it = todo[*w.item];
+    ++done;
+    ++rep.ran;
+    unfinished.erase(it.dir);
+    check_ended(it.strategy + "/" + std::to_string(it.seed), how, w.log, it, rep);
+    keep_or_drop_trajectories(o.keep, it.dir);
+    w.item.reset();
+  };
+  auto any_busy = [&] {
+    for (const auto& w : workers)
+      if (w.item) return true;
+    return false;
+  };
+  while (next < todo.size() || any_busy()) {
+    if (o.interrupted()) {
+      rep.interrupted = true;
+      sup.stop_all(2.0);
+      break;
+    }
+    for (const auto& exit : sup.poll()) {
+      for (auto& w : workers) {
+        if (w.name != exit.name || !w.channel) continue;
+        if (w.item) {
+          finish_item(w, exit.describe());
+          ++barren_deaths;
+        }
+        w.channel.reset();
+        domains.release(w.domain_id);
+      }
+    }
+    if (barren_deaths >= 2 * workers.size()) {
+      std::cerr << "\nexperiment_runner batch: " << barren_deaths
+                << " workers died running episodes; stopping (see " << o.out_dir
+                << "/workers/)\n";
+      rep.failed_to_run += todo.size() - next;
+      break;
+    }
+    for (auto& w : workers) {
+      if (w.item) continue;
+      const auto ready = next_ready(todo, launched, next, unfinished);
+      if (!ready) break;
+      if (!w.channel) {
+        w.name = "worker_" + std::to_string(started++);
+        w.log = o.out_dir + "/workers/" + w.name + ".log";
+        std::vector<std::string> argv = {o.self_exe, "run",    o.scenario_path,
+                                         "--episodes-from-stdin", "--out",
+                                         o.out_dir + "/workers/" + w.name, "--quiet",
+                                         "--no-figures"};
+        add_dds_episode_args(o, &argv);
+        w.domain_id = domains.acquire();
+        auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
+        try {
+          sup.start(w.name, argv, w.log, {{"ROS_DOMAIN_ID", std::to_string(w.domain_id)}},
+                    child_end);
+        } catch (const std::exception& e) {
+          ::close(child_end);
+          domains.release(w.domain_id);
+          std::cerr << "\nexperiment_runner batch: " << e.what() << "\n";
+          rep.failed_to_run += todo.size() - next;
+          return;
+        }
+        ::close(child_end);
+        w.channel.emplace(std::move(channel));
+      }
+      launched[*ready] = 1;
+      while (next < todo.size() && launched[next]) ++next;
+      const BatchItem& it = todo[*ready];
+      fs::create_directories(it.dir);
+      const std::string memory_out = o.carry_memory > 0 ? it.dir + "/memory" : "-";
+      const std::string memory_in =
+          o.carry_memory > 0 && !it.after_dir.empty() ? it.after_dir + "/memory" : "-";
+      w.item = *ready;
+      if (!w.channel->send("run " + std::to_string(it.seed) + " " + it.strategy + " " + it.dir +
+                           " " + memory_in + " " + memory_out)) {
+        continue;  // it died: its exit reports the episode
+      }
+    }
+    // Wait for a worker's answer (or its end) rather than poll on a timer.
+    std::vector<pollfd> fds;
+    for (const auto& w : workers)
+      if (w.channel && w.item) fds.push_back({w.channel->fd(), POLLIN, 0});
+    if (!fds.empty()) ::poll(fds.data(), fds.size(), 100);
+    for (auto& w : workers) {
+      if (!w.channel || !w.item) continue;
+      bool closed = false;
+      const auto line = w.channel->read_line(0.0, &closed);
+      if (!line) continue;  // a closed channel: the exit is reaped above
+      if (*line != "done " + todo[*w.item].dir) {
+        std::cerr << "\nexperiment_runner batch: " << w.name << " answered '" << *line
+                  << "', expected 'done " << todo[*w.item].dir << "'\n";
+      }
+      finish_item(w, w.name + " ran it");
+      barren_deaths = 0;
+    }
+    progress.show(done, rep.planned, std::chrono::duration<double>(Clock::now() - start).count(),
+                  rep.ran);
   }
 }
 
@@ -394,6 +538,14 @@ BatchReport run_batch(const BatchOptions& o) {
   // held by one running episode (before any child starts: a bad range starts nothing).
   std::optional<JobDomains> domains;
   if (!o.inproc) domains.emplace(herding_dds::domain_id_from_environment(), o.jobs);
+  Progress progress(o.progress);
+  if (!o.inproc && o.reuse_processes) {
+    progress.show(rep.skipped, rep.planned, 0.0, 0);
+    run_reused(o, todo, rep, *domains, progress, rep.skipped, start);
+    progress.end();
+    rep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return rep;
+  }
   ProcessSupervisor sup;
   std::size_t next = 0, done = rep.skipped;
   std::map<std::string, BatchItem> running;  // child name -> item
@@ -401,7 +553,6 @@ BatchReport run_batch(const BatchOptions& o) {
   std::set<std::string> unfinished;
   for (const auto& it : todo) unfinished.insert(it.dir);
   std::vector<char> launched(todo.size(), 0);
-  Progress progress(o.progress);
   progress.show(done, rep.planned, 0.0, 0);
   while (next < todo.size() || sup.running() > 0) {
     if (o.interrupted()) {

@@ -1,6 +1,7 @@
 #include "experiment_runner/dds_episode.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,6 +22,7 @@
 #include "experiment_runner/process_supervisor.hpp"
 #include "experiment_runner/result_writer.hpp"
 #include "herding_dds/endpoint_identity.hpp"
+#include "herding_dds/episode_channel.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/security.hpp"
 #include "herding_dds/waitset.hpp"
@@ -113,12 +115,75 @@ struct RunnerBus {
   herding_dds::WaitSet waitset{participant};  // woken by the taps when the episode is over
 };
 
+// How long a reused child may take to answer an episode command (reading its configuration,
+// building a world) before it is taken for lost.
+constexpr double kEpisodeCommandTimeout_s = 10.0;
+
+}  // namespace
+
+struct ReusedProcesses::State {
+  std::string logs_dir;
+  int sets = 0;
+  std::optional<RunnerBus> bus;
+  std::string security_dir;  // the bus's credentials
+  ProcessSupervisor sup;
+  std::map<std::string, herding_dds::LineChannel> channels;  // child name -> its channel
+  bool running() const { return !channels.empty(); }
+  // Every child stopped (SIGINT, then SIGKILL); their exits.
+  std::vector<ChildExit> stop() {
+    channels.clear();
+    return sup.stop_all(3.0);
+  }
+  // Sends each (child, line), then waits for each child's answer; false, with `why`, unless
+  // every one answered `expected`.
+  bool command(const std::vector<std::pair<std::string, std::string>>& lines,
+               const std::string& expected, std::string* why) {
+    for (const auto& [name, line] : lines) {
+      const auto it = channels.find(name);
+      if (it == channels.end() || !it->second.send(line)) {
+        *why = name + " is not there to take '" + line + "'";
+        return false;
+      }
+    }
+    for (const auto& [name, line] : lines) {
+      bool closed = false;
+      std::optional<std::string> answer;
+      try {
+        answer = channels.at(name).read_line(kEpisodeCommandTimeout_s, &closed);
+      } catch (const std::exception& e) {
+        *why = name + ": " + e.what();
+        return false;
+      }
+      if (!answer || *answer != expected) {
+        *why = name + " answered '" + line + "' with " +
+               (answer ? "'" + *answer + "'"
+                       : closed ? std::string("nothing (it closed its channel)")
+                                : "nothing within " + duration_text(kEpisodeCommandTimeout_s));
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+ReusedProcesses::ReusedProcesses(std::string logs_dir) : state(std::make_unique<State>()) {
+  state->logs_dir = std::move(logs_dir);
+}
+
+ReusedProcesses::~ReusedProcesses() {
+  if (state) state->stop();  // the children before the bus they talk to
+}
+
+int ReusedProcesses::sets_started() const { return state->sets; }
+
+namespace {
+
 // One DDS episode, in the phases run() names. The recorder's taps (its receive thread) and
 // the runner's thread share the monitor and the progress state, under mutex_. Members are
 // destroyed in reverse order: the recorder (and with it the taps) first, the bus last.
 class DdsEpisode {
  public:
-  DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o);
+  DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o, ReusedProcesses::State* reuse);
   EpisodeResult run();
 
  private:
@@ -127,12 +192,16 @@ class DdsEpisode {
   void write_configs();
   std::optional<EpisodeResult> open_bus();
   std::optional<EpisodeResult> start_processes();
+  bool continue_processes();  // reused children: the next episode on them
   void supervise();
   void end_episode();
   EpisodeResult finish(Outcome forced, const std::string& reason);
 
   // Parts of them.
   void start_dog(std::uint32_t id);
+  void spawn(const std::string& name, std::vector<std::string> argv, const std::string& log_file,
+             const std::map<std::string, std::string>& env);
+  void end_children();  // reused: 'end' to each, or every child stopped
   void start_due_dogs();
   void dispatch_due_events();
   void send_control(const EventSpec& e);
@@ -166,13 +235,19 @@ class DdsEpisode {
   EpisodeResult result_;
   std::optional<Clock::time_point> first_state_at_, finished_at_;
   std::vector<ChildExit> reaped_;  // every child that has exited, for its CPU time
-  std::optional<RunnerBus> bus_;
+  // Reused children: what they had used when this episode began (subtracted), and what they
+  // had used when it ended, still running.
+  std::vector<ChildExit> cpu_at_start_, cpu_at_end_;
+  ReusedProcesses::State* const reuse_;  // null: this episode's own processes and bus
+  std::optional<RunnerBus> own_bus_;
+  RunnerBus* bus_ = nullptr;
   // The children follow this episode's world session only, and the world obeys only the
   // runner's participant's WorldControl: another episode or a rogue on the domain cannot
   // steer them.
   const std::uint32_t session_ = BusGuard::new_session_id();
   const std::vector<std::string> session_args_{"--session", std::to_string(session_)};
-  ProcessSupervisor sup_;
+  ProcessSupervisor own_sup_;
+  ProcessSupervisor& sup_;
   // Shared with the taps.
   std::mutex mutex_;
   std::size_t next_event_ = 0;
@@ -187,7 +262,8 @@ class DdsEpisode {
   std::optional<herding_recording::BusRecorder> recorder_;
 };
 
-DdsEpisode::DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o)
+DdsEpisode::DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o,
+                       ReusedProcesses::State* reuse)
     : s_(s),
       o_(o),
       monitor_(s, o.episode.seed, o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy,
@@ -197,7 +273,9 @@ DdsEpisode::DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o)
       cfg_dir_(o.out_dir + "/config"),
       logs_(o.out_dir + "/logs/"),
       sched_(o.episode.realtime ? "default" : "batch"),
-      wait_for_start_(o.episode.recorded && !o.episode.realtime) {
+      wait_for_start_(o.episode.recorded && !o.episode.realtime),
+      reuse_(reuse),
+      sup_(reuse ? reuse->sup : own_sup_) {
   getrusage(RUSAGE_SELF, &self_at_start_);
   std::set<std::uint32_t> dog_ids;
   for (const auto* d : s.dogs_list()) {
@@ -249,7 +327,18 @@ void DdsEpisode::write_configs() {
 // The runner's writers, then the recorder, whose taps drive the monitor and the events.
 std::optional<EpisodeResult> DdsEpisode::open_bus() {
   try {
-    bus_.emplace(episode_security(o_.security_dir, s_));
+    auto security = episode_security(o_.security_dir, s_);
+    if (reuse_ == nullptr) {
+      bus_ = &own_bus_.emplace(security);
+    } else {
+      if (!reuse_->bus || reuse_->security_dir != o_.security_dir) {
+        reuse_->stop();
+        reuse_->bus.reset();
+        reuse_->bus.emplace(security);
+        reuse_->security_dir = o_.security_dir;
+      }
+      bus_ = &*reuse_->bus;
+    }
   } catch (const std::exception& e) {
     return finish(Outcome::kError, e.what());
   }
@@ -286,14 +375,47 @@ void DdsEpisode::start_dog(std::uint32_t id) {
                                    "--robot-id", std::to_string(id), "--sched",
                                    sched_,       "--stats",          logs_ + dog + ".stats.json"};
   argv.insert(argv.end(), session_args_.begin(), session_args_.end());
-  if (!o_.episode.strategy.empty()) {
+  // Reused dogs take each episode's strategy from its dogs.yaml, which names it with its
+  // parameters (ProcessConfigs), so the same processes serve every strategy of a batch.
+  if (!o_.episode.strategy.empty() && reuse_ == nullptr) {
     argv.push_back("--strategy");
     argv.push_back(o_.episode.strategy);
   }
-  sup_.start("dog_agent[" + std::to_string(id) + "]", argv, logs_ + dog + ".log", identity(dog));
+  spawn("dog_agent[" + std::to_string(id) + "]", argv, dog + ".log", identity(dog));
+}
+
+// Reused: the child serves episodes (--episodes) on a channel kept here, its log in the
+// worker's folder; else its log in this episode's.
+void DdsEpisode::spawn(const std::string& name, std::vector<std::string> argv,
+                       const std::string& log_file, const std::map<std::string, std::string>& env) {
+  if (reuse_ == nullptr) {
+    sup_.start(name, argv, logs_ + log_file, env);
+    return;
+  }
+  argv.push_back("--episodes");
+  auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
+  const std::string stem = log_file.substr(0, log_file.rfind('.'));
+  const std::string log = reuse_->logs_dir + "/" + stem + "." + std::to_string(reuse_->sets) + ".log";
+  try {
+    sup_.start(name, argv, log, env, child_end);
+  } catch (...) {
+    ::close(child_end);
+    throw;
+  }
+  ::close(child_end);
+  reuse_->channels.insert_or_assign(name, std::move(channel));
 }
 
 std::optional<EpisodeResult> DdsEpisode::start_processes() {
+  if (reuse_ != nullptr && reuse_->running()) {
+    if (continue_processes()) return std::nullopt;
+    reuse_->stop();  // a fresh set below; the old one's CPU is none of this episode's
+    cpu_at_start_.clear();
+  }
+  if (reuse_ != nullptr) {
+    ++reuse_->sets;
+    std::filesystem::create_directories(reuse_->logs_dir);
+  }
   std::unique_lock<std::mutex> start_lock(mutex_);  // a tap may start a dog too
   try {
     std::vector<std::string> wargv = {world_exe_,
@@ -309,7 +431,7 @@ std::optional<EpisodeResult> DdsEpisode::start_processes() {
                                       logs_ + "ode_world.stats.json"};
     wargv.insert(wargv.end(), session_args_.begin(), session_args_.end());
     if (o_.episode.realtime) wargv.push_back("--realtime");
-    sup_.start("ode_world", wargv, logs_ + "ode_world.log", identity("world"));
+    spawn("ode_world", wargv, "ode_world.log", identity("world"));
     for (const auto* d : s_.dogs_list())
       if (d->present_at_start) start_dog(d->id);
     std::string sheep_ids;
@@ -319,9 +441,9 @@ std::optional<EpisodeResult> DdsEpisode::start_processes() {
                                       "--robot-ids", sheep_ids,  "--sched",
                                       sched_,        "--stats",  logs_ + "sheep_agent.stats.json"};
     sargv.insert(sargv.end(), session_args_.begin(), session_args_.end());
-    sup_.start("sheep_agent", sargv, logs_ + "sheep_agent.log", identity("sheep"));
+    spawn("sheep_agent", sargv, "sheep_agent.log", identity("sheep"));
   } catch (const std::exception& e) {
-    for (const auto& exit : sup_.stop_all()) reaped_.push_back(exit);
+    for (const auto& exit : reuse_ ? reuse_->stop() : sup_.stop_all()) reaped_.push_back(exit);
     start_lock.unlock();  // stop() waits for running taps, which take the lock
     recorder_->stop();
     start_lock.lock();
@@ -333,6 +455,36 @@ std::optional<EpisodeResult> DdsEpisode::start_processes() {
               << ")\n";
   }
   return std::nullopt;
+}
+
+// The agents first, then the world: once the world has its episode it publishes the new
+// session, and every agent must follow it by then. Each was ended with the last episode, its
+// last answers acknowledged, so nothing of that one reaches this one.
+bool DdsEpisode::continue_processes() {
+  auto line = [&](const std::string& config, const std::string& stats) {
+    herding_dds::EpisodeCommand c;
+    c.kind = herding_dds::EpisodeCommand::Kind::kEpisode;
+    c.session_id = session_;
+    c.config_path = cfg_dir_ + "/" + config;
+    c.stats_path = logs_ + stats;
+    return herding_dds::format_episode_command(c);
+  };
+  std::vector<std::pair<std::string, std::string>> agents = {
+      {"sheep_agent", line("sheep.yaml", "sheep_agent.stats.json")}};
+  for (const auto* d : s_.dogs_list()) {
+    const std::string id = std::to_string(d->id);
+    agents.emplace_back("dog_agent[" + id + "]", line("dogs.yaml", "dog_" + id + ".stats.json"));
+  }
+  std::string why;
+  bool ok = reuse_->channels.size() == agents.size() + 1;
+  if (!ok) why = "the kept processes are not this episode's";
+  cpu_at_start_ = sup_.cpu_so_far();
+  ok = ok && reuse_->command(agents, "ready", &why) &&
+       reuse_->command({{"ode_world", line("world.yaml", "ode_world.stats.json")}}, "ready", &why);
+  if (!ok && o_.verbose) {
+    std::cerr << "experiment_runner: reused processes: " << why << "; starting new ones\n";
+  }
+  return ok;
 }
 
 void DdsEpisode::start_due_dogs() {
@@ -547,7 +699,11 @@ void DdsEpisode::end_episode() {
   // need nothing from the world after the end, and stopping the world first cost its whole
   // shutdown (~15-20 ms) on top of theirs.
   bus_->events.wait_for_acks(0.5);
-  for (const auto& exit : sup_.stop_all(3.0)) reaped_.push_back(exit);
+  if (reuse_ != nullptr) {
+    end_children();
+  } else {
+    for (const auto& exit : sup_.stop_all(3.0)) reaped_.push_back(exit);
+  }
   try {
     recorder_->stop();
   } catch (const std::exception& e) {
@@ -558,6 +714,30 @@ void DdsEpisode::end_episode() {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   note_faults_at_end();
+}
+
+// Reused children stay for the next episode once they have ended this one: their stats are
+// written and their last answers acknowledged. After a fault (a child gone, Ctrl-C, a stall)
+// or a child that does not end, every child is stopped and the next episode starts new ones.
+void DdsEpisode::end_children() {
+  Outcome forced;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    forced = forced_;
+  }
+  std::vector<std::pair<std::string, std::string>> ends;
+  for (const auto& [name, channel] : reuse_->channels) ends.emplace_back(name, "end");
+  std::string why;
+  if (forced == Outcome::kRunning && reuse_->running() && reuse_->command(ends, "ended", &why)) {
+    cpu_at_end_ = sup_.cpu_so_far();
+    return;
+  }
+  if (!why.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    monitor_.note_fault("reused_process_not_ended", 1, monitor_.time_s(),
+                        {{"by", "experiment_runner"}, {"detail", why}});
+  }
+  for (const auto& exit : reuse_->stop()) reaped_.push_back(exit);
 }
 
 void DdsEpisode::note_faults_at_end() {
@@ -602,9 +782,19 @@ nlohmann::json DdsEpisode::note_cpu_times() {
     cpu[name] = {{"user", user_s}, {"system", system_s}};
     result_.cpu_s.emplace_back(name, user_s + system_s);
   };
-  std::sort(reaped_.begin(), reaped_.end(),
+  std::vector<ChildExit> used = reaped_;
+  used.insert(used.end(), cpu_at_end_.begin(), cpu_at_end_.end());
+  std::sort(used.begin(), used.end(),
             [](const ChildExit& a, const ChildExit& b) { return a.pid < b.pid; });
-  for (const ChildExit& e : reaped_) note_cpu(e.name, e.user_cpu_s, e.system_cpu_s);
+  for (const ChildExit& e : used) {
+    double user_s = e.user_cpu_s, system_s = e.system_cpu_s;
+    for (const ChildExit& before : cpu_at_start_) {  // a reused child: this episode's share
+      if (before.pid != e.pid) continue;
+      user_s -= before.user_cpu_s;
+      system_s -= before.system_cpu_s;
+    }
+    note_cpu(e.name, user_s, system_s);
+  }
   rusage self{};
   if (getrusage(RUSAGE_SELF, &self) == 0) {
     note_cpu("experiment_runner", seconds(self.ru_utime) - seconds(self_at_start_.ru_utime),
@@ -615,9 +805,13 @@ nlohmann::json DdsEpisode::note_cpu_times() {
 
 }  // namespace
 
-EpisodeResult run_dds_episode(const Scenario& scenario, const DdsEpisodeOptions& o) {
+EpisodeResult run_dds_episode(const Scenario& scenario, const DdsEpisodeOptions& o,
+                              ReusedProcesses* reuse) {
   const Scenario s = scenario_for_seed(scenario, o.episode.seed);  // the seed's zone
-  return DdsEpisode(s, o).run();
+  bool reusable = reuse != nullptr && !o.episode.realtime;
+  for (const auto* d : s.dogs_list()) reusable = reusable && d->present_at_start;
+  if (reuse != nullptr && !reusable) reuse->state->stop();  // nothing of theirs is of use
+  return DdsEpisode(s, o, reusable ? reuse->state.get() : nullptr).run();
 }
 
 }  // namespace experiment_runner

@@ -42,7 +42,7 @@ ProcessSupervisor::~ProcessSupervisor() { stop_all(1.0); }
 
 pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::string>& argv,
                                const std::string& log_path,
-                               const std::map<std::string, std::string>& env) {
+                               const std::map<std::string, std::string>& env, int stdin_fd) {
   if (argv.empty()) throw std::invalid_argument("start: empty argv");
   if (::access(argv[0].c_str(), X_OK) != 0) {
     throw std::runtime_error(name + ": cannot execute " + argv[0]);
@@ -76,6 +76,7 @@ pid_t ProcessSupervisor::start(const std::string& name, const std::vector<std::s
   posix_spawnattr_init(&attr);
   posix_spawn_file_actions_adddup2(&actions, fd, STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, fd, STDERR_FILENO);
+  if (stdin_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdin_fd, STDIN_FILENO);
   // Own group: a terminal Ctrl-C reaches only us; we forward it.
   posix_spawnattr_setpgroup(&attr, 0);
   reset_child_signals(&attr, POSIX_SPAWN_SETPGROUP);
@@ -162,6 +163,34 @@ std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
     if (::wait4(pid, &status, 0, &usage) == pid)
       out.push_back(make_exit(it->second.name, pid, status, usage, true));
     children_.erase(it);
+  }
+  return out;
+}
+
+std::vector<ChildExit> ProcessSupervisor::cpu_so_far() const {
+  std::vector<ChildExit> out;
+  const double tick_s = 1.0 / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  for (const auto& [pid, c] : children_) {
+    ChildExit e;
+    e.name = c.name;
+    e.pid = pid;
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string stat;
+    std::getline(in, stat);
+    // Fields after the command name (which may hold spaces): state is field 3, utime 14,
+    // stime 15, in clock ticks (proc(5)).
+    const auto close = stat.rfind(')');
+    if (close != std::string::npos) {
+      std::istringstream fields(stat.substr(close + 2));
+      std::string f;
+      std::vector<std::string> v;
+      while (fields >> f && v.size() < 13) v.push_back(f);
+      if (v.size() == 13) {
+        e.user_cpu_s = std::stod(v[11]) * tick_s;
+        e.system_cpu_s = std::stod(v[12]) * tick_s;
+      }
+    }
+    out.push_back(e);
   }
   return out;
 }

@@ -2,8 +2,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <map>
 #include <memory>
 #include <set>
@@ -18,6 +23,7 @@
 #include "herding_control/agent_config.hpp"
 #include "herding_control/dog_brain.hpp"
 #include "herding_control/sheep_brain.hpp"
+#include "herding_dds/episode_channel.hpp"
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
@@ -116,18 +122,114 @@ struct Unit {
   std::string what;
 };
 
+// --episodes: how this process reads an episode's configuration file (the command line's
+// overrides applied) and makes its units' controllers for it, in the order of the first
+// episode's units.
+struct EpisodeFactory {
+  std::function<AgentConfig(const std::string& path)> load;
+  std::function<std::vector<std::unique_ptr<RobotController>>(const AgentConfig&)> make;
+};
+
+struct Served {
+  std::unique_ptr<BusDiagnostics> diagnostics;
+  std::unique_ptr<herding_dds::Participant> participant;
+  std::unique_ptr<AgentRuntime> runtime;
+  std::string what;
+};
+
+// The end of an episode (or of the process): the counters on stderr and in `stats_path`, and
+// each controller's finish() (a dog's memory base). Returns false if a finish() failed.
+bool finish_units(std::vector<Served>& served, const std::string& stats_path) {
+  for (auto& u : served) print_exit_stats(u.runtime->stats(), *u.diagnostics, u.what.c_str());
+  for (auto& u : served) {
+    try {
+      u.runtime->host().controller().finish();  // a dog's memory base, if it keeps one
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", u.what.c_str(), e.what());
+      return false;
+    }
+  }
+  if (!stats_path.empty()) {
+    std::vector<std::string> what;
+    std::vector<RuntimeStats> stats;
+    std::vector<std::map<std::string, std::uint64_t>> dropped;
+    for (auto& u : served) {
+      what.push_back(u.what);
+      stats.push_back(u.runtime->stats());
+      dropped.push_back(u.diagnostics->counts());
+    }
+    write_stats(stats_path, what, stats, dropped);
+  }
+  return true;
+}
+
+// The supervisor's episode commands (herding_dds/episode_channel.hpp), until it is gone, a
+// signal stops the process or a runtime fails (`failed`). Returns the exit code.
+int serve_episodes(herding_dds::ShutdownSignal& shutdown, std::vector<Served>& served,
+                   const EpisodeFactory& factory, std::string stats_path,
+                   const std::atomic<bool>& failed) {
+  herding_dds::LineChannel channel(STDIN_FILENO);
+  bool running = true;  // an episode is on (the first from the command line)
+  auto refuse = [&](const std::string& why) {
+    channel.send("error " + why);
+    std::fprintf(stderr, "agent: %s\n", why.c_str());
+    return 2;
+  };
+  for (;;) {
+    bool closed = false;
+    std::optional<std::string> line;
+    try {
+      line = channel.read_line(0.1, &closed);
+    } catch (const std::exception& e) {
+      return refuse(e.what());
+    }
+    if (closed || shutdown.requested() || failed.load()) break;
+    if (!line) continue;
+    herding_dds::EpisodeCommand command;
+    try {
+      command = herding_dds::parse_episode_command(*line);
+    } catch (const std::exception& e) {
+      return refuse(e.what());
+    }
+    if (command.kind == herding_dds::EpisodeCommand::Kind::kEnd) {
+      if (!running) return refuse("'end' with no episode running");
+      for (auto& u : served) u.runtime->end_episode();
+      if (!finish_units(served, stats_path)) return refuse("a controller's finish() failed");
+      running = false;
+      channel.send("ended");
+      continue;
+    }
+    if (running) return refuse("episode command while an episode runs: send 'end' first");
+    try {
+      AgentConfig config = factory.load(command.config_path);
+      config.comm.session_id = command.session_id;
+      config.comm.stats_path = command.stats_path;
+      std::vector<std::unique_ptr<RobotController>> controllers = factory.make(config);
+      if (controllers.size() != served.size()) {
+        return refuse(command.config_path + ": makes " + std::to_string(controllers.size()) +
+                      " controllers for " + std::to_string(served.size()) + " units");
+      }
+      for (std::size_t i = 0; i < served.size(); ++i) {
+        served[i].runtime->start_episode(config, std::move(controllers[i]));
+      }
+      stats_path = command.stats_path;
+    } catch (const std::exception& e) {
+      return refuse(e.what());
+    }
+    running = true;
+    channel.send("ready");
+  }
+  // The process ends: the episode running, if any, ends with it.
+  return running && !finish_units(served, stats_path) ? 1 : 0;
+}
+
 // Everything after the command line, shared by both executables. Each unit gets its own
 // participant and runtime, so several dogs in one process hear each other's signals as peers
 // on other robots would. One unit answers on Cyclone's receive thread (the fast path); several
-// answer on their run() threads (AnswerThread, agent_runtime.hpp).
+// answer on their run() threads (AnswerThread, agent_runtime.hpp). `episodes` (not null):
+// episode after episode on the same participants, as the supervisor commands.
 int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
-          std::vector<Unit> units) {
-  struct Served {
-    std::unique_ptr<BusDiagnostics> diagnostics;
-    std::unique_ptr<herding_dds::Participant> participant;
-    std::unique_ptr<AgentRuntime> runtime;
-    std::string what;
-  };
+          std::vector<Unit> units, const EpisodeFactory* episodes = nullptr) {
   const AnswerThread answer_thread =
       units.size() > 1 ? AnswerThread::kRunThread : AnswerThread::kReceiveThread;
   std::vector<Served> served(units.size());
@@ -148,6 +250,7 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
     std::fprintf(stderr, "[info] dog_agent: %zu dogs in one process\n", served.size());
   }
   std::vector<std::exception_ptr> errors(served.size());
+  std::atomic<bool> failed{false};
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < served.size(); ++i) {
     std::fprintf(stderr, "[info] %s running on domain %d\n", served[i].what.c_str(),
@@ -157,35 +260,22 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
         served[i].runtime->run();
       } catch (...) {
         errors[i] = std::current_exception();
+        failed.store(true);
         stop_all();  // one failing ends the process
       }
     });
   }
+  int rc = 0;
+  if (episodes != nullptr) {
+    rc = serve_episodes(shutdown, served, *episodes, config.comm.stats_path, failed);
+    stop_all();
+  }
   for (auto& t : threads) t.join();
-  for (auto& u : served) print_exit_stats(u.runtime->stats(), *u.diagnostics, u.what.c_str());
-  for (auto& u : served) {
-    try {
-      u.runtime->host().controller().finish();  // a dog's memory base, if it keeps one
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: %s\n", u.what.c_str(), e.what());
-      return 1;
-    }
-  }
-  if (!config.comm.stats_path.empty()) {
-    std::vector<std::string> what;
-    std::vector<RuntimeStats> stats;
-    std::vector<std::map<std::string, std::uint64_t>> dropped;
-    for (auto& u : served) {
-      what.push_back(u.what);
-      stats.push_back(u.runtime->stats());
-      dropped.push_back(u.diagnostics->counts());
-    }
-    write_stats(config.comm.stats_path, what, stats, dropped);
-  }
+  if (episodes == nullptr && !finish_units(served, config.comm.stats_path)) rc = 1;
   for (auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-  return 0;
+  return rc;
 }
 
 // `option` is the command-line flag that named the behaviour, empty when the file did: an
@@ -200,11 +290,16 @@ std::string behaviour_error(const AgentConfig& c, const char* section, const std
 }
 
 // The options experiment_runner gives both agents for its episode (docs/agents.md).
-void add_session_options(CLI::App& app, std::uint32_t* session, std::string* stats_path) {
+void add_session_options(CLI::App& app, std::uint32_t* session, std::string* stats_path,
+                         bool* episodes) {
   app.add_option("--session", *session,
                  "world session id to follow (experiment_runner's); WorldStates of other "
                  "sessions or other writers are dropped. 0 or absent: any session");
   app.add_option("--stats", *stats_path, "write the counters as JSON to this file at exit");
+  app.add_flag("--episodes", *episodes,
+               "serve episode after episode on the same participants, each ended and set up by "
+               "the supervisor's commands on stdin (experiment_runner's reused processes; "
+               "docs/architecture.md)");
 }
 
 // A name from the command line that differs from the file's: the file's params are for the
@@ -256,7 +351,8 @@ int dog_agent_main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "batch"}));
   std::uint32_t session = 0;
   std::string stats_path;
-  add_session_options(app, &session, &stats_path);
+  bool episodes = false;
+  add_session_options(app, &session, &stats_path, &episodes);
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint32_t> ids;
@@ -294,7 +390,18 @@ int dog_agent_main(int argc, char** argv) {
                    behaviour_error(config, "strategy", named_by, e).c_str());
       return 2;
     }
-    return serve(shutdown, config, std::move(units));
+    const EpisodeFactory factory{
+        [&](const std::string& path) {
+          AgentConfig c = load_agent_config(path);
+          override_behaviour(&c.strategy, strategy, "--strategy", "strategy", "dog_agent");
+          return c;
+        },
+        [&](const AgentConfig& c) {
+          std::vector<std::unique_ptr<RobotController>> made;
+          for (std::uint32_t id : ids) made.push_back(DogBrain::make(id, c));
+          return made;
+        }};
+    return serve(shutdown, config, std::move(units), episodes ? &factory : nullptr);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());
     return 2;
@@ -330,7 +437,8 @@ int sheep_agent_main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "batch"}));
   std::uint32_t session = 0;
   std::string stats_path;
-  add_session_options(app, &session, &stats_path);
+  bool episodes = false;
+  add_session_options(app, &session, &stats_path, &episodes);
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint32_t> ids;
@@ -362,7 +470,18 @@ int sheep_agent_main(int argc, char** argv) {
     std::vector<Unit> units;
     units.push_back({std::move(brain),
                      "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")"});
-    return serve(shutdown, config, std::move(units));
+    const EpisodeFactory factory{
+        [&](const std::string& path) {
+          AgentConfig c = load_agent_config(path);
+          override_behaviour(&c.sheep_model, model, "--model", "sheep_model", "sheep_agent");
+          return c;
+        },
+        [&](const AgentConfig& c) {
+          std::vector<std::unique_ptr<RobotController>> made;
+          made.push_back(SheepBrain::make(ids, c));
+          return made;
+        }};
+    return serve(shutdown, config, std::move(units), episodes ? &factory : nullptr);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());
     return 2;

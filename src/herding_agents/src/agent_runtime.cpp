@@ -39,8 +39,8 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
     : config_(config),
       diag_(diagnostics),
       validator_(diagnostics),
-      host_(config, std::move(controller)),
-      self_id_(host_.self_id()),
+      host_(std::make_unique<ControllerHost>(config, std::move(controller))),
+      self_id_(host_->self_id()),
       answer_on_run_thread_(answer_thread == AnswerThread::kRunThread),
       // Readers request no lease (infinite) so they match writers of any lease.
       world_reader_(participant, herding_msgs::topics::kWorldState,
@@ -58,7 +58,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
           herding_dds::Batching::kOn),
       waitset_(participant),
       dt_estimate_s_(config.control.default_dt_s) {
-  if (host_.exchanges_signals()) {
+  if (host_->exchanges_signals()) {
     signal_reader_ = std::make_unique<herding_dds::Reader<herding_msgs::ImmuneSignal>>(
         participant, herding_msgs::topics::kImmuneSignal, herding_dds::QosProfile::kSignals,
         signal_options(config.comm.liveliness_lease_s));
@@ -126,7 +126,7 @@ RuntimeStats AgentRuntime::stats() const {
 
 PeerTracker AgentRuntime::peers() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return host_.peers();
+  return host_->peers();
 }
 
 void AgentRuntime::run() {
@@ -145,7 +145,7 @@ void AgentRuntime::spin_once(double timeout_s) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    if (pending_ && (host_.exchanges_signals() || in_start_barrier())) {
+    if (pending_ && (host_->exchanges_signals() || in_start_barrier())) {
       const double left_s =
           pending_wait_limit_s() -
           std::chrono::duration<double>(SteadyClock::now() - pending_since_).count();
@@ -158,6 +158,59 @@ void AgentRuntime::spin_once(double timeout_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (live_) process_locked();
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void AgentRuntime::end_episode(double timeout_s) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    live_ = false;
+  }
+  command_writer_.wait_for_acks(timeout_s);
+  if (signal_writer_) signal_writer_->wait_for_acks(timeout_s);
+}
+
+void AgentRuntime::start_episode(const AgentConfig& config,
+                                 std::unique_ptr<RobotController> controller) {
+  auto host = std::make_unique<ControllerHost>(config, std::move(controller));
+  if (host->self_id() != self_id_ || host->exchanges_signals() != host_->exchanges_signals()) {
+    throw std::invalid_argument("start_episode: the controller of robot " +
+                                std::to_string(host->self_id()) + " replaces that of robot " +
+                                std::to_string(self_id_));
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  // Left from the last episode; its peers had every answer acknowledged before this one began.
+  const auto discard = [](const auto&, const dds_sample_info_t&) {};
+  world_reader_.take(discard);
+  arena_reader_.take(discard);
+  if (signal_reader_) signal_reader_->take(discard);
+  (void)signal_writers_.take_lost();
+  config_ = config;
+  host_ = std::move(host);
+  start_peers_ = 0;
+  for (std::uint32_t id : config_.comm.start_with_dogs) {
+    if (id != self_id_) ++start_peers_;
+  }
+  diag_->reset();
+  stats_ = RuntimeStats{};
+  arena_.reset();
+  world_writer_ = 0;
+  signal_senders_.clear();
+  forged_signal_writers_.clear();
+  unknown_sender_writers_.clear();
+  have_session_ = false;
+  session_id_ = 0;
+  pending_.reset();
+  arena_missing_noted_tick_ = UINT64_MAX;
+  have_answered_ = false;
+  answered_tick_ = 0;
+  answered_commands_.clear();
+  answered_signals_.clear();
+  last_tick_ = 0;
+  last_time_s_ = 0.0;
+  dt_estimate_s_ = config_.control.default_dt_s;
+  live_ = true;
+  lock.unlock();
+  on_bus_data();  // what came meanwhile, as after construction
 }
 
 void AgentRuntime::on_bus_data() {
@@ -220,7 +273,7 @@ void AgentRuntime::drain_signals() {
                   "sender " + std::to_string(msg.sender) + " tick " + std::to_string(msg.tick));
       return;
     }
-    if (host_.hear(*signal, estimated_time_s(signal->tick))) {
+    if (host_->hear(*signal, estimated_time_s(signal->tick))) {
       ++stats_.peers_joined;
       char line[128];
       std::snprintf(line, sizeof line, "[info] peer dog %u joined monotonic_s=%.6f", msg.sender,
@@ -232,7 +285,7 @@ void AgentRuntime::drain_signals() {
   // deleted (the reader's liveliness-changed status names it).
   for (std::uint32_t sender : signal_writers_.take_lost()) {
     signal_senders_.erase(sender);  // a restarted dog's new writer takes the id over
-    if (!host_.forget(sender)) continue;
+    if (!host_->forget(sender)) continue;
     ++stats_.peers_left;
     char line[160];
     std::snprintf(line, sizeof line,
@@ -294,7 +347,7 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
     have_session_ = true;
     session_id_ = w.session_id;
     have_answered_ = false;
-    host_.start_session(w.tick);
+    host_->start_session(w.tick);
     pending_ = w;
     pending_since_ = now;
     last_tick_ = w.tick;
@@ -357,7 +410,7 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
     return std::chrono::duration<double>(now - pending_since_).count() >=
            config_.comm.startup_peer_wait_s;
   }
-  if (!host_.exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
+  if (!host_->exchanges_signals() || pending_->tick == 0 || !have_answered_) return true;
   // Lockstep determinism: decide tick k on every live peer's signal of tick k - 1. Each peer
   // sent it before its command of k - 1, which the world had before it published k, so it is
   // on its way; a dead peer is dropped by liveliness within the lease, and the timeout bounds
@@ -365,7 +418,7 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   // A peer that is live on the bus but not heard yet (it joined a moment ago, its first signal
   // is on its way) counts too: the reader's alive writers, minus our own.
   const std::uint64_t prev = pending_->tick - 1;
-  if (host_.peers().has_all(prev) && host_.peers().count_at(prev) >= live_peer_writers())
+  if (host_->peers().has_all(prev) && host_->peers().count_at(prev) >= live_peer_writers())
     return true;
   return std::chrono::duration<double>(now - pending_since_).count() >=
          config_.comm.peer_wait_timeout_s;
@@ -374,7 +427,7 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
 bool AgentRuntime::in_start_barrier() const {
   if (!pending_ || have_answered_) return false;
   const bool peers_missing =
-      host_.exchanges_signals() && start_peers_ > 0 && live_peer_writers() < start_peers_;
+      host_->exchanges_signals() && start_peers_ > 0 && live_peer_writers() < start_peers_;
   const bool readers_missing = config_.comm.command_readers > 0 &&
                                command_writer_.matched_readers() < config_.comm.command_readers;
   const bool signal_readers_missing =
@@ -408,15 +461,15 @@ std::size_t AgentRuntime::live_peer_writers() const {
 void AgentRuntime::answer(SteadyClock::time_point now) {
   const WorldSnapshot w = std::move(*pending_);
   pending_.reset();
-  if (host_.exchanges_signals() && w.tick > 0 && have_answered_) {
-    const auto missing = host_.peers().missing(w.tick - 1);
-    const std::size_t heard = host_.peers().count_at(w.tick - 1);
+  if (host_->exchanges_signals() && w.tick > 0 && have_answered_) {
+    const auto missing = host_->peers().missing(w.tick - 1);
+    const std::size_t heard = host_->peers().count_at(w.tick - 1);
     const std::size_t live = live_peer_writers();
     if (!missing.empty() || heard < live) {
       ++stats_.peer_wait_timeouts;
       std::string who;
       for (std::uint32_t id : missing) {
-        who += " " + std::to_string(id) + " (heard ticks " + host_.peers().heard_range(id) + ")";
+        who += " " + std::to_string(id) + " (heard ticks " + host_->peers().heard_range(id) + ")";
       }
       if (heard < live) who += " (+" + std::to_string(live - heard) + " live but unheard)";
       diag_->drop("lockstep.peer_wait_timeout",
@@ -425,7 +478,7 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
     }
   }
   const auto decide_start = SteadyClock::now();
-  ControllerHost::Answer a = host_.answer(w, *arena_);
+  ControllerHost::Answer a = host_->answer(w, *arena_);
   // Timed so a benchmark can tell the decisions from the bus in a lockstep round.
   stats_.decide_s += std::chrono::duration<double>(SteadyClock::now() - decide_start).count();
   // A sender that is no dog of this world is no peer to wait for: not counted among the live
@@ -435,7 +488,7 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
   for (std::uint32_t sender : a.unknown_senders) {
     const auto pinned = signal_senders_.find(sender);
     if (pinned != signal_senders_.end()) unknown_sender_writers_.insert(pinned->second);
-    host_.forget(sender);
+    host_->forget(sender);
   }
   for (std::uint32_t sender : a.unknown_senders) {
     diag_->drop("immune_signal.unknown_sender", "sender " + std::to_string(sender) +

@@ -36,6 +36,11 @@ void BusDiagnostics::drop(const std::string& kind, const std::string& detail) {
 
 void BusDiagnostics::info(const std::string& line) { sink_(line); }
 
+void BusDiagnostics::reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  kinds_.clear();
+}
+
 std::uint64_t BusDiagnostics::count(const std::string& kind) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = kinds_.find(kind);

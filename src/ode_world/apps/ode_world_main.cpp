@@ -1,10 +1,15 @@
 // ode_world: serves the ODE world over DDS (herding_msgs) in lockstep or real time.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <optional>
+#include <thread>
 
+#include "herding_dds/episode_channel.hpp"
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
@@ -27,6 +32,103 @@ void write_stats(const std::string& path, const ode_world::ServerStats& s) {
       << ", \"foreign_controls\": " << s.foreign_controls
       << ", \"foreign_commands\": " << s.foreign_commands << "}\n";
   if (!out) std::fprintf(stderr, "ode_world: cannot write %s\n", path.c_str());
+}
+
+void print_summary(const ode_world::ServerStats& s) {
+  std::fprintf(stderr,
+               "ode_world: %llu ticks, %llu commands applied, %llu deadline misses, %llu stale, "
+               "%llu controllers lost, physics %.1f us per tick\n",
+               static_cast<unsigned long long>(s.ticks),
+               static_cast<unsigned long long>(s.commands_applied),
+               static_cast<unsigned long long>(s.deadline_misses),
+               static_cast<unsigned long long>(s.stale_commands),
+               static_cast<unsigned long long>(s.controllers_lost),
+               s.ticks ? s.physics_s / static_cast<double>(s.ticks) * 1e6 : 0.0);
+}
+
+// --episodes: one episode after another on the same participant, each set up and ended by
+// the supervisor's commands on stdin (herding_dds/episode_channel.hpp). Episode k runs on its
+// own thread; this one waits for the command that ends it, Ctrl-C or the supervisor's exit.
+int serve_episodes(ode_world::WorldServer& server, ode_world::ServerConfig config,
+                   std::string stats_path, const herding_dds::ShutdownSignal& shutdown) {
+  herding_dds::LineChannel channel(STDIN_FILENO);
+  for (;;) {
+    std::atomic<bool> over{false};
+    std::exception_ptr error;
+    ode_world::ServerStats stats;
+    std::thread episode([&] {
+      try {
+        stats = server.run();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      over.store(true);
+    });
+    auto end_episode = [&] {
+      server.stop();
+      episode.join();
+      print_summary(stats);
+      if (!stats_path.empty()) write_stats(stats_path, stats);
+    };
+    // The next command, or why there is none.
+    std::optional<herding_dds::EpisodeCommand> command;
+    try {
+      for (;;) {
+        bool closed = false;
+        const auto line = channel.read_line(0.1, &closed);
+        if (closed || shutdown.requested()) break;
+        if (line) {
+          command = herding_dds::parse_episode_command(*line);
+          break;
+        }
+        if (over.load() && error) break;
+      }
+    } catch (const std::exception& e) {
+      end_episode();
+      channel.send(std::string("error ") + e.what());
+      std::fprintf(stderr, "ode_world: %s\n", e.what());
+      return 2;
+    }
+    if (over.load() && error) {
+      episode.join();
+      std::rethrow_exception(error);
+    }
+    end_episode();
+    if (!command) return 0;  // Ctrl-C, SIGTERM or the supervisor gone
+    if (command->kind != herding_dds::EpisodeCommand::Kind::kEnd) {
+      channel.send("error episode command while an episode runs: send 'end' first");
+      std::fprintf(stderr, "ode_world: episode command while an episode runs\n");
+      return 2;
+    }
+    channel.send("ended");
+    // Now the next episode's set-up.
+    std::optional<herding_dds::EpisodeCommand> next;
+    try {
+      for (;;) {
+        bool closed = false;
+        const auto line = channel.read_line(0.1, &closed);
+        if (closed || shutdown.requested()) return 0;
+        if (!line) continue;
+        next = herding_dds::parse_episode_command(*line);
+        if (next->kind != herding_dds::EpisodeCommand::Kind::kEpisode) {
+          throw herding_dds::EpisodeCommandError("'end' with no episode running");
+        }
+        break;
+      }
+      ode_world::ServerConfig c = ode_world::load_server_config(next->config_path);
+      c.session_id = next->session_id;
+      c.control_participant = config.control_participant;
+      if (config.clock == ode_world::ClockMode::kRealtime) c.clock = config.clock;
+      server.start_episode(c);
+      config = c;
+      stats_path = next->stats_path;
+    } catch (const std::exception& e) {
+      channel.send(std::string("error ") + e.what());
+      std::fprintf(stderr, "ode_world: %s\n", e.what());
+      return 2;
+    }
+    channel.send("ready");
+  }
 }
 
 // The program; main() reports an exception that escapes it (its command-line set-up is
@@ -60,6 +162,11 @@ int run_main(int argc, char** argv) {
   app.add_option("--control-from", control_from,
                  "GUID (32 hex digits) of the only participant whose WorldControl is obeyed");
   app.add_option("--stats", stats_path, "write the run's counters as JSON to this file at exit");
+  bool episodes = false;
+  app.add_flag("--episodes", episodes,
+               "serve episode after episode on one participant, each ended and set up by the "
+               "supervisor's commands on stdin (experiment_runner's reused processes; "
+               "docs/architecture.md)");
   CLI11_PARSE(app, argc, argv);
   try {
     // Before any thread: the signal thread and DDS's inherit the policy.
@@ -83,16 +190,9 @@ int run_main(int argc, char** argv) {
     // A signal before the callback existed (a runner killed while this world was still
     // starting: the handshakes of a secured bus take a while under load) ran no callback.
     if (shutdown.requested()) server.stop();
+    if (episodes) return serve_episodes(server, config, stats_path, shutdown);
     const ode_world::ServerStats s = server.run();
-    std::fprintf(stderr,
-                 "ode_world: %llu ticks, %llu commands applied, %llu deadline misses, %llu stale, "
-                 "%llu controllers lost, physics %.1f us per tick\n",
-                 static_cast<unsigned long long>(s.ticks),
-                 static_cast<unsigned long long>(s.commands_applied),
-                 static_cast<unsigned long long>(s.deadline_misses),
-                 static_cast<unsigned long long>(s.stale_commands),
-                 static_cast<unsigned long long>(s.controllers_lost),
-                 s.ticks ? s.physics_s / static_cast<double>(s.ticks) * 1e6 : 0.0);
+    print_summary(s);
     if (!stats_path.empty()) write_stats(stats_path, s);
     return 0;
   } catch (const std::exception& e) {

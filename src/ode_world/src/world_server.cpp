@@ -50,7 +50,7 @@ struct WorldServer::Impl {
 
   Impl(const ServerConfig& c, const herding_dds::Participant& p)
       : config(c),
-        world(c.world),
+        world(std::make_unique<World>(c.world)),
         participant(p),
         waitset(p),
         // A reader that matches (an agent that just joined) missed the volatile WorldState of
@@ -74,33 +74,73 @@ struct WorldServer::Impl {
     // Commands are not attached: in lockstep the command reader's listener advances the tick
     // itself once it is complete (run_lockstep); in real time they are taken once per tick.
     waitset.attach_reader(control_reader.handle(), kControlToken);
-    for (const auto& r : c.robots) world.spawn(r.id, r.role, r.x_m, r.y_m, r.yaw_rad, r.model);
+    set_up_episode();
+  }
+
+  // The episode's robots and session, as config says.
+  void set_up_episode() {
+    for (const auto& r : config.robots) {
+      world->spawn(r.id, r.role, r.x_m, r.y_m, r.yaw_rad, r.model);
+    }
     // Identifies this run of the world to the agents, so they notice a restart.
     std::random_device rd;
-    session_id = c.session_id != 0 ? c.session_id : rd() ^ static_cast<std::uint32_t>(getpid());
-    for (auto id : c.expected_controllers) awaited_at_start.insert(id);
-    for (const auto& s : world.robot_states()) in_zone[s.id] = in_safety_zone(s);
+    session_id = config.session_id != 0 ? config.session_id
+                                        : rd() ^ static_cast<std::uint32_t>(getpid());
+    for (auto id : config.expected_controllers) awaited_at_start.insert(id);
+    for (const auto& s : world->robot_states()) in_zone[s.id] = in_safety_zone(s);
+  }
+
+  // Between run()s (WorldServer::start_episode): everything a new process would start
+  // without, the DDS entities and their matches kept.
+  void start_episode(const ServerConfig& c) {
+    std::lock_guard<std::mutex> lock(tick_mutex);
+    // What the last episode's peers sent after its end (commands answering its final state,
+    // controls) is dropped: the supervisor ends every process of an episode before it starts
+    // the next, so nothing of the next one can be among them.
+    for (const auto& sample : command_reader.take_collected()) {
+      if (!sample.info.valid_data) command_writers.lost(sample.info.publication_handle);
+    }
+    control_reader.take([](const herding_msgs::WorldControl&, const dds_sample_info_t&) {});
+    config = c;
+    world.reset();  // first: the new world starts ODE's random state as a new process does
+    world = std::make_unique<World>(c.world);
+    lockstep.running = false;  // run_lockstep opens it once START has come
+    lockstep.tick_open = false;
+    lockstep.error = nullptr;
+    readers_joined.store(false);
+    published_tick.reset();
+    controllers.clear();
+    robot_controllers.clear();
+    awaited_at_start.clear();
+    awaited_spawned.clear();
+    start_received = false;
+    pending.clear();
+    controls.clear();
+    in_zone.clear();
+    stats = ServerStats{};
+    stopping.store(false);
+    set_up_episode();
   }
 
   bool in_safety_zone(const RobotState& s) const {
-    return s.role == Role::kSheep && !s.failed() && world.arena().in_safety_zone(s.x_m, s.y_m);
+    return s.role == Role::kSheep && !s.failed() && world->arena().in_safety_zone(s.x_m, s.y_m);
   }
 
   void publish_arena() {
-    const herding_msgs::ArenaInfoBuilder info(world.arena());
+    const herding_msgs::ArenaInfoBuilder info(world->arena());
     arena_writer.write(info.message());
   }
 
   void publish_state() {
-    const auto states = world.robot_states();
+    const auto states = world->robot_states();
     robots.clear();
     for (const auto& s : states) {
       robots.push_back({s.id, to_msg_role(s.role), s.x_m, s.y_m, s.yaw_rad, s.linear_mps,
                         s.angular_radps, !s.failed()});
     }
     herding_msgs::WorldState ws{};
-    ws.tick = world.tick();
-    ws.stamp = herding_msgs::to_time(world.time_s());
+    ws.tick = world->tick();
+    ws.stamp = herding_msgs::to_time(world->time_s());
     ws.session_id = session_id;
     ws.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(robots);
     state_writer.write(ws);
@@ -115,8 +155,8 @@ struct WorldServer::Impl {
 
   void event(uint8_t kind, std::uint32_t robot_id, const std::string& detail) {
     herding_msgs::EpisodeEvent ev{};
-    ev.tick = world.tick();
-    ev.stamp = herding_msgs::to_time(world.time_s());
+    ev.tick = world->tick();
+    ev.stamp = herding_msgs::to_time(world->time_s());
     ev.kind = kind;
     ev.robot_id = robot_id;
     ev.detail = const_cast<char*>(detail.c_str());
@@ -138,7 +178,7 @@ struct WorldServer::Impl {
       if (!from_robots_controller(c.robot_id, info.publication_handle)) continue;
       command_writers.saw(info.publication_handle, c.robot_id);
       Controller& ctl = controllers[c.robot_id];
-      if (!world.has_robot(c.robot_id)) {
+      if (!world->has_robot(c.robot_id)) {
         if (++stats.unknown_robot_commands <= 5 || stats.unknown_robot_commands % 1000 == 0) {
           warn("command for unknown robot " + std::to_string(c.robot_id) + " dropped (" +
                std::to_string(stats.unknown_robot_commands) + " so far)");
@@ -245,7 +285,7 @@ struct WorldServer::Impl {
   }
 
   void apply_controls() {
-    const std::uint64_t tick = world.tick();
+    const std::uint64_t tick = world->tick();
     auto due =
         std::stable_partition(controls.begin(), controls.end(),
                               [&](const PendingControl& p) { return p.control.tick > tick; });
@@ -258,30 +298,30 @@ struct WorldServer::Impl {
     try {
       switch (c.action) {
         case herding_msgs::control::kSpawn:
-          world.spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x,
+          world->spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x,
                       c.y, c.yaw);
           in_zone[c.robot_id] = false;
           if (!controllers[c.robot_id].alive) awaited_spawned.insert(c.robot_id);
           event(herding_msgs::event::kRobotJoined, c.robot_id, who + " spawned");
           break;
         case herding_msgs::control::kDespawn:
-          world.despawn(c.robot_id);
+          world->despawn(c.robot_id);
           in_zone.erase(c.robot_id);
           pending.erase(c.robot_id);
           awaited_spawned.erase(c.robot_id);
           event(herding_msgs::event::kRobotLeft, c.robot_id, who + " despawned");
           break;
         case herding_msgs::control::kFail:
-          world.set_failed(c.robot_id);
+          world->set_failed(c.robot_id);
           event(herding_msgs::event::kRobotFailed, c.robot_id, who + " failed");
           break;
         case herding_msgs::control::kRevive: {
           // A revived robot is the same machine put back into service where it stopped.
-          const auto s = world.robot_state(c.robot_id);
+          const auto s = world->robot_state(c.robot_id);
           if (!s) throw WorldError("no " + who);
           if (!s->failed()) throw WorldError(who + " has not failed");
-          world.despawn(c.robot_id);
-          world.spawn(c.robot_id, s->role, s->x_m, s->y_m, s->yaw_rad);
+          world->despawn(c.robot_id);
+          world->spawn(c.robot_id, s->role, s->x_m, s->y_m, s->yaw_rad);
           event(herding_msgs::event::kRobotRevived, c.robot_id, who + " revived");
           break;
         }
@@ -298,15 +338,15 @@ struct WorldServer::Impl {
   std::set<std::uint32_t> awaited(bool starting) const {
     std::set<std::uint32_t> ids;
     for (const auto& [id, ctl] : controllers) {
-      if (ctl.alive && world.has_robot(id)) ids.insert(id);
+      if (ctl.alive && world->has_robot(id)) ids.insert(id);
     }
     if (starting) {
       for (auto id : awaited_at_start) {
-        if (world.has_robot(id)) ids.insert(id);
+        if (world->has_robot(id)) ids.insert(id);
       }
     }
     for (auto id : awaited_spawned) {
-      if (world.has_robot(id)) ids.insert(id);
+      if (world->has_robot(id)) ids.insert(id);
     }
     return ids;
   }
@@ -320,7 +360,7 @@ struct WorldServer::Impl {
 
   void apply_commands() {
     for (const auto& [id, c] : pending) {
-      world.set_command(id, c.linear, c.angular);
+      world->set_command(id, c.linear, c.angular);
       ++stats.commands_applied;
     }
     pending.clear();
@@ -330,10 +370,10 @@ struct WorldServer::Impl {
     apply_controls();
     // Timed so a benchmark can tell the physics from the bus in a lockstep round.
     const auto t0 = SteadyClock::now();
-    world.step_control_period();
+    world->step_control_period();
     stats.physics_s += std::chrono::duration<double>(SteadyClock::now() - t0).count();
     ++stats.ticks;
-    for (const auto& s : world.robot_states()) {
+    for (const auto& s : world->robot_states()) {
       if (s.role != Role::kSheep) continue;
       const bool now = in_safety_zone(s);
       bool& before = in_zone[s.id];
@@ -347,7 +387,7 @@ struct WorldServer::Impl {
   }
 
   bool lockstep_over() const {
-    return stopping.load() || (config.max_ticks != 0 && world.tick() >= config.max_ticks);
+    return stopping.load() || (config.max_ticks != 0 && world->tick() >= config.max_ticks);
   }
 
   // Lockstep (docs/architecture.md): publish tick k, gather every live controller's command of
@@ -367,7 +407,7 @@ struct WorldServer::Impl {
         lockstep.tick_open = true;
         lockstep.start = lockstep.last_publish = now;
       }
-      const std::uint64_t tick = world.tick();
+      const std::uint64_t tick = world->tick();
       const bool starting = tick == 0;
       const double limit_s = starting ? config.startup_timeout_s : config.command_deadline_s;
       drain_controls();
@@ -432,6 +472,10 @@ struct WorldServer::Impl {
 
   void run_lockstep() {
     if (config.wait_for_start) wait_for_start();
+    {
+      std::lock_guard<std::mutex> lock(tick_mutex);
+      lockstep.running = true;  // a reused server's listener advances from now on
+    }
     command_reader.set_on_open([this] { on_commands_complete(); });
     for (;;) {
       double wait_s = 0.0;
@@ -469,7 +513,7 @@ struct WorldServer::Impl {
           std::string("world started, ") +
               (config.clock == ClockMode::kLockstep ? "lockstep" : "real time"));
     const auto period =
-        std::chrono::duration<double>(world.control_period_s() / config.realtime_factor);
+        std::chrono::duration<double>(world->control_period_s() / config.realtime_factor);
     auto next = SteadyClock::now();
     if (config.clock == ClockMode::kRealtime) publish_state();
     if (config.clock == ClockMode::kLockstep) {
@@ -484,9 +528,9 @@ struct WorldServer::Impl {
       std::lock_guard<std::mutex> lock(tick_mutex);
       lockstep.running = false;  // a command arriving from now on is not acted upon
       // The final state, unless it is out already (real time publishes after each step).
-      if (published_tick != world.tick()) publish_state();
+      if (published_tick != world->tick()) publish_state();
       event(herding_msgs::event::kEnded, 0,
-            "world stopped at tick " + std::to_string(world.tick()) + ", " +
+            "world stopped at tick " + std::to_string(world->tick()) + ", " +
                 std::to_string(stats.deadline_misses) + " deadline misses");
     }
     // The last samples reach every reader before the writers go away (the recorder wants the
@@ -513,13 +557,13 @@ struct WorldServer::Impl {
   }
 
   ServerConfig config;
-  World world;
+  std::unique_ptr<World> world;  // replaced for each episode of a reused server
   const herding_dds::Participant& participant;
   herding_dds::WaitSet waitset;  // before the entities whose callbacks wake it
   std::mutex tick_mutex;         // the world and everything below, in lockstep
   struct {
     bool running = true;     // the listener may advance
-    bool tick_open = false;  // world.tick() published, its commands awaited
+    bool tick_open = false;  // world->tick() published, its commands awaited
     SteadyClock::time_point start{}, last_publish{};
     std::exception_ptr error;
   } lockstep;
@@ -558,6 +602,7 @@ void WorldServer::stop() {
   impl_->stopping.store(true);
   impl_->waitset.wake();
 }
-const World& WorldServer::world() const { return impl_->world; }
+const World& WorldServer::world() const { return *impl_->world; }
+void WorldServer::start_episode(const ServerConfig& config) { impl_->start_episode(config); }
 
 }  // namespace ode_world

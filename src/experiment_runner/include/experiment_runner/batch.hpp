@@ -53,6 +53,9 @@ struct BatchOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
   bool inproc = true;            // in-process episodes (fast); false: DDS processes
+  // DDS: each job keeps one world and set of agents across its episodes (ReusedProcesses,
+  // dds_episode.hpp); false: new processes per episode.
+  bool reuse_processes = true;
   std::string security_dir;      // DDS episodes: --secure this folder; empty: --insecure
   std::string engine;            // inproc engine override ("ode" / "point"); empty: scenario's
   double start_jitter_m = -1.0;  // >= 0: passed to every episode

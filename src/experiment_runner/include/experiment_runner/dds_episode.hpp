@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,7 +52,31 @@ struct EpisodeResult {
   std::vector<std::pair<std::string, double>> cpu_s;
 };
 
-// Runs it; writes config/, logs/, bus.mcap and the result files into options.out_dir.
-EpisodeResult run_dds_episode(const Scenario& scenario, const DdsEpisodeOptions& options);
+// The world, the agents and the runner's participant kept from one lockstep DDS episode to
+// the next (a batch worker's, `experiment_runner run --episodes-from-stdin`). The first
+// episode starts them with --episodes; each later one sends the agents, then the world, the
+// next episode's configuration on their stdin channel (herding_dds/episode_channel.hpp) and
+// ends with 'end', so an episode costs its rounds, not process start-up and discovery
+// (docs/architecture.md, "Reused processes"). A child that dies, or fails to answer, takes
+// the others down with it, and the next episode starts a fresh set. Episodes with dogs that
+// join later, and real-time ones, run on processes of their own. One episode at a time.
+class ReusedProcesses {
+ public:
+  // The children's logs go to logs_dir/<name>.<n>.log (n counts the sets started).
+  explicit ReusedProcesses(std::string logs_dir);
+  ~ReusedProcesses();  // stops the children
+  ReusedProcesses(const ReusedProcesses&) = delete;
+  ReusedProcesses& operator=(const ReusedProcesses&) = delete;
+  // How many sets of processes were started so far (1 + restarts).
+  int sets_started() const;
+
+  struct State;  // dds_episode.cpp
+  std::unique_ptr<State> state;
+};
+
+// Runs it; writes config/, logs/, bus.mcap and the result files into options.out_dir. With
+// `reuse`, on the processes it keeps (started on first use).
+EpisodeResult run_dds_episode(const Scenario& scenario, const DdsEpisodeOptions& options,
+                              ReusedProcesses* reuse = nullptr);
 
 }  // namespace experiment_runner

@@ -36,10 +36,15 @@ class ProcessSupervisor {
   ProcessSupervisor(const ProcessSupervisor&) = delete;
   ProcessSupervisor& operator=(const ProcessSupervisor&) = delete;
 
-  // Starts argv[0] with `env` added to the environment; output goes to log_path. Throws
-  // std::runtime_error if the program cannot be started.
+  // Starts argv[0] with `env` added to the environment; output goes to log_path; `stdin_fd`
+  // (>= 0) becomes its stdin (an episode channel's child end; the caller closes its copy).
+  // Throws std::runtime_error if the program cannot be started.
   pid_t start(const std::string& name, const std::vector<std::string>& argv,
-              const std::string& log_path, const std::map<std::string, std::string>& env = {});
+              const std::string& log_path, const std::map<std::string, std::string>& env = {},
+              int stdin_fd = -1);
+  // The CPU each running child has used so far (from /proc; a child that cannot be read
+  // counts 0), as ChildExit records that are not exits: name, pid and CPU only.
+  std::vector<ChildExit> cpu_so_far() const;
   // Reaps children that exited since the last call (non-blocking).
   std::vector<ChildExit> poll();
   // SIGINT to every running child, SIGKILL to those still alive after grace_s. Returns their

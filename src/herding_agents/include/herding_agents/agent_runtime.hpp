@@ -82,10 +82,20 @@ class AgentRuntime {
   // One pass of run(): waits at most `timeout_s`, then answers a tick whose peer wait ran out.
   void spin_once(double timeout_s);
 
+  // A process kept across the episodes of a batch (dog_agent --episodes). end_episode():
+  // no tick is answered any more, and the last answers are acknowledged by their readers
+  // (at most timeout_s), so none of them is still on its way once every process has ended.
+  // start_episode(): the next episode with `config` and a fresh `controller` for the same
+  // robots, from the state a new process starts in (no session, arena, peers or answers;
+  // counters and `diagnostics` at zero); what arrived in between is dropped. run() keeps
+  // running across both. Throws std::invalid_argument if `controller` drives other robots.
+  void end_episode(double timeout_s = 0.05);
+  void start_episode(const AgentConfig& config, std::unique_ptr<RobotController> controller);
+
   // Snapshots (the listeners keep changing the originals).
   RuntimeStats stats() const;
   // The controller and its peers' signals (to finish() the controller once run() returned).
-  herding_control::ControllerHost& host() { return host_; }
+  herding_control::ControllerHost& host() { return *host_; }
   PeerTracker peers() const;
 
  private:
@@ -112,7 +122,8 @@ class AgentRuntime {
   AgentConfig config_;
   BusDiagnostics* diag_;
   SampleValidator validator_;
-  ControllerHost host_;  // the controller and its peers' signals, as in-process runs host them
+  // The controller and its peers' signals, as in-process runs host them; replaced per episode.
+  std::unique_ptr<ControllerHost> host_;
   std::uint32_t self_id_;
   std::size_t start_peers_ = 0;  // other dogs of comm.start_with_dogs
 

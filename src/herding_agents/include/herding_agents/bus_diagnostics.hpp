@@ -27,6 +27,8 @@ class BusDiagnostics {
   std::map<std::string, std::uint64_t> counts() const;
   // "kind=n kind=n ..." for the exit summary.
   std::string summary() const;
+  // Forgets every count (a reused process's next episode counts from zero).
+  void reset();
 
  private:
   struct Kind {

@@ -43,6 +43,11 @@ class WorldServer {
   ServerStats run();
   // Thread-safe: ends run() at the next wake-up.
   void stop();
+  // Between two run()s (a process kept across the episodes of a batch): the next episode of
+  // `config`, in a new ODE world built as a new process would build it, on the same DDS
+  // entities, which stay matched with the agents' and the runner's. Counters start over.
+  // Throws what the World constructor throws for a bad configuration.
+  void start_episode(const ServerConfig& config);
 
   const World& world() const;
 
