@@ -103,8 +103,11 @@ if(BUILD_TESTING)
     TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools")
   herding_add_gtest(test_orphans SOURCES test/test_orphans.cpp
     LIBRARIES experiment_runner DOMAIN_ID 151 TIMEOUT 120)
+  # Two jobs: domains 75 and 76.
+  herding_add_gtest(test_reused_processes SOURCES test/test_reused_processes.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 75 TIMEOUT 400)
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
-          test_orphans)
+          test_orphans test_reused_processes)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)
     target_compile_definitions(${_t} PRIVATE
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"

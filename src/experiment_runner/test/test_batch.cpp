@@ -83,7 +83,8 @@ TEST(Batch, ResumesAfterInterruptionAndMergesShards) {
   EXPECT_EQ(code, 130);
   // Remember one finished episode: resuming must not redo it.
   fs::path kept;
-  for (const auto& e : fs::recursive_directory_iterator(out + "/episodes")) {
+  // Every log: the episodes' own and the reused processes' (workers/).
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
     if (e.path().filename() == "summary.json") {
       kept = e.path();
       break;
@@ -133,7 +134,8 @@ TEST(Batch, ParallelDdsEpisodesNeverShareADomain) {
             0)
       << log;
   ASSERT_EQ(count_summaries(out + "/episodes"), 6);
-  for (const auto& e : fs::recursive_directory_iterator(out + "/episodes")) {
+  // Every log: the episodes' own and the reused processes' (workers/).
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
     if (e.path().filename() == "summary.json") {
       const auto j = read_json(e.path().string());
       EXPECT_EQ(j["outcome"], "success") << e.path() << ": " << j.dump(2);
