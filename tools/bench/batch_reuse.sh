@@ -11,14 +11,8 @@ set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 seeds=${1:-1000}
 fresh_seeds=${2:-$((seeds / 5))}
-runner=$top/install/experiment_runner/bin/experiment_runner
-[ -x "$runner" ] || { echo "build the workspace first (colcon build)" >&2; exit 1; }
-set +u
-source "$top/install/setup.bash"
-set -u
-export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-184}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$top/tools/bench/lib.sh"
+runner_setup 184
 scenario=$top/scenarios/paper_2dogs_2sheep.yaml
 common=(--strategies immune --jobs 2 --start-jitter-m 0.1 --no-figures)
 # The credentials are made once, before timing.

@@ -66,3 +66,21 @@ ddsperf_cpu_per_rtt() {
     END{if (s > 0) printf "%.1f\n", c / s; else print "nan"}' "$out"
   rm -f "$out"
 }
+
+# runner_setup DEFAULT_DOMAIN: $runner, the built workspace's experiment_runner (an error
+# if not built), its environment sourced, ROS_DOMAIN_ID (default DEFAULT_DOMAIN) exported and a
+# scratch folder $work, removed at exit unless KEEP=1 (then its path is printed).
+runner_setup() {
+  runner=$top/install/experiment_runner/bin/experiment_runner
+  [ -x "$runner" ] || { echo "build the workspace first (colcon build)" >&2; exit 1; }
+  set +u
+  source "$top/install/setup.bash"
+  set -u
+  export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-$1}
+  work=$(mktemp -d)
+  if [ "${KEEP:-0}" = 1 ]; then
+    echo "episode folders in $work" >&2
+  else
+    trap 'rm -rf "$work"' EXIT
+  fi
+}

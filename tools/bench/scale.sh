@@ -16,14 +16,8 @@
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 seed=${1:-1}
-runner=$top/install/experiment_runner/bin/experiment_runner
-[ -x "$runner" ] || { echo "build the workspace first (colcon build)" >&2; exit 1; }
-set +u
-source "$top/install/setup.bash"
-set -u
-export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-181}
-work=$(mktemp -d)
-[ "${KEEP:-0}" = 1 ] && echo "episode folders in $work" >&2 || trap 'rm -rf "$work"' EXIT
+source "$top/tools/bench/lib.sh"
+runner_setup 181
 
 py() { /usr/bin/python3 "$top/tools/bench/kinematic_flock.py" --sheep 100 --dogs 5 --steps 100 --json; }
 field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))$2)" "$1"; }

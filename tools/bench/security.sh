@@ -10,14 +10,8 @@
 set -euo pipefail
 top="$(cd "$(dirname "$0")/../.." && pwd)"
 seeds=${1:-10}
-runner=$top/install/experiment_runner/bin/experiment_runner
-[ -x "$runner" ] || { echo "build the workspace first (colcon build)" >&2; exit 1; }
-set +u
-source "$top/install/setup.bash"
-set -u
-export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-183}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$top/tools/bench/lib.sh"
+runner_setup 183
 scenario=$top/scenarios/paper_2dogs_2sheep.yaml
 # The credentials are made once, before timing (the first secured run would pay for openssl).
 "$runner" run "$scenario" --seed 1 --out "$work/warmup" --quiet --no-figures >/dev/null

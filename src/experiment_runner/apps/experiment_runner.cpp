@@ -1,6 +1,6 @@
 // experiment_runner run|batch|merge: scenarios -> episodes -> results (docs/scenarios.md).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -301,8 +301,8 @@ WorkerEpisode parse_worker_line(const std::string& line) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (verb != "run" || e.memory_out.empty() || (in >> extra) || used == 0 ||
-      used != seed.size() || seed[0] == '-') {
+  if (verb != "run" || e.memory_out.empty() || (in >> extra) || used == 0 || used != seed.size() ||
+      seed[0] == '-') {
     throw std::invalid_argument("'" + line.substr(0, 200) +
                                 "': expected 'run SEED STRATEGY OUT MEMORY_IN MEMORY_OUT'");
   }

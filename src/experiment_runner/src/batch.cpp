@@ -415,116 +415,153 @@ struct BatchWorker {
 // DDS batch, reused processes: J workers, each given its next episode when it reports the last
 // one done ("run SEED STRATEGY DIR MEMORY_IN MEMORY_OUT", "-" for none; answer "done DIR").
 // A worker that dies loses at most its episode (no summary: the batch counts it and a rerun
-// retries it); the next episode starts a new worker. Workers that die before finishing any
-// episode, twice per job, end the batch: something is wrong with every start.
-void run_reused(const BatchOptions& o, const std::vector<BatchItem>& todo, BatchReport& rep,
-                JobDomains& domains, Progress& progress, std::size_t done, Clock::time_point start) {
-  ProcessSupervisor sup;
-  std::vector<BatchWorker> workers(static_cast<std::size_t>(o.jobs));
-  std::set<std::string> unfinished;
-  for (const auto& it : todo) unfinished.insert(it.dir);
-  std::vector<char> launched(todo.size(), 0);
-  std::size_t next = 0, started = 0, barren_deaths = 0;
-  fs::create_directories(o.out_dir + "/workers");
-  auto finish_item = [&](BatchWorker& w, const std::string& how) {
-    const BatchItem& it = todo[*w.item];
-    ++done;
-    ++rep.ran;
-    unfinished.erase(it.dir);
-    check_ended(it.strategy + "/" + std::to_string(it.seed), how, w.log, it, rep);
-    keep_or_drop_trajectories(o.keep, it.dir);
-    w.item.reset();
-  };
-  auto any_busy = [&] {
-    for (const auto& w : workers)
+// retries it); the next episode starts a new worker. Workers that die running episodes, twice
+// per job with none finished in between, end the batch: something is wrong with every start.
+class ReusedBatch {
+ public:
+  ReusedBatch(const BatchOptions& o, const std::vector<BatchItem>& todo, BatchReport& rep,
+              JobDomains& domains)
+      : o_(o),
+        todo_(todo),
+        rep_(rep),
+        domains_(domains),
+        launched_(todo.size(), 0),
+        workers_(static_cast<std::size_t>(o.jobs)) {
+    for (const auto& it : todo) unfinished_.insert(it.dir);
+    fs::create_directories(o.out_dir + "/workers");
+  }
+
+  void run(Progress& progress, std::size_t done, Clock::time_point start) {
+    done_ = done;
+    while (next_ < todo_.size() || busy()) {
+      if (o_.interrupted()) {
+        rep_.interrupted = true;
+        sup_.stop_all(2.0);
+        return;
+      }
+      reap();
+      if (deaths_ >= 2 * workers_.size()) {
+        std::cerr << "\nexperiment_runner batch: " << deaths_
+                  << " workers died running episodes; stopping (see " << o_.out_dir
+                  << "/workers/)\n";
+        rep_.failed_to_run += todo_.size() - next_;
+        return;
+      }
+      if (!dispatch()) return;
+      collect();
+      progress.show(done_, rep_.planned,
+                    std::chrono::duration<double>(Clock::now() - start).count(), rep_.ran);
+    }
+  }
+
+ private:
+  bool busy() const {
+    for (const auto& w : workers_)
       if (w.item) return true;
     return false;
-  };
-  while (next < todo.size() || any_busy()) {
-    if (o.interrupted()) {
-      rep.interrupted = true;
-      sup.stop_all(2.0);
-      break;
-    }
-    for (const auto& exit : sup.poll()) {
-      for (auto& w : workers) {
+  }
+
+  void finish_item(BatchWorker& w, const std::string& how) {
+    const BatchItem& it = todo_[*w.item];
+    ++done_;
+    ++rep_.ran;
+    unfinished_.erase(it.dir);
+    check_ended(it.strategy + "/" + std::to_string(it.seed), how, w.log, it, rep_);
+    keep_or_drop_trajectories(o_.keep, it.dir);
+    w.item.reset();
+  }
+
+  // Workers that exited: the episode each ran ends with its exit.
+  void reap() {
+    for (const auto& exit : sup_.poll()) {
+      for (auto& w : workers_) {
         if (w.name != exit.name || !w.channel) continue;
         if (w.item) {
           finish_item(w, exit.describe());
-          ++barren_deaths;
+          ++deaths_;
         }
         w.channel.reset();
-        domains.release(w.domain_id);
+        domains_.release(w.domain_id);
       }
     }
-    if (barren_deaths >= 2 * workers.size()) {
-      std::cerr << "\nexperiment_runner batch: " << barren_deaths
-                << " workers died running episodes; stopping (see " << o.out_dir
-                << "/workers/)\n";
-      rep.failed_to_run += todo.size() - next;
-      break;
+  }
+
+  // A new worker on a domain of its own; false (counted) if it cannot be started.
+  bool start_worker(BatchWorker& w) {
+    w.name = "worker_" + std::to_string(started_++);
+    w.log = o_.out_dir + "/workers/" + w.name + ".log";
+    std::vector<std::string> argv = {o_.self_exe,      "run",
+                                     o_.scenario_path, "--episodes-from-stdin",
+                                     "--out",          o_.out_dir + "/workers/" + w.name,
+                                     "--quiet",        "--no-figures"};
+    add_dds_episode_args(o_, &argv);
+    w.domain_id = domains_.acquire();
+    auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
+    try {
+      sup_.start(w.name, argv, w.log, {{"ROS_DOMAIN_ID", std::to_string(w.domain_id)}}, child_end);
+    } catch (const std::exception& e) {
+      ::close(child_end);
+      domains_.release(w.domain_id);
+      std::cerr << "\nexperiment_runner batch: " << e.what() << "\n";
+      rep_.failed_to_run += todo_.size() - next_;
+      return false;
     }
-    for (auto& w : workers) {
+    ::close(child_end);
+    w.channel.emplace(std::move(channel));
+    return true;
+  }
+
+  // Every idle worker gets the next episode that may start; false if no worker can start.
+  bool dispatch() {
+    for (auto& w : workers_) {
       if (w.item) continue;
-      const auto ready = next_ready(todo, launched, next, unfinished);
+      const auto ready = next_ready(todo_, launched_, next_, unfinished_);
       if (!ready) break;
-      if (!w.channel) {
-        w.name = "worker_" + std::to_string(started++);
-        w.log = o.out_dir + "/workers/" + w.name + ".log";
-        std::vector<std::string> argv = {o.self_exe, "run",    o.scenario_path,
-                                         "--episodes-from-stdin", "--out",
-                                         o.out_dir + "/workers/" + w.name, "--quiet",
-                                         "--no-figures"};
-        add_dds_episode_args(o, &argv);
-        w.domain_id = domains.acquire();
-        auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
-        try {
-          sup.start(w.name, argv, w.log, {{"ROS_DOMAIN_ID", std::to_string(w.domain_id)}},
-                    child_end);
-        } catch (const std::exception& e) {
-          ::close(child_end);
-          domains.release(w.domain_id);
-          std::cerr << "\nexperiment_runner batch: " << e.what() << "\n";
-          rep.failed_to_run += todo.size() - next;
-          return;
-        }
-        ::close(child_end);
-        w.channel.emplace(std::move(channel));
-      }
-      launched[*ready] = 1;
-      while (next < todo.size() && launched[next]) ++next;
-      const BatchItem& it = todo[*ready];
+      if (!w.channel && !start_worker(w)) return false;
+      launched_[*ready] = 1;
+      while (next_ < todo_.size() && launched_[next_]) ++next_;
+      const BatchItem& it = todo_[*ready];
       fs::create_directories(it.dir);
-      const std::string memory_out = o.carry_memory > 0 ? it.dir + "/memory" : "-";
+      const std::string memory_out = o_.carry_memory > 0 ? it.dir + "/memory" : "-";
       const std::string memory_in =
-          o.carry_memory > 0 && !it.after_dir.empty() ? it.after_dir + "/memory" : "-";
+          o_.carry_memory > 0 && !it.after_dir.empty() ? it.after_dir + "/memory" : "-";
       w.item = *ready;
-      if (!w.channel->send("run " + std::to_string(it.seed) + " " + it.strategy + " " + it.dir +
-                           " " + memory_in + " " + memory_out)) {
-        continue;  // it died: its exit reports the episode
-      }
+      // A worker gone meanwhile: its exit reports the episode.
+      w.channel->send("run " + std::to_string(it.seed) + " " + it.strategy + " " + it.dir + " " +
+                      memory_in + " " + memory_out);
     }
-    // Wait for a worker's answer (or its end) rather than poll on a timer.
+    return true;
+  }
+
+  // Waits for a worker's answer (or its end: the channel closes) rather than on a timer.
+  void collect() {
     std::vector<pollfd> fds;
-    for (const auto& w : workers)
+    for (const auto& w : workers_)
       if (w.channel && w.item) fds.push_back({w.channel->fd(), POLLIN, 0});
     if (!fds.empty()) ::poll(fds.data(), fds.size(), 100);
-    for (auto& w : workers) {
+    for (auto& w : workers_) {
       if (!w.channel || !w.item) continue;
-      bool closed = false;
-      const auto line = w.channel->read_line(0.0, &closed);
-      if (!line) continue;  // a closed channel: the exit is reaped above
-      if (*line != "done " + todo[*w.item].dir) {
+      const auto line = w.channel->read_line(0.0);
+      if (!line) continue;  // nothing yet, or closed: reap() has its exit
+      if (*line != "done " + todo_[*w.item].dir) {
         std::cerr << "\nexperiment_runner batch: " << w.name << " answered '" << *line
-                  << "', expected 'done " << todo[*w.item].dir << "'\n";
+                  << "', expected 'done " << todo_[*w.item].dir << "'\n";
       }
       finish_item(w, w.name + " ran it");
-      barren_deaths = 0;
+      deaths_ = 0;
     }
-    progress.show(done, rep.planned, std::chrono::duration<double>(Clock::now() - start).count(),
-                  rep.ran);
   }
-}
+
+  const BatchOptions& o_;
+  const std::vector<BatchItem>& todo_;
+  BatchReport& rep_;
+  JobDomains& domains_;
+  ProcessSupervisor sup_;
+  std::set<std::string> unfinished_;  // carry_memory: episodes whose successors wait
+  std::vector<char> launched_;
+  std::vector<BatchWorker> workers_;
+  std::size_t next_ = 0, started_ = 0, deaths_ = 0, done_ = 0;
+};
 
 }  // namespace
 
@@ -541,7 +578,7 @@ BatchReport run_batch(const BatchOptions& o) {
   Progress progress(o.progress);
   if (!o.inproc && o.reuse_processes) {
     progress.show(rep.skipped, rep.planned, 0.0, 0);
-    run_reused(o, todo, rep, *domains, progress, rep.skipped, start);
+    ReusedBatch(o, todo, rep, *domains).run(progress, rep.skipped, start);
     progress.end();
     rep.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     return rep;

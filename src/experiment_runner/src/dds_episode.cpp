@@ -156,9 +156,9 @@ struct ReusedProcesses::State {
       }
       if (!answer || *answer != expected) {
         *why = name + " answered '" + line + "' with " +
-               (answer ? "'" + *answer + "'"
-                       : closed ? std::string("nothing (it closed its channel)")
-                                : "nothing within " + duration_text(kEpisodeCommandTimeout_s));
+               (answer   ? "'" + *answer + "'"
+                : closed ? std::string("nothing (it closed its channel)")
+                         : "nothing within " + duration_text(kEpisodeCommandTimeout_s));
         return false;
       }
     }
@@ -262,8 +262,7 @@ class DdsEpisode {
   std::optional<herding_recording::BusRecorder> recorder_;
 };
 
-DdsEpisode::DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o,
-                       ReusedProcesses::State* reuse)
+DdsEpisode::DdsEpisode(const Scenario& s, const DdsEpisodeOptions& o, ReusedProcesses::State* reuse)
     : s_(s),
       o_(o),
       monitor_(s, o.episode.seed, o.episode.strategy.empty() ? s.dogs.strategy : o.episode.strategy,
@@ -395,7 +394,8 @@ void DdsEpisode::spawn(const std::string& name, std::vector<std::string> argv,
   argv.push_back("--episodes");
   auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
   const std::string stem = log_file.substr(0, log_file.rfind('.'));
-  const std::string log = reuse_->logs_dir + "/" + stem + "." + std::to_string(reuse_->sets) + ".log";
+  const std::string log =
+      reuse_->logs_dir + "/" + stem + "." + std::to_string(reuse_->sets) + ".log";
   try {
     sup_.start(name, argv, log, env, child_end);
   } catch (...) {

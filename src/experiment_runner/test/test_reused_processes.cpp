@@ -42,8 +42,8 @@ std::set<std::string> logs_ending(const std::string& dir, const std::string& suf
   std::set<std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(),
-                                                    suffix) == 0) {
+    if (name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
       out.insert(e.path().string());
     }
   }
@@ -87,9 +87,9 @@ std::string temp_dir(const std::string& name) {
 TEST(ReusedProcesses, GiveTheResultsOfFreshProcesses) {
   const std::string scenario = std::string(SCENARIO_DIR) + "/generalisation/gen_2dogs_2sheep.yaml";
   const std::string reused = temp_dir("reused"), fresh = temp_dir("fresh");
-  const std::vector<std::string> batch = {EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "3",
-                                          "--strategies", "immune_plus,greedy", "--jobs", "2",
-                                          "--dds", "--no-figures"};
+  const std::vector<std::string> batch = {
+      EXPERIMENT_RUNNER_EXE, "batch",  scenario, "--seeds", "3",           "--strategies",
+      "immune_plus,greedy",  "--jobs", "2",      "--dds",   "--no-figures"};
   std::string log;
   auto with = [&](std::vector<std::string> argv, std::vector<std::string> more) {
     argv.insert(argv.end(), more.begin(), more.end());
@@ -111,8 +111,8 @@ TEST(ReusedProcesses, GiveTheResultsOfFreshProcesses) {
   // Two workers, each with the one set of processes it started for its first episode.
   EXPECT_EQ(logs_ending(reused + "/workers", ".1.log").size(), 8U);  // 2 x world, 2 dogs, sheep
   EXPECT_TRUE(logs_ending(reused + "/workers", ".2.log").empty());
-  const std::string worker_logs = read_text(reused + "/workers/worker_0.log") +
-                                  read_text(reused + "/workers/worker_1.log");
+  const std::string worker_logs =
+      read_text(reused + "/workers/worker_0.log") + read_text(reused + "/workers/worker_1.log");
   EXPECT_EQ(worker_logs.find("starting new ones"), std::string::npos) << worker_logs;
   fs::remove_all(reused);
   fs::remove_all(fresh);
@@ -124,9 +124,10 @@ TEST(ReusedProcesses, GiveTheResultsOfFreshProcesses) {
 TEST(ReusedProcesses, AKilledAgentIsRestartedAndTheBatchGoesOn) {
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml";
   const std::string out = temp_dir("killed");
-  const std::vector<std::string> batch = {EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "8",
-                                          "--strategies", "greedy", "--jobs", "1", "--dds",
-                                          "--no-figures", "--out", out};
+  const std::vector<std::string> batch = {
+      EXPERIMENT_RUNNER_EXE, "batch",  scenario, "--seeds", "8",
+      "--strategies",        "greedy", "--jobs", "1",       "--dds",
+      "--no-figures",        "--out",  out};
   {
     ChildProcess runner(batch);
     ASSERT_TRUE(herding_testing::poll_until(

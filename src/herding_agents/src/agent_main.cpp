@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
-#include <optional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -228,8 +228,8 @@ int serve_episodes(herding_dds::ShutdownSignal& shutdown, std::vector<Served>& s
 // on other robots would. One unit answers on Cyclone's receive thread (the fast path); several
 // answer on their run() threads (AnswerThread, agent_runtime.hpp). `episodes` (not null):
 // episode after episode on the same participants, as the supervisor commands.
-int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config,
-          std::vector<Unit> units, const EpisodeFactory* episodes = nullptr) {
+int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config, std::vector<Unit> units,
+          const EpisodeFactory* episodes = nullptr) {
   const AnswerThread answer_thread =
       units.size() > 1 ? AnswerThread::kRunThread : AnswerThread::kReceiveThread;
   std::vector<Served> served(units.size());
@@ -290,13 +290,23 @@ std::string behaviour_error(const AgentConfig& c, const char* section, const std
 }
 
 // The options experiment_runner gives both agents for its episode (docs/agents.md).
-void add_session_options(CLI::App& app, std::uint32_t* session, std::string* stats_path,
-                         bool* episodes) {
-  app.add_option("--session", *session,
+struct SessionOptions {
+  std::string sched = "default";
+  std::uint32_t session = 0;
+  std::string stats_path;
+  bool episodes = false;
+};
+
+void add_session_options(CLI::App& app, SessionOptions* o) {
+  app.add_option("--sched", o->sched,
+                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
+                 "on wake-up; docs/agents.md)")
+      ->check(CLI::IsMember({"default", "batch"}));
+  app.add_option("--session", o->session,
                  "world session id to follow (experiment_runner's); WorldStates of other "
                  "sessions or other writers are dropped. 0 or absent: any session");
-  app.add_option("--stats", *stats_path, "write the counters as JSON to this file at exit");
-  app.add_flag("--episodes", *episodes,
+  app.add_option("--stats", o->stats_path, "write the counters as JSON to this file at exit");
+  app.add_flag("--episodes", o->episodes,
                "serve episode after episode on the same participants, each ended and set up by "
                "the supervisor's commands on stdin (experiment_runner's reused processes; "
                "docs/architecture.md)");
@@ -315,6 +325,35 @@ std::string override_behaviour(herding_control::BehaviourConfig* b, const std::s
   }
   b->name = name;
   return option;
+}
+
+// --episodes: each episode's file read with the command line's --strategy, and a fresh brain
+// for each dog of this process.
+EpisodeFactory dog_factory(const std::vector<std::uint32_t>& ids, const std::string& strategy) {
+  return {[strategy](const std::string& path) {
+            AgentConfig c = load_agent_config(path);
+            override_behaviour(&c.strategy, strategy, "--strategy", "strategy", "dog_agent");
+            return c;
+          },
+          [ids](const AgentConfig& c) {
+            std::vector<std::unique_ptr<RobotController>> made;
+            for (std::uint32_t id : ids) made.push_back(DogBrain::make(id, c));
+            return made;
+          }};
+}
+
+// The same for the sheep: --model, and one brain for all of them.
+EpisodeFactory sheep_factory(const std::vector<std::uint32_t>& ids, const std::string& model) {
+  return {[model](const std::string& path) {
+            AgentConfig c = load_agent_config(path);
+            override_behaviour(&c.sheep_model, model, "--model", "sheep_model", "sheep_agent");
+            return c;
+          },
+          [ids](const AgentConfig& c) {
+            std::vector<std::unique_ptr<RobotController>> made;
+            made.push_back(SheepBrain::make(ids, c));
+            return made;
+          }};
 }
 
 }  // namespace
@@ -344,15 +383,8 @@ int dog_agent_main(int argc, char** argv) {
   app.add_option("--plugin", plugins,
                  "shared library registering extra strategies (repeatable; also "
                  "strategy.plugins and HERDING_AGENTS_PLUGINS)");
-  std::string sched = "default";
-  app.add_option("--sched", sched,
-                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
-                 "on wake-up; docs/agents.md)")
-      ->check(CLI::IsMember({"default", "batch"}));
-  std::uint32_t session = 0;
-  std::string stats_path;
-  bool episodes = false;
-  add_session_options(app, &session, &stats_path, &episodes);
+  SessionOptions session;
+  add_session_options(app, &session);
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint32_t> ids;
@@ -369,12 +401,13 @@ int dog_agent_main(int argc, char** argv) {
     return 2;
   }
   try {
-    herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
+    herding_dds::apply_scheduling(
+        herding_dds::parse_scheduling(session.sched));  // before DDS threads
     AgentConfig config = load_agent_config(config_path);
     const std::string named_by =
         override_behaviour(&config.strategy, strategy, "--strategy", "strategy", "dog_agent");
-    config.comm.session_id = session;
-    config.comm.stats_path = stats_path;
+    config.comm.session_id = session.session;
+    config.comm.stats_path = session.stats_path;
     std::vector<std::string> libs = config.plugins;
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
@@ -390,18 +423,8 @@ int dog_agent_main(int argc, char** argv) {
                    behaviour_error(config, "strategy", named_by, e).c_str());
       return 2;
     }
-    const EpisodeFactory factory{
-        [&](const std::string& path) {
-          AgentConfig c = load_agent_config(path);
-          override_behaviour(&c.strategy, strategy, "--strategy", "strategy", "dog_agent");
-          return c;
-        },
-        [&](const AgentConfig& c) {
-          std::vector<std::unique_ptr<RobotController>> made;
-          for (std::uint32_t id : ids) made.push_back(DogBrain::make(id, c));
-          return made;
-        }};
-    return serve(shutdown, config, std::move(units), episodes ? &factory : nullptr);
+    const EpisodeFactory factory = dog_factory(ids, strategy);
+    return serve(shutdown, config, std::move(units), session.episodes ? &factory : nullptr);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dog_agent: %s\n", e.what());
     return 2;
@@ -430,15 +453,8 @@ int sheep_agent_main(int argc, char** argv) {
                  "sheep model name, overrides sheep_model.name (built in: " +
                      join(immune_core::StrategyRegistry::instance().sheep_model_names()) + ")");
   app.add_option("--plugin", plugins, "shared library registering extra models (repeatable)");
-  std::string sched = "default";
-  app.add_option("--sched", sched,
-                 "scheduling policy: default, or batch for lockstep simulation (no preemption "
-                 "on wake-up; docs/agents.md)")
-      ->check(CLI::IsMember({"default", "batch"}));
-  std::uint32_t session = 0;
-  std::string stats_path;
-  bool episodes = false;
-  add_session_options(app, &session, &stats_path, &episodes);
+  SessionOptions session;
+  add_session_options(app, &session);
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint32_t> ids;
@@ -449,12 +465,13 @@ int sheep_agent_main(int argc, char** argv) {
     return 2;
   }
   try {
-    herding_dds::apply_scheduling(herding_dds::parse_scheduling(sched));  // before DDS threads
+    herding_dds::apply_scheduling(
+        herding_dds::parse_scheduling(session.sched));  // before DDS threads
     AgentConfig config = load_agent_config(config_path);
     const std::string named_by =
         override_behaviour(&config.sheep_model, model, "--model", "sheep_model", "sheep_agent");
-    config.comm.session_id = session;
-    config.comm.stats_path = stats_path;
+    config.comm.session_id = session.session;
+    config.comm.stats_path = session.stats_path;
     std::vector<std::string> libs = config.plugins;
     for (auto& p : plugins_from_environment()) libs.push_back(p);
     for (auto& p : plugins) libs.push_back(p);
@@ -470,18 +487,8 @@ int sheep_agent_main(int argc, char** argv) {
     std::vector<Unit> units;
     units.push_back({std::move(brain),
                      "sheep_agent robots " + ids_text + " (" + config.sheep_model.name + ")"});
-    const EpisodeFactory factory{
-        [&](const std::string& path) {
-          AgentConfig c = load_agent_config(path);
-          override_behaviour(&c.sheep_model, model, "--model", "sheep_model", "sheep_agent");
-          return c;
-        },
-        [&](const AgentConfig& c) {
-          std::vector<std::unique_ptr<RobotController>> made;
-          made.push_back(SheepBrain::make(ids, c));
-          return made;
-        }};
-    return serve(shutdown, config, std::move(units), episodes ? &factory : nullptr);
+    const EpisodeFactory factory = sheep_factory(ids, model);
+    return serve(shutdown, config, std::move(units), session.episodes ? &factory : nullptr);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "sheep_agent: %s\n", e.what());
     return 2;

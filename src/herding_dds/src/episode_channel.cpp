@@ -13,7 +13,7 @@
 namespace herding_dds {
 
 namespace {
-constexpr std::size_t kMaxLine = 64 * 1024;
+constexpr std::size_t kMaxLine = 65536;  // 64 KiB
 
 std::vector<std::string> words(const std::string& line) {
   std::vector<std::string> out;
@@ -124,14 +124,16 @@ std::optional<std::string> LineChannel::read_line(double timeout_s, bool* closed
     }
     int wait_ms = -1;
     if (timeout_s >= 0) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() < 0) return std::nullopt;
       wait_ms = static_cast<int>(left.count()) + 1;
     }
     pollfd p{fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, wait_ms);
     if (r < 0 && errno == EINTR) continue;
-    if (r < 0) throw std::runtime_error(std::string("episode channel: poll: ") + std::strerror(errno));
+    if (r < 0)
+      throw std::runtime_error(std::string("episode channel: poll: ") + std::strerror(errno));
     if (r == 0) {
       if (timeout_s >= 0 && Clock::now() >= deadline) return std::nullopt;
       continue;

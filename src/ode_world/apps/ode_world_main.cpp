@@ -1,6 +1,6 @@
 // ode_world: serves the ODE world over DDS (herding_msgs) in lockstep or real time.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cstdio>

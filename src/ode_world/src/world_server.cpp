@@ -84,8 +84,8 @@ struct WorldServer::Impl {
     }
     // Identifies this run of the world to the agents, so they notice a restart.
     std::random_device rd;
-    session_id = config.session_id != 0 ? config.session_id
-                                        : rd() ^ static_cast<std::uint32_t>(getpid());
+    session_id =
+        config.session_id != 0 ? config.session_id : rd() ^ static_cast<std::uint32_t>(getpid());
     for (auto id : config.expected_controllers) awaited_at_start.insert(id);
     for (const auto& s : world->robot_states()) in_zone[s.id] = in_safety_zone(s);
   }
@@ -298,8 +298,8 @@ struct WorldServer::Impl {
     try {
       switch (c.action) {
         case herding_msgs::control::kSpawn:
-          world->spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep, c.x,
-                      c.y, c.yaw);
+          world->spawn(c.robot_id, c.role == herding_msgs::kRoleDog ? Role::kDog : Role::kSheep,
+                       c.x, c.y, c.yaw);
           in_zone[c.robot_id] = false;
           if (!controllers[c.robot_id].alive) awaited_spawned.insert(c.robot_id);
           event(herding_msgs::event::kRobotJoined, c.robot_id, who + " spawned");

@@ -52,7 +52,7 @@ struct BatchOptions {
   std::uint64_t seeds = 10;
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
-  bool inproc = true;            // in-process episodes (fast); false: DDS processes
+  bool inproc = true;  // in-process episodes (fast); false: DDS processes
   // DDS: each job keeps one world and set of agents across its episodes (ReusedProcesses,
   // dds_episode.hpp); false: new processes per episode.
   bool reuse_processes = true;
