@@ -50,10 +50,15 @@ std::set<std::string> logs_ending(const std::string& dir, const std::string& suf
   return out;
 }
 
-// A summary without what depends on the machine's speed.
+// A summary without what depends on the machine's speed: timing, and the bus counters in
+// `faults`, which count late re-sends and the like and vary from run to run with the load
+// whatever the processes (seen in CI: 2 stale commands in a fresh-process episode, whose
+// trajectories were identical). Whether a fault degraded the episode (`degraded`) is kept.
 nlohmann::json result_fields(const fs::path& summary) {
   nlohmann::json j = nlohmann::json::parse(read_text(summary));
-  for (const char* k : {"cpu_s", "realtime_factor", "wall_phases_s", "wall_time_s"}) j.erase(k);
+  for (const char* k : {"cpu_s", "realtime_factor", "wall_phases_s", "wall_time_s", "faults"}) {
+    j.erase(k);
+  }
   return j;
 }
 
