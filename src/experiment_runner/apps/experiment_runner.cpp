@@ -320,10 +320,8 @@ int worker_command(const RunArgs& a, const er::Scenario& s, const std::string& o
   herding_dds::LineChannel channel(STDIN_FILENO);
   const std::string security_dir = er::prepare_security(a.security, s);
   for (;;) {
-    bool closed = false;
-    const auto line = channel.read_line(0.1, &closed);
-    if (closed || interrupted()) return 0;
-    if (!line) continue;
+    const auto line = channel.next_line(interrupted);
+    if (!line) return 0;
     WorkerEpisode e;
     try {
       e = parse_worker_line(*line);

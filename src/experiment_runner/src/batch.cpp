@@ -310,6 +310,20 @@ std::vector<BatchItem> plan_items(const BatchOptions& o, BatchReport& rep) {
   return todo;
 }
 
+// What every episode's command line says for the batch: start jitter and, over DDS, the bus.
+void add_episode_args(const BatchOptions& o, std::vector<std::string>* argv) {
+  if (o.start_jitter_m >= 0) {
+    argv->push_back("--start-jitter-m");
+    argv->push_back(std::to_string(o.start_jitter_m));
+  }
+  if (o.inproc) return;
+  if (o.security_dir.empty()) {
+    argv->push_back("--insecure");
+  } else {
+    argv->insert(argv->end(), {"--secure", o.security_dir});
+  }
+}
+
 // The `experiment_runner run` command line of one episode.
 std::vector<std::string> episode_argv(const BatchOptions& o, const BatchItem& it) {
   std::vector<std::string> argv = {
@@ -319,17 +333,7 @@ std::vector<std::string> episode_argv(const BatchOptions& o, const BatchItem& it
     argv.insert(argv.end(), {"--memory-out", it.dir + "/memory"});
     if (!it.after_dir.empty()) argv.insert(argv.end(), {"--memory-in", it.after_dir + "/memory"});
   }
-  if (o.start_jitter_m >= 0) {
-    argv.push_back("--start-jitter-m");
-    argv.push_back(std::to_string(o.start_jitter_m));
-  }
-  if (!o.inproc) {
-    if (o.security_dir.empty()) {
-      argv.push_back("--insecure");
-    } else {
-      argv.insert(argv.end(), {"--secure", o.security_dir});
-    }
-  }
+  add_episode_args(o, &argv);
   if (o.inproc) {
     argv.push_back("--inproc");
     if (o.keep == "none") argv.push_back("--no-trajectories");
@@ -388,19 +392,6 @@ void check_ended(const std::string& name, const std::string& how, const std::str
 
 void check_exited(const ChildExit& exit, const BatchItem& it, BatchReport& rep) {
   check_ended(exit.name, exit.describe(), it.dir + "/run.log", it, rep);
-}
-
-// The worker's part of the command line of a DDS episode: security and start jitter.
-void add_dds_episode_args(const BatchOptions& o, std::vector<std::string>* argv) {
-  if (o.start_jitter_m >= 0) {
-    argv->push_back("--start-jitter-m");
-    argv->push_back(std::to_string(o.start_jitter_m));
-  }
-  if (o.security_dir.empty()) {
-    argv->push_back("--insecure");
-  } else {
-    argv->insert(argv->end(), {"--secure", o.security_dir});
-  }
 }
 
 // One `experiment_runner run --episodes-from-stdin` of a DDS batch with reused processes: it
@@ -494,7 +485,7 @@ class ReusedBatch {
                                      o_.scenario_path, "--episodes-from-stdin",
                                      "--out",          o_.out_dir + "/workers/" + w.name,
                                      "--quiet",        "--no-figures"};
-    add_dds_episode_args(o_, &argv);
+    add_episode_args(o_, &argv);
     w.domain_id = domains_.acquire();
     auto [channel, child_end] = herding_dds::LineChannel::socket_pair();
     try {

@@ -176,17 +176,10 @@ int serve_episodes(herding_dds::ShutdownSignal& shutdown, std::vector<Served>& s
     return 2;
   };
   for (;;) {
-    bool closed = false;
-    std::optional<std::string> line;
-    try {
-      line = channel.read_line(0.1, &closed);
-    } catch (const std::exception& e) {
-      return refuse(e.what());
-    }
-    if (closed || shutdown.requested() || failed.load()) break;
-    if (!line) continue;
     herding_dds::EpisodeCommand command;
     try {
+      const auto line = channel.next_line([&] { return shutdown.requested() || failed.load(); });
+      if (!line) break;
       command = herding_dds::parse_episode_command(*line);
     } catch (const std::exception& e) {
       return refuse(e.what());

@@ -149,4 +149,13 @@ std::optional<std::string> LineChannel::read_line(double timeout_s, bool* closed
   }
 }
 
+std::optional<std::string> LineChannel::next_line(const std::function<bool()>& stop) {
+  for (;;) {
+    bool closed = false;
+    auto line = read_line(0.1, &closed);
+    if (line) return line;
+    if (closed || stop()) return std::nullopt;
+  }
+}
+
 }  // namespace herding_dds

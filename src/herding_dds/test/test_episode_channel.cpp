@@ -43,8 +43,8 @@ TEST(EpisodeChannel, BadCommandsAreNamed) {
   EXPECT_NE(message("episode 7x a b").find("SESSION '7x'"), std::string::npos);
 }
 
-// Tests that lines cross a socket pair whole, in order, several per read, and that a read
-// times out and then sees the other end close.
+// Tests that lines cross a socket pair whole, in order, several per read, that a read times
+// out, that next_line waits until a line or its stop, and that both see the other end close.
 TEST(EpisodeChannel, LinesTimeoutAndClose) {
   auto [ours, theirs_fd] = LineChannel::socket_pair();
   {
@@ -60,11 +60,18 @@ TEST(EpisodeChannel, LinesTimeoutAndClose) {
     EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(45));
     ASSERT_TRUE(ours.send("end"));
     EXPECT_EQ(theirs.read_line(1.0).value_or("?"), "end");
+    // next_line waits for a line however long, until stop() says otherwise.
+    ASSERT_TRUE(theirs.send("ready"));
+    EXPECT_EQ(ours.next_line([] { return false; }).value_or("?"), "ready");
+    int checks = 0;
+    EXPECT_FALSE(ours.next_line([&] { return ++checks == 2; }).has_value());
+    EXPECT_EQ(checks, 2);
   }
   bool closed = false;
   EXPECT_FALSE(ours.read_line(1.0, &closed).has_value());
   EXPECT_TRUE(closed);
-  EXPECT_FALSE(ours.send("end"));  // no SIGPIPE: a false return
+  EXPECT_FALSE(ours.send("end"));                                  // no SIGPIPE: a false return
+  EXPECT_FALSE(ours.next_line([] { return false; }).has_value());  // closed: no wait
 }
 
 }  // namespace

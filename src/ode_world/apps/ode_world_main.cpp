@@ -73,16 +73,9 @@ int serve_episodes(ode_world::WorldServer& server, ode_world::ServerConfig confi
     // The next command, or why there is none.
     std::optional<herding_dds::EpisodeCommand> command;
     try {
-      for (;;) {
-        bool closed = false;
-        const auto line = channel.read_line(0.1, &closed);
-        if (closed || shutdown.requested()) break;
-        if (line) {
-          command = herding_dds::parse_episode_command(*line);
-          break;
-        }
-        if (over.load() && error) break;
-      }
+      const auto line =
+          channel.next_line([&] { return shutdown.requested() || (over.load() && error); });
+      if (line) command = herding_dds::parse_episode_command(*line);
     } catch (const std::exception& e) {
       end_episode();
       channel.send(std::string("error ") + e.what());
@@ -102,26 +95,20 @@ int serve_episodes(ode_world::WorldServer& server, ode_world::ServerConfig confi
     }
     channel.send("ended");
     // Now the next episode's set-up.
-    std::optional<herding_dds::EpisodeCommand> next;
     try {
-      for (;;) {
-        bool closed = false;
-        const auto line = channel.read_line(0.1, &closed);
-        if (closed || shutdown.requested()) return 0;
-        if (!line) continue;
-        next = herding_dds::parse_episode_command(*line);
-        if (next->kind != herding_dds::EpisodeCommand::Kind::kEpisode) {
-          throw herding_dds::EpisodeCommandError("'end' with no episode running");
-        }
-        break;
+      const auto line = channel.next_line([&] { return shutdown.requested(); });
+      if (!line) return 0;
+      const herding_dds::EpisodeCommand next = herding_dds::parse_episode_command(*line);
+      if (next.kind != herding_dds::EpisodeCommand::Kind::kEpisode) {
+        throw herding_dds::EpisodeCommandError("'end' with no episode running");
       }
-      ode_world::ServerConfig c = ode_world::load_server_config(next->config_path);
-      c.session_id = next->session_id;
+      ode_world::ServerConfig c = ode_world::load_server_config(next.config_path);
+      c.session_id = next.session_id;
       c.control_participant = config.control_participant;
       if (config.clock == ode_world::ClockMode::kRealtime) c.clock = config.clock;
       server.start_episode(c);
       config = c;
-      stats_path = next->stats_path;
+      stats_path = next.stats_path;
     } catch (const std::exception& e) {
       channel.send(std::string("error ") + e.what());
       std::fprintf(stderr, "ode_world: %s\n", e.what());

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -57,6 +58,9 @@ class LineChannel {
   // *closed (when given) and returns nullopt when the other end closed. Lines longer than
   // 64 KiB throw EpisodeCommandError.
   std::optional<std::string> read_line(double timeout_s, bool* closed = nullptr);
+  // The next line, however long it takes, checking `stop` every 0.1 s: nullopt once the other
+  // end closed or `stop()` returned true (a signal, a failed episode).
+  std::optional<std::string> next_line(const std::function<bool()>& stop);
   int fd() const { return fd_; }
 
  private:
