@@ -1,6 +1,7 @@
 #include "immune_core/immune_plus_dog.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -116,6 +117,20 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   const double L2 = d.squaredNorm();
   const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
   return (a + t * d - p).norm();
+}
+
+// Unit vectors of the aim point's ring, counter-clockwise from +x.
+constexpr int kAimRing = 24;
+const std::array<Eigen::Vector2d, kAimRing>& ring_directions() {
+  static const std::array<Eigen::Vector2d, kAimRing> unit = [] {
+    std::array<Eigen::Vector2d, kAimRing> u;
+    for (int k = 0; k < kAimRing; ++k) {
+      const double a = 2.0 * M_PI * k / kAimRing;
+      u[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    return u;
+  }();
+  return unit;
 }
 
 int index_of(const std::vector<std::int32_t>& ids, std::int32_t id) {
@@ -299,45 +314,48 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   // sheep into a penned one is a force balance nothing resolves).
   const double r = obs.arena.safety_zone.radius_m;
   const double clear_m = params_.aim_clearance_m;
+  const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
+  // The penned sheep, found once: every way below is checked against them only (a dog asks
+  // this for each antigen every tick; a 100-sheep flock made it most of an episode's CPU).
+  std::vector<Eigen::Vector2d> penned;
+  for (const auto& s : obs.sheep) {
+    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
+      penned.push_back(s.position_m);
+  }
   const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
-    for (const auto& s : obs.sheep) {
-      if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()) &&
-          segment_distance(from, p, s.position_m) < clear_m) {
-        return true;
-      }
-    }
-    return false;
+    return std::any_of(penned.begin(), penned.end(), [&](const Eigen::Vector2d& q) {
+      return segment_distance(from, p, q) < clear_m;
+    });
   };
-  const auto blocked = [&](const Eigen::Vector2d& p) { return blocked_from(sheep_m, p); };
-  if (!blocked(centre_of(obs.arena.safety_zone))) return centre_of(obs.arena.safety_zone);
+  if (!blocked_from(sheep_m, centre)) return centre;
   // A free entry point inside the zone, the nearest; if the sheep is wedged among penned ones
   // (no entry free from where it is), the nearest staging point just outside the zone from
   // which an entry is free: the sheep goes round the penned ones first.
-  constexpr int kRing = 24;
-  const auto ring = [&](int k, double radius_m) {
-    const double a = 2.0 * M_PI * k / kRing;
-    return Eigen::Vector2d(centre_of(obs.arena.safety_zone) +
-                           radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
-  };
-  Eigen::Vector2d best = centre_of(obs.arena.safety_zone);
+  const auto& unit = ring_directions();
+  std::array<Eigen::Vector2d, kAimRing> entries;
+  for (int k = 0; k < kAimRing; ++k) entries[k] = centre + 0.6 * r * unit[k];
+  Eigen::Vector2d best = centre;
   double best_m = 1e300;
-  for (int k = 0; k < kRing; ++k) {
-    const Eigen::Vector2d p = ring(k, 0.6 * r);
-    if (!blocked(p) && (p - sheep_m).norm() < best_m) {
+  for (const Eigen::Vector2d& p : entries) {
+    if (!blocked_from(sheep_m, p) && (p - sheep_m).norm() < best_m) {
       best_m = (p - sheep_m).norm();
       best = p;
     }
   }
   if (best_m < 1e300) return best;
-  for (int k = 0; k < kRing; ++k) {
-    const Eigen::Vector2d stage = ring(k, r + 2.0 * clear_m);
-    const double m = (stage - sheep_m).norm();
-    bool entry = false;
-    for (int j = 0; j < kRing && !entry; ++j) entry = !blocked_from(stage, ring(j, 0.6 * r));
-    if (m < best_m && m > 0.5 * clear_m && entry) {
-      best_m = m;
-      best = stage;
-    }
+  // Staging points nearest first (ties in ring order): the first with a free entry is the one.
+  std::array<std::pair<double, int>, kAimRing> stages;
+  for (int k = 0; k < kAimRing; ++k) {
+    stages[k] = {(centre + (r + 2.0 * clear_m) * unit[k] - sheep_m).norm(), k};
+  }
+  std::sort(stages.begin(), stages.end());
+  for (const auto& [m, k] : stages) {
+    if (m <= 0.5 * clear_m) continue;
+    const Eigen::Vector2d stage = centre + (r + 2.0 * clear_m) * unit[k];
+    const bool entry = std::any_of(entries.begin(), entries.end(), [&](const Eigen::Vector2d& p) {
+      return !blocked_from(stage, p);
+    });
+    if (entry) return stage;
   }
   return best;
 }
@@ -358,12 +376,10 @@ Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
   // straight: of the places round it where the dog fits, the one whose flight, so changed,
   // points best at the aim. Clamping the ideal point to the walls put it inside the sheep or
   // on the side that presses it into the wall, where it stays for good.
-  constexpr int kCandidates = 24;
   Eigen::Vector2d best = ideal;
   double best_score = -1e300;
-  for (int k = 0; k < kCandidates; ++k) {
-    const double a = 2.0 * M_PI * k / kCandidates;
-    const Eigen::Vector2d c = sheep_m + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+  for (const Eigen::Vector2d& direction : ring_directions()) {
+    const Eigen::Vector2d c = sheep_m + r * direction;
     if (!obs.arena.bounds.contains(c.x(), c.y(), m)) continue;
     const Eigen::Vector2d straight = (sheep_m - c).normalized();
     Eigen::Vector2d flight, bolt = Eigen::Vector2d::Zero();
