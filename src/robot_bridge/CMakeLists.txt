@@ -129,6 +129,9 @@ if(BUILD_TESTING)
     LIBRARIES robot_bridge herding_testing::herding_testing DOMAIN_ID 100)
   herding_add_gtest(test_bridge SOURCES test/test_bridge.cpp
     LIBRARIES robot_bridge herding_testing::herding_testing DOMAIN_ID 101)
+  # Counts WorldStates per second over DDS (1 s windows, the best of up to 15 s under load).
+  herding_add_gtest(test_world_state_rate SOURCES test/test_world_state_rate.cpp REALTIME
+    LIBRARIES robot_bridge DOMAIN_ID 166 TIMEOUT 90)
   herding_add_gtest(test_fleet_emulator SOURCES test/test_fleet_emulator.cpp
     LIBRARIES robot_bridge_emulator ENV "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
   herding_add_gtest(test_end_to_end SOURCES test/test_end_to_end.cpp REALTIME

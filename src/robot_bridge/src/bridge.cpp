@@ -100,7 +100,7 @@ struct Bridge::Impl {
   }
 
   // Caller holds the mutex.
-  void publish_world_state(double now_s) {
+  void publish_world_state() {
     states.clear();
     for (const TrackedRobot& r : tracker.robots()) {
       herding_msgs::RobotState s{};
@@ -127,7 +127,6 @@ struct Bridge::Impl {
     clock.clock = ws.stamp;
     clock_writer.write(clock);
     ++stats.world_states;
-    last_world_state_s = now_s;
   }
 
   // Caller holds the mutex. A ROS 2 robot gets a Twist for each fresh command of its own
@@ -194,7 +193,7 @@ struct Bridge::Impl {
         pending = true;
       }
       if (pending && t - last_camera_state_s >= min_period_s) {
-        publish_world_state(t);
+        publish_world_state();
         last_camera_state_s = t;
         pending = false;
       }
@@ -257,7 +256,9 @@ struct Bridge::Impl {
         sync_poses();
         send_outputs(safety.update(t), &fresh, tick_due);
       }
-      if (tick_due && t - last_world_state_s > 1.5 * period_s) publish_world_state(t);
+      // The camera's states count, not this loop's own: comparing with the last state of
+      // either made a silent camera's fleet publish every other tick (rate_hz / 2).
+      if (tick_due && t - last_camera_state_s > 1.5 * period_s) publish_world_state();
       // What is recorded reaches the file twice a second, so a killed bridge keeps it; a
       // recording error (a full disk) stops the bridge like any other failure.
       if (recorder && t - last_flush_s >= 0.5) {
@@ -293,7 +294,6 @@ struct Bridge::Impl {
   std::vector<herding_msgs::RobotState> states;
   std::uint64_t tick = 0;
   std::uint32_t session_id = 0;
-  double last_world_state_s = -1e9;
   double last_camera_state_s = -1e9;  // camera thread's last publication
   int warnings_logged = 0;
   LinkCounters link_rx;
