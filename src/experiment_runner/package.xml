@@ -21,17 +21,18 @@
   <depend>herding_scenario</depend>
   <depend>herding_stats</depend>
   <depend>yaml-cpp</depend>
-  <depend>nlohmann-json3-dev</depend>
-  <depend>libcli11-dev</depend>
+  <depend>nlohmann-json-dev</depend>
+  <depend>cli11</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>openssl</test_depend>
   <test_depend>herding_agents</test_depend>
   <test_depend>herding_testing</test_depend>
   <test_depend>benchmark</test_depend>
-  <!-- test_slurm_batch: a single-node Slurm (experiment_runner slurm writes sbatch scripts) -->
+  <!-- test_slurm_batch: a single-node Slurm (experiment_runner slurm writes sbatch scripts);
+       no rosdep key (tools/setup installs Debian's slurm-wlm) -->
   <test_depend>slurm-wlm</test_depend>
-  <test_depend>munge</test_depend>
+  <test_depend>munge</test_depend>  <!-- Slurm's authentication; no rosdep key either -->
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -13,7 +13,7 @@
   <depend>herding_msgs</depend>
   <depend>immune_core</depend>
   <depend>eigen</depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>ode_world</test_depend>
   <test_depend>herding_testing</test_depend>

@@ -7,7 +7,7 @@
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
-  <depend>libcli11-dev</depend>
+  <depend>cli11</depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

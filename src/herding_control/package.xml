@@ -14,7 +14,7 @@
   <depend>immune_core</depend>
   <depend>herding_config</depend>
   <depend>eigen</depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>
   <export>

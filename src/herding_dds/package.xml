@@ -7,8 +7,8 @@
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
-  <depend>cyclonedds-dev</depend>
-  <build_depend>cyclonedds-tools</build_depend>
+  <!-- ROS 2's cyclonedds (Debian: cyclonedds-dev), idlc included (Debian: cyclonedds-tools) -->
+  <depend>cyclonedds</depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>
   <!-- tools/make-security makes the DDS Security credentials; the attack tests run it -->

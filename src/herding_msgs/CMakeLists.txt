@@ -75,11 +75,29 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rosgraph_msgs/msg/Clock.h DESTINATION 
 install(DIRECTORY idl/ DESTINATION share/herding_msgs/idl)
 install(DIRECTORY msg/ DESTINATION share/herding_msgs/msg)
 
+# Registers the interfaces in the ament index as rosidl_generate_interfaces does: the resource
+# rosidl_interfaces/herding_msgs lists them (msg/<Name>.msg, sorted), which is what ROS 2's
+# `ros2 interface list/show` read. Only the .msg files: the IDL is idlc's (several types per
+# file, @final), not rosidl_adapter's one type per msg/<Name>.idl.
+file(GLOB _msg_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+list(SORT _msg_files)
+string(REPLACE ";" "\n" _interface_lines "${_msg_files}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ament_index/herding_msgs "${_interface_lines}")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ament_index/herding_msgs
+        DESTINATION share/ament_index/resource_index/rosidl_interfaces)
+
 if(BUILD_TESTING)
   find_package(herding_testing REQUIRED)
   herding_add_gtest(test_msg_idl_agreement SOURCES test/test_msg_idl_agreement.cpp
     LIBRARIES herding_msgs
     ENV "HERDING_MSGS_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  # ROS 2's own index reader (ament_index_cpp) against the installed prefix, as ros2 reads it.
+  find_package(ament_index_cpp REQUIRED)
+  herding_add_gtest(test_interface_index SOURCES test/test_interface_index.cpp
+    LIBRARIES ament_index_cpp::ament_index_cpp
+    ENV "AMENT_PREFIX_PATH=${CMAKE_INSTALL_PREFIX}"
+        "HERDING_MSGS_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
   herding_add_gtest(test_arena_info_builder SOURCES test/test_arena_info_builder.cpp
     LIBRARIES herding_msgs)
   herding_add_gtest(test_arena_info_reader SOURCES test/test_arena_info_reader.cpp

@@ -9,10 +9,13 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <depend>herding_dds</depend>
   <depend>herding_geometry</depend>
-  <depend>cyclonedds-dev</depend>
-  <build_depend>cyclonedds-tools</build_depend>
+  <!-- ROS 2's cyclonedds (Debian: cyclonedds-dev), idlc included (Debian: cyclonedds-tools) -->
+  <depend>cyclonedds</depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>
+  <test_depend>ament_index_cpp</test_depend>
+  <!-- as rosidl interface packages are: ROS 2 build tools group them by this -->
+  <member_of_group>rosidl_interface_packages</member_of_group>
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -11,7 +11,7 @@
   <depend>herding_msgs</depend>
   <depend>zlib</depend>
   <!-- the test-support library's decoder returns JSON -->
-  <depend>nlohmann-json3-dev</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>
   <export>

@@ -10,7 +10,7 @@
   <build_depend>herding_cmake</build_depend>
 
   <depend>herding_cli</depend>
-  <depend>libode-dev</depend>
+  <depend>opende</depend>
   <depend>liburdfdom-dev</depend>
   <depend>liburdfdom-headers-dev</depend>
   <depend>libconsole-bridge-dev</depend>
@@ -18,7 +18,7 @@
   <depend>herding_geometry</depend>
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
-  <depend>libcli11-dev</depend>
+  <depend>cli11</depend>
   <build_depend>eigen</build_depend>
 
   <test_depend>gtest</test_depend>

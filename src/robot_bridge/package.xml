@@ -13,12 +13,12 @@
   <depend>herding_msgs</depend>
   <depend>herding_recording</depend>
   <depend>ode_world</depend>
-  <depend>cyclonedds-dev</depend>
+  <!-- ROS 2's cyclonedds (Debian: cyclonedds-dev), idlc included (Debian: cyclonedds-tools) -->
+  <depend>cyclonedds</depend>
   <depend>herding_config</depend>
   <depend>zlib</depend>
   <depend>libssl-dev</depend>
-  <build_depend>cyclonedds-tools</build_depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_agents</test_depend>
   <test_depend>herding_testing</test_depend>

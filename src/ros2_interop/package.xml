@@ -8,10 +8,14 @@
   <buildtool_depend>cmake</buildtool_depend>
   <buildtool_depend>herding_cmake</buildtool_depend>
   <build_depend>herding_msgs</build_depend>
-  <build_depend>python3-rosidl</build_depend>
-  <build_depend>rosidl-tools</build_depend>
+  <!-- `rosidl translate`: ROS 2's rosidl_cli and rosidl_adapter (Debian: rosidl-tools,
+       python3-rosidl) -->
+  <build_depend>rosidl_cli</build_depend>
+  <build_depend>rosidl_adapter</build_depend>
+  <!-- no rosdep key: eProsima's IDL code generator is not released in ROS 2 (tools/setup
+       installs Debian's fastddsgen) -->
   <build_depend>fastddsgen</build_depend>
-  <depend>libfastrtps-dev</depend>
+  <depend>fastrtps</depend>
   <test_depend>gtest</test_depend>
   <test_depend>ode_world</test_depend>
   <test_depend>experiment_runner</test_depend>
