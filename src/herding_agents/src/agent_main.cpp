@@ -285,6 +285,7 @@ struct SessionOptions {
   std::uint32_t session = 0;
   std::string stats_path;
   bool episodes = false;
+  bool exit_with_world = false;
 };
 
 void add_session_options(CLI::App& app, SessionOptions* o) {
@@ -296,6 +297,10 @@ void add_session_options(CLI::App& app, SessionOptions* o) {
                  "world session id to follow (experiment_runner's); WorldStates of other "
                  "sessions or other writers are dropped. 0 or absent: any session");
   app.add_option("--stats", o->stats_path, "write the counters as JSON to this file at exit");
+  app.add_flag("--exit-with-world", o->exit_with_world,
+               "exit 0 once the world this agent followed has left the bus (ode_world at its "
+               "max_ticks, a stopped robot_bridge): for agents started by hand; "
+               "experiment_runner stops its own");
   app.add_flag("--episodes", o->episodes,
                "serve episode after episode on the same participants, each ended and set up by "
                "the supervisor's commands on stdin (experiment_runner's reused processes; "
@@ -349,7 +354,8 @@ void add_agent_options(CLI::App& app, const AgentKind& kind, AgentOptions* o) {
   if (kind.one_robot_option) {
     o->one = app.add_option("--robot-id", o->robot_id,
                             "id of the robot this process controls (one process per dog, as on "
-                            "real robots)");
+                            "real robots)")
+                 ->default_str("none");
     o->one->excludes(many);
     many->excludes(o->one);
   }
@@ -377,6 +383,7 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
   AgentConfig config = load_agent_config(o.config_path);
   config.comm.session_id = o.session.session;
   config.comm.stats_path = o.session.stats_path;
+  config.comm.exit_with_world = o.session.exit_with_world && !o.session.episodes;
   load_plugins(config, o.plugins);
   const ControllerFactory factory = [&kind, ids](const AgentConfig& c) {
     return kind.make(ids, c);

@@ -130,7 +130,13 @@ PeerTracker AgentRuntime::peers() const {
 }
 
 void AgentRuntime::run() {
-  while (!stop_) spin_once(0.1);
+  while (!stop_) {
+    spin_once(0.1);
+    if (config_.comm.exit_with_world && world_left()) {
+      diag_->info("[info] the world left the bus: exiting (--exit-with-world)");
+      break;
+    }
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
@@ -139,6 +145,12 @@ void AgentRuntime::run() {
   constexpr double kFlushTimeout_s = 0.05;
   command_writer_.wait_for_acks(kFlushTimeout_s);
   if (signal_writer_) signal_writer_->wait_for_acks(kFlushTimeout_s);
+}
+
+bool AgentRuntime::world_left() {
+  const bool matched = world_reader_.matched_writers() > 0;
+  saw_world_writer_ = saw_world_writer_ || matched;
+  return saw_world_writer_ && !matched;
 }
 
 void AgentRuntime::spin_once(double timeout_s) {
@@ -226,6 +238,7 @@ void AgentRuntime::process(SteadyClock::time_point now) {
   drain_arena();
   drain_signals();
   drain_world();
+  note_missing_arena(now);
   if (episode_.pending && ready_to_answer(now)) answer(now);
 }
 
@@ -338,7 +351,6 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
     episode_.last_tick = w.tick;
     episode_.last_time_s = w.time_s;
     episode_.dt_estimate_s = config_.control.default_dt_s;
-    note_missing_arena();
     return;
   }
   const std::uint64_t newest = episode_.pending
@@ -377,16 +389,23 @@ void AgentRuntime::accept_world(const WorldSnapshot& w) {
   // faster than the peers answer must not restart the wait forever.
   if (!episode_.pending) episode_.pending_since = now;
   episode_.pending = w;
-  note_missing_arena();
 }
 
-void AgentRuntime::note_missing_arena() {
+void AgentRuntime::note_missing_arena(SteadyClock::time_point now) {
+  // Every agent's first WorldState comes before the latched ArenaInfo: a late-joining reader
+  // gets the world's history a discovery round trip after it matched (heartbeat, acknack,
+  // data), the next WorldState at once. That start-up wait is normal and says nothing; only a
+  // tick still waiting kArenaWaitWarnS later does (no world publishing it, or an invalid one,
+  // which the validator also names).
+  constexpr double kArenaWaitWarnS = 1.0;
   if (episode_.arena || !episode_.pending ||
-      episode_.pending->tick == episode_.arena_missing_noted_tick)
+      episode_.pending->tick == episode_.arena_missing_noted_tick ||
+      std::chrono::duration<double>(now - episode_.pending_since).count() < kArenaWaitWarnS)
     return;
   episode_.arena_missing_noted_tick = episode_.pending->tick;
-  diag_->drop("arena_info.missing", "no valid ArenaInfo yet: tick " +
-                                        std::to_string(episode_.pending->tick) + " waits for it");
+  diag_->drop("arena_info.missing",
+              "no valid ArenaInfo 1 s after tick " + std::to_string(episode_.pending->tick) +
+                  " arrived, which waits for it: is the world publishing rt/herding/arena_info?");
 }
 
 bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <map>
 #include <thread>
 
@@ -120,11 +121,62 @@ TEST(AgentRuntime, NoAnswerBeforeArenaInfo) {
   f.spin(0.2);
   EXPECT_TRUE(f.bus.command_ticks().empty());
   EXPECT_EQ(f.runtime->stats().ticks_answered, 0u);
-  EXPECT_EQ(f.diag.count("arena_info.missing"), 1u);  // once per tick, not per republish
+  // The start-up wait for the latched ArenaInfo is normal: nothing is warned or counted.
+  EXPECT_EQ(f.diag.count("arena_info.missing"), 0u);
   f.bus.write_arena();
   f.spin(0.3);
   EXPECT_EQ(f.bus.command_ticks(), (std::vector<std::uint64_t>{0}));
   EXPECT_EQ(f.runtime->stats().ticks_answered, 1u);
+  EXPECT_EQ(f.diag.count("arena_info.missing"), 0u);
+}
+
+// Tests that a tick still waiting for an ArenaInfo 1 s after it arrived is warned about and
+// counted as arena_info.missing once (not per republish), where a shorter wait is not.
+TEST(AgentRuntime, WarnsOnlyWhenTheArenaInfoIsLate) {
+  Fixture f(false);
+  f.bus.publish(0);
+  f.spin(0.5);
+  EXPECT_EQ(f.diag.count("arena_info.missing"), 0u);
+  f.bus.publish(0);  // the world republishes while it waits
+  f.spin(0.8);
+  f.bus.publish(0);
+  f.spin(0.2);
+  EXPECT_EQ(f.diag.count("arena_info.missing"), 1u);
+  EXPECT_TRUE(f.bus.command_ticks().empty());
+}
+
+// Tests that with comm.exit_with_world run() returns once the world's WorldState writer has
+// left the bus (a hand-started agent exits when the world ends), and without it keeps running.
+TEST(AgentRuntime, ExitsWithTheWorldOnlyWhenAsked) {
+  for (const bool exit_with_world : {true, false}) {
+    herding_dds::Participant world_participant;
+    auto world = std::make_unique<herding_dds::Writer<herding_msgs::WorldState>>(
+        world_participant, herding_msgs::topics::kWorldState, herding_dds::QosProfile::kState);
+    herding_dds::Participant agent_participant;
+    BusDiagnostics diag{3600.0, [](const std::string&) {}};
+    AgentConfig config;
+    config.comm.exit_with_world = exit_with_world;
+    AgentRuntime runtime(
+        agent_participant, config,
+        std::make_unique<DogBrain>(1, immune_core::make_dog_strategy("immune"), config), &diag);
+    ASSERT_TRUE(world->wait_for_readers(1, 10.0));
+    std::promise<void> returned;
+    std::thread runner([&] {
+      runtime.run();
+      returned.set_value();
+    });
+    std::future<void> done = returned.get_future();
+    // Not while the world is there.
+    EXPECT_EQ(done.wait_for(std::chrono::milliseconds(300)), std::future_status::timeout);
+    world.reset();  // the world ends: its writer leaves the bus
+    if (exit_with_world) {
+      EXPECT_EQ(done.wait_for(std::chrono::seconds(10)), std::future_status::ready);
+    } else {
+      EXPECT_EQ(done.wait_for(std::chrono::milliseconds(500)), std::future_status::timeout);
+      runtime.stop();
+    }
+    runner.join();
+  }
 }
 
 // Tests that NaN poses, malformed and nonsense ImmuneSignals from the bus are dropped and

@@ -40,6 +40,46 @@ TEST(Program, ParseMapsHelpAndErrorsToTheWorkspaceExitCodes) {
   EXPECT_EQ(n, 5);
 }
 
+// Tests that --help shows the default (CLI11: "--jobs INT=4") of every kind of option, in
+// subcommands too, keeps a default_str given by hand, and shows none for an empty string or
+// list or for a required option.
+TEST(Program, HelpShowsEveryDefault) {
+  CLI::App app{"test"};
+  int jobs = 4;
+  double rate_hz = 2.5;
+  std::string name = "paper";
+  std::string empty;
+  std::vector<std::string> strategies{"immune", "greedy"};
+  std::vector<std::string> plugins;
+  int seeds = 10;
+  app.add_option("--jobs", jobs, "episodes at once");
+  app.add_option("--rate", rate_hz, "a rate");
+  app.add_option("--empty", empty, "no default");
+  app.add_option("--domain", name, "named by hand")->default_str("ROS_DOMAIN_ID");
+  app.add_option("--plugin", plugins, "an empty list");
+  app.add_option("--seeds", seeds, "required")->required();
+  CLI::App* batch = app.add_subcommand("batch", "a subcommand");
+  batch->add_option("--strategies", strategies, "a list");
+  batch->add_option("--name", name, "a string");
+  herding_cli::show_defaults(app);
+  const std::string help = app.help();
+  EXPECT_NE(help.find("INT=4 "), std::string::npos) << help;
+  EXPECT_NE(help.find("FLOAT=2.5 "), std::string::npos) << help;
+  EXPECT_NE(help.find("TEXT=ROS_DOMAIN_ID "), std::string::npos) << help;
+  EXPECT_NE(help.find("--empty TEXT  "), std::string::npos) << help;
+  EXPECT_EQ(help.find("[]"), std::string::npos) << help;
+  EXPECT_EQ(help.find("=10"), std::string::npos) << help;
+  const std::string sub_help = batch->help();
+  EXPECT_NE(sub_help.find("TEXT=[immune,greedy]"), std::string::npos) << sub_help;
+  EXPECT_NE(sub_help.find("TEXT=paper "), std::string::npos) << sub_help;
+  // parse() does it itself: what every executable's --help prints.
+  CLI::App program{"test"};
+  program.add_option("--jobs", jobs, "episodes at once");
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(parse_args(program, {"prog", "--help"}), 0);
+  EXPECT_NE(::testing::internal::GetCapturedStdout().find("INT=4 "), std::string::npos);
+}
+
 // Tests that guarded_main passes run_main's own exit code through and turns any exception,
 // standard or not, into the failure code with a message naming the program.
 TEST(Program, GuardedMainTurnsExceptionsIntoTheFailureCode) {

@@ -244,8 +244,9 @@ int run_main(int argc, char** argv) {
   double zone_radius_m = 0.0;
   bool partial = false;
   app.add_flag("--random-zone", protocol.random_zone, "draw the zone centre per start too");
-  app.add_option("--zone-radius-m", zone_radius_m, "zone radius [m] (default: the harness's)")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--zone-radius-m", zone_radius_m, "zone radius [m]")
+      ->check(CLI::PositiveNumber)
+      ->default_str("the harness's");
   app.add_flag("--partial", partial,
                "also report the fraction of the flock in the zone at the end");
   app.add_option("--dump-failures", protocol.dump_dir, "write failed episodes' trajectories here")

@@ -111,7 +111,8 @@ int run_main(int argc, char** argv) {
   app.add_option("--n-fraction", n_fraction, "n = round(fraction * (N - 1)) unless --n")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--n", n_fixed, "n nearest neighbours, the same for every N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("from --n-fraction");
   app.add_option("--max-steps", max_steps, "time limit in agent steps")->check(CLI::PositiveNumber);
   if (const auto rc = herding_cli::parse(app, argc, argv)) return *rc;
   try {

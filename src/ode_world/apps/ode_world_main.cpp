@@ -136,7 +136,8 @@ int run_main(int argc, char** argv) {
   app.add_option("--config", config_path, "server YAML (world file, robots, clock)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--seed", seed, "overrides physics.seed of the world file");
+  app.add_option("--seed", seed, "overrides physics.seed of the world file")
+      ->default_str("physics.seed");
   app.add_flag("--realtime", realtime, "step on the wall clock instead of lockstep");
   app.add_option("--max-ticks", max_ticks, "stop after this many control ticks (0: never)");
   std::string sched = "default";

@@ -28,10 +28,11 @@ int run_main(int argc, char** argv) {
   long long seed = -1;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--world", world_path,
-                 "ode_world YAML (default: the fleet file's emulator.world_config, else "
+                 "ode_world YAML (without: the fleet file's emulator.world_config, else "
                  "ode_world's defaults with the fleet's arena)");
-  app.add_option("--seed", seed, "noise/drop seed (default: emulator.seed)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "noise/drop seed")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("emulator.seed");
   app.add_option("--duration-s", duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   if (const auto rc = herding_cli::parse(app, argc, argv)) return *rc;

@@ -44,8 +44,9 @@ int run_main(int argc, char** argv) {
   double stats_period_s = 10.0;
   std::string record_path;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
-  app.add_option("--domain-id", domain_id, "DDS domain id (default: ROS_DOMAIN_ID)")
-      ->check(CLI::Range(0, 232));
+  app.add_option("--domain-id", domain_id, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->default_str("ROS_DOMAIN_ID");
   app.add_flag("--check", check_only, "validate the fleet file, print a summary and exit");
   app.add_option("--duration-s", duration_s, "stop after this long (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);

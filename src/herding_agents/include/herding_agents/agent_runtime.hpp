@@ -74,7 +74,8 @@ class AgentRuntime {
   AgentRuntime& operator=(const AgentRuntime&) = delete;
 
   // Runs the peer-wait timeouts until stop() is called (from any thread, e.g. a
-  // ShutdownSignal callback). Rethrows an error met on a bus thread (a failed write).
+  // ShutdownSignal callback) or, with comm.exit_with_world, the world left the bus. Rethrows
+  // an error met on a bus thread (a failed write).
   void run();
   // No tick is answered after stop() returns.
   void stop();
@@ -111,7 +112,9 @@ class AgentRuntime {
   bool ready_to_answer(SteadyClock::time_point now) const;
   bool in_start_barrier() const;
   double pending_wait_limit_s() const;
-  void note_missing_arena();
+  void note_missing_arena(SteadyClock::time_point now);
+  // A WorldState writer was matched and none is now (run()'s thread only).
+  bool world_left();
   std::size_t live_peer_writers() const;
   void answer(SteadyClock::time_point now);
   void publish(const std::vector<RobotCommand>& commands, std::uint64_t tick);
@@ -147,6 +150,7 @@ class AgentRuntime {
   std::unique_ptr<herding_dds::Writer<herding_msgs::ImmuneSignal>> signal_writer_;
   herding_dds::WaitSet waitset_;
   std::atomic<bool> stop_{false};
+  bool saw_world_writer_ = false;  // world_left()
   // Everything one episode accumulates, from nothing: the constructor and start_episode()
   // each set it by one assignment, so a reused process starts every episode as a new one.
   struct Episode {

@@ -15,9 +15,24 @@ namespace herding_cli {
 
 constexpr int kBadCommandLine = 2;
 
-/// Parses argv into `app`. Returns the exit code when the program should stop now (0 after
-/// --help, kBadCommandLine after an error), nothing when it should go on.
+/// Makes --help show the default of every option of `app` and its subcommands ("--jobs
+/// INT=4"): the value its variable holds now, before parsing. An option given a default_str of
+/// its own keeps it (a sentinel such as -1 should say what it stands for); a required option,
+/// and one whose default prints as nothing (an empty string or list), shows none.
+inline void show_defaults(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (!option->get_default_str().empty() || option->get_required()) continue;
+    option->capture_default_str();
+    if (option->get_default_str() == "[]") option->default_str("");
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) show_defaults(*sub);
+}
+
+/// Parses argv into `app`, whose --help shows every default (show_defaults). Returns the exit
+/// code when the program should stop now (0 after --help, kBadCommandLine after an error),
+/// nothing when it should go on.
 inline std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+  show_defaults(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,6 +61,11 @@ struct CommConfig {
   // of this one, are dropped. 0: follow whatever world publishes (a restart is a new session).
   std::uint32_t session_id = 0;
   std::string stats_path;  // the agents' --stats: counters as JSON at exit; empty: none
+  // The agents' --exit-with-world: run() returns once the world it followed has left the bus
+  // (no WorldState writer matched any more), as a hand-started agent should when the world
+  // ends. Off for experiment_runner's agents, which it stops, and which must outlive a
+  // restarted world.
+  bool exit_with_world = false;
 };
 
 // A timed fault window [start_s, end_s) in sim time (WorldState stamp).
