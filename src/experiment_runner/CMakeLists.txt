@@ -54,10 +54,15 @@ experiment_runner_library(batch
   USES experiment_runner_judging)
 # Batches as Slurm array jobs.
 experiment_runner_library(slurm SOURCES src/slurm_job.cpp USES experiment_runner_batch)
+# Runs started by hand: their bus recorded (`record`), then judged from the recording as a
+# simulated episode is (`judge`).
+experiment_runner_library(replay
+  SOURCES src/hand_run_recorder.cpp src/recording_judge.cpp src/judge_command.cpp
+  USES experiment_runner_judging herding_recording::herding_recording)
 # Everything, for the application and the tests.
 add_library(experiment_runner INTERFACE)
 target_link_libraries(experiment_runner INTERFACE experiment_runner_engines
-                      experiment_runner_batch experiment_runner_slurm)
+                      experiment_runner_batch experiment_runner_slurm experiment_runner_replay)
 
 add_executable(experiment_runner_exe apps/experiment_runner.cpp)
 set_target_properties(experiment_runner_exe PROPERTIES OUTPUT_NAME experiment_runner)
@@ -119,6 +124,18 @@ if(BUILD_TESTING)
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
       EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   endforeach()
+  # A recorded run judged by a scenario's rules, from recordings written by the test (no DDS).
+  herding_add_gtest(test_recording_judge SOURCES test/test_recording_judge.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  target_compile_definitions(test_recording_judge PRIVATE
+    SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios")
+  # configs' printed commands run by hand on the secured bus, then judged.
+  herding_add_gtest(test_hand_run SOURCES test/test_hand_run.cpp
+    LIBRARIES herding_testing::herding_testing nlohmann_json::nlohmann_json DOMAIN_ID 167
+    TIMEOUT 300)
+  target_compile_definitions(test_hand_run PRIVATE
+    SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
+    EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   herding_add_gtest(test_slurm_job SOURCES test/test_slurm_job.cpp
     LIBRARIES experiment_runner herding_testing::herding_testing TIMEOUT 60)
   # A single-node Slurm of its own (root; skips otherwise), in-process episodes: no domain.

@@ -10,28 +10,28 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
-# What ships: the MCAP writer and the bus recorder.
+# What ships: the MCAP writer and the bus recorder; the MCAP reader and the schema-only CDR
+# decoder, which read a recording as a tool knowing only the file would (experiment_runner's
+# judge, and the tests that check recordings).
 add_library(herding_recording SHARED
-  src/mcap_writer.cpp src/recorded_topic.cpp src/bus_recorder.cpp)
+  src/mcap_writer.cpp src/recorded_topic.cpp src/bus_recorder.cpp src/mcap_reader.cpp
+  src/cdr_decoder.cpp)
 target_include_directories(herding_recording PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(herding_recording
   PUBLIC herding_msgs::herding_msgs herding_dds::herding_dds Threads::Threads
+         nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB)
 add_library(herding_recording::herding_recording ALIAS herding_recording)
 
-# Test support, for this package's and other packages' tests (colcon builds each package on
-# its own, so another package's test can only link what is installed): the MCAP reader and the
-# schema-only CDR decoder that check a recording as a tool knowing only the file would. A
-# static archive that no shipped library or program links; find_package(herding_recording)
-# offers it as herding_recording::testing.
-add_library(herding_recording_testing STATIC
-  testing/src/mcap_reader.cpp testing/src/cdr_decoder.cpp)
-target_include_directories(herding_recording_testing PUBLIC
+# herding_recording::testing, which other packages' tests link: once the archive of the reader
+# and decoder, now the library itself (and the old header paths, forwarding).
+add_library(herding_recording_testing INTERFACE)
+target_include_directories(herding_recording_testing INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(herding_recording_testing PUBLIC herding_recording nlohmann_json::nlohmann_json)
+target_link_libraries(herding_recording_testing INTERFACE herding_recording)
 set_target_properties(herding_recording_testing PROPERTIES EXPORT_NAME testing)
 add_library(herding_recording::testing ALIAS herding_recording_testing)
 install(DIRECTORY testing/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -2,7 +2,7 @@
 <package format="3">
   <name>herding_recording</name>
   <version>0.1.0</version>
-  <description>Records DDS topics to MCAP as they crossed the wire (serialized CDR with omgidl schemas, written atomically): the experiment runner's bus.mcap and robot_bridge's fleet recordings. A test-support library (MCAP reader, schema-only CDR decoder) checks recordings in tests.</description>
+  <description>Records DDS topics to MCAP as they crossed the wire (serialized CDR with omgidl schemas, written atomically): the experiment runner's bus.mcap and robot_bridge's fleet recordings. Its MCAP reader and schema-only CDR decoder read recordings back (experiment_runner judge, and the tests that check recordings).</description>
   <maintainer email="dev@herding.local">herding developers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
@@ -10,7 +10,7 @@
   <depend>herding_dds</depend>
   <depend>herding_msgs</depend>
   <depend>zlib</depend>
-  <!-- the test-support library's decoder returns JSON -->
+  <!-- the CDR decoder returns JSON -->
   <depend>nlohmann-json-dev</depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>

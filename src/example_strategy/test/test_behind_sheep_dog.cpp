@@ -78,6 +78,33 @@ TEST(ExampleStrategy, ExperimentRunnerRunsItFromItsScenario) {
   }
 }
 
+// Tests that the dogs.yaml `experiment_runner configs` writes names the scenario's plugin by
+// the file it loaded (the scenario gives a bare name, found through LD_LIBRARY_PATH), so the
+// printed dog_agent command loads it without the overlay sourced (no LD_LIBRARY_PATH at all).
+TEST(ExampleStrategy, ConfigsWritesAPluginPathThatLoadsUnsourced) {
+  const std::string plugin = std::getenv("EXAMPLE_STRATEGY_PLUGIN");
+  ChildProcess::Options sourced;
+  sourced.env = {{"LD_LIBRARY_PATH", plugin.substr(0, plugin.rfind('/'))}};
+  const std::string out = ::testing::TempDir() + "example_configs";
+  std::string printed;
+  ASSERT_EQ(herding_testing::run({std::getenv("HERDING_EXPERIMENT_RUNNER"), "configs",
+                                  std::getenv("EXAMPLE_SCENARIO"), "--out", out, "--insecure"},
+                                 60.0, &printed, sourced),
+            0)
+      << printed;
+  const std::string dogs = read_text(out + "/dogs.yaml");
+  EXPECT_NE(dogs.find("plugins:\n    - " + plugin + "\n"), std::string::npos) << dogs;
+  const auto dog_at = printed.find("/dog_agent ");
+  ASSERT_NE(dog_at, std::string::npos) << printed;
+  const auto line_at = printed.rfind('\n', dog_at) + 1;
+  const std::string dog_line = printed.substr(line_at, printed.find('\n', dog_at) - line_at);
+  ChildProcess::Options unsourced;
+  unsourced.env = {{"LD_LIBRARY_PATH", ""}};
+  ChildProcess dog({"/bin/bash", "-c", dog_line}, unsourced);
+  EXPECT_TRUE(dog.wait_for_line("\\(example-behind\\) running", 20.0)) << dog.output();
+  EXPECT_EQ(dog.stop(SIGTERM, 5.0), 0) << dog.output();
+}
+
 namespace {
 struct Command {
   int exit_code = -1;

@@ -1,4 +1,5 @@
-// experiment_runner run|batch|merge: scenarios -> episodes -> results (docs/scenarios.md).
+// experiment_runner run|batch|merge|judge|...: scenarios -> episodes -> results
+// (docs/scenarios.md).
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -14,16 +15,21 @@
 #include "duration_text.hpp"
 #include "engine_parity.hpp"
 #include "episode_security.hpp"
+#include "hand_run_recorder.hpp"
 #include "herding_cli/program.hpp"
+#include "herding_dds/domain_config.hpp"
 #include "herding_dds/episode_channel.hpp"
 #include "herding_dds/parent_watch.hpp"
+#include "herding_dds/security.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "herding_scenario/episode_plan.hpp"
 #include "herding_scenario/scenario.hpp"
 #include "immune_core/registry.hpp"
 #include "inproc_episode.hpp"
+#include "judge_command.hpp"
 #include "process_configs.hpp"
 #include "process_supervisor.hpp"
+#include "recording_judge.hpp"
 #include "result_writer.hpp"
 #include "slurm_job.hpp"
 
@@ -137,6 +143,13 @@ struct ConfigsArgs {
   std::string scenario, out, strategy;
   std::uint64_t seed = 0;
   bool seed_given = false;
+  er::SecurityChoice security;
+};
+
+struct JudgeArgs {
+  er::JudgeOptions options;
+  std::uint64_t seed = 0;
+  bool no_figures = false;
 };
 
 struct MergeArgs {
@@ -154,10 +167,11 @@ struct ParityArgs {
 
 // DDS episodes run on the secured bus (docs/reliability.md) unless --insecure.
 void add_security_options(CLI::App* command, er::SecurityChoice& c) {
-  auto* secure = command->add_option(
-      "--secure", c.dir,
-      "DDS Security credentials folder (default: $HERDING_DDS_SECURITY, else the user cache, "
-      "made on first use): every process authenticates, is access-controlled and encrypts");
+  auto* secure = command
+                     ->add_option("--secure", c.dir,
+                                  "DDS Security credentials folder (made on first use): every "
+                                  "process authenticates, is access-controlled and encrypts")
+                     ->default_str("$HERDING_DDS_SECURITY, else ~/.cache/herding/dds-security");
   command
       ->add_flag("--insecure", c.insecure,
                  "DDS episodes on an unsecured bus: any participant on the domain may write "
@@ -168,19 +182,22 @@ void add_security_options(CLI::App* command, er::SecurityChoice& c) {
 CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   auto* run = app.add_subcommand("run", "run one episode of a scenario");
   run->add_option("scenario", a.scenario_path, "scenario YAML (scenarios/*.yaml)")->required();
-  run->add_option("--seed", a.seed, "random seed (default: the scenario's)");
+  run->add_option("--seed", a.seed, "random seed")->default_str("the scenario's");
   run->add_option("--strategy", a.strategy,
-                  "dog strategy: immune, immune-dynamic, greedy, strombom, ...");
-  run->add_option("--out", a.out_dir, "output folder (default results/<scenario>)");
+                  "dog strategy: immune, immune-dynamic, greedy, strombom, ...")
+      ->default_str("the scenario's");
+  run->add_option("--out", a.out_dir, "output folder")->default_str("results/<scenario>");
   run->add_flag("--realtime", a.realtime,
                 "world steps on the wall clock instead of lockstep (DDS)");
   add_security_options(run, a.security);
   run->add_flag("--inproc", a.inproc, "one process: ode_world library + immune_core, no DDS");
   run->add_option("--engine", a.engine, "in-process engine: ode (physics) or point (kinematic)")
-      ->check(CLI::IsMember({"ode", "point"}));
+      ->check(CLI::IsMember({"ode", "point"}))
+      ->default_str("the scenario's");
   run->add_option("--start-jitter-m", a.jitter_m,
                   "override episode.start_jitter_m (random shift of fixed start poses per seed)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("episode.start_jitter_m");
   run->add_flag("--quiet", a.quiet, "no summary on stdout (batch children)");
   run->add_flag("--no-figures", a.no_figures, "skip plot_episode.py");
   run->add_flag("--no-trajectories", a.no_traj, "in-process: write summary.json only");
@@ -203,17 +220,19 @@ CLI::App* add_batch_command(CLI::App& app, BatchArgs& a) {
   auto* batch =
       app.add_subcommand("batch", "Monte Carlo: seeds x strategies, resumable, shardable");
   batch->add_option("--start-jitter-m", a.jitter_m, "override episode.start_jitter_m")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("episode.start_jitter_m");
   batch->add_option("scenario", a.scenario, "scenario YAML")->required();
   batch->add_option("--seeds", a.seeds, "number of seeds per strategy")->required();
-  batch->add_option("--first-seed", a.first, "first seed (default 1)");
+  batch->add_option("--first-seed", a.first, "first seed");
   batch->add_option("--strategies", a.strategies,
                     "comma-separated dog strategies, or all (every registered one)");
   batch->add_option("--jobs,-j", a.jobs, "episodes in parallel")->check(CLI::Range(1, 256));
   batch->add_option("--shard", a.shard, "i/n: run every n-th episode starting at i (0-based)");
-  batch->add_option("--out", a.out, "output folder (default results/batch_<scenario>)");
+  batch->add_option("--out", a.out, "output folder")->default_str("results/batch_<scenario>");
   batch->add_option("--engine", a.engine, "in-process engine override: ode or point")
-      ->check(CLI::IsMember({"ode", "point"}));
+      ->check(CLI::IsMember({"ode", "point"}))
+      ->default_str("the scenario's");
   batch->add_flag("--dds", a.dds, "run episodes as DDS processes (default: in-process)");
   batch->add_flag("--fresh-processes", a.fresh_processes,
                   "DDS: new world and agent processes for every episode (default: each job "
@@ -242,15 +261,49 @@ CLI::App* add_configs_command(CLI::App& app, ConfigsArgs& a) {
   configs
       ->add_option("--out", a.out, "folder for world.yaml, world_model.yaml, dogs.yaml, sheep.yaml")
       ->required();
-  configs->add_option("--seed", a.seed, "random seed (default: the scenario's)");
-  configs->add_option("--strategy", a.strategy, "dog strategy (default: the scenario's)");
+  configs->add_option("--seed", a.seed, "random seed")->default_str("the scenario's");
+  configs->add_option("--strategy", a.strategy, "dog strategy")->default_str("the scenario's");
+  add_security_options(configs, a.security);
   return configs;
+}
+
+CLI::App* add_record_command(CLI::App& app, std::string& path) {
+  auto* record = app.add_subcommand(
+      "record",
+      "record the bus of processes started by hand (configs' commands, or agents beside "
+      "robot_bridge) to an MCAP file until the world ends, for `judge`");
+  record->add_option("recording", path, "MCAP file to write")->required();
+  record->footer(
+      "On a secured bus give it the runner's identity: HERDING_DDS_SECURITY=DIR "
+      "HERDING_DDS_IDENTITY=runner (configs prints the line).");
+  return record;
+}
+
+CLI::App* add_judge_command(CLI::App& app, JudgeArgs& a) {
+  auto* judge = app.add_subcommand(
+      "judge",
+      "judge a recorded run (bus.mcap of hand-started processes, robot_bridge --record, a "
+      "run's own) by a scenario's rules, as a simulated episode: summary.json, the text "
+      "summary, trajectories, events and figures");
+  judge->add_option("recording", a.options.recording, "MCAP file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  judge->add_option("--scenario", a.options.scenario, "scenario YAML the run played")->required();
+  judge->add_option("--seed", a.seed, "the run's seed (its zone, summary.json)")
+      ->default_str("the scenario's");
+  judge->add_option("--strategy", a.options.strategy, "the dogs' strategy, for summary.json")
+      ->default_str("the scenario's");
+  judge->add_option("--out", a.options.out_dir, "output folder")
+      ->default_str("the recording's folder");
+  judge->add_flag("--no-figures", a.no_figures, "skip plot_episode.py");
+  judge->add_flag("--quiet", a.options.quiet, "no summary on stdout");
+  return judge;
 }
 
 CLI::App* add_merge_command(CLI::App& app, MergeArgs& a) {
   auto* merge = app.add_subcommand("merge", "combine batch (shard) folders into one table");
   merge->add_option("dirs", a.dirs, "batch output folders")->required();
-  merge->add_option("--out", a.out, "output folder (default: the first folder)");
+  merge->add_option("--out", a.out, "output folder")->default_str("the first folder");
   merge->add_flag("--no-figures", a.no_figures, "skip plot_batch.py");
   return merge;
 }
@@ -261,13 +314,14 @@ CLI::App* add_parity_command(CLI::App& app, ParityArgs& a) {
       "run seeds in process and over DDS lockstep and compare the results field by field "
       "(exit 1 if any differ): is the in-process engine the deployed system?");
   parity->add_option("scenario", a.scenario, "scenario YAML")->required();
-  parity->add_option("--seeds", a.seeds, "number of seeds per strategy (default 3)");
-  parity->add_option("--first-seed", a.first, "first seed (default 1)");
-  parity->add_option("--strategies", a.strategies,
-                     "comma-separated dog strategies (default: the scenario's)");
+  parity->add_option("--seeds", a.seeds, "number of seeds per strategy");
+  parity->add_option("--first-seed", a.first, "first seed");
+  parity->add_option("--strategies", a.strategies, "comma-separated dog strategies")
+      ->default_str("the scenario's");
   parity->add_option("--start-jitter-m", a.jitter_m, "override episode.start_jitter_m")
-      ->check(CLI::Range(0.0, 1.0));
-  parity->add_option("--out", a.out, "output folder (default results/parity_<scenario>)");
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("episode.start_jitter_m");
+  parity->add_option("--out", a.out, "output folder")->default_str("results/parity_<scenario>");
   add_security_options(parity, a.security);
   return parity;
 }
@@ -415,36 +469,67 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
   return exit_code(r.outcome);
 }
 
+// The bus configs' processes join, said first: secured (each command presents its identity)
+// or not. Returns the prefix of a role's command line.
+std::function<std::string(const std::string&)> print_bus(const std::string& security_dir) {
+  const int domain = static_cast<int>(herding_dds::domain_id_from_environment());
+  if (security_dir.empty()) {
+    std::cout << "# bus: ROS_DOMAIN_ID " << domain
+              << ", UNSECURED (--insecure): any participant on the domain may write any topic "
+                 "(docs/reliability.md)\n";
+    return [](const std::string&) { return std::string(); };
+  }
+  std::cout << "# bus: ROS_DOMAIN_ID " << domain << ", DDS Security with the credentials in "
+            << security_dir
+            << " (docs/reliability.md): each process presents its identity; a process without "
+               "them cannot join\n";
+  return [security_dir](const std::string& role) {
+    return std::string(herding_dds::kSecurityDirEnv) + "=" + er::shell_quote(security_dir) + " " +
+           herding_dds::kIdentityEnv + "=" + role + " ";
+  };
+}
+
 int configs_command(const ConfigsArgs& a) {
   er::EpisodeRequest request;
   if (a.seed_given) request.seed = a.seed;
   request.strategy = a.strategy;
-  request.recorded = false;  // started by hand: no recorder to wait for
+  request.recorded = false;  // started by hand: no recorder the agents wait for
   const er::EpisodePlan plan = er::plan_episode(er::load_scenario(a.scenario), request);
   const er::Scenario& s = plan.scenario;
   const auto texts = er::ProcessConfigs::make(plan);
-  const auto paths = texts.write(std::filesystem::absolute(a.out).lexically_normal());
+  const std::filesystem::path out = std::filesystem::absolute(a.out).lexically_normal();
+  const auto paths = texts.write(out.string());
+  const std::string security_dir = er::prepare_security(a.security, s);
   // Runnable as printed: the agents are not on PATH (lib/herding_agents/), so full paths.
   auto program = [](const char* package, const char* exe) {
     const std::string path = er::find_executable(package, exe);
     return path.empty() ? std::string(exe) : path;
   };
   const std::string dog_agent = program("herding_agents", "dog_agent");
-  std::cout << "wrote " << paths.size() << " files to " << a.out << "/\n"
+  const std::string recording = (out / "bus.mcap").string();
+  std::cout << "wrote " << paths.size() << " files to " << a.out << "/\n";
+  const auto as = print_bus(security_dir);
+  std::cout << "# first the recorder, for judge (it stops when the world ends)\n"
+            << as("runner") << self_exe() << " record " << recording << "\n"
             << "# the simulated world (with a real fleet, robot_bridge instead: "
-               "docs/robot_bridge.md)\n"
-            << program("ode_world", "ode_world") << " --config " << paths[0] << "\n"
-            << "# one process per dog\n";
+               "docs/robot_bridge.md); it stops at the time limit\n"
+            << as("world") << program("ode_world", "ode_world") << " --config " << paths[0] << "\n"
+            << "# one process per dog; every agent exits when the world has ended\n";
   for (const auto* d : s.dogs_list()) {
-    std::cout << dog_agent << " --config " << paths[2] << " --robot-id " << d->id
+    std::cout << as("dog_" + std::to_string(d->id)) << dog_agent << " --config " << paths[2]
+              << " --robot-id " << d->id << " --exit-with-world"
               << (d->present_at_start ? "" : "   # joins later: start it then") << "\n";
   }
   std::string sheep_ids;
   for (const auto* sh : s.sheep_list())
     sheep_ids += (sheep_ids.empty() ? "" : ",") + std::to_string(sh->id);
   std::cout << "# all sheep in one process\n"
-            << program("herding_agents", "sheep_agent") << " --config " << paths[3]
-            << " --robot-ids " << sheep_ids << "\n";
+            << as("sheep") << program("herding_agents", "sheep_agent") << " --config " << paths[3]
+            << " --robot-ids " << sheep_ids << " --exit-with-world\n"
+            << "# then the outcome, summary and figures, by the scenario's rules\n"
+            << self_exe() << " judge " << recording << " --scenario "
+            << std::filesystem::absolute(a.scenario).string() << " --seed " << plan.seeds.episode
+            << " --strategy " << plan.strategy.name << " --out " << out.string() << "\n";
   if (!s.events.empty()) {
     std::cout << "# " << s.events.size()
               << " timed event(s) of the scenario: communication and sensor faults are in "
@@ -452,6 +537,22 @@ int configs_command(const ConfigsArgs& a) {
                  "experiment_runner run, not by these processes\n";
   }
   return 0;
+}
+
+int record_command(const std::string& path, const std::function<bool()>& interrupted) {
+  const er::HandRunRecording r = er::record_hand_run(
+      path, interrupted, [](const std::string& line) { std::cerr << "record: " << line << "\n"; });
+  return r.world_ended ? 0 : 130;
+}
+
+int judge_command(JudgeArgs a) {
+  a.options.figures = !a.no_figures;
+  try {
+    return exit_code(er::judge_command(a.options));
+  } catch (const er::RecordingError& e) {
+    std::cerr << "experiment_runner judge: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 // --shard i/n into o; false (after saying why) if it is not 0 <= i < n.
@@ -540,27 +641,30 @@ CLI::App* add_slurm_command(CLI::App& app, SlurmArgs& a) {
       "a merge job that depends on it; --submit submits both");
   slurm->add_option("scenario", a.scenario, "scenario YAML")->required();
   slurm->add_option("--seeds", a.options.batch.seeds, "number of seeds per strategy")->required();
-  slurm->add_option("--first-seed", a.options.batch.first_seed, "first seed (default 1)");
+  slurm->add_option("--first-seed", a.options.batch.first_seed, "first seed");
   slurm->add_option("--strategies", a.strategies, "comma-separated dog strategies");
   slurm->add_option("--shards", a.options.shards, "array tasks (shards of the batch)")->required();
   slurm->add_option("--jobs,-j", a.options.batch.jobs, "episodes in parallel per task (its CPUs)")
       ->check(CLI::Range(1, 256));
   slurm->add_option("--out", a.options.batch.out_dir, "shared folder every node sees")->required();
   slurm->add_option("--engine", a.options.batch.engine, "in-process engine override: ode or point")
-      ->check(CLI::IsMember({"ode", "point"}));
+      ->check(CLI::IsMember({"ode", "point"}))
+      ->default_str("the scenario's");
   slurm
       ->add_option("--start-jitter-m", a.options.batch.start_jitter_m,
                    "override episode.start_jitter_m")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("episode.start_jitter_m");
   slurm->add_flag("--dds", a.dds, "DDS episodes (each node's loopback; default: in-process)");
   slurm->add_option("--domain-base", a.options.dds_domain_base,
-                    "--dds: first ROS_DOMAIN_ID of a node's tasks (default 0)");
+                    "--dds: first ROS_DOMAIN_ID of a node's tasks");
   slurm->add_option("--lock-dir", a.options.lock_dir, "--dds: node-local folder for domain locks");
   slurm->add_option("--partition", a.options.partition, "#SBATCH --partition");
   slurm->add_option("--time", a.options.time_limit, "#SBATCH --time per task, e.g. 01:00:00");
-  slurm->add_option("--setup", a.options.setup_script,
-                    "script every job sources first (default: install/setup.bash of this "
-                    "runner's install tree, if there is one)");
+  slurm
+      ->add_option("--setup", a.options.setup_script,
+                   "script every job sources first (none if the runner has no install tree)")
+      ->default_str("install/setup.bash of this runner's install tree");
   slurm->add_flag("--no-figures", a.no_figures, "merge without plot_batch.py");
   slurm->add_flag("--submit", a.submit, "run the written submit.sh (sbatch both jobs)");
   return slurm;
@@ -615,13 +719,18 @@ int run_main(int argc, char** argv) {
   MergeArgs merge_args;
   ParityArgs parity_args;
   SlurmArgs slurm_args;
+  JudgeArgs judge_args;
+  std::string record_path;
   auto* run = add_run_command(app, run_args);
   auto* batch = add_batch_command(app, batch_args);
   auto* configs = add_configs_command(app, configs_args);
   auto* merge = add_merge_command(app, merge_args);
   auto* parity = add_parity_command(app, parity_args);
   auto* slurm = add_slurm_command(app, slurm_args);
+  auto* record = add_record_command(app, record_path);
+  auto* judge = add_judge_command(app, judge_args);
   if (const auto rc = herding_cli::parse(app, argc, argv)) return *rc;
+  if (judge->count("--seed") > 0) judge_args.options.seed = judge_args.seed;
   run_args.seed_given = run->count("--seed") > 0;
   configs_args.seed_given = configs->count("--seed") > 0;
 
@@ -636,6 +745,8 @@ int run_main(int argc, char** argv) {
     }
     if (*merge) return merge_command(merge_args);
     if (*slurm) return slurm_command(slurm_args);
+    if (*record) return record_command(record_path, interrupted);
+    if (*judge) return judge_command(judge_args);
   } catch (const er::BatchMismatchError& e) {
     std::cerr << "experiment_runner: " << e.what() << "\n";
     return 2;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "immune_core/plugin_loader.hpp"
 #include "result_writer.hpp"
 
 namespace experiment_runner {
@@ -62,9 +63,11 @@ std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
   for (const auto& [k, v] : behaviour.params) y << YAML::Key << k << YAML::Value << v;
   y << YAML::EndMap;
   if (!s.plugins.empty()) {
-    // The scenario's plugins, so its strategy names mean the same in the agents.
+    // The scenario's plugins, so its strategy names mean the same in the agents: each as the
+    // file loading the scenario found (a bare name through this process's LD_LIBRARY_PATH), so
+    // an agent started by hand from `configs` loads it without the overlay sourced.
     y << YAML::Key << "plugins" << YAML::Value << YAML::BeginSeq;
-    for (const auto& lib : s.plugins) y << lib;
+    for (const auto& lib : s.plugins) y << immune_core::loaded_plugin_file(lib);
     y << YAML::EndSeq;
   }
   y << YAML::EndMap;

@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "herding_recording/testing/cdr_decoder.hpp"
-#include "herding_recording/testing/mcap_reader.hpp"
+#include "herding_recording/cdr_decoder.hpp"
+#include "herding_recording/mcap_reader.hpp"
 #include "herding_scenario/episode_plan.hpp"
 #include "herding_testing/child_process.hpp"
 #include "inproc_episode.hpp"
@@ -209,15 +209,19 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
 }
 
 // Tests that `configs` writes a scenario's process configurations without starting anything
-// and prints one command per process, with the seed and strategy asked for.
+// and prints one command per process (the recorder, the world, each dog, the sheep, then the
+// judge line), says which bus they use, with the seed and strategy asked for in the files.
+// test_hand_run runs the commands on the secured bus.
 TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
   const std::string out = tmp("configs");
   std::string text;
   EXPECT_EQ(
       run({EXPERIMENT_RUNNER_EXE, "configs", std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml",
-           "--out", out, "--seed", "3", "--strategy", "greedy"},
+           "--out", out, "--seed", "3", "--strategy", "greedy", "--insecure"},
           30, &text),
       0);
+  EXPECT_NE(text.find("# bus: ROS_DOMAIN_ID 71, UNSECURED (--insecure)"), std::string::npos)
+      << text;
   for (const char* f : {"world.yaml", "world_model.yaml", "dogs.yaml", "sheep.yaml"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f << "\n" << text;
   }
@@ -225,9 +229,13 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
   const std::string dir = fs::absolute(out).lexically_normal().string();
   // The seed and the strategy are in the files, the one place the processes learn them from.
   EXPECT_NE(text.find("ode_world --config " + dir + "/world.yaml\n"), std::string::npos) << text;
-  EXPECT_NE(text.find("dog_agent --config " + dir + "/dogs.yaml --robot-id 2\n"), std::string::npos)
+  EXPECT_NE(text.find("dog_agent --config " + dir + "/dogs.yaml --robot-id 2 --exit-with-world\n"),
+            std::string::npos)
       << text;
-  EXPECT_EQ(text.find("--strategy"), std::string::npos) << text;
+  EXPECT_NE(text.find(" record " + dir + "/bus.mcap\n"), std::string::npos) << text;
+  EXPECT_NE(text.find(" judge " + dir + "/bus.mcap --scenario "), std::string::npos) << text;
+  EXPECT_NE(text.find(" --seed 3 --strategy greedy --out " + dir + "\n"), std::string::npos)
+      << text;
   EXPECT_NE(slurp(out + "/world_model.yaml").find("seed: 3"), std::string::npos);
   EXPECT_NE(text.find("sheep_agent --config " + dir + "/sheep.yaml --robot-ids 11,12"),
             std::string::npos)
@@ -240,11 +248,14 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
   for (std::string line; std::getline(lines, line);) {
     if (line.empty() || line[0] == '#' || line.rfind("wrote ", 0) == 0) continue;
     ++commands;
+    EXPECT_TRUE(line.find(" judge ") != std::string::npos ||
+                line.find("--strategy") == std::string::npos)
+        << line;  // only the judge line: the processes read it from their files
     const std::string program = line.substr(0, line.find(' '));
     EXPECT_TRUE(fs::path(program).is_absolute()) << line;
     EXPECT_EQ(::access(program.c_str(), X_OK), 0) << line;
   }
-  EXPECT_EQ(commands, 4) << text;                   // world, two dogs, the sheep
+  EXPECT_EQ(commands, 6) << text;                   // recorder, world, two dogs, the sheep, judge
   EXPECT_FALSE(fs::exists(out + "/summary.json"));  // nothing ran
   // A strategy nobody knows is refused before anything is written.
   const std::string bad_out = tmp("configs_bad");

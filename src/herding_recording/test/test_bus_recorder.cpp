@@ -9,8 +9,8 @@
 
 #include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
-#include "herding_recording/testing/cdr_decoder.hpp"
-#include "herding_recording/testing/mcap_reader.hpp"
+#include "herding_recording/cdr_decoder.hpp"
+#include "herding_recording/mcap_reader.hpp"
 #include "herding_testing/poll_until.hpp"
 
 namespace hr = herding_recording;

@@ -1,4 +1,4 @@
-#include "herding_recording/testing/cdr_decoder.hpp"
+#include "herding_recording/cdr_decoder.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "herding_recording/testing/cdr_decoder.hpp"
+#include "herding_recording/cdr_decoder.hpp"
 
 namespace hr = herding_recording;
 

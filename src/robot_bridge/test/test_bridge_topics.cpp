@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "herding_recording/testing/cdr_decoder.hpp"
+#include "herding_recording/cdr_decoder.hpp"
 #include "robot_bridge/ros2_types.hpp"
 
 using namespace robot_bridge;

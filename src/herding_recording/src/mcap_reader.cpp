@@ -1,4 +1,4 @@
-#include "herding_recording/testing/mcap_reader.hpp"
+#include "herding_recording/mcap_reader.hpp"
 
 #include <cstring>
 #include <fstream>

@@ -1,0 +1,26 @@
+// `experiment_runner record`: the recorder of a run whose processes were started by hand (the
+// commands `experiment_runner configs` prints, or agents beside robot_bridge), so that
+// `experiment_runner judge` can judge it afterwards. Records every herding topic, as a
+// runner's bus.mcap does, until the world ends (its ENDED event, or its WorldState writer
+// leaving the bus) or `interrupted` says so. On a secured bus it presents the identity its
+// environment names (HERDING_DDS_IDENTITY=runner, which may read every topic).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace experiment_runner {
+
+struct HandRunRecording {
+  std::uint64_t messages = 0;
+  bool world_ended = false;  // false: interrupted first
+};
+
+// Records to `mcap_path` (written as `mcap_path`.partial, renamed when closed); says on
+// `log` when it is ready and when it stops. Throws std::runtime_error on a DDS or file error.
+HandRunRecording record_hand_run(const std::string& mcap_path,
+                                 const std::function<bool()>& interrupted,
+                                 const std::function<void(const std::string&)>& log);
+
+}  // namespace experiment_runner
