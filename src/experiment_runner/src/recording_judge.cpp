@@ -77,7 +77,10 @@ class Judge {
                         {"session_id", session_id_.value_or(0)},
                         {"other_session_states", other_session_states_},
                         {"states_after_world_ended", states_after_end_},
-                        {"time", wall_clock_ ? "ros time from the first WorldState" : "sim time"}};
+                        {"states_before_every_robot_seen", states_before_every_robot_seen_},
+                        {"time", wall_clock_.value_or(false)
+                                     ? "ros time from the first WorldState with every robot seen"
+                                     : "sim time"}};
     judged.monitor = std::move(monitor_);
     return judged;
   }
@@ -139,19 +142,30 @@ class Judge {
       return;
     }
     const double stamp_s = seconds_of(w.at("stamp"));
-    if (!first_stamp_s_) {
-      first_stamp_s_ = stamp_s;
-      wall_clock_ = stamp_s > kWallClockStampS;
-    }
+    if (!wall_clock_) wall_clock_ = stamp_s > kWallClockStampS;
     WorldObs obs;
     obs.tick = w.at("tick").get<std::uint64_t>();
-    obs.time_s = wall_clock_ ? stamp_s - *first_stamp_s_ : stamp_s;
+    bool every_robot_seen = true;
     for (const nlohmann::json& r : w.at("robots")) {
       obs.robots.push_back({r.at("robot_id").get<std::uint32_t>(),
                             r.at("role").get<int>() == hm::kRoleDog ? Role::kDog : Role::kSheep,
                             r.at("x").get<double>(), r.at("y").get<double>(),
                             r.at("yaw").get<double>(), r.at("alive").get<bool>()});
+      every_robot_seen = every_robot_seen && obs.robots.back().alive;
     }
+    // A fleet's episode starts once the camera (or odometry) has seen every robot: before, the
+    // bridge lists them not alive at the origin, which is the zone's centre in some scenarios.
+    // Its ticks count published states only, so they count from there too.
+    if (*wall_clock_ && !first_tick_ && !every_robot_seen) {
+      ++states_before_every_robot_seen_;
+      return;
+    }
+    if (!first_tick_) {
+      first_tick_ = *wall_clock_ ? obs.tick : 0;
+      first_stamp_s_ = *wall_clock_ ? stamp_s : 0.0;
+    }
+    obs.tick -= *first_tick_;
+    obs.time_s = stamp_s - first_stamp_s_;
     ++world_states_;
     monitor_->observe(obs);
   }
@@ -177,7 +191,7 @@ class Judge {
     if (!lost && kind != hm::event::kCommandDeadlineMissed) return;
     monitor_->note_fault(
         lost ? "controller_lost" : "deadline_missed", 1,
-        wall_clock_ ? monitor_->time_s() : seconds_of(e.at("stamp")),
+        wall_clock_.value_or(false) ? monitor_->time_s() : seconds_of(e.at("stamp")),
         {{"tick", e.at("tick")}, {"robot_id", e.at("robot_id")}, {"detail", e.at("detail")}});
   }
 
@@ -212,8 +226,10 @@ class Judge {
   std::unique_ptr<EpisodeMonitor> monitor_;
   TopicChannels world_, signals_, events_, arena_;
   std::optional<std::uint32_t> session_id_;
-  std::optional<double> first_stamp_s_;
-  bool wall_clock_ = false;
+  std::optional<bool> wall_clock_;           // from the first WorldState's stamp
+  std::optional<std::uint64_t> first_tick_;  // of the first state judged
+  double first_stamp_s_ = 0.0;
+  std::uint64_t states_before_every_robot_seen_ = 0;
   bool world_ended_ = false;
   std::uint64_t world_states_ = 0, other_session_states_ = 0, states_after_end_ = 0;
 };

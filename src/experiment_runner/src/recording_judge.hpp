@@ -5,8 +5,9 @@
 // samples are decoded with the file's own schemas, as a tool knowing only the file would.
 //
 // Time: the world's stamps are sim time from 0 (ode_world); a real fleet's (robot_bridge) are
-// ROS time, the system clock, and are counted from the first recorded WorldState. Only the
-// first world session is judged (a restarted world is a new episode); states after the
+// ROS time, the system clock. A fleet's episode starts with its first WorldState in which every
+// robot is alive (seen by the camera or its odometry): time and ticks count from there. Only
+// the first world session is judged (a restarted world is a new episode); states after the
 // world's ENDED event are not.
 #pragma once
 

@@ -58,14 +58,17 @@ struct Scripted {
 };
 
 // A 50 Hz run: the dogs stand, the sheep jumps from outside into the zone at sheep_enters_s.
-void write_run(RecordingWriter& rec, const Scripted& s) {
+// The first `unseen_ticks` list every robot not alive at the origin, as robot_bridge does
+// before its camera saw them.
+void write_run(RecordingWriter& rec, const Scripted& s, int unseen_ticks = 0) {
   std::vector<hm::RobotState> robots(3);
-  robots[0] = {1, hm::kRoleDog, -0.8, 0.0, 0.0, 0.0, 0.0, true};
-  robots[1] = {2, hm::kRoleDog, 0.8, 0.0, 0.0, 0.0, 0.0, true};
-  robots[2] = {11, hm::kRoleSheep, 0.5, 0.5, 0.0, 0.0, 0.0, true};
   for (int tick = 0; tick < s.ticks; ++tick) {
-    const double t_s = 0.02 * tick;
-    if (t_s >= s.sheep_enters_s) robots[2].x = robots[2].y = 0.05;
+    const bool seen = tick >= unseen_ticks;
+    robots[0] = {1, hm::kRoleDog, seen ? -0.8 : 0.0, 0.0, 0.0, 0.0, 0.0, seen};
+    robots[1] = {2, hm::kRoleDog, seen ? 0.8 : 0.0, 0.0, 0.0, 0.0, 0.0, seen};
+    robots[2] = {11, hm::kRoleSheep, seen ? 0.5 : 0.0, seen ? 0.5 : 0.0, 0.0, 0.0, 0.0, seen};
+    const double t_s = 0.02 * (tick - unseen_ticks);
+    if (seen && t_s >= s.sheep_enters_s) robots[2].x = robots[2].y = 0.05;
     hm::WorldState w{};
     w.tick = static_cast<std::uint64_t>(tick);
     w.stamp = hm::to_time(s.stamp_offset_s + t_s);
@@ -121,19 +124,24 @@ TEST(RecordingJudge, JudgesASimulatedRunByTheScenarioRules) {
   EXPECT_NE(m.trajectories_csv().find(",11,"), std::string::npos);
 }
 
-// Tests that a real fleet's recording (robot_bridge: ROS time stamps) is judged the same way,
-// its time counted from the first WorldState: the same outcome, time and ticks.
-TEST(RecordingJudge, CountsAFleetsRosTimeFromTheFirstState) {
+// Tests that a real fleet's recording (robot_bridge: ROS time stamps, robots listed not alive
+// at the origin until the camera saw them) is judged the same way from the first state with
+// every robot seen: the same outcome and time, no sheep "in" the zone at the origin before.
+TEST(RecordingJudge, CountsAFleetsRosTimeFromEveryRobotSeen) {
   const std::string path = temp_path("judge_fleet.mcap");
   RecordingWriter rec(path);
   Scripted fleet;
   fleet.stamp_offset_s = 1.798e9;  // December 2026
-  write_run(rec, fleet);
+  fleet.ticks = 155;
+  write_run(rec, fleet, 5);
   rec.close();
   const er::JudgedRecording judged = er::judge_recording(path, physical_plan());
+  const nlohmann::json summary = judged.monitor->summary();
   EXPECT_EQ(judged.monitor->outcome(), er::Outcome::kSuccess);
-  EXPECT_NEAR(judged.monitor->summary()["time_to_herd_s"].get<double>(), 1.0, 1e-6);
-  EXPECT_EQ(judged.recording["time"], "ros time from the first WorldState");
+  EXPECT_NEAR(summary["time_to_herd_s"].get<double>(), 1.0, 1e-6) << summary.dump(2);
+  EXPECT_EQ(judged.monitor->missing_ticks(), 0u);
+  EXPECT_EQ(judged.recording["states_before_every_robot_seen"], 5);
+  EXPECT_EQ(judged.recording["time"], "ros time from the first WorldState with every robot seen");
 }
 
 // Tests that a recording ending before an outcome ends the episode as interrupted, saying
