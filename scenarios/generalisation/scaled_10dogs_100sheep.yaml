@@ -4,7 +4,9 @@
 # (<= 25 %). Arena 9.5 m x 7.8 m (the MiroSot field's 11:9): 1.40 sheep per m2 outside the
 # zone's clearance, as 3/5 has (1.40). Dogs see the whole arena (diagonal 12.3 m), as on
 # the MiroSot field. Planar robots: wheeled ones cost 2.4x the CPU at this size (docs/scenarios.md).
-# Time limit 480 s: 3/5's 120 s scaled with the arena's width.
+# Time limit 720 s: 3/5's 120 s times the larger of the arena's width ratio (x 4.3) and
+# the sheep per dog ratio (x 6.0: a dog's tour through its share of a flock of 3/5's
+# density grows with its number of sheep; docs/scenarios.md).
 format_version: 1
 name: scaled_10dogs_100sheep
 description: "10 dog(s), 100 sheep, random dogs, sheep and zone per seed, arena and zone scaled with the flock"
@@ -28,4 +30,4 @@ sheep:
   perception: {detection_range_m: 0.5}      # how far a sheep sees at all (>= the flee radius)
   control: {max_linear_mps: 0.35, max_angular_radps: 6.0}
 clock: {physics_rate_hz: 200, control_rate_hz: 50}
-episode: {time_limit_s: 480, hold_time_s: 2.0}
+episode: {time_limit_s: 720, hold_time_s: 2.0}

@@ -4,7 +4,9 @@
 # (<= 25 %). Arena 6.8 m x 5.5 m (the MiroSot field's 11:9): 1.39 sheep per m2 outside the
 # zone's clearance, as 3/5 has (1.40). Dogs see the whole arena (diagonal 8.7 m), as on
 # the MiroSot field. Planar robots: wheeled ones cost 2.4x the CPU at this size (docs/scenarios.md).
-# Time limit 360 s: 3/5's 120 s scaled with the arena's width.
+# Time limit 600 s: 3/5's 120 s times the larger of the arena's width ratio (x 3.1) and
+# the sheep per dog ratio (x 5.0: a dog's tour through its share of a flock of 3/5's
+# density grows with its number of sheep; docs/scenarios.md).
 format_version: 1
 name: scaled_6dogs_50sheep
 description: "6 dog(s), 50 sheep, random dogs, sheep and zone per seed, arena and zone scaled with the flock"
@@ -28,4 +30,4 @@ sheep:
   perception: {detection_range_m: 0.5}      # how far a sheep sees at all (>= the flee radius)
   control: {max_linear_mps: 0.35, max_angular_radps: 6.0}
 clock: {physics_rate_hz: 200, control_rate_hz: 50}
-episode: {time_limit_s: 360, hold_time_s: 2.0}
+episode: {time_limit_s: 600, hold_time_s: 2.0}

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -86,10 +87,18 @@ double starting_sheep_density(const er::Scenario& s) {
 
 // Tests that the scaled cells keep their sizing rules (docs/scenarios.md "Scaled cells"): the
 // flock's square footprints fill at most 25 % of the zone, the flock starts as dense as 3/5's
-// (within 2 %), every robot places on every seed tried, and the robots are planar.
+// (within 2 %), every robot places on every seed tried, the robots are planar, and the time
+// limit is 3/5's scaled by the larger of the arena's width and the sheep per dog (rounded up).
 TEST(Scenario, ScaledCellsKeepPackingAndDensity) {
-  const double density_3_5 = starting_sheep_density(
-      er::load_scenario(std::string(SCENARIO_DIR) + "/generalisation/gen_3dogs_5sheep.yaml"));
+  const auto cell_3_5 =
+      er::load_scenario(std::string(SCENARIO_DIR) + "/generalisation/gen_3dogs_5sheep.yaml");
+  const double density_3_5 = starting_sheep_density(cell_3_5);
+  const auto width_m = [](const er::Scenario& s) {
+    return s.arena.bounds.x_max_m - s.arena.bounds.x_min_m;
+  };
+  const auto sheep_per_dog = [](const er::Scenario& s) {
+    return static_cast<double>(s.sheep_list().size()) / static_cast<double>(s.dogs_list().size());
+  };
   for (const std::string f :
        {"scaled_6dogs_50sheep", "scaled_10dogs_100sheep", "scaled_20dogs_300sheep"}) {
     const auto s = er::load_scenario(std::string(SCENARIO_DIR) + "/generalisation/" + f + ".yaml");
@@ -98,6 +107,10 @@ TEST(Scenario, ScaledCellsKeepPackingAndDensity) {
     EXPECT_LE(static_cast<double>(s.sheep_list().size()) * footprint_m2 / zone_m2, 0.25) << f;
     EXPECT_NEAR(starting_sheep_density(s) / density_3_5, 1.0, 0.02) << f;
     EXPECT_EQ(s.robot_dynamics, "planar") << f;
+    const double scale =
+        std::max(width_m(s) / width_m(cell_3_5), sheep_per_dog(s) / sheep_per_dog(cell_3_5));
+    EXPECT_GE(s.time_limit_s, cell_3_5.time_limit_s * scale - 1e-9) << f;
+    EXPECT_LE(s.time_limit_s, cell_3_5.time_limit_s * scale + 60.0) << f;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       EXPECT_EQ(er::place_robots(s, seed).size(), s.robots.size()) << f << " seed " << seed;
     }
