@@ -37,6 +37,7 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("scare_radius_m", &p->scare_radius_m, 0.0, 100.0)
       .bind("stall_window_s", &p->stall_window_s, 1e-3, 1e6)
       .bind("stall_progress_m", &p->stall_progress_m, 0.0, 100.0)
+      .bind("engage_radius_m", &p->engage_radius_m, 0.0, 1e6)
       .bind("exhaustion_s", &p->exhaustion_s, 0.0, 1e6)
       .bind("standstill_s", &p->standstill_s, 1e-3, 1e6)
       .bind("standstill_m", &p->standstill_m, 0.0, 100.0)
@@ -288,14 +289,21 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
     still_dog_m_ = obs.position_m;
     still_sheep_m_ = s->position_m;
   }
-  if (target != progress_target_ || d < progress_distance_m_ - params_.stall_progress_m) {
+  // The no-progress clock runs only while the dog is within reach of its sheep: a dog still on
+  // its way to a far sheep has not failed on it yet. Counting the journey exhausted the antigen
+  // of a lone dog before it arrived, and it ran between two sheep for the rest of the episode.
+  const bool engaged = (obs.position_m - s->position_m).norm() <= params_.engage_radius_m;
+  if (target != progress_target_ || !engaged ||
+      d < progress_distance_m_ - params_.stall_progress_m) {
+    const bool same = target == progress_target_;
     progress_target_ = target;
     progress_distance_m_ = d;
     progress_time_s_ = obs.time_s;
-    return;
+    if (!same) return;
   }
   // A stalled scene: no progress for stall_window_s, or the dog standing (at its goal, or held
-  // there) and the sheep not answering for standstill_s: a jammed square sheep, a balance.
+  // there, near or far) and the sheep not answering for standstill_s: a jammed square sheep, a
+  // balance.
   const bool standing = obs.time_s - still_since_s_ >= params_.standstill_s;
   if (obs.time_s - progress_time_s_ >= params_.stall_window_s || standing) {
     still_since_s_ = obs.time_s;
@@ -452,6 +460,35 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
              : clamped(obs.arena.bounds, first, params_.wall_clearance_m);
 }
 
+Eigen::Vector2d ImmunePlusDog::obstacle_detour(const Observation& obs,
+                                               const Eigen::Vector2d& goal) const {
+  // The dog's centre keeps wall_clearance_m from a body as from a wall. Of the discs whose
+  // clearance the straight way to the goal crosses, the nearest to the dog is gone round by
+  // the tangent on the goal's side; a dog heading straight at a goal beyond a failed peer
+  // stood where the peer's repulsion balanced the goal's attraction (dog_failure, issue 27).
+  std::vector<herding_geometry::Circle> discs;
+  for (const auto& o : obs.arena.obstacles) discs.push_back(o.circle);
+  discs.insert(discs.end(), obs.failed_robots.begin(), obs.failed_robots.end());
+  const Eigen::Vector2d& X = obs.position_m;
+  double nearest_m = 1e300;
+  Eigen::Vector2d way = goal;
+  for (const auto& c : discs) {
+    const Eigen::Vector2d C(c.x_m, c.y_m);
+    const double R = c.radius_m + params_.wall_clearance_m;
+    const Eigen::Vector2d to_dog = X - C, to_goal = goal - C;
+    const double dog_m = to_dog.norm();
+    if (dog_m <= R || to_goal.norm() <= R || segment_distance(X, goal, C) >= R) continue;
+    if (dog_m >= nearest_m) continue;
+    nearest_m = dog_m;
+    const double phi = std::acos(std::min(1.0, R / dog_m));
+    const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
+    const double a = std::atan2(to_dog.y(), to_dog.x()) + (cross >= 0 ? phi : -phi);
+    way = clamped(obs.arena.bounds, C + 1.05 * R * Eigen::Vector2d(std::cos(a), std::sin(a)),
+                  params_.wall_clearance_m);
+  }
+  return way;
+}
+
 Eigen::Vector2d ImmunePlusDog::wall_guard(const Observation& obs, const Eigen::Vector2d& v) const {
   // Nearer a wall than wall_escape_m a 7.5 cm square robot cannot turn on the spot (its
   // corners reach 5.3 cm out), and one flush with the wall cannot turn at all: facing the wall
@@ -482,8 +519,8 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   // scare_radius_m, so a passing dog does not set them off.
   const Eigen::Vector2d& X = obs.position_m;
   const Eigen::Vector2d& sheep_m = find_sheep(obs, target)->position_m;
-  const Eigen::Vector2d goal =
-      pen_detour(obs, approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m)));
+  const Eigen::Vector2d goal = obstacle_detour(
+      obs, pen_detour(obs, approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m))));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
   for (const auto& dog : obs.dogs) F += field_.repulsive_force_point(X, dog.position_m);
   // Obstacles (a failed robot among them) repel as the paper's field has them do: a dog that

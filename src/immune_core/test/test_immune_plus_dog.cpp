@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "immune_core/immune_plus_dog.hpp"
 #include "immune_core/paper_sheep.hpp"
@@ -195,6 +196,38 @@ TEST(ImmunePlusDog, StandingDogAndSheepExhaustTheAntigenEarly) {
   ASSERT_GT(ImmunePlusParams{}.stall_window_s, 2.0);
 }
 
+// The dog's targets over 5 s in which it walks towards sheep 11 (from 1.0 m to 0.5 m away,
+// never within engage_radius_m) and no sheep moves; sheep 12 is farther.
+std::vector<std::uint32_t> targets_walking_to_a_far_sheep(ImmunePlusDog* d) {
+  Observation o = scene(1, {1.0, -0.5});
+  o.sheep = {{11, {0.0, -0.5}}, {12, {-0.6, 0.6}}};
+  std::vector<std::uint32_t> targets;
+  for (int k = 0; k < 250; ++k) {
+    o.tick = static_cast<std::uint64_t>(k);
+    o.time_s = 0.02 * k;
+    o.position_m = {1.0 - 0.002 * k, -0.5};
+    targets.push_back(d->decide(o, {}).target_sheep_id);
+  }
+  return targets;
+}
+
+// Tests that the no-progress window counts only once the dog is within engage_radius_m of its
+// sheep: on its way to a far sheep it keeps it past stall_window_s; counted from the start
+// (engage_radius_m large) the antigen died off on the way and the dog turned to the other
+// sheep, and a lone dog ran between two sheep for the rest of the episode (issue 27).
+TEST(ImmunePlusDog, NoProgressCountsOnlyOnceTheDogIsNearItsSheep) {
+  ImmunePlusDog d;
+  const auto near_rule = targets_walking_to_a_far_sheep(&d);
+  ASSERT_EQ(near_rule.front(), 11u);
+  for (std::size_t k = 0; k < near_rule.size(); ++k) ASSERT_EQ(near_rule[k], 11u) << "tick " << k;
+  ImmunePlusParams p;
+  p.engage_radius_m = 100.0;
+  ImmunePlusDog counted_from_start(p);
+  const auto from_start = targets_walking_to_a_far_sheep(&counted_from_start);
+  EXPECT_EQ(from_start.front(), 11u);
+  EXPECT_EQ(from_start.back(), 12u);
+}
+
 // Tests that an obstacle (a failed dog among them, issue 27 item 6) repels the driving dog as
 // the paper's field has it: beside one, the dog's velocity turns away from it; before, the dog
 // ignored a failed peer, drove into its body and stood there.
@@ -207,6 +240,22 @@ TEST(ImmunePlusDog, FailedDogRepelsTheDrivingDog) {
   o.failed_robots = {{wreck_m.x(), wreck_m.y(), 0.0375}};
   const Eigen::Vector2d v = blocked_dog.decide(o, {}).velocity_mps;
   EXPECT_GT((v - free_v).dot(o.position_m - wreck_m), 0.05);
+}
+
+// Tests that a dog whose straight way to its driving point passes a failed robot heads round
+// it by the tangent (issue 27 item 6): it turns well off the straight line, where before it
+// drove at the goal beyond the robot and stood where the robot's repulsion balanced it.
+TEST(ImmunePlusDog, DogGoesRoundAFailedRobotOnItsWay) {
+  Observation o = scene(1, {-0.4, 0.0});
+  o.sheep = {{11, {0.2, 0.0}}};
+  ImmunePlusDog free_dog, blocked_dog;
+  const Eigen::Vector2d free_v = free_dog.decide(o, {}).velocity_mps;
+  ASSERT_GT(free_v.x(), 0.0);
+  ASSERT_GT(free_v.y() / free_v.norm(), -0.2);  // nearly straight along +x
+  o.failed_robots = {{-0.2, 0.0, 0.0375}};
+  const Eigen::Vector2d v = blocked_dog.decide(o, {}).velocity_mps;
+  EXPECT_GT(v.x(), 0.0);
+  EXPECT_LT(v.y() / v.norm(), -0.4);  // round it, on the side of the goal (below the line)
 }
 
 // Tests that a sheep whose way to the zone centre is blocked by a penned sheep is aimed past

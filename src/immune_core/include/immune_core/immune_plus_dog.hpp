@@ -19,7 +19,8 @@
 //   exhaustion_s (its antibody dies off); a dog whose chosen antibody is so dying while a
 //   peer waits releases the antigen (expresses none, waits clear of the sheep) instead of
 //   holding it and keeping that peer suppressed: the peer is free to take it (the stalls of
-//   issue 27); a dog alone keeps it;
+//   issue 27); a dog alone keeps it; the no-progress clock runs only while the dog is within
+//   engage_radius_m of its sheep (the way there is not a failure);
 // * a sheep is aimed at the zone centre unless sheep already in the zone block the way, then at
 //   the nearest free point inside the zone;
 // * dogs sharing a group split it laterally, each driving the rear member of its slice;
@@ -36,7 +37,8 @@
 // * near a wall the driving point is where the sheep's flight, sliding along the wall as
 //   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls);
 // * penned sheep flee a dog like any other: a dog whose way crosses the zone goes round it
-//   (pen_clearance_m outside its edge), and a waiting dog keeps out of their flight range.
+//   (pen_clearance_m outside its edge), and a waiting dog keeps out of their flight range;
+// * a dog whose way crosses an obstacle or a failed robot goes round it by the tangent.
 #pragma once
 
 #include <cstdint>
@@ -64,6 +66,9 @@ struct ImmunePlusParams {
   double scare_radius_m = 0.4;
   double stall_window_s = 4.0;
   double stall_progress_m = 0.03;
+  /// stall_window_s counts only while the dog is this near its driven sheep (on its way there
+  /// it has not failed yet); the sheep's flight range, 0.35 m, and a margin.
+  double engage_radius_m = 0.4;
   double exhaustion_s = 3.0;
   /// Dog and driven sheep both within standstill_m of where they stood standstill_s ago: the
   /// response failed (its antigen is exhausted as after stall_window_s without progress).
@@ -135,6 +140,9 @@ class ImmunePlusDog : public DogStrategy {
                                     const Eigen::Vector2d& goal);
   /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen.
   Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
+  /// `goal`, or a tangent point round the nearest obstacle or failed robot whose clearance
+  /// (wall_clearance_m) the straight way to it crosses.
+  Eigen::Vector2d obstacle_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
   /// The velocity `v` made drivable for the dog's square body within wall_escape_m of a wall.
   Eigen::Vector2d wall_guard(const Observation& obs, const Eigen::Vector2d& v) const;
   Eigen::Vector2d drive(const Observation& obs, const SheepGroup& group, std::uint32_t target);
