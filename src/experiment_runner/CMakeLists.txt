@@ -93,9 +93,10 @@ if(BUILD_TESTING)
   # bus.mcap is checked with herding_recording's MCAP reader and CDR decoder (test support).
   herding_add_gtest(test_run_cli SOURCES test/test_run_cli.cpp
     LIBRARIES experiment_runner herding_recording::testing DOMAIN_ID 71 TIMEOUT 170)
-  # A DDS episode with every core busy (and the runner niced below its children).
+  # DDS episodes with every core busy: one with the runner niced below its children, and 30
+  # short lockstep ones against the in-process result (issue 28's stress test).
   herding_add_gtest(test_recording_under_load SOURCES test/test_recording_under_load.cpp
-    LIBRARIES experiment_runner DOMAIN_ID 171 TIMEOUT 170)
+    LIBRARIES experiment_runner DOMAIN_ID 171 TIMEOUT 500)
   # A wall-clock episode: alone (REALTIME), so lockstep episodes cannot starve it.
   herding_add_gtest(test_realtime_episode SOURCES test/test_realtime_episode.cpp
     DOMAIN_ID 141 TIMEOUT 170 REALTIME)
@@ -127,11 +128,17 @@ if(BUILD_TESTING)
   target_compile_definitions(test_slurm_batch PRIVATE
     SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
     EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
-  # Each case runs 12 episodes in both engines (the DDS ones in lockstep, ~0.3-1 s each).
+  # A dog strategy and a sheep model that throw (the fault-parity cases load it).
+  add_library(test_throwing_plugin MODULE test/throwing_plugin.cpp)
+  target_link_libraries(test_throwing_plugin PRIVATE immune_core::immune_core)
+  # Each case runs 12 episodes in both engines (the DDS ones in lockstep, ~0.3-1 s each); the
+  # fault cases one or two.
   herding_add_gtest(test_engine_parity SOURCES test/test_engine_parity.cpp
-    LIBRARIES experiment_runner DOMAIN_ID 74 TIMEOUT 400)
+    LIBRARIES experiment_runner DOMAIN_ID 74 TIMEOUT 500)
+  add_dependencies(test_engine_parity test_throwing_plugin)
   target_compile_definitions(test_engine_parity PRIVATE
-    PARITY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/parity")
+    PARITY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/parity"
+    THROWING_PLUGIN="$<TARGET_FILE:test_throwing_plugin>")
 endif()
 
 find_package(benchmark QUIET)

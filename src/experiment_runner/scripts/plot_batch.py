@@ -53,7 +53,9 @@ def main():
         # Above the bar (and its interval), dark: readable on a 0% bar too.
         label = "no result" if r != r else f"{r:.0f}%"
         top = 0 if r != r else r + hi[i]
-        ax1.text(i, top + 2, f"{label}\nn={c['episodes']}", ha="center", va="bottom",
+        # Degraded results (a tick missing, a controller lost or late) are said on the bar.
+        degraded = f"\n{c['degraded']} DEGRADED" if c.get("degraded") else ""
+        ax1.text(i, top + 2, f"{label}\nn={c['episodes']}{degraded}", ha="center", va="bottom",
                  color="black", fontsize=8)
     ax1.set_ylim(0, 120)
     ax1.set_ylabel("success rate (%) with 95% Wilson interval")

@@ -60,6 +60,10 @@ def save(fig, folder, name):
 def title(summary):
     herd = summary.get("time_to_herd_s")
     result = f"herded in {herd:.1f} s" if herd is not None else summary["outcome"].replace("_", " ")
+    if summary.get("degraded"):
+        # Not a plain result (a tick missing from the record, a controller lost or late).
+        why = ", ".join(summary.get("degraded_by", [])) or "faults"
+        result += f" - DEGRADED ({why})"
     return f"{summary['scenario']} - {summary['strategy']}, seed {summary['seed']}: {result}"
 
 

@@ -655,7 +655,19 @@ struct Cell {
   std::vector<double> fraction_end;
   std::vector<double> stalled_s;  // summaries of older versions have none: left out
   std::map<std::string, std::vector<double>> reach_s;  // "50" -> times, +inf: never
+  std::set<std::string> distinct_episodes;             // episode_identity() of each herding result
 };
+
+// What an episode was, whatever seed or machine ran it: its summary without the seed and the
+// run's own fields. Equal for two seeds: the seed changed nothing (issue 28, item 6).
+std::string episode_identity(const nlohmann::json& summary) {
+  nlohmann::json j = summary;
+  for (const char* run_key : {"seed", "mode", "engine", "wall_time_s", "realtime_factor", "cpu_s",
+                              "wall_phases_s", "memory", "faults", "scenario_file"}) {
+    j.erase(run_key);
+  }
+  return j.dump();
+}
 
 // An episode stalled longer than this is counted apart (table.md; issue 27's target is none).
 constexpr double kStalledLongS = 5.0;
@@ -701,6 +713,7 @@ void tally_summaries(const Summaries& summaries, Tally& t) {
       continue;
     }
     ++c.n;
+    c.distinct_episodes.insert(episode_identity(j));
     if (j.value("degraded", false)) ++c.degraded;
     const bool ok = outcome == "success";
     if (ok) {
@@ -806,6 +819,18 @@ nlohmann::json cell_statistics(const std::string& st, const Cell& c, std::ostrea
   return j;
 }
 
+// Seeds that are not samples: every episode of the strategy the same (fixed starts, no noise,
+// no random layout). Said on stderr and in results.json, with what would make them differ.
+std::optional<std::string> identical_seeds_warning(const std::string& st, const Cell& c) {
+  if (c.n < 2 || c.distinct_episodes.size() != 1) return std::nullopt;
+  return st + ": all " + std::to_string(c.n) +
+         " seeds gave the same episode (the scenario has no source of randomness: fixed "
+         "starts, no perception noise, no random layout), so they are one sample, not " +
+         std::to_string(c.n) +
+         "; add randomness with --start-jitter-m M (or episode.start_jitter_m, robot regions, "
+         "placement.zone_region, perception noise)";
+}
+
 void warn_failed_runs(const std::string& st, const Cell& c) {
   if (c.failed == 0) return;
   std::string which;
@@ -834,9 +859,15 @@ nlohmann::json merge_batches(const std::vector<std::string>& dirs, const std::st
          "switches_mean,in_zone_end_mean,in_zone_end_low,in_zone_end_high,in_zone_end_median,"
          "t50_median_s,t50_low_s,t50_high_s,t90_median_s,t90_low_s,t90_high_s,t100_median_s,"
          "t100_low_s,t100_high_s,stalled_median_s,stalled_q90_s,stalled_max_s,stalled_over_5s\n";
+  res["warnings"] = nlohmann::json::array();
   for (const auto& [st, c] : t.cells) {
     res["strategies"][st] = cell_statistics(st, c, csv);
+    res["strategies"][st]["distinct_episodes"] = c.distinct_episodes.size();
     warn_failed_runs(st, c);
+    if (const auto same = identical_seeds_warning(st, c)) {
+      std::cerr << "experiment_runner merge: warning: " << *same << "\n";
+      res["warnings"].push_back(*same);
+    }
   }
   fs::create_directories(out_dir);
   write_file_atomic(out_dir + "/episodes.csv", t.episodes_csv.str());
@@ -921,6 +952,9 @@ std::string results_table_markdown(const nlohmann::json& res) {
     line.pop_back();  // the newline: the partial-success columns follow
     o << line << partial_success_cells(j) << stalled_cells(j) << "\n";
   }
+  // Under the table, where its numbers are read: seeds that were not samples.
+  for (const auto& w : res.value("warnings", nlohmann::json::array()))
+    o << "\n**Warning:** " << w.get<std::string>() << "\n";
   return o.str();
 }
 

@@ -1,5 +1,6 @@
 #include "dds_episode.hpp"
 
+#include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -86,6 +87,29 @@ void note_child_stats(const std::string& path, EpisodeMonitor* monitor) {
       monitor->note_fault("agent." + it.key(), it.value().get<std::uint64_t>(), t, {{"by", who}});
     }
   }
+}
+
+// What a child that exited wrote as its controller's exception (--stats "controller_error";
+// herding_agents' RuntimeStats), if it did: the episode then ends `error` with that text, as
+// the in-process engine ends it (issue 28), not as a child that failed.
+std::optional<std::string> controller_error(const std::string& stats_path) {
+  std::ifstream in(stats_path);
+  if (!in) return std::nullopt;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("units") || !j["units"].is_array()) return std::nullopt;
+  for (const nlohmann::json& u : j["units"]) {
+    if (u.contains("controller_error") && u["controller_error"].is_string())
+      return u["controller_error"].get<std::string>();
+  }
+  return std::nullopt;
+}
+
+// The --stats file of a child by its supervisor name ("dog_agent[3]" -> dog_3.stats.json).
+std::string stats_file_of(const std::string& child) {
+  const std::string dog = "dog_agent[";
+  if (child.rfind(dog, 0) == 0)
+    return "dog_" + child.substr(dog.size(), child.size() - dog.size() - 1) + ".stats.json";
+  return child + ".stats.json";
 }
 
 // The credentials of a secured episode (`dir` empty: unsecured): the runner's own, after
@@ -205,6 +229,7 @@ class DdsEpisode {
   void start_due_dogs();
   void dispatch_due_events();
   void send_control(const EventSpec& e);
+  void kill_due_agents();
   void on_world_state(const hm::WorldState& w, dds_instance_handle_t writer);
   void on_immune_signal(const hm::ImmuneSignal& sig, dds_instance_handle_t writer);
   void on_episode_event(const hm::EpisodeEvent& ev, dds_instance_handle_t writer);
@@ -230,7 +255,7 @@ class DdsEpisode {
   // scheduling.hpp). In real time they keep the default policy.
   std::string sched_;
   std::size_t dogs_at_start_ = 0;
-  const bool wait_for_start_;  // recorded lockstep episodes: START once the recorder matched
+  const bool wait_for_start_;  // recorded episodes: START once the recorder matched
   std::optional<Clock::time_point> start_sent_at_;
   EpisodeResult result_;
   std::optional<Clock::time_point> first_state_at_, finished_at_;
@@ -255,6 +280,7 @@ class DdsEpisode {
   bool got_first_ = false;
   std::uint64_t tick_ = 0;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> dog_starts_;  // (control tick, dog id)
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> agent_kills_;  // (tick, robot id)
   std::optional<BusGuard> guard_;  // outlives the recorder, whose taps consult it
   // How the runner's thread ended the episode, if it did.
   Outcome forced_ = Outcome::kRunning;
@@ -273,7 +299,7 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
       cfg_dir_(o.out_dir + "/config"),
       logs_(o.out_dir + "/logs/"),
       sched_(plan.realtime ? "default" : "batch"),
-      wait_for_start_(plan.recorded && !plan.realtime),
+      wait_for_start_(plan.recorded),
       reuse_(reuse),
       sup_(reuse ? reuse->sup : own_sup_) {
   getrusage(RUSAGE_SELF, &self_at_start_);
@@ -496,6 +522,10 @@ void DdsEpisode::dispatch_due_events() {
   while (next_event_ < s_.events.size() &&
          tick_ + kControlLead_ticks >= tick_at(s_, s_.events[next_event_].at_s)) {
     const EventSpec& e = s_.events[next_event_++];
+    if (e.kind == EventKind::kKillAgent) {
+      agent_kills_.emplace_back(tick_at(s_, e.at_s), e.robot_id);  // at its very tick
+      continue;
+    }
     if (e.kind == EventKind::kCommLoss || e.kind == EventKind::kSensorNoise) {
       monitor_.note_event(e.at_s, to_string(e.kind), {{"duration_s", e.duration_s}});
       continue;  // applied by the agents from their config (faults)
@@ -503,6 +533,22 @@ void DdsEpisode::dispatch_due_events() {
     send_control(e);
   }
   start_due_dogs();
+}
+
+// A kill_agent event due: the process is killed and the episode ends child_failed at that
+// tick, as the in-process engine ends it (the states after it are not judged).
+void DdsEpisode::kill_due_agents() {
+  for (const auto& [tick, robot_id] : agent_kills_) {
+    if (tick_ < tick || monitor_.finished()) continue;
+    const std::string name = agent_process_of(s_, robot_id);
+    monitor_.note_event(static_cast<double>(tick) / s_.control_rate_hz, "kill_agent",
+                        {{"process", name}});
+    sup_.kill(name, SIGKILL);
+    monitor_.note_fault("agent_killed", 1, monitor_.time_s(), {{"robot_id", robot_id}});
+    forced_ = Outcome::kChildFailed;  // the others are stopped, not asked to end
+    reason_ = agent_killed_reason(s_, robot_id, tick);
+    monitor_.abort(forced_, reason_);
+  }
 }
 
 void DdsEpisode::send_control(const EventSpec& e) {
@@ -562,6 +608,7 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
   monitor_.observe(obs);
   try {
     dispatch_due_events();
+    kill_due_agents();
   } catch (const std::exception& e) {
     monitor_.abort(Outcome::kError, std::string("timed event: ") + e.what());
   }
@@ -585,12 +632,26 @@ void DdsEpisode::on_episode_event(const hm::EpisodeEvent& ev, dds_instance_handl
   if (monitor_.finished() || !guard_->accept_event(ev, writer)) return;
   monitor_.note_fault(lost ? "controller_lost" : "deadline_missed", 1, hm::to_seconds(ev.stamp),
                       {{"tick", ev.tick}, {"robot_id", ev.robot_id}, {"detail", ev.detail}});
+  if (!lost) return;
+  // A controller that threw: its process wrote the exception to its stats file before its
+  // writers went away, and the world steps on without it, so a lockstep episode reached its
+  // time limit before the process's exit was polled. It ends `error` here, as in process.
+  const std::string child = agent_process_of(s_, ev.robot_id);
+  if (const auto threw = controller_error(logs_ + stats_file_of(child))) {
+    monitor_.note_fault("controller_exception", 1, monitor_.time_s(), {{"by", child}});
+    forced_ = Outcome::kError;
+    reason_ = *threw;
+    monitor_.abort(forced_, reason_);
+    bus_->waitset.wake();
+  }
 }
 
 // The world waits for START (clock.wait_for_start) until the recorder has matched, on its
 // own side, every writer of the episode's start: a volatile reader that matches a writer
 // late never gets what it wrote before, and the first ticks' states, commands and dog
 // signals were missing from records and judging (seen in the parity test and under load).
+// The world, in turn, publishes tick 0 only once its writers have matched our readers (the
+// other side of the match; issue 28).
 bool DdsEpisode::recorder_ready() const {
   return recorder_->matched_writers(hm::topics::kWorldState) >= 1 &&
          recorder_->matched_writers(hm::topics::kVelocityCommand) >= dogs_at_start_ + 1 &&
@@ -637,9 +698,15 @@ bool DdsEpisode::keep_supervising() {
   }
   for (const auto& exit : sup_.poll()) {
     reaped_.push_back(exit);
-    forced_ = Outcome::kChildFailed;
-    reason_ = exit.describe() + " during the episode; last lines of its log:\n" +
-              sup_.log_tail(exit.name);
+    if (const auto threw = controller_error(logs_ + stats_file_of(exit.name))) {
+      forced_ = Outcome::kError;
+      reason_ = *threw;
+      monitor_.note_fault("controller_exception", 1, monitor_.time_s(), {{"by", exit.name}});
+    } else if (forced_ == Outcome::kRunning) {
+      forced_ = Outcome::kChildFailed;
+      reason_ = exit.describe() + " during the episode; last lines of its log:\n" +
+                sup_.log_tail(exit.name);
+    }
   }
   if (forced_ != Outcome::kRunning) return false;
   const double quiet_s = seconds_since(last_progress_);
@@ -655,8 +722,7 @@ bool DdsEpisode::keep_supervising() {
   }
   if (got_first_ && quiet_s > o_.stall_timeout_s) {
     forced_ = Outcome::kError;
-    reason_ = "world stalled: no new tick for " + duration_text(o_.stall_timeout_s) +
-              " (last tick " + std::to_string(tick_) + ")";
+    reason_ = stall_reason(o_.stall_timeout_s, tick_);
     return false;
   }
   return true;
@@ -750,8 +816,10 @@ EpisodeResult DdsEpisode::finish(Outcome forced, const std::string& reason) {
   result_.wall_time_s = seconds_between(wall_start_, now);
   result_.sim_time_s = monitor_.time_s();
   result_.realtime_factor = result_.wall_time_s > 0 ? result_.sim_time_s / result_.wall_time_s : 0;
-  const auto run_start = first_state_at_.value_or(now);
+  // An episode that never reached tick 1 (a stall at tick 0) ran for no time, not for minus
+  // its start-up ("episode -3.00 s", issue 28).
   const auto run_end = finished_at_.value_or(now);
+  const auto run_start = std::min(first_state_at_.value_or(run_end), run_end);
   result_.startup_s = seconds_between(wall_start_, run_start);
   result_.run_s = seconds_between(run_start, run_end);
   result_.teardown_s = seconds_between(run_end, now);

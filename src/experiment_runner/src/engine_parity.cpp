@@ -98,18 +98,45 @@ ParityResult check_engine_parity(const EpisodePlan& planned, const std::string& 
   const std::string dir = out_dir + "/" + r.strategy + "_seed" + std::to_string(r.seed);
   InprocEpisodeOptions in;
   in.out_dir = dir + "/inproc";
+  in.stall_timeout_s = dds.stall_timeout_s;  // one stall limit for both engines
   r.inproc = run_inproc_episode(plan, in).outcome;
   DdsEpisodeOptions d = dds;
   d.out_dir = dir + "/dds";
   r.dds = run_dds_episode(plan, d).outcome;
-  if (r.inproc == Outcome::kError || r.dds == Outcome::kError ||
-      r.inproc == Outcome::kChildFailed || r.dds == Outcome::kChildFailed) {
-    r.differences.push_back(std::string("an engine failed: in-process ") + to_string(r.inproc) +
-                            ", DDS " + to_string(r.dds) + " (see " + dir + ")");
+  if (ended_by_fault(r.inproc) || ended_by_fault(r.dds)) {
+    r.differences = compare_fault_endings(in.out_dir, d.out_dir);
+    for (auto& difference : r.differences) difference += " (see " + dir + ")";
     return r;
   }
   r.differences = compare_episode_results(in.out_dir, d.out_dir);
   return r;
+}
+
+bool ended_by_fault(Outcome o) { return o != Outcome::kSuccess && o != Outcome::kTimeLimit; }
+
+std::vector<std::string> compare_fault_endings(const std::string& dir_a,
+                                               const std::string& dir_b) {
+  const auto a = nlohmann::json::parse(read_text(dir_a + "/summary.json"));
+  const auto b = nlohmann::json::parse(read_text(dir_b + "/summary.json"));
+  std::vector<std::string> out;
+  for (const char* key : {"outcome", "reason", "degraded", "degraded_by"}) {
+    if (a.value(key, nlohmann::json()) != b.value(key, nlohmann::json())) {
+      out.push_back(std::string("summary.json: ") + key + ": " +
+                    a.value(key, nlohmann::json()).dump() + " vs " +
+                    b.value(key, nlohmann::json()).dump());
+    }
+  }
+  // The fault that ended the episode is counted by both (the bus's own counters are DDS's).
+  const nlohmann::json none = nlohmann::json::object();
+  for (const char* kind : {"controller_exception", "agent_killed"}) {
+    const bool in_a = a.value("faults", none).contains(kind);
+    const bool in_b = b.value("faults", none).contains(kind);
+    if (in_a != in_b) {
+      out.push_back(std::string("summary.json: faults.") + kind + ": only in " +
+                    (in_a ? "first" : "second"));
+    }
+  }
+  return out;
 }
 
 }  // namespace experiment_runner

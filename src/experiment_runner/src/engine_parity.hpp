@@ -33,6 +33,16 @@ struct ParityResult {
 std::vector<std::string> compare_episode_results(const std::string& dir_a, const std::string& dir_b,
                                                  std::size_t limit = 20);
 
+// Whether a fault (not the herding) ended an episode: error, child_failed, interrupted.
+bool ended_by_fault(Outcome outcome);
+
+// An episode a fault ended is compared by how it ended, which must be the same in both
+// engines (issue 28's one fault model): the outcome (and so the exit code), the reason, and
+// `degraded` with what degraded it, and whether each counted the ending fault in `faults`.
+// Not its trajectories: over DDS the other processes run on until the runner has seen the
+// fault (a process's exit is polled every 50 ms), in process nothing runs after it.
+std::vector<std::string> compare_fault_endings(const std::string& dir_a, const std::string& dir_b);
+
 // Runs the planned episode in both engines (physics in process, lockstep over DDS: the plan's
 // engine and clock mode are set so) under `out_dir`/<strategy>_seed<N>/{inproc,dds}. `dds`
 // supplies executables and timeouts.

@@ -29,6 +29,23 @@ const char* to_string(Outcome o) {
   return "?";
 }
 
+std::string stall_reason(double timeout_s, std::uint64_t last_tick) {
+  return "world stalled: no new tick for " + duration_text(timeout_s) + " of wall time (last tick " +
+         std::to_string(last_tick) + "; a physics rate too high for this machine?)";
+}
+
+std::string agent_process_of(const Scenario& s, std::uint32_t robot_id) {
+  const RobotSpec* r = s.find(robot_id);
+  if (r != nullptr && r->role == Role::kSheep) return "sheep_agent";
+  return "dog_agent[" + std::to_string(robot_id) + "]";
+}
+
+std::string agent_killed_reason(const Scenario& s, std::uint32_t robot_id, std::uint64_t tick) {
+  return agent_process_of(s, robot_id) + " killed at tick " + std::to_string(tick) +
+         " (events: kill_agent, robot " + std::to_string(robot_id) +
+         "): the episode cannot go on without it";
+}
+
 EpisodeMonitor::EpisodeMonitor(const EpisodePlan& plan, std::string mode,
                                std::uint64_t signal_lag_ticks)
     : scenario_(plan.scenario),
@@ -146,12 +163,24 @@ void EpisodeMonitor::note_fault(const std::string& kind, std::uint64_t count, do
   note_event(time_s, "fault", d);
 }
 
-bool EpisodeMonitor::degraded() const {
-  for (const auto& [kind, n] : faults_) {
-    if (n > 0 && degrading(kind)) return true;
+std::vector<std::string> EpisodeMonitor::degraded_by() const {
+  std::vector<std::string> why;
+  // Only a herding result can be degraded. An episode a fault ended has none, and what
+  // followed that fault (the world reporting the controller of a process that stopped on an
+  // exception as lost) is part of it: it ends alike in both engines (issue 28).
+  if (outcome_ != Outcome::kRunning && outcome_ != Outcome::kSuccess &&
+      outcome_ != Outcome::kTimeLimit) {
+    return why;
   }
-  return false;
+  for (const auto& [kind, n] : faults_) {
+    if (n > 0 && degrading(kind)) why.push_back(kind);
+  }
+  // A record with a gap was judged on part of the episode (issue 28).
+  if (missing_ticks_ > 0) why.emplace_back("missing_ticks");
+  return why;
 }
+
+bool EpisodeMonitor::degraded() const { return !degraded_by().empty(); }
 
 void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
   judge_held();  // what was observed counts, up to the end
@@ -394,6 +423,7 @@ nlohmann::json EpisodeMonitor::summary() const {
   s["success"] = outcome_ == Outcome::kSuccess;
   s["reason"] = reason_;
   s["degraded"] = degraded();
+  s["degraded_by"] = degraded_by();
   s["faults"] = faults_;
   s["time_to_herd_s"] = time_to_herd_s_ ? nlohmann::json(*time_to_herd_s_) : nlohmann::json();
   s["sim_time_s"] = last_time_s_;

@@ -38,6 +38,15 @@ struct WorldObs {
 enum class Outcome { kRunning, kSuccess, kTimeLimit, kChildFailed, kInterrupted, kError };
 const char* to_string(Outcome outcome);
 
+// The reason a world that stalls ends its episode with (`error`), the same words in both
+// engines: no tick after `last_tick` within `timeout_s` of wall time.
+std::string stall_reason(double timeout_s, std::uint64_t last_tick);
+
+// A scenario's kill_agent event: the process that controls `robot_id` (its supervisor name,
+// "dog_agent[1]" or "sheep_agent") and the reason both engines end the episode with.
+std::string agent_process_of(const Scenario& s, std::uint32_t robot_id);
+std::string agent_killed_reason(const Scenario& s, std::uint32_t robot_id, std::uint64_t tick);
+
 class EpisodeMonitor {
  public:
   // `signal_lag_ticks`: a world state is judged once every dog in it (but one whose
@@ -79,13 +88,16 @@ class EpisodeMonitor {
   // A fault of the run rather than of the herding, `count` times (a lost controller, a missed
   // command deadline, stale commands, a rejected bus sample, an unknown sender): counted in
   // summary.json's "faults" and listed in events.jsonl (each kind's first kFaultEventsListed
-  // notes). A lost controller or a missed deadline marks the episode "degraded": its outcome
-  // may still be success, but not a plain one (summary.json "degraded", the text summary and
-  // batch tables say so).
+  // notes). A lost controller, a missed deadline or a world state that never reached the
+  // monitor (missing_ticks) marks the episode "degraded": its outcome may still be success,
+  // but not a plain one (summary.json "degraded" and "degraded_by", the text summary, the
+  // episode figures and batch tables say so). An episode a fault ended (error, child_failed,
+  // interrupted) has no result to degrade: its outcome says it, its faults are still listed.
   static constexpr std::size_t kFaultEventsListed = 100;
   void note_fault(const std::string& kind, std::uint64_t count, double time_s,
                   const nlohmann::json& detail = {});
   bool degraded() const;
+  std::vector<std::string> degraded_by() const;  // what degraded it: fault kinds, missing_ticks
   const std::map<std::string, std::uint64_t>& faults() const { return faults_; }
   // Ends the episode for a reason other than success/time limit.
   void abort(Outcome outcome, const std::string& reason);

@@ -34,6 +34,11 @@ void outcome_lines(const json& s, std::ostringstream& o) {
   if (!s["reason"].get<std::string>().empty()) {
     o << "reason: " << s["reason"].get<std::string>() << "\n";
   }
+  if (s.value("degraded", false)) {
+    o << "DEGRADED (not a plain result):";
+    for (const auto& why : s.value("degraded_by", json::array())) o << " " << why.get<std::string>();
+    o << "\n";
+  }
 }
 
 // What a reader must not miss: lost ticks, stalls, dog failures and who took over, faults.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include "herding_control/agent_config.hpp"
@@ -25,6 +26,13 @@ namespace hc = herding_control;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// A controller threw (ControllerHost::Answer::error): the episode ends `error` with its text,
+// the very reason a DDS episode ends with when the agent process stops on it (issue 28).
+class ControllerFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // The controllers of one episode, as the DDS episode starts them: one host per dog process,
 // one for the sheep process with every sheep of the scenario.
@@ -94,12 +102,12 @@ class InprocAgents {
     std::vector<hc::RobotCommand> commands;
     for (auto& dog : dogs_) {
       hc::ControllerHost::Answer ans = dog->answer(w, a);
-      if (!ans.error.empty()) throw std::runtime_error("dog strategy: " + ans.error);
+      if (!ans.error.empty()) throw ControllerFailure(ans.error);
       commands.insert(commands.end(), ans.commands.begin(), ans.commands.end());
       broadcast->insert(broadcast->end(), ans.signals.begin(), ans.signals.end());
     }
     hc::ControllerHost::Answer ans = sheep_->answer(w, a);
-    if (!ans.error.empty()) throw std::runtime_error("sheep model: " + ans.error);
+    if (!ans.error.empty()) throw ControllerFailure(ans.error);
     commands.insert(commands.end(), ans.commands.begin(), ans.commands.end());
     for (auto& dog : dogs_) {
       for (const auto& sig : *broadcast) dog->hear(sig, w.time_s);
@@ -148,12 +156,13 @@ class InprocEpisode {
         if (!step()) break;
         const double tick_s = std::chrono::duration<double>(Clock::now() - tick_start).count();
         if (tick_s > o_.stall_timeout_s) {
-          return finish(Outcome::kError, "stalled: tick " + std::to_string(tick_) + " took " +
-                                             std::to_string(tick_s) + " s of wall time (limit " +
-                                             std::to_string(o_.stall_timeout_s) +
-                                             " s; a physics rate too high for this machine?)");
+          return finish(Outcome::kError, stall_reason(o_.stall_timeout_s, tick_));
         }
       }
+      if (killed_) return finish(Outcome::kChildFailed, *killed_);
+    } catch (const ControllerFailure& e) {
+      monitor_.note_fault("controller_exception", 1, monitor_.time_s(), {{"by", "in-process"}});
+      return finish(Outcome::kError, e.what());
     } catch (const std::exception& e) {
       return finish(Outcome::kError, std::string("in-process engine: ") + e.what());
     }
@@ -177,6 +186,15 @@ class InprocEpisode {
     const hc::WorldSnapshot w = world_->snapshot();
     tick_ = w.tick;
     if (monitor_.observe(to_obs(w)) != Outcome::kRunning) return false;
+    // A kill_agent event due: its agent is gone at this tick, and so is the episode (over
+    // DDS the runner kills the process when it sees this tick's state).
+    for (const EventSpec& e : s_.events) {
+      if (e.kind != EventKind::kKillAgent || tick_at(s_, e.at_s) > w.tick) continue;
+      monitor_.note_event(e.at_s, "kill_agent", {{"process", agent_process_of(s_, e.robot_id)}});
+      monitor_.note_fault("agent_killed", 1, monitor_.time_s(), {{"robot_id", e.robot_id}});
+      killed_ = agent_killed_reason(s_, e.robot_id, tick_at(s_, e.at_s));
+      return false;
+    }
     for (const auto& r : w.robots) {
       if (r.role == hc::Role::kDog && !agents_->started(r.id)) agents_->start_dog(r.id);
     }
@@ -201,6 +219,7 @@ class InprocEpisode {
   void apply_due_events(std::uint64_t tick) {
     while (next_event_ < s_.events.size() && tick >= tick_at(s_, s_.events[next_event_].at_s)) {
       const EventSpec& e = s_.events[next_event_++];
+      if (e.kind == EventKind::kKillAgent) continue;  // step() ends the episode on it
       const RobotSpec* r = s_.find(e.robot_id);
       nlohmann::json detail = {{"duration_s", e.duration_s}};
       if (r != nullptr) detail["robot"] = r->name;
@@ -261,6 +280,7 @@ class InprocEpisode {
   herding_geometry::ArenaConfig arena_;
   std::size_t next_event_ = 0;
   std::uint64_t tick_ = 0;  // of the step running, for the stall check's message
+  std::optional<std::string> killed_;  // a kill_agent event ended the episode: the reason
 };
 
 }  // namespace

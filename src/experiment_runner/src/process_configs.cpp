@@ -174,7 +174,8 @@ ProcessConfigs ProcessConfigs::make(const EpisodePlan& plan) {
     y << YAML::Key << "startup_timeout_s" << YAML::Value << 30.0;
     // With the runner recording, tick 0 waits for its START: it sends it once its recorder has
     // matched every writer, so the recording (and the judging) has the episode from tick 0.
-    if (plan.recorded && !plan.realtime) y << YAML::Key << "wait_for_start" << YAML::Value << true;
+    // Real time too: it published tick 0 before the recorder matched (issue 28).
+    if (plan.recorded) y << YAML::Key << "wait_for_start" << YAML::Value << true;
     y << YAML::EndMap;
     // A little past the limit: the runner ends the episode, the world must not stop first.
     y << YAML::Key << "max_ticks" << YAML::Value << tick_at(s, s.time_limit_s) + 50;

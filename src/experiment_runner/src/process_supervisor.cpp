@@ -134,6 +134,13 @@ std::vector<ChildExit> ProcessSupervisor::poll() {
   return out;
 }
 
+bool ProcessSupervisor::kill(const std::string& name, int signal) {
+  for (const auto& [pid, child] : children_) {
+    if (child.name == name) return ::kill(pid, signal) == 0;
+  }
+  return false;
+}
+
 std::vector<ChildExit> ProcessSupervisor::stop_all(double grace_s) {
   std::vector<ChildExit> out;
   std::set<pid_t> group;

@@ -45,6 +45,8 @@ class ProcessSupervisor {
   // The CPU each running child has used so far (from /proc; a child that cannot be read
   // counts 0), as ChildExit records that are not exits: name, pid and CPU only.
   std::vector<ChildExit> cpu_so_far() const;
+  // Sends `signal` to the running child called `name`; false if there is none.
+  bool kill(const std::string& name, int signal);
   // Reaps children that exited since the last call (non-blocking).
   std::vector<ChildExit> poll();
   // SIGINT to every running child, SIGKILL to those still alive after grace_s. Returns their

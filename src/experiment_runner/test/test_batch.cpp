@@ -517,3 +517,33 @@ TEST(Batch, MergeReportsStalledTime) {
   EXPECT_NE(rows.find(",7.250000,false\n"), std::string::npos) << rows;
   fs::remove_all(m);
 }
+
+// Tests that a batch whose seeds all gave the same episode (no source of randomness) says so,
+// on stderr, in results.json and under table.md, naming --start-jitter-m; and that seeds
+// giving different episodes raise no warning (issue 28).
+TEST(Batch, MergeWarnsWhenEverySeedGivesTheSameEpisode) {
+  const std::string m = ::testing::TempDir() + "/batch_same_" + std::to_string(::getpid());
+  fs::remove_all(m);
+  for (const char* st : {"immune", "greedy"}) {
+    for (int i = 0; i < 3; ++i) {
+      nlohmann::json j = {{"outcome", "success"},
+                          {"seed", i + 1},
+                          {"strategy", st},
+                          {"wall_time_s", 1.0 + i},  // the run, not the episode
+                          {"time_to_herd_s", std::string(st) == "immune" ? 5.0 : 5.0 + i}};
+      write_text(m + "/episodes/" + st + "/seed_" + std::to_string(i + 1) + "/summary.json",
+                 j.dump());
+    }
+  }
+  const auto res = er::merge_batches({m}, m);
+  EXPECT_EQ(res["strategies"]["immune"]["distinct_episodes"], 1);
+  EXPECT_EQ(res["strategies"]["greedy"]["distinct_episodes"], 3);
+  ASSERT_EQ(res["warnings"].size(), 1u) << res["warnings"];
+  const std::string warning = res["warnings"][0].get<std::string>();
+  EXPECT_EQ(warning.rfind("immune: all 3 seeds gave the same episode", 0), 0u) << warning;
+  EXPECT_NE(warning.find("--start-jitter-m"), std::string::npos) << warning;
+  std::ifstream md(m + "/table.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("**Warning:** immune: all 3 seeds"), std::string::npos) << table;
+  fs::remove_all(m);
+}

@@ -238,13 +238,16 @@ TEST(EpisodeMonitor, PartialSuccessFractionReachTimesAndSeries) {
 
 // Tests that world states that never arrived (before the first one seen and between two) are
 // counted, listed as tick ranges in summary.json and events, and warned about in the text
-// summary, instead of the record passing for complete.
+// summary, instead of the record passing for complete; and that they make the episode
+// degraded (issue 28), a complete one not.
 TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
   const auto s = scenario();
   er::EpisodeMonitor complete(plan(s, 1, "immune"), "test");
   for (std::uint64_t k = 0; k < 30; ++k) complete.observe(at(k, 0.0, 0.0));
   EXPECT_EQ(complete.summary()["missing_ticks"], 0);
+  EXPECT_EQ(complete.summary()["degraded"], false);
   EXPECT_EQ(complete.text_summary().find("WARNING"), std::string::npos);
+  EXPECT_EQ(complete.text_summary().find("DEGRADED"), std::string::npos);
 
   er::EpisodeMonitor m(plan(s, 1), "test");
   for (std::uint64_t k = 2; k < 30; ++k) {
@@ -253,6 +256,11 @@ TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
   const auto j = m.summary();
   EXPECT_EQ(m.missing_ticks(), 7u);
   EXPECT_EQ(j["missing_ticks"], 7);
+  EXPECT_EQ(j["degraded"], true);
+  EXPECT_EQ(j["degraded_by"], nlohmann::json::array({"missing_ticks"}));
+  EXPECT_NE(m.text_summary().find("DEGRADED (not a plain result): missing_ticks"),
+            std::string::npos)
+      << m.text_summary();
   ASSERT_EQ(j["missing_tick_ranges"].size(), 2u);
   EXPECT_EQ(j["missing_tick_ranges"][0], nlohmann::json::array({0, 1}));
   EXPECT_EQ(j["missing_tick_ranges"][1], nlohmann::json::array({10, 14}));

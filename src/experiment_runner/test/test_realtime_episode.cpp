@@ -64,7 +64,9 @@ std::vector<Answers> exit_lines(const std::string& dir) {
 // load average of 25: 95%, where the old peer wait gave 71-89% there and half on an idle one). A
 // dog used to wait for each peer's signal of the previous tick as in lockstep; a peer that had
 // skipped that tick never sent it, so the dog skipped the next one, and the two dogs went on
-// skipping every other tick in turn (154 of 313).
+// skipping every other tick in turn (154 of 313). And that the record, on the secured bus (the
+// default), starts at tick 0 with no tick missing: the world used to publish before the
+// recorder had matched and lost ticks 0-19 (issue 28); it now waits for START as lockstep does.
 TEST(RealtimeEpisode, EveryControllerAnswersNearlyEveryTick) {
   const std::string out = ::testing::TempDir() + "/realtime_" + std::to_string(getpid());
   fs::remove_all(out);
@@ -74,6 +76,11 @@ TEST(RealtimeEpisode, EveryControllerAnswersNearlyEveryTick) {
           out + ".log"),
       0)
       << read(out + ".log");
+  const std::string summary = read(out + "/summary.json");
+  EXPECT_NE(summary.find("\"missing_ticks\": 0,"), std::string::npos) << summary;
+  EXPECT_EQ(read(out + "/trajectories.csv").find("\n0,"),
+            read(out + "/trajectories.csv").find('\n'))
+      << "the first row is not tick 0";
   const std::string world = read(out + "/logs/ode_world.log");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(world, m, std::regex(R"(ode_world: (\d+) ticks)"))) << world;

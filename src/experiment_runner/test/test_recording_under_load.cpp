@@ -18,7 +18,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine_parity.hpp"
+#include "herding_scenario/episode_plan.hpp"
+#include "inproc_episode.hpp"
+
 namespace fs = std::filesystem;
+namespace er = experiment_runner;
 
 namespace {
 
@@ -100,4 +105,51 @@ TEST(RecordingUnderLoad, EveryTickIsRecordedUnderACpuHog) {
   EXPECT_EQ(*ticks.begin(), 0);
   EXPECT_EQ(static_cast<std::size_t>(*ticks.rbegin() + 1), ticks.size()) << "a tick is missing";
   EXPECT_EQ(summary["ticks"].get<std::size_t>(), ticks.size());
+}
+
+// Tests that lockstep loses no tick under any load (issue 28): the same short DDS episode, on
+// new processes each time, repeated 30 times while every core runs a busy child, records
+// ticks 0..last every time and gives exactly the in-process episode. Not timed: the hogs only
+// make the start race (a writer matching the recorder after tick 0) and late samples likely.
+TEST(RecordingUnderLoad, RepeatedLockstepEpisodesLoseNoTickAndMatchInProcess) {
+  er::Scenario s = er::load_scenario(std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml");
+  s.time_limit_s = 1.0;  // 50 ticks: the start is what is under test, and 30 of them
+  er::EpisodeRequest request;
+  request.seed = 2;
+  const er::EpisodePlan plan = er::plan_episode(s, request);
+  const std::string out = ::testing::TempDir() + "lockstep_x30_" + std::to_string(getpid());
+  fs::remove_all(out);
+  er::InprocEpisodeOptions in;
+  in.out_dir = out + "/inproc";
+  ASSERT_EQ(er::run_inproc_episode(plan, in).outcome, er::Outcome::kTimeLimit);
+  constexpr int kRepeats = 30;
+  int lost_ticks = 0, different = 0;
+  std::string why;
+  {
+    // Two per core: more runnable processes than cores, as on the loaded machine of the issue.
+    const CpuHog hog(2 * sysconf(_SC_NPROCESSORS_ONLN));
+    ASSERT_GE(hog.size(), 2u);
+    for (int i = 0; i < kRepeats; ++i) {
+      er::DdsEpisodeOptions dds;
+      dds.verbose = false;
+      dds.out_dir = out + "/dds" + std::to_string(i);
+      const er::EpisodeResult r = er::run_dds_episode(plan, dds);
+      ASSERT_EQ(r.outcome, er::Outcome::kTimeLimit) << "episode " << i << ": " << r.report;
+      const auto summary = nlohmann::json::parse(read_text(dds.out_dir + "/summary.json"));
+      const auto missing = summary["missing_ticks"].get<int>();
+      if (missing > 0) {
+        lost_ticks += missing;
+        why +=
+            "\nepisode " + std::to_string(i) + ": missing " + summary["missing_tick_ranges"].dump();
+        EXPECT_TRUE(summary["degraded"].get<bool>()) << "a tick lost, yet not degraded";
+      }
+      const auto differences = er::compare_episode_results(in.out_dir, dds.out_dir, 3);
+      if (!differences.empty()) {
+        ++different;
+        why += "\nepisode " + std::to_string(i) + ": " + differences.front();
+      }
+    }
+  }
+  EXPECT_EQ(lost_ticks, 0) << why;
+  EXPECT_EQ(different, 0) << why;
 }

@@ -294,7 +294,8 @@ TEST(RunCli, ScenarioNameWithShellMetacharactersRunsNothing) {
 }
 
 // Tests that the in-process engine has a stall check as the DDS run has: a tick that takes
-// longer than stall_timeout_s of wall time ends the episode as an error saying so.
+// longer than stall_timeout_s of wall time ends the episode as an error saying so, in the
+// DDS run's words (test_engine_parity's WorldThatStalls holds both engines to them).
 TEST(RunCli, InprocTickSlowerThanTheStallTimeoutIsAnError) {
   const er::Scenario s = er::load_scenario(std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml");
   er::InprocEpisodeOptions o;
@@ -303,5 +304,8 @@ TEST(RunCli, InprocTickSlowerThanTheStallTimeoutIsAnError) {
   const er::EpisodeResult r = er::run_inproc_episode(er::plan_episode(s, {}), o);
   EXPECT_EQ(r.outcome, er::Outcome::kError);
   const auto j = read_json(o.out_dir + "/summary.json");
-  EXPECT_NE(j["reason"].get<std::string>().find("stalled: tick 0 took"), std::string::npos) << j;
+  EXPECT_NE(j["reason"].get<std::string>().find("world stalled: no new tick for"),
+            std::string::npos)
+      << j;
+  EXPECT_NE(j["reason"].get<std::string>().find("(last tick 0;"), std::string::npos) << j;
 }

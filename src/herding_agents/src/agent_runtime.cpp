@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -498,7 +499,12 @@ void AgentRuntime::answer(SteadyClock::time_point now) {
                     std::to_string(w.tick) +
                     " (not spawned yet, despawned, or a wrong robot id): it is told to stop");
   }
-  if (!a.error.empty()) diag_->drop("strategy.exception", a.error);
+  if (!a.error.empty()) {
+    // The episode ends `error`, as in process (issue 28): run() rethrows it, the process exits
+    // 1 with it in its --stats file, and the runner ends the episode with this very text.
+    episode_.stats.controller_error = a.error;
+    throw std::runtime_error(a.error);
+  }
   std::vector<RobotCommand> commands = std::move(a.commands);
   std::vector<immune_core::PeerSignal> signals = std::move(a.signals);
   // Signals of tick k go out before the commands of tick k (architecture.md, lockstep step 2):

@@ -4,7 +4,9 @@
 #include <exception>
 #include <utility>
 
+#include "herding_control/dog_brain.hpp"
 #include "herding_control/perception_model.hpp"
+#include "herding_control/sheep_brain.hpp"
 
 namespace herding_control {
 
@@ -12,11 +14,26 @@ namespace {
 std::uint32_t first_id(const RobotController& c) {
   return c.robot_ids().empty() ? 0 : c.robot_ids().front();
 }
+
+std::string behaviour_of(const AgentConfig& config, const RobotController& c) {
+  if (dynamic_cast<const DogBrain*>(&c) != nullptr)
+    return "dog strategy '" + config.strategy.name + "'";
+  if (dynamic_cast<const SheepBrain*>(&c) != nullptr)
+    return "sheep model '" + config.sheep_model.name + "'";
+  return "controller";
+}
+
+std::string robots_text(const std::vector<std::uint32_t>& ids) {
+  std::string text = ids.size() == 1 ? "robot " : "robots ";
+  for (std::size_t i = 0; i < ids.size(); ++i) text += (i ? "," : "") + std::to_string(ids[i]);
+  return text;
+}
 }  // namespace
 
 ControllerHost::ControllerHost(const AgentConfig& config,
                                std::unique_ptr<RobotController> controller)
     : controller_(std::move(controller)),
+      behaviour_(behaviour_of(config, *controller_)),
       self_id_(first_id(*controller_)),
       // Its own stream (salt 2): the brains draw perception with salts 0 and 1.
       faults_(config.perception, config.faults, mix_seed(config.seed, self_id_, 2)),
@@ -61,7 +78,8 @@ ControllerHost::Answer ControllerHost::answer(const WorldSnapshot& world,
   try {
     out.commands = controller_->decide(world, arena, peers, &out.signals);
   } catch (const std::exception& e) {
-    out.error = e.what();
+    out.error = behaviour_ + " (" + robots_text(controller_->robot_ids()) + ") threw at tick " +
+                std::to_string(world.tick) + ": " + e.what();
     out.commands.clear();
     out.signals.clear();
     for (std::uint32_t id : controller_->robot_ids()) out.commands.push_back({id, {}});

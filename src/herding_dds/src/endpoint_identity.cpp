@@ -39,4 +39,25 @@ bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   return true;
 }
 
+std::vector<dds_instance_handle_t> matched_readers_of(dds_entity_t writer, const std::string& guid) {
+  std::vector<dds_instance_handle_t> readers(16);
+  for (;;) {
+    const dds_return_t n = dds_get_matched_subscriptions(writer, readers.data(), readers.size());
+    check(n, "dds_get_matched_subscriptions");
+    if (static_cast<std::size_t>(n) <= readers.size()) {
+      readers.resize(static_cast<std::size_t>(n));
+      break;
+    }
+    readers.resize(static_cast<std::size_t>(n));  // more matched than room: ask again
+  }
+  std::vector<dds_instance_handle_t> of_guid;
+  for (dds_instance_handle_t r : readers) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, r);
+    if (!e) continue;  // unmatched meanwhile
+    if (hex(e->participant_key) == guid) of_guid.push_back(r);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return of_guid;
+}
+
 }  // namespace herding_dds

@@ -32,6 +32,8 @@ const char* to_string(EventKind kind) {
       return "comm_loss";
     case EventKind::kSensorNoise:
       return "sensor_noise";
+    case EventKind::kKillAgent:
+      return "kill_agent";
   }
   return "?";
 }
@@ -84,6 +86,20 @@ using herding_config::Range;
 
 constexpr double kBig = 1e9;
 constexpr std::uint64_t kMaxId = 4294967295u;
+// What an episode can run (issue 28): physics steps per control tick (10 ms of physics at
+// 1 MHz per tick of 100 Hz control), a day of simulated time, and 1e7 ticks (~2 GB of
+// trajectory rows for two robots).
+constexpr double kMaxPhysicsStepsPerTick = 10000;
+constexpr double kMaxTimeLimitS = 86400;
+constexpr double kMaxEpisodeTicks = 1e7;
+
+// snprintf into a string, for messages with numbers.
+template <typename... Args>
+std::string format(const char* f, Args... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), f, args...);
+  return buf;
+}
 const std::vector<std::pair<std::string, Role>> kRoles = {{"dog", Role::kDog},
                                                           {"sheep", Role::kSheep}};
 
@@ -349,13 +365,33 @@ void read_robot_model(const Node& n, Scenario* s) {
   if (!std::filesystem::is_regular_file(s->robot_urdf_path(), ec)) {
     n.fail_at("urdf", "no such file: " + s->robot_urdf_path());
   }
+  // The cap of every configuration file (herding_config::Document), before reading any of it:
+  // a 62.9 MB URDF was read whole by each process before it failed (issue 28).
+  const auto bytes = std::filesystem::file_size(s->robot_urdf_path(), ec);
+  if (!ec && static_cast<long long>(bytes) > herding_config::Document::kMaxFileBytes) {
+    n.fail_at("urdf", format("%s is %.1f MiB; a robot model may have at most %lld MiB",
+                             s->robot_urdf_path().c_str(), static_cast<double>(bytes) / (1 << 20),
+                             herding_config::Document::kMaxFileBytes >> 20));
+  }
   // Every requirement the world has of the model, checked now: it failed only once the world
   // loaded it, after start-up (and over DDS after four processes had started).
+  double footprint_m = 0.0;
   try {
-    ode_world::RobotModel::load_file(s->robot_urdf_path(),
-                                     {s->left_wheel_joint, s->right_wheel_joint});
+    footprint_m = ode_world::RobotModel::load_file(s->robot_urdf_path(),
+                                                   {s->left_wheel_joint, s->right_wheel_joint})
+                      .footprint_radius_m();
   } catch (const ode_world::ModelError& e) {
     n.fail_at("urdf", e.what());
+  }
+  // A robot wider than the arena cannot be placed anywhere in it (a 1e6 m collision box
+  // started every process before it failed).
+  const herding_geometry::Rect& b = s->arena.bounds;
+  const double room_m = std::min(b.x_max_m - b.x_min_m, b.y_max_m - b.y_min_m);
+  if (2.0 * footprint_m > room_m) {
+    n.fail_at("urdf", format("%s: the collision geometry spans %g m across (footprint radius "
+                             "%g m), more than the arena's %g m",
+                             s->robot_urdf_path().c_str(), 2.0 * footprint_m, footprint_m,
+                             room_m));
   }
 }
 
@@ -544,13 +580,38 @@ void read_clock(const Node& n, Scenario* s) {
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || ratio < 1) {
     n.fail_at("physics_rate_hz", "must be a whole multiple of control_rate_hz");
   }
+  // What the world can run: 1e6 Hz physics with 0.1 Hz control passed and ended "world
+  // stalled" (1e7 physics steps per tick; issue 28).
+  if (ratio > kMaxPhysicsStepsPerTick) {
+    n.fail_at("physics_rate_hz",
+              format("%g Hz with control_rate_hz %g Hz is %g physics steps per control tick; the "
+                     "world runs at most %g (a tick would outlast the stall timeout)",
+                     s->physics_rate_hz, s->control_rate_hz, ratio, kMaxPhysicsStepsPerTick));
+  }
+}
+
+// Durations against each other and against what the clock can run, once both sections are
+// read: an episode whose success needs more than its time, or that would take days.
+void check_durations(const Node& root, const Scenario& s) {
+  const Node episode = root.get("episode");
+  if (s.hold_time_s > s.time_limit_s) {
+    episode.fail_at("hold_time_s", format("%g s is longer than time_limit_s %g s: no episode could "
+                                          "succeed",
+                                          s.hold_time_s, s.time_limit_s));
+  }
+  const double ticks = s.time_limit_s * s.control_rate_hz;
+  if (ticks > kMaxEpisodeTicks) {
+    episode.fail_at("time_limit_s",
+                    format("%g s at control_rate_hz %g Hz is %g ticks; an episode has at most %g",
+                           s.time_limit_s, s.control_rate_hz, ticks, kMaxEpisodeTicks));
+  }
 }
 
 void read_episode(const Node& n, Scenario* s) {
   MapSchema(n)
-      .real("time_limit_s", &s->time_limit_s, Range::between(0.01, 1e6))
+      .real("time_limit_s", &s->time_limit_s, Range::between(0.01, kMaxTimeLimitS))
       .required()
-      .real("hold_time_s", &s->hold_time_s, Range::between(0, 1e6))
+      .real("hold_time_s", &s->hold_time_s, Range::between(0, kMaxTimeLimitS))
       .real("border_margin_m", &s->border_margin_m, Range::between(0, 1))
       .choice<std::string>("engine", &s->engine, {{"ode", "ode"}, {"point", "point"}})
       .boolean("pen_sheep", &s->pen_sheep)
@@ -564,7 +625,8 @@ EventSpec read_event(const Node& n, const Scenario& s) {
   static const std::vector<std::pair<std::string, EventKind>> kKinds = {
       {"fail", EventKind::kFail},          {"revive", EventKind::kRevive},
       {"spawn", EventKind::kSpawn},        {"despawn", EventKind::kDespawn},
-      {"comm_loss", EventKind::kCommLoss}, {"sensor_noise", EventKind::kSensorNoise}};
+      {"comm_loss", EventKind::kCommLoss}, {"sensor_noise", EventKind::kSensorNoise},
+      {"kill_agent", EventKind::kKillAgent}};
   EventSpec e;
   e.line = n.line();
   MapSchema schema(n);
@@ -578,11 +640,11 @@ EventSpec read_event(const Node& n, const Scenario& s) {
   herding_control::FaultWindow window;  // sensor_noise: the agents' perception keys
   switch (e.kind) {
     case EventKind::kCommLoss:
-      schema.real("duration_s", &e.duration_s, Range::between(1e-6, 1e6)).required();
+      schema.real("duration_s", &e.duration_s, Range::between(1e-6, kMaxTimeLimitS)).required();
       schema.real("drop_rate", &e.drop_rate, Range::between(0, 1)).required();
       break;
     case EventKind::kSensorNoise:
-      schema.real("duration_s", &e.duration_s, Range::between(1e-6, 1e6)).required();
+      schema.real("duration_s", &e.duration_s, Range::between(1e-6, kMaxTimeLimitS)).required();
       herding_control::perception_keys(schema, &window.perception);
       break;
     default:
@@ -683,6 +745,7 @@ Scenario read_scenario(const herding_config::Document& doc) {
       .section("events", [&](const Node& n) { read_events(n, &s); })
       .read();
   if (const auto bad = bad_name(s.name, true)) root.fail_at("name", *bad);
+  check_durations(root, s);
   check_spawns(s);
   check_sheep_sensing(root, s);
   return s;

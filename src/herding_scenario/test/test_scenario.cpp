@@ -353,3 +353,54 @@ TEST(Scenario, BadUrdfIsAScenarioError) {
   EXPECT_NE(std::string(e.what()).find("mass"), std::string::npos) << e.what();
   std::filesystem::remove(path);
 }
+
+// Tests that a URDF whose collision geometry is wider than the arena (a 1e6 m box), and a URDF
+// over the 16 MiB cap of every configuration file, are scenario errors naming
+// robot_model.urdf and the limit, so nothing starts (issue 28).
+TEST(Scenario, UrdfWiderThanTheArenaOrOverTheCapIsAScenarioError) {
+  std::ifstream in(std::string(URDF_DIR) + "/mirosot_robot.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string huge =
+      ::testing::TempDir() + "/huge_box_" + std::to_string(::getpid()) + ".urdf";
+  std::ofstream(huge) << replace(urdf, "<box size=\"0.075 0.075 0.065\"/>",
+                                 "<box size=\"1e6 1e6 0.065\"/>");
+  const auto wide = expect_error(kBase + "robot_model: {urdf: " + huge + "}\n");
+  EXPECT_EQ(wide.key(), "robot_model.urdf");
+  EXPECT_NE(std::string(wide.what()).find("more than the arena's"), std::string::npos)
+      << wide.what();
+  std::filesystem::remove(huge);
+  const std::string big = ::testing::TempDir() + "/big_" + std::to_string(::getpid()) + ".urdf";
+  {
+    std::ofstream out(big);
+    out << urdf;
+    const std::string comment = "<!--" + std::string(1 << 20, 'x') + "-->\n";
+    for (int i = 0; i < 17; ++i) out << comment;
+  }
+  const auto over = expect_error(kBase + "robot_model: {urdf: " + big + "}\n");
+  EXPECT_EQ(over.key(), "robot_model.urdf");
+  EXPECT_NE(std::string(over.what()).find("at most 16 MiB"), std::string::npos) << over.what();
+  std::filesystem::remove(big);
+}
+
+// Tests that clock rates the world cannot run (1e6 Hz physics with 0.1 Hz control: 1e7 steps
+// per tick), absurd or negative durations and a hold time longer than the episode are
+// scenario errors naming the key and the limit (issue 28).
+TEST(Scenario, RatesAndDurationsTheWorldCannotRunAreErrors) {
+  const auto rates =
+      expect_error(kBase + "clock: {physics_rate_hz: 1000000, control_rate_hz: 0.1}\n");
+  EXPECT_EQ(rates.key(), "clock.physics_rate_hz");
+  EXPECT_NE(std::string(rates.what()).find("at most 10000"), std::string::npos) << rates.what();
+  EXPECT_EQ(expect_error(replace(kBase, "time_limit_s: 60", "time_limit_s: -5")).key(),
+            "episode.time_limit_s");
+  const auto absurd = expect_error(replace(kBase, "time_limit_s: 60", "time_limit_s: 1e6"));
+  EXPECT_EQ(absurd.key(), "episode.time_limit_s");
+  const auto ticks = expect_error(replace(kBase, "time_limit_s: 60", "time_limit_s: 80000") +
+                                  "clock: {physics_rate_hz: 1000, control_rate_hz: 1000}\n");
+  EXPECT_EQ(ticks.key(), "episode.time_limit_s");
+  EXPECT_NE(std::string(ticks.what()).find("at most 1e+07"), std::string::npos) << ticks.what();
+  const auto hold =
+      expect_error(replace(kBase, "time_limit_s: 60", "time_limit_s: 5, hold_time_s: 6"));
+  EXPECT_EQ(hold.key(), "episode.hold_time_s");
+  EXPECT_NO_THROW(
+      er::parse_scenario(kBase + "clock: {physics_rate_hz: 10000, control_rate_hz: 1}\n", "ok"));
+}

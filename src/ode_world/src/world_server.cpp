@@ -284,18 +284,53 @@ struct WorldServer::Impl {
   }
 
   // clock.wait_for_start: tick 0 is published only once the runner says START (it waits until
-  // its recorder has matched every writer, so nothing of the episode is missing from it).
+  // its recorder has matched every writer, so nothing of the episode is missing from it) and
+  // this world's state and event writers have matched the runner's readers in turn. Matching
+  // is per side: the recorder had matched our writer, but our writer had not yet matched its
+  // reader, so tick 0 went to the agents only and the record began at tick 1 (issue 28, seen
+  // under load). A reused world waits for readers it did not have in its last episode: the
+  // runner opens a new recorder for each.
   void wait_for_start() {
     const auto give_up =
         SteadyClock::now() + std::chrono::duration<double>(config.startup_timeout_s);
     for (;;) {
       drain_controls();
-      if (episode.start_received || stopping.load()) return;
+      if (stopping.load()) return;
+      if (episode.start_received && runner_reads(state_writer.handle()) &&
+          runner_reads(event_writer.handle())) {
+        return;
+      }
       if (SteadyClock::now() > give_up) {
-        throw WorldError("no WorldControl START within clock.startup_timeout_s = " +
+        throw WorldError(std::string(episode.start_received
+                                         ? "the runner's WorldState/EpisodeEvent readers not "
+                                           "matched"
+                                         : "no WorldControl START") +
+                         " within clock.startup_timeout_s = " +
                          std::to_string(config.startup_timeout_s) + " s");
       }
-      waitset.wait(0.05);
+      waitset.wait(0.05);  // woken by a match of the state writer too
+    }
+  }
+
+  // Whether `writer` has matched a reader of the controlling participant that it did not
+  // have in the last episode (any reader when nobody in particular controls this world).
+  bool runner_reads(dds_entity_t writer) const {
+    if (config.control_participant.empty()) return true;
+    for (dds_instance_handle_t r :
+         herding_dds::matched_readers_of(writer, config.control_participant)) {
+      if (last_episode_runner_readers.count(r) == 0) return true;
+    }
+    return false;
+  }
+
+  // At the end of an episode: the runner's readers now matched, which the next one must not
+  // take for its own.
+  void note_runner_readers() {
+    if (config.control_participant.empty()) return;
+    last_episode_runner_readers.clear();
+    for (dds_entity_t w : {state_writer.handle(), event_writer.handle()}) {
+      for (dds_instance_handle_t r : herding_dds::matched_readers_of(w, config.control_participant))
+        last_episode_runner_readers.insert(r);
     }
   }
 
@@ -486,7 +521,6 @@ struct WorldServer::Impl {
   }
 
   void run_lockstep() {
-    if (config.wait_for_start) wait_for_start();
     {
       std::lock_guard<std::mutex> lock(tick_mutex);
       episode.lockstep.running = true;  // a reused server's listener advances from now on
@@ -529,6 +563,9 @@ struct WorldServer::Impl {
               (config.clock == ClockMode::kLockstep ? "lockstep" : "real time"));
     const auto period =
         std::chrono::duration<double>(world->control_period_s() / config.realtime_factor);
+    // Both clocks: a real-time world that published before the recorder had matched lost
+    // ticks 0-19 from the record on the secured bus (issue 28).
+    if (config.wait_for_start) wait_for_start();
     auto next = SteadyClock::now();
     if (config.clock == ClockMode::kRealtime) publish_state();
     if (config.clock == ClockMode::kLockstep) {
@@ -568,6 +605,7 @@ struct WorldServer::Impl {
     flush(state_writer);
     flush(clock_writer);
     flush(event_writer);
+    note_runner_readers();
     return episode.stats;
   }
 
@@ -588,6 +626,7 @@ struct WorldServer::Impl {
   herding_dds::Reader<herding_msgs::WorldControl> control_reader;
   std::vector<herding_msgs::RobotState> robots;  // publish_state()'s buffer
   std::atomic<bool> stopping{false};
+  std::set<dds_instance_handle_t> last_episode_runner_readers;  // note_runner_readers()
 };
 
 WorldServer::WorldServer(const ServerConfig& config, const herding_dds::Participant& participant)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
@@ -304,4 +305,37 @@ TEST_F(WorldServerTest, LockstepWaitsForASpawnedRobotsFirstCommand) {
   EXPECT_FALSE(next_state(0.3, 3)) << "stepped past a spawned robot's first tick without it";
   command(9, 2, 0.0, 0.0);
   EXPECT_TRUE(next_state(2.0, 3)) << "its first command did not complete the tick";
+}
+
+// Tests that a world told to wait for START publishes tick 0 only once its own state and
+// event writers have matched the controlling participant's readers, whichever clock it runs:
+// the recorder had matched the world's writer, the world's writer not yet the recorder's
+// reader, and tick 0 was missing from the record (issue 28). Both clocks, one case each.
+TEST_F(WorldServerTest, TickZeroWaitsUntilTheRunnersReadersAreMatched) {
+  for (const char* mode : {"lockstep", "realtime"}) {
+    SCOPED_TRACE(mode);
+    // The runner: it controls the world, and has no WorldState or EpisodeEvent reader yet.
+    herding_dds::Participant runner;
+    herding_dds::Writer<herding_msgs::WorldControl> start_writer{
+        runner, herding_msgs::topics::kWorldControl, QosProfile::kEvents};
+    start_world(std::string("clock: {mode: ") + mode +
+                    ", command_deadline_s: 5.0, wait_for_start: true}\n"
+                    "expected_controllers: [1]\n"
+                    "robots:\n"
+                    "  - {id: 1, role: dog, x_m: -0.5, y_m: 0.0, yaw_rad: 0.0}\n",
+                {"--control-from", herding_dds::participant_guid(runner)});
+    ASSERT_TRUE(start_writer.wait_for_readers(1, 20.0)) << world_->output_tail();
+    start_writer.write(herding_msgs::WorldControl{0, herding_msgs::control::kStart, 0, 0, 0, 0, 0});
+    ASSERT_TRUE(start_writer.wait_for_acks(10.0)) << "ode_world never acknowledged START";
+    EXPECT_FALSE(next_state(0.5, 0)) << "tick 0 published before the runner could read it";
+    herding_dds::Reader<herding_msgs::WorldState> runner_states{
+        runner, herding_msgs::topics::kWorldState, QosProfile::kState};
+    herding_dds::Reader<herding_msgs::EpisodeEvent> runner_events{
+        runner, herding_msgs::topics::kEpisodeEvent, QosProfile::kEvents};
+    const auto first = next_state(20.0, 0);
+    ASSERT_TRUE(first) << "no tick 0 once the runner's readers were there:\n"
+                       << world_->output_tail();
+    EXPECT_EQ(first->first, 0u);
+    stop_world();
+  }
 }

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "herding_agents/bus_diagnostics.hpp"
@@ -51,6 +52,8 @@ struct RuntimeStats {
   std::uint64_t peers_joined = 0;
   std::uint64_t peers_left = 0;
   double decide_s = 0.0;  // wall time inside the strategy (RobotController::decide), all ticks
+  // The controller threw (ControllerHost::Answer::error): the runtime stopped with it.
+  std::string controller_error;
 };
 
 // Where a tick is answered. kReceiveThread is the fast path of a process with one runtime.

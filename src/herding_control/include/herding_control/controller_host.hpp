@@ -30,6 +30,8 @@ class ControllerHost {
     // Controlled robots missing from the world: they are told to stop.
     std::vector<std::uint32_t> absent_robots;
     // Non-empty when the controller threw: every robot is told to stop, nothing is broadcast.
+    // Worded alike for both engines, which end the episode `error` with it (issue 28):
+    // "dog strategy 'NAME' (robot 1) threw at tick 7: WHAT".
     std::string error;
   };
 
@@ -56,6 +58,7 @@ class ControllerHost {
 
  private:
   std::unique_ptr<RobotController> controller_;
+  std::string behaviour_;  // "dog strategy 'immune'", "sheep model 'paper'", for Answer::error
   std::uint32_t self_id_;
   FaultSchedule faults_;
   PeerTracker tracker_;

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "herding_dds/participant.hpp"
 
@@ -20,5 +21,9 @@ std::optional<std::string> writer_participant_guid(dds_entity_t reader,
                                                    dds_instance_handle_t writer);
 // Whether `reader` still matches `writer` (a writer that went away is no longer matched).
 bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer);
+// The readers of participant `guid` (participant_guid's form) that `writer` has matched.
+// Matching is per side: a reader that has matched a writer does not mean the writer has
+// matched the reader, and a writer sends only to the readers it has matched.
+std::vector<dds_instance_handle_t> matched_readers_of(dds_entity_t writer, const std::string& guid);
 
 }  // namespace herding_dds

@@ -60,13 +60,15 @@ struct TeamSpec {
   BehaviourSpec behaviour(const std::string& override_name = "") const;
 };
 
-enum class EventKind { kFail, kRevive, kSpawn, kDespawn, kCommLoss, kSensorNoise };
+// kKillAgent: the agent process of a robot dies (SIGKILL over DDS); both engines end the
+// episode child_failed at that tick (docs/reliability.md, issue 28's fault model).
+enum class EventKind { kFail, kRevive, kSpawn, kDespawn, kCommLoss, kSensorNoise, kKillAgent };
 const char* to_string(EventKind kind);
 
 struct EventSpec {
   double at_s = 0.0;
   EventKind kind = EventKind::kFail;
-  std::uint32_t robot_id = 0;  // fail, revive, spawn, despawn
+  std::uint32_t robot_id = 0;  // fail, revive, spawn, despawn, kill_agent
   // comm_loss / sensor_noise: a window [at_s, at_s + duration_s).
   double duration_s = 0.0;
   double drop_rate = 0.0;  // comm_loss: probability a peer signal is lost

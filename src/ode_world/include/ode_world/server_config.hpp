@@ -29,7 +29,8 @@ struct ServerConfig {
   double startup_timeout_s = 30.0;  // lockstep: wait for expected controllers before tick 0
   double republish_s = 0.05;        // lockstep: WorldState resent while waiting
   double realtime_factor = 1.0;     // realtime: sim seconds per wall second
-  // lockstep: publish tick 0 only after a WorldControl START (within startup_timeout_s), so a
+  // Both clocks: publish tick 0 only after a WorldControl START and once the state and event
+  // writers have matched readers of control_participant (within startup_timeout_s), so a
   // recorder that matched every writer first misses nothing of the episode.
   bool wait_for_start = false;
   std::uint64_t max_ticks = 0;                      // 0: until stopped
