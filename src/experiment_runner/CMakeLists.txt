@@ -112,7 +112,7 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner DOMAIN_ID 151 TIMEOUT 120)
   # Two jobs: domains 75 and 76.
   herding_add_gtest(test_reused_processes SOURCES test/test_reused_processes.cpp
-    LIBRARIES experiment_runner DOMAIN_ID 75 TIMEOUT 400)
+    LIBRARIES experiment_runner DOMAIN_ID 75 TIMEOUT 700)
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
           test_orphans test_reused_processes)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)

@@ -13,6 +13,7 @@
 
 #include "herding_testing/child_process.hpp"
 #include "herding_testing/poll_until.hpp"
+#include "immune_core/registry.hpp"
 
 namespace fs = std::filesystem;
 using herding_testing::ChildProcess;
@@ -163,4 +164,50 @@ TEST(ReusedProcesses, AKilledAgentIsRestartedAndTheBatchGoesOn) {
     EXPECT_EQ(nlohmann::json::parse(read_text(s))["outcome"], "success") << s;
   }
   fs::remove_all(out);
+}
+
+// Tests that reused processes give the results of fresh ones for every registered strategy in
+// episodes that all end at the time limit (issue 28): a reused dog's ImmuneSignal writer kept
+// the last episode's signals as its transient-local history, each new recorder got them, and
+// their ticks, the last ones of an episode as long, became ~50 extra allocation events at the
+// end of every time-limit episode after a worker's first.
+TEST(ReusedProcesses, TimeLimitEpisodesOfEveryStrategyMatchFreshProcesses) {
+  std::string yaml = read_text(std::string(SCENARIO_DIR) + "/generalisation/gen_2dogs_2sheep.yaml");
+  const std::string limit = "time_limit_s: 90";
+  ASSERT_NE(yaml.find(limit), std::string::npos);
+  yaml.replace(yaml.find(limit), limit.size(), "time_limit_s: 2");  // none herds in 2 s
+  const std::string dir = temp_dir("time_limit");
+  fs::create_directories(dir);
+  const std::string scenario = dir + "/gen_2dogs_2sheep_2s.yaml";
+  std::ofstream(scenario) << yaml;
+  std::string strategies;
+  for (const auto& name : immune_core::StrategyRegistry::instance().dog_strategy_names())
+    strategies += (strategies.empty() ? "" : ",") + name;
+  const std::string reused = dir + "/reused", fresh = dir + "/fresh";
+  const std::vector<std::string> batch = {
+      EXPERIMENT_RUNNER_EXE, "batch",    scenario, "--seeds", "2",
+      "--strategies",        strategies, "--jobs", "1",       "--dds",
+      "--no-figures"};
+  auto with = [&](std::vector<std::string> argv, std::vector<std::string> more) {
+    argv.insert(argv.end(), more.begin(), more.end());
+    return argv;
+  };
+  std::string log;
+  ASSERT_EQ(run(with(batch, {"--out", reused}), 300.0, &log), 0) << log;
+  ASSERT_EQ(run(with(batch, {"--out", fresh, "--fresh-processes"}), 300.0, &log), 0) << log;
+  const auto episodes = summaries(reused + "/episodes");
+  ASSERT_GE(episodes.size(), 2U * 5U) << strategies;
+  for (const fs::path& s : episodes) {
+    const fs::path twin = fresh / fs::relative(s, reused);
+    ASSERT_TRUE(fs::exists(twin)) << twin;
+    const auto a = result_fields(s), b = result_fields(twin);
+    EXPECT_EQ(a["outcome"], "time_limit") << s;
+    EXPECT_EQ(a["allocation_switches_total"], b["allocation_switches_total"]) << s;
+    EXPECT_EQ(a, b) << s;
+    EXPECT_TRUE(read_text(s.parent_path() / "trajectories.csv") ==
+                read_text(twin.parent_path() / "trajectories.csv"))
+        << s.parent_path() << ": trajectories differ from fresh processes'";
+  }
+  EXPECT_TRUE(logs_ending(reused + "/workers", ".2.log").empty()) << "processes not reused";
+  fs::remove_all(dir);
 }

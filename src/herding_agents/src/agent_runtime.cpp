@@ -167,7 +167,13 @@ void AgentRuntime::end_episode(double timeout_s) {
     live_ = false;
   }
   command_writer_.wait_for_acks(timeout_s);
-  if (signal_writer_) signal_writer_->wait_for_acks(timeout_s);
+  if (signal_writer_) {
+    signal_writer_->wait_for_acks(timeout_s);
+    // The signals are transient-local for peers that match late; kept across episodes they
+    // reached the next episode's recorder, new each episode, as that episode's last ticks'
+    // allocations (issue 28). Keyless: one instance, any sample names it.
+    signal_writer_->unregister(herding_msgs::ImmuneSignal{});
+  }
 }
 
 void AgentRuntime::start_episode(const AgentConfig& config,

@@ -55,6 +55,11 @@ class Writer {
   void dispose(const T& key_sample) {
     check(dds_dispose(writer_.handle(), &key_sample), "dds_dispose");
   }
+  // Unregisters the instance of `key_sample`: a transient-local writer drops its history of it,
+  // so a reader matching later gets none of it (a reused agent's last episode, issue 28).
+  void unregister(const T& key_sample) {
+    check(dds_unregister_instance(writer_.handle(), &key_sample), "dds_unregister_instance");
+  }
   void assert_liveliness() {
     check(dds_assert_liveliness(writer_.handle()), "dds_assert_liveliness");
   }
