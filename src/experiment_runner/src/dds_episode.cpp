@@ -279,7 +279,7 @@ class DdsEpisode {
   Clock::time_point last_progress_ = Clock::now();
   bool got_first_ = false;
   std::uint64_t tick_ = 0;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> dog_starts_;  // (control tick, dog id)
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> dog_starts_;   // (control tick, dog id)
   std::vector<std::pair<std::uint64_t, std::uint32_t>> agent_kills_;  // (tick, robot id)
   std::optional<BusGuard> guard_;  // outlives the recorder, whose taps consult it
   // How the runner's thread ended the episode, if it did.
@@ -303,6 +303,7 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
       reuse_(reuse),
       sup_(reuse ? reuse->sup : own_sup_) {
   getrusage(RUSAGE_SELF, &self_at_start_);
+  monitor_.expect_signal_every_tick(!plan.realtime);
   std::set<std::uint32_t> dog_ids;
   for (const auto* d : s_.dogs_list()) {
     dogs_at_start_ += d->present_at_start ? 1 : 0;

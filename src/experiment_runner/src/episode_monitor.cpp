@@ -30,8 +30,9 @@ const char* to_string(Outcome o) {
 }
 
 std::string stall_reason(double timeout_s, std::uint64_t last_tick) {
-  return "world stalled: no new tick for " + duration_text(timeout_s) + " of wall time (last tick " +
-         std::to_string(last_tick) + "; a physics rate too high for this machine?)";
+  return "world stalled: no new tick for " + duration_text(timeout_s) +
+         " of wall time (last tick " + std::to_string(last_tick) +
+         "; a physics rate too high for this machine?)";
 }
 
 std::string agent_process_of(const Scenario& s, std::uint32_t robot_id) {
@@ -105,7 +106,14 @@ void EpisodeMonitor::note_signal(std::uint32_t dog_id, std::uint64_t tick, bool 
   if (finished()) return;
   held_signals_.push_back({tick, dog_id, motion_level, target_sheep_id, chosen_antibody});
   auto [it, fresh] = signalled_through_.emplace(dog_id, tick);
-  if (!fresh) it->second = std::max(it->second, tick);
+  if (!fresh) {
+    if (expect_signal_every_tick_ && tick > it->second + 1) {
+      missing_signals_ += tick - it->second - 1;
+      note_event(static_cast<double>(tick) / scenario_.control_rate_hz, "signals_missing",
+                 {{"dog", name_of(dog_id)}, {"first", it->second + 1}, {"last", tick - 1}});
+    }
+    it->second = std::max(it->second, tick);
+  }
 }
 
 bool EpisodeMonitor::signals_arrived_before(const WorldObs& w) const {
@@ -177,6 +185,7 @@ std::vector<std::string> EpisodeMonitor::degraded_by() const {
   }
   // A record with a gap was judged on part of the episode (issue 28).
   if (missing_ticks_ > 0) why.emplace_back("missing_ticks");
+  if (missing_signals_ > 0) why.emplace_back("missing_signals");
   return why;
 }
 
@@ -447,6 +456,7 @@ nlohmann::json EpisodeMonitor::summary() const {
   add_stalls_and_failures(&s);
   s["missing_ticks"] = missing_ticks_;
   s["missing_tick_ranges"] = missing_ranges_;
+  s["missing_signals"] = missing_signals_;
   const herding_geometry::ArenaConfig& arena = scenario_.arena;
   s["zone"] = {{"x_m", arena.safety_zone.x_m},
                {"y_m", arena.safety_zone.y_m},

@@ -83,6 +83,13 @@ class EpisodeMonitor {
   // before or after the state of tick k (over DDS both orders happen at tick 0).
   void note_signal(std::uint32_t dog_id, std::uint64_t tick, bool motion_level,
                    std::uint32_t target_sheep_id, std::int32_t chosen_antibody);
+  // Lockstep: every dog signals every tick it answers (its strategy's signals or the
+  // heartbeat), in order on one reliable writer, so a tick skipped between two of a dog's
+  // signals is a signal lost on the way (a writer's history overrun under load): counted in
+  // summary.json's missing_signals, and the episode is degraded. Off in real time, where a
+  // dog may skip ticks.
+  void expect_signal_every_tick(bool on) { expect_signal_every_tick_ = on; }
+  std::uint64_t missing_signals() const { return missing_signals_; }
   // A free-form event for events.jsonl (kind e.g. "robot_failed", "child_exited").
   void note_event(double time_s, const std::string& kind, const nlohmann::json& detail = {});
   // A fault of the run rather than of the herding, `count` times (a lost controller, a missed
@@ -199,7 +206,9 @@ class EpisodeMonitor {
   std::uint64_t signal_lag_ticks_ = 0;
   std::vector<WorldObs> held_states_;  // observed, not judged yet (signal_lag_ticks)
   std::map<std::uint32_t, std::uint64_t> signalled_through_;  // dog -> newest tick signalled
-  std::map<std::uint32_t, std::uint64_t> dog_first_tick_;     // dog -> first state it was in
+  bool expect_signal_every_tick_ = false;
+  std::uint64_t missing_signals_ = 0;                      // ticks skipped between a dog's signals
+  std::map<std::uint32_t, std::uint64_t> dog_first_tick_;  // dog -> first state it was in
   std::set<std::uint32_t> lost_dogs_;  // controller_lost faults: no more signals to wait for
   void apply_signals_before(std::uint64_t tick);
   bool signals_arrived_before(const WorldObs& w) const;

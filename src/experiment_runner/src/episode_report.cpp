@@ -36,7 +36,8 @@ void outcome_lines(const json& s, std::ostringstream& o) {
   }
   if (s.value("degraded", false)) {
     o << "DEGRADED (not a plain result):";
-    for (const auto& why : s.value("degraded_by", json::array())) o << " " << why.get<std::string>();
+    for (const auto& why : s.value("degraded_by", json::array()))
+      o << " " << why.get<std::string>();
     o << "\n";
   }
 }
@@ -55,6 +56,11 @@ void warning_lines(const json& s, std::ostringstream& o) {
     }
     o << (ranges.size() > 4 ? ", ..." : "")
       << "): the record and the judging lack them (summary.json missing_tick_ranges)\n";
+  }
+  if (s.value("missing_signals", 0) > 0) {
+    o << "WARNING: " << s["missing_signals"].get<std::uint64_t>()
+      << " dog signal(s) never reached the runner (events.jsonl signals_missing): allocation "
+         "figures lack them\n";
   }
   if (s["stalled_s"].get<double>() > 0.0) {
     o << format("stalled: %.2f s (longest %.2f s) with every dog still while sheep were out\n",

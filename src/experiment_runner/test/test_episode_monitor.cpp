@@ -271,6 +271,27 @@ TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
       << m.text_summary();
 }
 
+// Tests that in lockstep a dog signal lost on the way (a tick skipped between two of one dog's
+// signals) is counted in missing_signals, marks the episode degraded and is warned about, and
+// that real time, where a dog may skip ticks, counts none (issue 28).
+TEST(EpisodeMonitor, LostDogSignalsAreCountedInLockstepOnly) {
+  const auto s = scenario();
+  for (const bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    er::EpisodeMonitor m(plan(s, 1), "test");
+    m.expect_signal_every_tick(lockstep);
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      m.observe(at(k, 0.0, 0.0));
+      if (k != 4 && k != 5) m.note_signal(1, k, false, 11, -1);  // ticks 4-5 lost
+    }
+    const auto j = m.summary();
+    EXPECT_EQ(j["missing_signals"], lockstep ? 2 : 0);
+    EXPECT_EQ(j["degraded"], lockstep);
+    EXPECT_EQ(m.text_summary().find("dog signal(s) never reached") != std::string::npos, lockstep)
+        << m.text_summary();
+  }
+}
+
 // Tests that a success reached after a controller was lost is flagged degraded, and that
 // every fault is counted in summary.json and listed (bounded) in events.jsonl and the text.
 TEST(EpisodeMonitor, LostControllerMakesASuccessDegradedAndFaultsAreListed) {
