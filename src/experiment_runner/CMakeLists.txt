@@ -93,6 +93,9 @@ if(BUILD_TESTING)
   # bus.mcap is checked with herding_recording's MCAP reader and CDR decoder (test support).
   herding_add_gtest(test_run_cli SOURCES test/test_run_cli.cpp
     LIBRARIES experiment_runner herding_recording::testing DOMAIN_ID 71 TIMEOUT 170)
+  add_dependencies(test_run_cli test_throwing_plugin)
+  target_compile_definitions(test_run_cli PRIVATE
+    THROWING_PLUGIN="$<TARGET_FILE:test_throwing_plugin>")
   # DDS episodes with every core busy: one with the runner niced below its children, and 30
   # short lockstep ones against the in-process result (issue 28's stress test).
   herding_add_gtest(test_recording_under_load SOURCES test/test_recording_under_load.cpp

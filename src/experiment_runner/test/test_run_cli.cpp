@@ -271,6 +271,41 @@ TEST(RunCli, ParityCommandFindsBothEnginesIdentical) {
   EXPECT_TRUE(fs::exists(out + "/greedy_seed1/inproc/trajectories.csv"));
 }
 
+// Tests that a strategy plugin that throws ends `run` with exit 4 in process and over DDS alike
+// (over DDS it ran to the time limit, exit 0), and that `parity` finds the two endings
+// identical (issue 28).
+TEST(RunCli, ThrowingStrategyExitsFourInBothEnginesAndParityAgrees) {
+  const std::string dir = tmp("throwing");
+  fs::create_directories(dir);
+  const std::string scenario = dir + "/throwing.yaml";
+  std::ofstream(scenario) << "format_version: 1\nname: throwing\n"
+                             "safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}\n"
+                             "plugins: [\"" THROWING_PLUGIN
+                             "\"]\n"
+                             "robots:\n"
+                             "  - {id: 1, role: dog, pose: {x_m: -0.9, y_m: 0.0}}\n"
+                             "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n"
+                             "dogs: {strategy: test-throws}\n"
+                             "episode: {time_limit_s: 30}\n";
+  std::string text;
+  EXPECT_EQ(run({EXPERIMENT_RUNNER_EXE, "run", scenario, "--inproc", "--no-figures", "--out",
+                 dir + "/inproc"},
+                60, &text),
+            4)
+      << text;
+  EXPECT_EQ(run({EXPERIMENT_RUNNER_EXE, "run", scenario, "--no-figures", "--out", dir + "/dds"}, 60,
+                &text),
+            4)
+      << text;
+  EXPECT_NE(text.find("threw at tick 10: decide() failed on purpose"), std::string::npos) << text;
+  EXPECT_EQ(
+      run({EXPERIMENT_RUNNER_EXE, "parity", scenario, "--seeds", "1", "--out", dir + "/parity"}, 60,
+          &text),
+      0)
+      << text;
+  EXPECT_NE(text.find("in-process error, DDS error: identical"), std::string::npos) << text;
+}
+
 // Tests that a scenario name with shell metacharacters stays a folder name: the figures are
 // drawn in results/<name>/figures and the command hidden in the name never runs.
 TEST(RunCli, ScenarioNameWithShellMetacharactersRunsNothing) {
