@@ -114,8 +114,7 @@ ParityResult check_engine_parity(const EpisodePlan& planned, const std::string& 
 
 bool ended_by_fault(Outcome o) { return o != Outcome::kSuccess && o != Outcome::kTimeLimit; }
 
-std::vector<std::string> compare_fault_endings(const std::string& dir_a,
-                                               const std::string& dir_b) {
+std::vector<std::string> compare_fault_endings(const std::string& dir_a, const std::string& dir_b) {
   const auto a = nlohmann::json::parse(read_text(dir_a + "/summary.json"));
   const auto b = nlohmann::json::parse(read_text(dir_b + "/summary.json"));
   std::vector<std::string> out;

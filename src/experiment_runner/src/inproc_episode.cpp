@@ -279,7 +279,7 @@ class InprocEpisode {
   std::unique_ptr<InprocAgents> agents_;
   herding_geometry::ArenaConfig arena_;
   std::size_t next_event_ = 0;
-  std::uint64_t tick_ = 0;  // of the step running, for the stall check's message
+  std::uint64_t tick_ = 0;             // of the step running, for the stall check's message
   std::optional<std::string> killed_;  // a kill_agent event ended the episode: the reason
 };
 

@@ -168,23 +168,25 @@ namespace {
 // A one-dog, one-sheep scene with `teams` (the dogs:/sheep: sections and more), the throwing
 // plugin loaded: the fault cases' scenario.
 er::Scenario fault_scenario(const std::string& name, const std::string& teams) {
-  return er::parse_scenario("format_version: 1\nname: " + name +
-                                "\nseed: 1\n"
-                                "arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}\n"
-                                "safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}\n"
-                                "plugins: [\"" THROWING_PLUGIN "\"]\n"
-                                "robots:\n"
-                                "  - {id: 1, role: dog, name: D1, pose: {x_m: -0.9, y_m: 0.0}}\n"
-                                "  - {id: 11, role: sheep, name: S1, pose: {x_m: 0.0, y_m: -0.4}}\n"
-                                "episode: {time_limit_s: 5, hold_time_s: 1.0}\n" +
-                                teams,
-                            name + ".yaml");
+  return er::parse_scenario(
+      "format_version: 1\nname: " + name +
+          "\nseed: 1\n"
+          "arena: {x_min_m: -1.1, x_max_m: 1.1, y_min_m: -0.9, y_max_m: 0.9}\n"
+          "safety_zone: {x_m: 0.5, y_m: 0.3, radius_m: 0.25}\n"
+          "plugins: [\"" THROWING_PLUGIN
+          "\"]\n"
+          "robots:\n"
+          "  - {id: 1, role: dog, name: D1, pose: {x_m: -0.9, y_m: 0.0}}\n"
+          "  - {id: 11, role: sheep, name: S1, pose: {x_m: 0.0, y_m: -0.4}}\n"
+          "episode: {time_limit_s: 5, hold_time_s: 1.0}\n" +
+          teams,
+      name + ".yaml");
 }
 
 // Runs `s` in both engines and expects the same fault ending: `outcome` in both, the same
 // reason (holding `reason_part`), degraded alike.
-void expect_fault_parity(const er::Scenario& s, er::Outcome outcome,
-                         const std::string& reason_part, er::DdsEpisodeOptions dds) {
+void expect_fault_parity(const er::Scenario& s, er::Outcome outcome, const std::string& reason_part,
+                         er::DdsEpisodeOptions dds) {
   const std::string dir = out_dir(s.name);
   const er::ParityResult r = er::check_engine_parity(plan(s, 1, ""), dir, dds);
   EXPECT_EQ(r.inproc, outcome) << er::to_string(r.inproc);
@@ -206,9 +208,9 @@ void expect_fault_parity(const er::Scenario& s, er::Outcome outcome,
 // same reason in both engines, naming the strategy, the robot and the tick; over DDS it ran on
 // to the time limit with every command a stop (issue 28).
 TEST(EngineParity, ThrowingStrategyEndsBothEnginesAsError) {
-  const er::Scenario s = fault_scenario(
-      "fault_throwing_strategy",
-      "dogs: {strategy: test-throws, params: {test-throws: {throw_at_s: 0.3}}}\n");
+  const er::Scenario s =
+      fault_scenario("fault_throwing_strategy",
+                     "dogs: {strategy: test-throws, params: {test-throws: {throw_at_s: 0.3}}}\n");
   expect_fault_parity(s, er::Outcome::kError,
                       "dog strategy 'test-throws' (robot 1) threw at tick 15: decide() failed",
                       dds_options());
@@ -227,8 +229,8 @@ TEST(EngineParity, ThrowingSheepModelEndsBothEnginesAsError) {
 // Tests that a world that stalls (a tick of 10000 physics steps, longer than a 20 ms stall
 // limit) ends both engines `error` with the same reason, at the same tick.
 TEST(EngineParity, WorldThatStallsEndsBothEnginesAsError) {
-  const er::Scenario s = fault_scenario(
-      "fault_world_stalls", "clock: {physics_rate_hz: 10000, control_rate_hz: 1}\n");
+  const er::Scenario s =
+      fault_scenario("fault_world_stalls", "clock: {physics_rate_hz: 10000, control_rate_hz: 1}\n");
   er::DdsEpisodeOptions dds = dds_options();
   dds.stall_timeout_s = 0.02;
   expect_fault_parity(s, er::Outcome::kError, "world stalled: no new tick for 20 ms", dds);
@@ -237,8 +239,8 @@ TEST(EngineParity, WorldThatStallsEndsBothEnginesAsError) {
 // Tests that an agent process killed by the scenario (events: kill_agent) ends both engines
 // `child_failed` (exit 3) at the same tick with the same reason, the fault counted.
 TEST(EngineParity, KilledAgentEndsBothEnginesAsChildFailed) {
-  const er::Scenario s =
-      fault_scenario("fault_killed_agent", "events:\n  - {at_s: 0.5, action: kill_agent, robot: 1}\n");
+  const er::Scenario s = fault_scenario("fault_killed_agent",
+                                        "events:\n  - {at_s: 0.5, action: kill_agent, robot: 1}\n");
   expect_fault_parity(s, er::Outcome::kChildFailed, "dog_agent[1] killed at tick 25",
                       dds_options());
   const std::string base = out_dir(s.name) + "/immune_seed1";

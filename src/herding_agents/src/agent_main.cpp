@@ -106,7 +106,8 @@ void write_stats(const std::string& path, const std::vector<std::string>& what,
         << ", \"ticks\": " << s.ticks_answered
         << ", \"peer_wait_timeouts\": " << s.peer_wait_timeouts << ", \"sessions\": " << s.sessions
         << ", \"peers_joined\": " << s.peers_joined << ", \"peers_left\": " << s.peers_left;
-    if (!s.controller_error.empty()) out << ", \"controller_error\": " << quoted(s.controller_error);
+    if (!s.controller_error.empty())
+      out << ", \"controller_error\": " << quoted(s.controller_error);
     out << ", \"dropped\": {";
     bool first = true;
     for (const auto& [kind, n] : dropped[i]) {

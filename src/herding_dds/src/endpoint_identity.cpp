@@ -39,7 +39,8 @@ bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   return true;
 }
 
-std::vector<dds_instance_handle_t> matched_readers_of(dds_entity_t writer, const std::string& guid) {
+std::vector<dds_instance_handle_t> matched_readers_of(dds_entity_t writer,
+                                                      const std::string& guid) {
   std::vector<dds_instance_handle_t> readers(16);
   for (;;) {
     const dds_return_t n = dds_get_matched_subscriptions(writer, readers.data(), readers.size());

@@ -390,8 +390,7 @@ void read_robot_model(const Node& n, Scenario* s) {
   if (2.0 * footprint_m > room_m) {
     n.fail_at("urdf", format("%s: the collision geometry spans %g m across (footprint radius "
                              "%g m), more than the arena's %g m",
-                             s->robot_urdf_path().c_str(), 2.0 * footprint_m, footprint_m,
-                             room_m));
+                             s->robot_urdf_path().c_str(), 2.0 * footprint_m, footprint_m, room_m));
   }
 }
 
@@ -623,9 +622,9 @@ void read_episode(const Node& n, Scenario* s) {
 // comm_loss and sensor_noise.
 EventSpec read_event(const Node& n, const Scenario& s) {
   static const std::vector<std::pair<std::string, EventKind>> kKinds = {
-      {"fail", EventKind::kFail},          {"revive", EventKind::kRevive},
-      {"spawn", EventKind::kSpawn},        {"despawn", EventKind::kDespawn},
-      {"comm_loss", EventKind::kCommLoss}, {"sensor_noise", EventKind::kSensorNoise},
+      {"fail", EventKind::kFail},           {"revive", EventKind::kRevive},
+      {"spawn", EventKind::kSpawn},         {"despawn", EventKind::kDespawn},
+      {"comm_loss", EventKind::kCommLoss},  {"sensor_noise", EventKind::kSensorNoise},
       {"kill_agent", EventKind::kKillAgent}};
   EventSpec e;
   e.line = n.line();

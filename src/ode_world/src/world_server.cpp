@@ -301,12 +301,11 @@ struct WorldServer::Impl {
         return;
       }
       if (SteadyClock::now() > give_up) {
-        throw WorldError(std::string(episode.start_received
-                                         ? "the runner's WorldState/EpisodeEvent readers not "
-                                           "matched"
-                                         : "no WorldControl START") +
-                         " within clock.startup_timeout_s = " +
-                         std::to_string(config.startup_timeout_s) + " s");
+        throw WorldError(
+            std::string(episode.start_received ? "the runner's WorldState/EpisodeEvent readers not "
+                                                 "matched"
+                                               : "no WorldControl START") +
+            " within clock.startup_timeout_s = " + std::to_string(config.startup_timeout_s) + " s");
       }
       waitset.wait(0.05);  // woken by a match of the state writer too
     }
