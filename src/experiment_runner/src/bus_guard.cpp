@@ -7,8 +7,11 @@
 namespace experiment_runner {
 
 BusGuard::BusGuard(std::uint32_t session_id, std::set<std::uint32_t> dogs,
-                   ParticipantOf participant_of)
-    : session_id_(session_id), dogs_(std::move(dogs)), participant_of_(std::move(participant_of)) {}
+                   std::set<std::uint32_t> robots, ParticipantOf participant_of)
+    : session_id_(session_id),
+      dogs_(std::move(dogs)),
+      robots_(std::move(robots)),
+      participant_of_(std::move(participant_of)) {}
 
 std::uint32_t BusGuard::new_session_id() {
   std::random_device rd;
@@ -30,8 +33,11 @@ bool BusGuard::accept_world_state(const herding_msgs::WorldState& w, dds_instanc
   if (writer != *world_writer_) return reject("world_state.foreign_writer");
   if (!std::isfinite(herding_msgs::to_seconds(w.stamp))) return reject("world_state.non_finite");
   if (w.robots._length > 0 && w.robots._buffer == nullptr) return reject("world_state.malformed");
+  // Before looking at any robot: a state of more robots than the scenario has is none of its.
+  if (w.robots._length > robots_.size()) return reject("world_state.oversize");
   for (std::uint32_t i = 0; i < w.robots._length; ++i) {
     const herding_msgs::RobotState& r = w.robots._buffer[i];
+    if (robots_.count(r.robot_id) == 0) return reject("world_state.unknown_robot");
     if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.yaw) ||
         !std::isfinite(r.linear_velocity) || !std::isfinite(r.angular_velocity)) {
       // A world that computes NaN is broken: judged on no part of such a state.

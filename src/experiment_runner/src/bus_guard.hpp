@@ -2,9 +2,10 @@
 // may write any topic: WorldState only of the episode's session (a random id the runner hands
 // the world) and only from its first writer, with finite numbers; ImmuneSignals only from a
 // dog of the scenario and, per dog, only from the first writer heard sending it; the world's
-// EpisodeEvents only from the world's participant. Everything refused is counted by kind
-// (summary.json "faults", docs/reliability.md). With DDS Security, access control refuses
-// those writers before any sample arrives; the guard stays as the second line.
+// EpisodeEvents only from the world's participant; no state of more robots than the scenario
+// has, or of a robot it does not have (issue 28: a flood of 3000-robot states). Everything refused
+// is counted by kind (summary.json "faults", docs/reliability.md). With DDS Security, access
+// control refuses those writers before any sample arrives; the guard stays as the second line.
 #pragma once
 
 #include <cstdint>
@@ -20,11 +21,13 @@ namespace experiment_runner {
 
 class BusGuard {
  public:
-  // `dogs`: the scenario's dog ids. `participant_of(topic, writer)`: the participant GUID of
-  // a writer of a topic (BusRecorder::writer_participant).
+  // `dogs`: the scenario's dog ids; `robots`: all its robot ids (those joining later too).
+  // `participant_of(topic, writer)`: the participant GUID of a writer of a topic
+  // (BusRecorder::writer_participant).
   using ParticipantOf =
       std::function<std::optional<std::string>(const std::string&, dds_instance_handle_t)>;
-  BusGuard(std::uint32_t session_id, std::set<std::uint32_t> dogs, ParticipantOf participant_of);
+  BusGuard(std::uint32_t session_id, std::set<std::uint32_t> dogs, std::set<std::uint32_t> robots,
+           ParticipantOf participant_of);
 
   // A random non-zero session id (one per episode).
   static std::uint32_t new_session_id();
@@ -41,7 +44,7 @@ class BusGuard {
   bool reject(const std::string& kind);
 
   std::uint32_t session_id_;
-  std::set<std::uint32_t> dogs_;
+  std::set<std::uint32_t> dogs_, robots_;
   ParticipantOf participant_of_;
   std::optional<dds_instance_handle_t> world_writer_;
   std::optional<std::string> world_participant_;

@@ -309,9 +309,12 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
     dogs_at_start_ += d->present_at_start ? 1 : 0;
     dog_ids.insert(d->id);
   }
-  guard_.emplace(session_, dog_ids, [this](const std::string& topic, dds_instance_handle_t w) {
-    return recorder_ ? recorder_->writer_participant(topic, w) : std::nullopt;
-  });
+  std::set<std::uint32_t> robot_ids;
+  for (const auto& r : s_.robots) robot_ids.insert(r.id);
+  guard_.emplace(session_, dog_ids, robot_ids,
+                 [this](const std::string& topic, dds_instance_handle_t w) {
+                   return recorder_ ? recorder_->writer_participant(topic, w) : std::nullopt;
+                 });
 }
 
 EpisodeResult DdsEpisode::run() {

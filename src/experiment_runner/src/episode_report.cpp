@@ -74,6 +74,16 @@ void warning_lines(const json& s, std::ostringstream& o) {
               : format("first reallocation by another dog %.2f s later\n",
                        f["first_reallocation_after_s"].get<double>()));
   }
+  // Samples refused from the bus (forged, flooded, oversize): judged without them, but a flood
+  // also costs time, which shows as missing ticks or signals if it cost any.
+  std::uint64_t refused = 0;
+  for (const auto& [kind, n] : s["faults"].items()) {
+    if (kind.rfind("rejected.", 0) == 0) refused += n.get<std::uint64_t>();
+  }
+  if (refused > 0) {
+    o << "refused " << refused
+      << " bus sample(s) not of this episode (faults rejected.*): judged without them\n";
+  }
   if (!s["faults"].empty()) {
     o << (s["degraded"].get<bool>() ? "DEGRADED, faults:" : "faults:");
     for (const auto& [kind, n] : s["faults"].items()) o << " " << kind << "=" << n;

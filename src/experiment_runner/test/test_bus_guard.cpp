@@ -20,7 +20,7 @@ hm::WorldState state(std::uint32_t session, std::vector<hm::RobotState>& robots)
 }
 er::BusGuard guard_with(std::map<dds_instance_handle_t, std::string> participants = {}) {
   return er::BusGuard(
-      kSession, {1, 2}, [participants](const std::string&, dds_instance_handle_t w) {
+      kSession, {1, 2}, {1, 2, 11}, [participants](const std::string&, dds_instance_handle_t w) {
         const auto it = participants.find(w);
         return it == participants.end() ? std::nullopt : std::optional<std::string>(it->second);
       });
@@ -79,4 +79,19 @@ TEST(BusGuard, AcceptsEventsOnlyFromTheWorldsParticipant) {
   EXPECT_TRUE(g.accept_event(e, 30));
   EXPECT_FALSE(g.accept_event(e, 31));
   EXPECT_EQ(g.rejected().at("episode_event.foreign_writer"), 2u);
+}
+
+// Tests that a state of the world's own writer with more robots than the scenario has, or with
+// a robot it does not have, is refused and counted, before any of its robots is judged (a
+// flood of 3000-robot states, issue 28).
+TEST(BusGuard, RefusesStatesOfMoreOrOtherRobotsThanTheScenarioHas) {
+  auto g = guard_with();
+  std::vector<hm::RobotState> ok = {{1, hm::kRoleDog, 0.1, 0.2, 0.0, 0.0, 0.0, true}};
+  ASSERT_TRUE(g.accept_world_state(state(kSession, ok), 11));
+  std::vector<hm::RobotState> flood(3000, {11, hm::kRoleSheep, 0.0, 0.0, 0.0, 0.0, 0.0, true});
+  EXPECT_FALSE(g.accept_world_state(state(kSession, flood), 11));
+  std::vector<hm::RobotState> stranger = {{77, hm::kRoleSheep, 0.0, 0.0, 0.0, 0.0, 0.0, true}};
+  EXPECT_FALSE(g.accept_world_state(state(kSession, stranger), 11));
+  EXPECT_EQ(g.rejected().at("world_state.oversize"), 1u);
+  EXPECT_EQ(g.rejected().at("world_state.unknown_robot"), 1u);
 }
