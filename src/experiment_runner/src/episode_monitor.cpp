@@ -29,6 +29,24 @@ const char* to_string(Outcome o) {
   return "?";
 }
 
+std::string stall_reason(double timeout_s, std::uint64_t last_tick) {
+  return "world stalled: no new tick for " + duration_text(timeout_s) +
+         " of wall time (last tick " + std::to_string(last_tick) +
+         "; a physics rate too high for this machine?)";
+}
+
+std::string agent_process_of(const Scenario& s, std::uint32_t robot_id) {
+  const RobotSpec* r = s.find(robot_id);
+  if (r != nullptr && r->role == Role::kSheep) return "sheep_agent";
+  return "dog_agent[" + std::to_string(robot_id) + "]";
+}
+
+std::string agent_killed_reason(const Scenario& s, std::uint32_t robot_id, std::uint64_t tick) {
+  return agent_process_of(s, robot_id) + " killed at tick " + std::to_string(tick) +
+         " (events: kill_agent, robot " + std::to_string(robot_id) +
+         "): the episode cannot go on without it";
+}
+
 EpisodeMonitor::EpisodeMonitor(const EpisodePlan& plan, std::string mode,
                                std::uint64_t signal_lag_ticks)
     : scenario_(plan.scenario),
@@ -88,7 +106,14 @@ void EpisodeMonitor::note_signal(std::uint32_t dog_id, std::uint64_t tick, bool 
   if (finished()) return;
   held_signals_.push_back({tick, dog_id, motion_level, target_sheep_id, chosen_antibody});
   auto [it, fresh] = signalled_through_.emplace(dog_id, tick);
-  if (!fresh) it->second = std::max(it->second, tick);
+  if (!fresh) {
+    if (expect_signal_every_tick_ && tick > it->second + 1) {
+      missing_signals_ += tick - it->second - 1;
+      note_event(static_cast<double>(tick) / scenario_.control_rate_hz, "signals_missing",
+                 {{"dog", name_of(dog_id)}, {"first", it->second + 1}, {"last", tick - 1}});
+    }
+    it->second = std::max(it->second, tick);
+  }
 }
 
 bool EpisodeMonitor::signals_arrived_before(const WorldObs& w) const {
@@ -146,12 +171,25 @@ void EpisodeMonitor::note_fault(const std::string& kind, std::uint64_t count, do
   note_event(time_s, "fault", d);
 }
 
-bool EpisodeMonitor::degraded() const {
-  for (const auto& [kind, n] : faults_) {
-    if (n > 0 && degrading(kind)) return true;
+std::vector<std::string> EpisodeMonitor::degraded_by() const {
+  std::vector<std::string> why;
+  // Only a herding result can be degraded. An episode a fault ended has none, and what
+  // followed that fault (the world reporting the controller of a process that stopped on an
+  // exception as lost) is part of it: it ends alike in both engines (issue 28).
+  if (outcome_ != Outcome::kRunning && outcome_ != Outcome::kSuccess &&
+      outcome_ != Outcome::kTimeLimit) {
+    return why;
   }
-  return false;
+  for (const auto& [kind, n] : faults_) {
+    if (n > 0 && degrading(kind)) why.push_back(kind);
+  }
+  // A record with a gap was judged on part of the episode (issue 28).
+  if (missing_ticks_ > 0) why.emplace_back("missing_ticks");
+  if (missing_signals_ > 0) why.emplace_back("missing_signals");
+  return why;
 }
+
+bool EpisodeMonitor::degraded() const { return !degraded_by().empty(); }
 
 void EpisodeMonitor::abort(Outcome outcome, const std::string& reason) {
   judge_held();  // what was observed counts, up to the end
@@ -394,6 +432,7 @@ nlohmann::json EpisodeMonitor::summary() const {
   s["success"] = outcome_ == Outcome::kSuccess;
   s["reason"] = reason_;
   s["degraded"] = degraded();
+  s["degraded_by"] = degraded_by();
   s["faults"] = faults_;
   s["time_to_herd_s"] = time_to_herd_s_ ? nlohmann::json(*time_to_herd_s_) : nlohmann::json();
   s["sim_time_s"] = last_time_s_;
@@ -417,6 +456,7 @@ nlohmann::json EpisodeMonitor::summary() const {
   add_stalls_and_failures(&s);
   s["missing_ticks"] = missing_ticks_;
   s["missing_tick_ranges"] = missing_ranges_;
+  s["missing_signals"] = missing_signals_;
   const herding_geometry::ArenaConfig& arena = scenario_.arena;
   s["zone"] = {{"x_m", arena.safety_zone.x_m},
                {"y_m", arena.safety_zone.y_m},

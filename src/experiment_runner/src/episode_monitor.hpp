@@ -38,6 +38,15 @@ struct WorldObs {
 enum class Outcome { kRunning, kSuccess, kTimeLimit, kChildFailed, kInterrupted, kError };
 const char* to_string(Outcome outcome);
 
+// The reason a world that stalls ends its episode with (`error`), the same words in both
+// engines: no tick after `last_tick` within `timeout_s` of wall time.
+std::string stall_reason(double timeout_s, std::uint64_t last_tick);
+
+// A scenario's kill_agent event: the process that controls `robot_id` (its supervisor name,
+// "dog_agent[1]" or "sheep_agent") and the reason both engines end the episode with.
+std::string agent_process_of(const Scenario& s, std::uint32_t robot_id);
+std::string agent_killed_reason(const Scenario& s, std::uint32_t robot_id, std::uint64_t tick);
+
 class EpisodeMonitor {
  public:
   // `signal_lag_ticks`: a world state is judged once every dog in it (but one whose
@@ -74,18 +83,28 @@ class EpisodeMonitor {
   // before or after the state of tick k (over DDS both orders happen at tick 0).
   void note_signal(std::uint32_t dog_id, std::uint64_t tick, bool motion_level,
                    std::uint32_t target_sheep_id, std::int32_t chosen_antibody);
+  // Lockstep: every dog signals every tick it answers (its strategy's signals or the
+  // heartbeat), in order on one reliable writer, so a tick skipped between two of a dog's
+  // signals is a signal lost on the way (a writer's history overrun under load): counted in
+  // summary.json's missing_signals, and the episode is degraded. Off in real time, where a
+  // dog may skip ticks.
+  void expect_signal_every_tick(bool on) { expect_signal_every_tick_ = on; }
+  std::uint64_t missing_signals() const { return missing_signals_; }
   // A free-form event for events.jsonl (kind e.g. "robot_failed", "child_exited").
   void note_event(double time_s, const std::string& kind, const nlohmann::json& detail = {});
   // A fault of the run rather than of the herding, `count` times (a lost controller, a missed
   // command deadline, stale commands, a rejected bus sample, an unknown sender): counted in
   // summary.json's "faults" and listed in events.jsonl (each kind's first kFaultEventsListed
-  // notes). A lost controller or a missed deadline marks the episode "degraded": its outcome
-  // may still be success, but not a plain one (summary.json "degraded", the text summary and
-  // batch tables say so).
+  // notes). A lost controller, a missed deadline or a world state that never reached the
+  // monitor (missing_ticks) marks the episode "degraded": its outcome may still be success,
+  // but not a plain one (summary.json "degraded" and "degraded_by", the text summary, the
+  // episode figures and batch tables say so). An episode a fault ended (error, child_failed,
+  // interrupted) has no result to degrade: its outcome says it, its faults are still listed.
   static constexpr std::size_t kFaultEventsListed = 100;
   void note_fault(const std::string& kind, std::uint64_t count, double time_s,
                   const nlohmann::json& detail = {});
   bool degraded() const;
+  std::vector<std::string> degraded_by() const;  // what degraded it: fault kinds, missing_ticks
   const std::map<std::string, std::uint64_t>& faults() const { return faults_; }
   // Ends the episode for a reason other than success/time limit.
   void abort(Outcome outcome, const std::string& reason);
@@ -187,7 +206,9 @@ class EpisodeMonitor {
   std::uint64_t signal_lag_ticks_ = 0;
   std::vector<WorldObs> held_states_;  // observed, not judged yet (signal_lag_ticks)
   std::map<std::uint32_t, std::uint64_t> signalled_through_;  // dog -> newest tick signalled
-  std::map<std::uint32_t, std::uint64_t> dog_first_tick_;     // dog -> first state it was in
+  bool expect_signal_every_tick_ = false;
+  std::uint64_t missing_signals_ = 0;                      // ticks skipped between a dog's signals
+  std::map<std::uint32_t, std::uint64_t> dog_first_tick_;  // dog -> first state it was in
   std::set<std::uint32_t> lost_dogs_;  // controller_lost faults: no more signals to wait for
   void apply_signals_before(std::uint64_t tick);
   bool signals_arrived_before(const WorldObs& w) const;

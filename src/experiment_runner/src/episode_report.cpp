@@ -34,6 +34,12 @@ void outcome_lines(const json& s, std::ostringstream& o) {
   if (!s["reason"].get<std::string>().empty()) {
     o << "reason: " << s["reason"].get<std::string>() << "\n";
   }
+  if (s.value("degraded", false)) {
+    o << "DEGRADED (not a plain result):";
+    for (const auto& why : s.value("degraded_by", json::array()))
+      o << " " << why.get<std::string>();
+    o << "\n";
+  }
 }
 
 // What a reader must not miss: lost ticks, stalls, dog failures and who took over, faults.
@@ -51,6 +57,11 @@ void warning_lines(const json& s, std::ostringstream& o) {
     o << (ranges.size() > 4 ? ", ..." : "")
       << "): the record and the judging lack them (summary.json missing_tick_ranges)\n";
   }
+  if (s.value("missing_signals", 0) > 0) {
+    o << "WARNING: " << s["missing_signals"].get<std::uint64_t>()
+      << " dog signal(s) never reached the runner (events.jsonl signals_missing): allocation "
+         "figures lack them\n";
+  }
   if (s["stalled_s"].get<double>() > 0.0) {
     o << format("stalled: %.2f s (longest %.2f s) with every dog still while sheep were out\n",
                 s["stalled_s"].get<double>(), s["stalled_longest_s"].get<double>());
@@ -62,6 +73,16 @@ void warning_lines(const json& s, std::ostringstream& o) {
               ? std::string("no other dog took a sheep after it\n")
               : format("first reallocation by another dog %.2f s later\n",
                        f["first_reallocation_after_s"].get<double>()));
+  }
+  // Samples refused from the bus (forged, flooded, oversize): judged without them, but a flood
+  // also costs time, which shows as missing ticks or signals if it cost any.
+  std::uint64_t refused = 0;
+  for (const auto& [kind, n] : s["faults"].items()) {
+    if (kind.rfind("rejected.", 0) == 0) refused += n.get<std::uint64_t>();
+  }
+  if (refused > 0) {
+    o << "refused " << refused
+      << " bus sample(s) not of this episode (faults rejected.*): judged without them\n";
   }
   if (!s["faults"].empty()) {
     o << (s["degraded"].get<bool>() ? "DEGRADED, faults:" : "faults:");

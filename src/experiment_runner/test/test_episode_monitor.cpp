@@ -238,13 +238,16 @@ TEST(EpisodeMonitor, PartialSuccessFractionReachTimesAndSeries) {
 
 // Tests that world states that never arrived (before the first one seen and between two) are
 // counted, listed as tick ranges in summary.json and events, and warned about in the text
-// summary, instead of the record passing for complete.
+// summary, instead of the record passing for complete; and that they make the episode
+// degraded (issue 28), a complete one not.
 TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
   const auto s = scenario();
   er::EpisodeMonitor complete(plan(s, 1, "immune"), "test");
   for (std::uint64_t k = 0; k < 30; ++k) complete.observe(at(k, 0.0, 0.0));
   EXPECT_EQ(complete.summary()["missing_ticks"], 0);
+  EXPECT_EQ(complete.summary()["degraded"], false);
   EXPECT_EQ(complete.text_summary().find("WARNING"), std::string::npos);
+  EXPECT_EQ(complete.text_summary().find("DEGRADED"), std::string::npos);
 
   er::EpisodeMonitor m(plan(s, 1), "test");
   for (std::uint64_t k = 2; k < 30; ++k) {
@@ -253,6 +256,11 @@ TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
   const auto j = m.summary();
   EXPECT_EQ(m.missing_ticks(), 7u);
   EXPECT_EQ(j["missing_ticks"], 7);
+  EXPECT_EQ(j["degraded"], true);
+  EXPECT_EQ(j["degraded_by"], nlohmann::json::array({"missing_ticks"}));
+  EXPECT_NE(m.text_summary().find("DEGRADED (not a plain result): missing_ticks"),
+            std::string::npos)
+      << m.text_summary();
   ASSERT_EQ(j["missing_tick_ranges"].size(), 2u);
   EXPECT_EQ(j["missing_tick_ranges"][0], nlohmann::json::array({0, 1}));
   EXPECT_EQ(j["missing_tick_ranges"][1], nlohmann::json::array({10, 14}));
@@ -261,6 +269,27 @@ TEST(EpisodeMonitor, MissingTicksMarkTheEpisode) {
                                   "10-14)"),
             std::string::npos)
       << m.text_summary();
+}
+
+// Tests that in lockstep a dog signal lost on the way (a tick skipped between two of one dog's
+// signals) is counted in missing_signals, marks the episode degraded and is warned about, and
+// that real time, where a dog may skip ticks, counts none (issue 28).
+TEST(EpisodeMonitor, LostDogSignalsAreCountedInLockstepOnly) {
+  const auto s = scenario();
+  for (const bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    er::EpisodeMonitor m(plan(s, 1), "test");
+    m.expect_signal_every_tick(lockstep);
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      m.observe(at(k, 0.0, 0.0));
+      if (k != 4 && k != 5) m.note_signal(1, k, false, 11, -1);  // ticks 4-5 lost
+    }
+    const auto j = m.summary();
+    EXPECT_EQ(j["missing_signals"], lockstep ? 2 : 0);
+    EXPECT_EQ(j["degraded"], lockstep);
+    EXPECT_EQ(m.text_summary().find("dog signal(s) never reached") != std::string::npos, lockstep)
+        << m.text_summary();
+  }
 }
 
 // Tests that a success reached after a controller was lost is flagged degraded, and that
