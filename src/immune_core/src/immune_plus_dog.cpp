@@ -63,27 +63,51 @@ ImmunePlusParams ImmunePlusParams::from_parameters(const Parameters& params,
 
 std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
   std::vector<std::size_t> out;
+  out.reserve(obs.sheep.size());
   for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
     if (!obs.arena.safety_zone.contains(obs.sheep[i].position_m.x(), obs.sheep[i].position_m.y()))
       out.push_back(i);
   }
-  // Union-find over the outside sheep; O(n^2) pairs, n is at most a few dozen.
+  // Union-find over the outside sheep. The pairs within link_m are found by a sweep along x
+  // (every pair was a tenth of a 10/100 episode's CPU, and grows with the square of the
+  // flock); the groups do not depend on the order of the unions.
   std::vector<std::size_t> parent(out.size());
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   const auto root = [&parent](std::size_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  for (std::size_t a = 0; a < out.size(); ++a) {
-    for (std::size_t b = a + 1; b < out.size(); ++b) {
-      const double d = (obs.sheep[out[a]].position_m - obs.sheep[out[b]].position_m).norm();
+  const auto x_of = [&](std::size_t a) { return obs.sheep[out[a]].position_m.x(); };
+  std::vector<std::size_t> by_x(out.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
+    return x_of(a) < x_of(b) || (x_of(a) == x_of(b) && a < b);
+  });
+  // A margin far above rounding: a pair the norm below links is never skipped.
+  const double reach_m = link_m + 1e-9;
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    const std::size_t a = by_x[i];
+    const Eigen::Vector2d& pa = obs.sheep[out[a]].position_m;
+    for (std::size_t j = i + 1; j < by_x.size(); ++j) {
+      const std::size_t b = by_x[j];
+      const Eigen::Vector2d& pb = obs.sheep[out[b]].position_m;
+      if (pb.x() - pa.x() > reach_m) break;
+      if (std::abs(pb.y() - pa.y()) > reach_m) continue;
+      const double d = (pa - pb).norm();
       if (d <= link_m) parent[root(a)] = root(b);
     }
   }
-  std::map<std::size_t, SheepGroup> by_root;
-  for (std::size_t a = 0; a < out.size(); ++a) by_root[root(a)].members.push_back(out[a]);
   std::vector<SheepGroup> groups;
-  for (auto& [r, g] : by_root) {
+  std::vector<std::size_t> group_of_root(out.size(), out.size());
+  for (std::size_t a = 0; a < out.size(); ++a) {
+    std::size_t& g = group_of_root[root(a)];
+    if (g == out.size()) {
+      g = groups.size();
+      groups.emplace_back();
+    }
+    groups[g].members.push_back(out[a]);
+  }
+  for (SheepGroup& g : groups) {
     double rear_m = -1.0;
     for (std::size_t i : g.members) {
       const SeenAgent& s = obs.sheep[i];
@@ -95,7 +119,6 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
       }
     }
     g.centre_m /= static_cast<double>(g.members.size());
-    groups.push_back(std::move(g));
   }
   std::sort(groups.begin(), groups.end(),
             [](const SheepGroup& a, const SheepGroup& b) { return a.rear_id < b.rear_id; });
@@ -117,6 +140,23 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   const double L2 = d.squaredNorm();
   const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
   return (a + t * d - p).norm();
+}
+
+// Whether one of `penned` stands nearer than clear_m to the segment from-to. The box round the
+// segment first: a point outside it by more than clear_m (and a margin far above rounding) is
+// further than that from every point of the segment, so the answer is the same.
+bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector2d& from,
+                 const Eigen::Vector2d& to, double clear_m) {
+  const double reach_m = clear_m + 1e-9;
+  const double x_min = std::min(from.x(), to.x()) - reach_m;
+  const double x_max = std::max(from.x(), to.x()) + reach_m;
+  const double y_min = std::min(from.y(), to.y()) - reach_m;
+  const double y_max = std::max(from.y(), to.y()) + reach_m;
+  for (const Eigen::Vector2d& q : penned) {
+    if (q.x() < x_min || q.x() > x_max || q.y() < y_min || q.y() > y_max) continue;
+    if (segment_distance(from, to, q) < clear_m) return true;
+  }
+  return false;
 }
 
 // Unit vectors of the aim point's ring, counter-clockwise from +x.
@@ -317,15 +357,25 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
   // The penned sheep, found once: every way below is checked against them only (a dog asks
   // this for each antigen every tick; a 100-sheep flock made it most of an episode's CPU).
-  std::vector<Eigen::Vector2d> penned;
+  AimCache& cache = aim_cache_;
+  cache.scratch.clear();
   for (const auto& s : obs.sheep) {
     if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
-      penned.push_back(s.position_m);
+      cache.scratch.push_back(s.position_m);
   }
+  // Which staging points have a free entry depends on the pen alone, not on the sheep: kept
+  // while the same sheep stand in the same zone (the other antigens of the tick).
+  if (cache.scratch != cache.penned || centre != cache.centre_m || r != cache.radius_m ||
+      clear_m != cache.clear_m) {
+    cache.penned.swap(cache.scratch);
+    cache.centre_m = centre;
+    cache.radius_m = r;
+    cache.clear_m = clear_m;
+    cache.stage_free.assign(kAimRing, -1);
+  }
+  const std::vector<Eigen::Vector2d>& penned = cache.penned;
   const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
-    return std::any_of(penned.begin(), penned.end(), [&](const Eigen::Vector2d& q) {
-      return segment_distance(from, p, q) < clear_m;
-    });
+    return way_blocked(penned, from, p, clear_m);
   };
   if (!blocked_from(sheep_m, centre)) return centre;
   // A free entry point inside the zone, the nearest; if the sheep is wedged among penned ones
@@ -337,7 +387,8 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   Eigen::Vector2d best = centre;
   double best_m = 1e300;
   for (const Eigen::Vector2d& p : entries) {
-    if (!blocked_from(sheep_m, p) && (p - sheep_m).norm() < best_m) {
+    // The distance first: a way is checked only for an entry nearer than the best so far.
+    if ((p - sheep_m).norm() < best_m && !blocked_from(sheep_m, p)) {
       best_m = (p - sheep_m).norm();
       best = p;
     }
@@ -352,10 +403,12 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   for (const auto& [m, k] : stages) {
     if (m <= 0.5 * clear_m) continue;
     const Eigen::Vector2d stage = centre + (r + 2.0 * clear_m) * unit[k];
-    const bool entry = std::any_of(entries.begin(), entries.end(), [&](const Eigen::Vector2d& p) {
-      return !blocked_from(stage, p);
-    });
-    if (entry) return stage;
+    std::int8_t& entry = cache.stage_free[static_cast<std::size_t>(k)];
+    if (entry < 0) {
+      entry = std::any_of(entries.begin(), entries.end(),
+                          [&](const Eigen::Vector2d& p) { return !blocked_from(stage, p); });
+    }
+    if (entry > 0) return stage;
   }
   return best;
 }

@@ -3,7 +3,11 @@
 // Closed-loop success is measured by harness_sweep (docs/results.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
+#include <vector>
 
 #include "immune_core/immune_plus_dog.hpp"
 #include "immune_core/paper_sheep.hpp"
@@ -53,6 +57,89 @@ TEST(ImmunePlusDog, GroupsAreLinkedSheepWithTheirRearMemberAsId) {
   EXPECT_EQ(groups[0].members.size(), 3u);
   EXPECT_EQ(groups[1].rear_id, 14u);
   EXPECT_EQ(groups[1].members.size(), 1u);
+}
+
+// Every pair of outside sheep compared, as group_sheep did before its sweep: the groups as sets
+// of member indices, each set in index order, sorted by their first member.
+std::vector<std::vector<std::size_t>> groups_by_every_pair(const Observation& o, double link_m) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < o.sheep.size(); ++i) {
+    if (!o.arena.safety_zone.contains(o.sheep[i].position_m.x(), o.sheep[i].position_m.y()))
+      out.push_back(i);
+  }
+  std::vector<std::size_t> label(out.size());
+  for (std::size_t a = 0; a < out.size(); ++a) label[a] = a;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t a = 0; a < out.size(); ++a) {
+      for (std::size_t b = 0; b < out.size(); ++b) {
+        const double d = (o.sheep[out[a]].position_m - o.sheep[out[b]].position_m).norm();
+        if (d <= link_m && label[b] < label[a]) {
+          label[a] = label[b];
+          changed = true;
+        }
+      }
+    }
+  }
+  std::map<std::size_t, std::vector<std::size_t>> by_label;
+  for (std::size_t a = 0; a < out.size(); ++a) by_label[label[a]].push_back(out[a]);
+  std::vector<std::vector<std::size_t>> groups;
+  for (auto& kv : by_label) groups.push_back(kv.second);
+  return groups;
+}
+
+// A flock of n sheep drawn uniformly in a box, some in the zone, some on one x (the sweep's
+// ties), some exactly link_m apart.
+Observation random_flock(std::mt19937* rng, int n, double link_m) {
+  Observation o = scene(1, {-1.0, 0.0});
+  std::uniform_real_distribution<double> x(-1.0, 1.1), y(-0.9, 0.9);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector2d p(x(*rng), y(*rng));
+    if (i % 7 == 3) p.x() = o.sheep.back().position_m.x();
+    if (i % 11 == 5) p = o.sheep.back().position_m + Eigen::Vector2d(link_m, 0.0);
+    o.sheep.push_back({static_cast<std::uint32_t>(100 + i), p});
+  }
+  return o;
+}
+
+// Tests that the groups found by the sweep along x are those of every pair compared, member
+// for member, on random flocks with ties in x and pairs exactly a link apart.
+TEST(ImmunePlusDog, GroupsMatchEveryPairCompared) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double link_m = trial % 3 == 0 ? 0.0 : 0.05 + 0.002 * trial;
+    const Observation o = random_flock(&rng, 1 + trial % 60, link_m);
+    std::vector<std::vector<std::size_t>> swept;
+    for (const SheepGroup& g : group_sheep(o, link_m)) swept.push_back(g.members);
+    std::sort(swept.begin(), swept.end());
+    EXPECT_EQ(swept, groups_by_every_pair(o, link_m)) << "trial " << trial;
+  }
+}
+
+// Tests that aim_point's memo of the pen changes no answer: one dog asked for the driving
+// points of many sheep round many pens (crowded ones, where sheep are wedged) answers exactly
+// as a fresh dog does for each.
+TEST(ImmunePlusDog, DrivingPointsDoNotDependOnWhatTheDogWasAskedBefore) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ImmunePlusDog asked_before;
+  for (int pen = 0; pen < 40; ++pen) {
+    Observation o = scene(1, {-1.0, 0.0});
+    const Eigen::Vector2d c(o.arena.safety_zone.x_m, o.arena.safety_zone.y_m);
+    const double r = o.arena.safety_zone.radius_m;
+    for (int i = 0; i < 5 + pen; ++i) {  // penned, up to a full zone
+      o.sheep.push_back({static_cast<std::uint32_t>(100 + i),
+                         c + 0.95 * r * Eigen::Vector2d(unit(rng), unit(rng)) / std::sqrt(2.0)});
+    }
+    for (int ask = 0; ask < 12; ++ask) {
+      // Outside sheep, some just outside the zone's edge where the way in is crowded.
+      const double a = M_PI * unit(rng);
+      const double d = ask % 2 ? r + 0.03 : r + 0.5 * (1.0 + unit(rng));
+      const Eigen::Vector2d sheep_m = c + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const Eigen::Vector2d expected = ImmunePlusDog().driving_point(o, sheep_m);
+      EXPECT_EQ(asked_before.driving_point(o, sheep_m), expected) << "pen " << pen;
+    }
+  }
 }
 
 // Tests that a better placed peer on the same one-sheep antigen suppresses it (the dog waits),

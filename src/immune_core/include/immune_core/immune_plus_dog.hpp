@@ -156,6 +156,16 @@ class ImmunePlusDog : public DogStrategy {
   double still_since_s_ = 0.0;  ///< since when dog and target stood where they are (standstill_m)
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
+  // aim_point's memo: the penned sheep it last saw and, for them, which staging points of the
+  // ring have a free entry (-1: not known yet). The same for every antigen of a tick; mutable
+  // because it changes no answer, only how soon it is found.
+  struct AimCache {
+    std::vector<Eigen::Vector2d> penned, scratch;
+    Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+    double radius_m = -1.0, clear_m = -1.0;
+    std::vector<std::int8_t> stage_free;
+  };
+  mutable AimCache aim_cache_;
   int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
 };
 
