@@ -142,9 +142,10 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   return (a + t * d - p).norm();
 }
 
-// Whether one of `penned` stands nearer than clear_m to the segment from-to. The box round the
-// segment first: a point outside it by more than clear_m (and a margin far above rounding) is
-// further than that from every point of the segment, so the answer is the same.
+// Whether one of `penned` (sorted by x) stands nearer than clear_m to the segment from-to.
+// Only those in the box round the segment are measured: a point outside it by more than
+// clear_m (and a margin far above rounding) is further than that from every point of the
+// segment, so the answer is the same.
 bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector2d& from,
                  const Eigen::Vector2d& to, double clear_m) {
   const double reach_m = clear_m + 1e-9;
@@ -152,9 +153,11 @@ bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector
   const double x_max = std::max(from.x(), to.x()) + reach_m;
   const double y_min = std::min(from.y(), to.y()) - reach_m;
   const double y_max = std::max(from.y(), to.y()) + reach_m;
-  for (const Eigen::Vector2d& q : penned) {
-    if (q.x() < x_min || q.x() > x_max || q.y() < y_min || q.y() > y_max) continue;
-    if (segment_distance(from, to, q) < clear_m) return true;
+  auto q = std::lower_bound(penned.begin(), penned.end(), x_min,
+                            [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
+  for (; q != penned.end() && q->x() <= x_max; ++q) {
+    if (q->y() < y_min || q->y() > y_max) continue;
+    if (segment_distance(from, to, *q) < clear_m) return true;
   }
   return false;
 }
@@ -346,6 +349,31 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
   }
 }
 
+const std::vector<Eigen::Vector2d>& ImmunePlusDog::penned_sheep(const Observation& obs) const {
+  AimCache& cache = aim_cache_;
+  if (cache.filled_for == &obs) return cache.penned;  // decide() found them for this tick
+  cache.scratch.clear();
+  for (const auto& s : obs.sheep) {
+    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
+      cache.scratch.push_back(s.position_m);
+  }
+  std::sort(cache.scratch.begin(), cache.scratch.end(),
+            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+            });
+  // Which staging points have a free entry depends on the pen alone, not on the sheep asked
+  // about: kept while the same sheep stand in the same zone.
+  const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
+  if (cache.scratch != cache.penned || centre != cache.centre_m ||
+      obs.arena.safety_zone.radius_m != cache.radius_m) {
+    cache.penned.swap(cache.scratch);
+    cache.centre_m = centre;
+    cache.radius_m = obs.arena.safety_zone.radius_m;
+    cache.stage_free.assign(kAimRing, -1);
+  }
+  return cache.penned;
+}
+
 Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
                                          const Eigen::Vector2d& sheep_m) const {
   // Where in the zone to send a sheep: the centre, unless sheep already in the zone stand on
@@ -355,25 +383,7 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   const double r = obs.arena.safety_zone.radius_m;
   const double clear_m = params_.aim_clearance_m;
   const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
-  // The penned sheep, found once: every way below is checked against them only (a dog asks
-  // this for each antigen every tick; a 100-sheep flock made it most of an episode's CPU).
-  AimCache& cache = aim_cache_;
-  cache.scratch.clear();
-  for (const auto& s : obs.sheep) {
-    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
-      cache.scratch.push_back(s.position_m);
-  }
-  // Which staging points have a free entry depends on the pen alone, not on the sheep: kept
-  // while the same sheep stand in the same zone (the other antigens of the tick).
-  if (cache.scratch != cache.penned || centre != cache.centre_m || r != cache.radius_m ||
-      clear_m != cache.clear_m) {
-    cache.penned.swap(cache.scratch);
-    cache.centre_m = centre;
-    cache.radius_m = r;
-    cache.clear_m = clear_m;
-    cache.stage_free.assign(kAimRing, -1);
-  }
-  const std::vector<Eigen::Vector2d>& penned = cache.penned;
+  const std::vector<Eigen::Vector2d>& penned = penned_sheep(obs);
   const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
     return way_blocked(penned, from, p, clear_m);
   };
@@ -383,17 +393,17 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   // which an entry is free: the sheep goes round the penned ones first.
   const auto& unit = ring_directions();
   std::array<Eigen::Vector2d, kAimRing> entries;
-  for (int k = 0; k < kAimRing; ++k) entries[k] = centre + 0.6 * r * unit[k];
-  Eigen::Vector2d best = centre;
-  double best_m = 1e300;
-  for (const Eigen::Vector2d& p : entries) {
-    // The distance first: a way is checked only for an entry nearer than the best so far.
-    if ((p - sheep_m).norm() < best_m && !blocked_from(sheep_m, p)) {
-      best_m = (p - sheep_m).norm();
-      best = p;
-    }
+  std::array<std::pair<double, int>, kAimRing> nearest;
+  for (int k = 0; k < kAimRing; ++k) {
+    entries[k] = centre + 0.6 * r * unit[k];
+    nearest[k] = {(entries[k] - sheep_m).norm(), k};
   }
-  if (best_m < 1e300) return best;
+  // Nearest first, ties in ring order: the first with a free way is the nearest free one.
+  std::sort(nearest.begin(), nearest.end());
+  for (const auto& [m, k] : nearest) {
+    if (m < 1e300 && !blocked_from(sheep_m, entries[k])) return entries[k];
+  }
+  const Eigen::Vector2d best = centre;
   // Staging points nearest first (ties in ring order): the first with a free entry is the one.
   std::array<std::pair<double, int>, kAimRing> stages;
   for (int k = 0; k < kAimRing; ++k) {
@@ -403,7 +413,7 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   for (const auto& [m, k] : stages) {
     if (m <= 0.5 * clear_m) continue;
     const Eigen::Vector2d stage = centre + (r + 2.0 * clear_m) * unit[k];
-    std::int8_t& entry = cache.stage_free[static_cast<std::size_t>(k)];
+    std::int8_t& entry = aim_cache_.stage_free[static_cast<std::size_t>(k)];
     if (entry < 0) {
       entry = std::any_of(entries.begin(), entries.end(),
                           [&](const Eigen::Vector2d& p) { return !blocked_from(stage, p); });
@@ -481,9 +491,7 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
   // through the zone scared penned sheep out again (most exits from the zone at 3/5).
   if (params_.pen_clearance_m <= 0.0) return goal;
   const double Rp = obs.arena.safety_zone.radius_m + params_.pen_clearance_m;
-  bool penned = false;
-  for (const auto& s : obs.sheep)
-    penned = penned || obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y());
+  const bool penned = !penned_sheep(obs).empty();
   const Eigen::Vector2d& C = centre_of(obs.arena.safety_zone);
   const Eigen::Vector2d to_dog = obs.position_m - C, to_goal = goal - C;
   const double dog_m = to_dog.norm();
@@ -574,6 +582,14 @@ Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
 }
 
 Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {
+  // The penned sheep once for the whole tick (aim_point is asked once per antigen), forgotten
+  // when decide returns: another observation may later stand at the same address.
+  struct PenScope {
+    AimCache& cache;
+    ~PenScope() { cache.filled_for = nullptr; }
+  } pen_scope{aim_cache_};
+  penned_sheep(obs);
+  aim_cache_.filled_for = &obs;
   collect_fresh_peers(obs, peers);
   Antibodies ab;
   affinities(obs, &ab);

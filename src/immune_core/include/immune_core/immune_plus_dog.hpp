@@ -129,6 +129,7 @@ class ImmunePlusDog : public DogStrategy {
                              std::int32_t group_id) const;
   void track_progress(const Observation& obs, std::uint32_t target);
   Eigen::Vector2d aim_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
+  const std::vector<Eigen::Vector2d>& penned_sheep(const Observation& obs) const;
   /// Where to head for `goal` behind the sheep at `sheep_m`: the goal itself when the dog is
   /// behind enough, else a point on the way round the sheep (the side chosen is kept).
   Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
@@ -156,13 +157,15 @@ class ImmunePlusDog : public DogStrategy {
   double still_since_s_ = 0.0;  ///< since when dog and target stood where they are (standstill_m)
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
-  // aim_point's memo: the penned sheep it last saw and, for them, which staging points of the
-  // ring have a free entry (-1: not known yet). The same for every antigen of a tick; mutable
-  // because it changes no answer, only how soon it is found.
+  // aim_point's memo: the penned sheep (sorted by x) it last saw and, for them, which staging
+  // points of the ring have a free entry (-1: not known yet), the same for every antigen of a
+  // tick; filled_for is decide()'s observation while decide runs. Mutable because it changes
+  // no answer, only how soon it is found.
   struct AimCache {
+    const Observation* filled_for = nullptr;
     std::vector<Eigen::Vector2d> penned, scratch;
     Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
-    double radius_m = -1.0, clear_m = -1.0;
+    double radius_m = -1.0;
     std::vector<std::int8_t> stage_free;
   };
   mutable AimCache aim_cache_;
