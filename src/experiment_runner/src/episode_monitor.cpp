@@ -37,6 +37,10 @@ EpisodeMonitor::EpisodeMonitor(const EpisodePlan& plan, std::string mode,
       mode_(std::move(mode)),
       signal_lag_ticks_(signal_lag_ticks) {
   csv_ = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
+  // The first robot of an id is the one Scenario::find returns.
+  for (const RobotSpec& r : scenario_.robots) names_by_id_.emplace_back(r.id, r.name);
+  std::stable_sort(names_by_id_.begin(), names_by_id_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
 }
 
 bool EpisodeMonitor::in_zone(const RobotObs& r) const {
@@ -51,9 +55,16 @@ bool EpisodeMonitor::near_border(const RobotObs& r) const {
          r.y_m + reach >= b.y_max_m;
 }
 
+const std::string* EpisodeMonitor::scenario_name(std::uint32_t id) const {
+  const auto it = std::lower_bound(
+      names_by_id_.begin(), names_by_id_.end(), id,
+      [](const std::pair<std::uint32_t, std::string>& e, std::uint32_t v) { return e.first < v; });
+  return it != names_by_id_.end() && it->first == id ? &it->second : nullptr;
+}
+
 std::string EpisodeMonitor::name_of(std::uint32_t id) const {
-  const RobotSpec* r = scenario_.find(id);
-  return r ? r->name : "R" + std::to_string(id);
+  const std::string* name = scenario_name(id);
+  return name ? *name : "R" + std::to_string(id);
 }
 
 void EpisodeMonitor::note_event(double time_s, const std::string& kind,
@@ -261,6 +272,7 @@ void EpisodeMonitor::observe_robot(const WorldObs& w, const RobotObs& r, TickCou
   t.was_alive = r.alive;
   t.last_x = r.x_m;
   t.last_y = r.y_m;
+  if (!keep_trajectories_) return;
   std::string target;
   if (r.role == Role::kDog && t.target != kNone) target = name_of(t.target);
   char buf[256];

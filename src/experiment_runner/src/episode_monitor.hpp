@@ -99,6 +99,11 @@ class EpisodeMonitor {
   std::uint64_t missing_ticks() const { return missing_ticks_; }
   bool finished() const { return outcome_ != Outcome::kRunning; }
 
+  // false: no trajectory rows are kept, trajectories_csv() is its header alone (for runs that
+  // write summary.json only: formatting every robot's row every tick was a tenth of a 10/100
+  // episode's CPU). Nothing else the monitor reports changes.
+  void set_keep_trajectories(bool keep) { keep_trajectories_ = keep; }
+
   nlohmann::json summary() const;
   // trajectories.csv: tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target
   std::string trajectories_csv() const;
@@ -122,6 +127,8 @@ class EpisodeMonitor {
   bool in_zone(const RobotObs& r) const;
   bool near_border(const RobotObs& r) const;
   std::string name_of(std::uint32_t id) const;
+  // The scenario's robot of `id`'s name, nullptr for none: a lookup in names_by_id_.
+  const std::string* scenario_name(std::uint32_t id) const;
 
   const Scenario scenario_;
   std::uint64_t seed_;
@@ -202,6 +209,9 @@ class EpisodeMonitor {
   std::map<std::string, std::uint64_t> faults_;     // kind -> count
   std::map<std::string, std::size_t> fault_notes_;  // kind -> notes listed in events_
   std::string csv_;
+  bool keep_trajectories_ = true;
+  // The scenario's robots' names by id, in id order (name_of is asked for every row).
+  std::vector<std::pair<std::uint32_t, std::string>> names_by_id_;
 };
 
 }  // namespace experiment_runner

@@ -132,7 +132,9 @@ class InprocEpisode {
         o_(o),
         engine_(plan.engine),
         monitor_(plan, "inproc-" + engine_, EpisodeMonitor::kSignalLagTicks),
-        results_(o.out_dir) {}
+        results_(o.out_dir) {
+    monitor_.set_keep_trajectories(o.write_trajectories);
+  }
 
   EpisodeResult run() {
     try {

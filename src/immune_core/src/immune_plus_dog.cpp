@@ -153,10 +153,17 @@ bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector
   const double x_max = std::max(from.x(), to.x()) + reach_m;
   const double y_min = std::min(from.y(), to.y()) - reach_m;
   const double y_max = std::max(from.y(), to.y()) + reach_m;
+  // And those nearer than clear_m to the segment's line: the line is never further from a point
+  // than the segment is.
+  const Eigen::Vector2d along = to - from;
+  const double length_m = along.norm();
+  const double line_reach = reach_m * length_m;  // |cross| = distance to the line x length
   auto q = std::lower_bound(penned.begin(), penned.end(), x_min,
                             [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
   for (; q != penned.end() && q->x() <= x_max; ++q) {
     if (q->y() < y_min || q->y() > y_max) continue;
+    const Eigen::Vector2d rel = *q - from;
+    if (std::abs(along.x() * rel.y() - along.y() * rel.x()) > line_reach) continue;
     if (segment_distance(from, to, *q) < clear_m) return true;
   }
   return false;
@@ -251,8 +258,10 @@ void ImmunePlusDog::concentrations(const Observation& obs, Antibodies* ab) const
     const std::int32_t id = ab->ids[i];
     // Eq. 2 over the peers that chose this antigen and are better placed: both sides compare
     // the affinities of the same (last) tick, so exactly one of two equal dogs yields.
-    const auto last = last_g_.find(id);
-    const double mine = last != last_g_.end() ? last->second : ab->g[i];
+    const auto last = std::lower_bound(
+        last_g_.begin(), last_g_.end(), id,
+        [](const std::pair<std::int32_t, double>& e, std::int32_t v) { return e.first < v; });
+    const double mine = last != last_g_.end() && last->first == id ? last->second : ab->g[i];
     double S = 0.0;
     int coupled = 0;
     for (const PeerSignal* p : fresh_) {
@@ -612,7 +621,9 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   }
   concentrations(obs, &ab);
   last_g_.clear();
-  for (std::size_t i = 0; i < ab.ids.size(); ++i) last_g_[ab.ids[i]] = ab.g[i];
+  // The ids are the groups' rear sheep: unique, and in id order as the groups are.
+  for (std::size_t i = 0; i < ab.ids.size(); ++i) last_g_.emplace_back(ab.ids[i], ab.g[i]);
+  std::sort(last_g_.begin(), last_g_.end());
   alloc.concentrations = ab.A;
   const int best = ImmuneNetwork::select(ab.A);
   const std::size_t b = static_cast<std::size_t>(best);

@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "immune_core/immune_network.hpp"
@@ -149,7 +150,9 @@ class ImmunePlusDog : public DogStrategy {
   PotentialField contact_field_;  ///< field_ with rho_0 = contact_rho_0_m
   ImmuneNetwork network_;
   std::vector<const PeerSignal*> fresh_;
-  std::map<std::int32_t, double> last_g_;  ///< own affinities of the last tick, by antigen
+  /// Own affinities of the last tick, by antigen, in id order (a map's lookups were most of
+  /// concentrations()).
+  std::vector<std::pair<std::int32_t, double>> last_g_;
   std::uint32_t last_target_ = kNoSheep;
   std::uint32_t progress_target_ = kNoSheep;
   double progress_distance_m_ = 0.0;
