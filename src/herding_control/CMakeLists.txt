@@ -14,6 +14,7 @@ add_library(herding_control SHARED
   src/agent_config.cpp
   src/world_snapshot.cpp
   src/perception_model.cpp
+  src/neighbour_grid.cpp
   src/fault_schedule.cpp
   src/heading_controller.cpp
   src/peer_tracker.cpp
@@ -52,7 +53,7 @@ install(TARGETS harness_sweep strombom_reproduce lama_reproduce
 endif()
 
 if(BUILD_TESTING)
-  foreach(_t agent_config perception_model fault_schedule heading_controller peer_tracker
+  foreach(_t agent_config perception_model neighbour_grid fault_schedule heading_controller peer_tracker
              dog_brain sheep_brain world_snapshot point_robot_harness strategy_behaviour)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES herding_control TIMEOUT 60)
   endforeach()

@@ -118,6 +118,11 @@ std::string make_world_model_yaml(const EpisodePlan& plan) {
   y << YAML::Key << "control_rate_hz" << YAML::Value << s.control_rate_hz;
   y << YAML::Key << "seed" << YAML::Value << plan.seeds.world;
   y << YAML::Key << "robot_dynamics" << YAML::Value << s.robot_dynamics;
+  // Only when the scenario chose them: the files of every other scenario stay as they were.
+  if (s.physics_solver != "exact" || s.solver_iterations != 10) {
+    y << YAML::Key << "solver" << YAML::Value << s.physics_solver;
+    y << YAML::Key << "solver_iterations" << YAML::Value << s.solver_iterations;
+  }
   y << YAML::EndMap;
   y << YAML::Key << "arena" << YAML::Value << YAML::BeginMap;
   const herding_geometry::ArenaConfig& a = s.arena;

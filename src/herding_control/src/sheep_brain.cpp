@@ -33,6 +33,12 @@ void SheepBrain::reset() {
 
 immune_core::SheepObservation SheepBrain::observe(std::uint32_t id, const WorldSnapshot& world,
                                                   const ArenaConfig& arena, double dt_s) const {
+  return observe(id, world, arena, dt_s, nullptr);
+}
+
+immune_core::SheepObservation SheepBrain::observe(std::uint32_t id, const WorldSnapshot& world,
+                                                  const ArenaConfig& arena, double dt_s,
+                                                  const NeighbourGrid* grid) const {
   immune_core::SheepObservation obs;
   obs.self_id = id;
   obs.arena = arena;
@@ -43,7 +49,10 @@ immune_core::SheepObservation SheepBrain::observe(std::uint32_t id, const WorldS
   obs.position_m = self->position_m;
   obs.velocity_mps =
       self->linear_mps * Eigen::Vector2d(std::cos(self->yaw_rad), std::sin(self->yaw_rad));
-  for (const Detection& d : perception_.perceive(world, id, faults_.perception_at(world.time_s))) {
+  const PerceptionConfig config = faults_.perception_at(world.time_s);
+  const std::vector<Detection> seen = grid ? perception_.perceive(*grid, id, config, &candidates_)
+                                           : perception_.perceive(world, id, config);
+  for (const Detection& d : seen) {
     if (!d.alive) continue;
     if (d.role == Role::kDog) {
       obs.dogs.push_back({d.id, d.position_m});
@@ -62,13 +71,17 @@ std::vector<RobotCommand> SheepBrain::decide(const WorldSnapshot& world, const A
     dt_s = world.time_s - last_time_s_;
   }
   last_time_s_ = world.time_s;
+  // Every sheep looks a short way: the robots round each are found on one grid of the tick
+  // (each sheep against every robot was a third of a 10 + 1000 episode's CPU).
+  const NeighbourGrid grid(world, faults_.perception_at(world.time_s).detection_range_m);
   std::vector<RobotCommand> out;
   out.reserve(ids_.size());
   for (std::uint32_t id : ids_) {
     RobotCommand c{id, {}};
     const RobotSnapshot* self = world.find(id);
     if (self != nullptr && self->alive) {
-      const Eigen::Vector2d v = models_.at(id)->desired_velocity(observe(id, world, arena, dt_s));
+      const Eigen::Vector2d v =
+          models_.at(id)->desired_velocity(observe(id, world, arena, dt_s, &grid));
       if (v.allFinite()) c.twist = controller_.track_velocity(self->yaw_rad, v);
     }
     out.push_back(c);

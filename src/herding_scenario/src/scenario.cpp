@@ -333,6 +333,8 @@ void read_robot_model(const Node& n, Scenario* s) {
       .real("radius_m", &s->robot_radius_m, Range::between(0.001, 1))
       .choice<std::string>("dynamics", &s->robot_dynamics,
                            {{"wheeled", "wheeled"}, {"planar", "planar"}})
+      .choice<std::string>("solver", &s->physics_solver, {{"exact", "exact"}, {"quick", "quick"}})
+      .whole("solver_iterations", &s->solver_iterations, 1, 1000)
       .read();
   if (s->left_wheel_joint.empty() != s->right_wheel_joint.empty()) {
     n.fail_at(s->left_wheel_joint.empty() ? "right_wheel_joint" : "left_wheel_joint",

@@ -318,6 +318,24 @@ TEST(Scenario, RobotDynamicsIsWheeledOrPlanar) {
   EXPECT_NE(std::string(bad.what()).find("planar"), std::string::npos) << bad.what();
 }
 
+// Tests that robot_model.solver is exact with 10 iterations unless the scenario says
+// otherwise, and that another solver or an iteration count out of range is an error naming
+// the key.
+TEST(Scenario, PhysicsSolverIsExactOrQuick) {
+  const auto exact = er::parse_scenario(kBase, "e.yaml");
+  EXPECT_EQ(exact.physics_solver, "exact");
+  EXPECT_EQ(exact.solver_iterations, 10);
+  const auto quick =
+      er::parse_scenario(kBase + "robot_model: {solver: quick, solver_iterations: 20}\n", "q.yaml");
+  EXPECT_EQ(quick.physics_solver, "quick");
+  EXPECT_EQ(quick.solver_iterations, 20);
+  const auto bad = expect_error(kBase + "robot_model: {solver: guess}\n");
+  EXPECT_EQ(bad.key(), "robot_model.solver");
+  EXPECT_NE(std::string(bad.what()).find("quick"), std::string::npos) << bad.what();
+  EXPECT_EQ(expect_error(kBase + "robot_model: {solver_iterations: 0}\n").key(),
+            "robot_model.solver_iterations");
+}
+
 // Tests that names are checked at load: the scenario name must be a folder name inside
 // results/ ("../../p" and "a/b" are refused), and every name valid UTF-8 without control
 // characters (a stray byte once ran a whole episode and then lost its summary).

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "herding_control/agent_config.hpp"
+#include "herding_control/neighbour_grid.hpp"
 #include "herding_control/world_snapshot.hpp"
 
 namespace herding_control {
@@ -29,8 +30,18 @@ class PerceptionModel {
   // An observer missing from `world` sees nothing.
   std::vector<Detection> perceive(const WorldSnapshot& world, std::uint32_t observer_id,
                                   const PerceptionConfig& config) const;
+  // The same, looking only at the robots `grid` finds round the observer (the sheep process's
+  // many short-sighted observers; a grid that reaches less far than config's range falls back
+  // to every robot). `scratch` holds the candidates between calls.
+  std::vector<Detection> perceive(const NeighbourGrid& grid, std::uint32_t observer_id,
+                                  const PerceptionConfig& config,
+                                  std::vector<std::size_t>* scratch) const;
 
  private:
+  // Whether `self` sees `r` under `config`, and where (*det): perceive()'s test of one robot.
+  bool detect(const WorldSnapshot& world, const RobotSnapshot& self, const RobotSnapshot& r,
+              const PerceptionConfig& config, bool noisy, Detection* det) const;
+
   std::uint64_t seed_;
 };
 

@@ -41,6 +41,11 @@ class SheepBrain : public RobotController {
                                         const ArenaConfig& arena, double dt_s) const;
 
  private:
+  // The same, perceiving through `grid` (built on `world`) when it is given.
+  immune_core::SheepObservation observe(std::uint32_t id, const WorldSnapshot& world,
+                                        const ArenaConfig& arena, double dt_s,
+                                        const NeighbourGrid* grid) const;
+
   std::vector<std::uint32_t> ids_;
   std::map<std::uint32_t, std::unique_ptr<immune_core::SheepModel>> models_;
   PerceptionModel perception_;
@@ -48,6 +53,7 @@ class SheepBrain : public RobotController {
   HeadingController controller_;
   double default_dt_s_;
   double last_time_s_ = -1.0;
+  mutable std::vector<std::size_t> candidates_;  // the grid's answer, kept between sheep
 };
 
 // Makes the model `name` for robot `id`: the config's params plus, if the params give no

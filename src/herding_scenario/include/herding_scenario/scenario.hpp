@@ -101,6 +101,11 @@ struct Scenario {
   // ode_world's physics.robot_dynamics: "wheeled" (the URDF's wheels on the floor) or "planar"
   // (one body per robot on the floor plane; cheaper for dense flocks).
   std::string robot_dynamics = "wheeled";
+  // ode_world's physics.solver: "exact" (the default: dWorldStep for islands of up to two
+  // robots, QuickStep for bigger piles) or "quick" (QuickStep everywhere, solver_iterations
+  // sweeps: several times cheaper for wheeled robots, approximate; docs/performance.md).
+  std::string physics_solver = "exact";
+  int solver_iterations = 10;
   // Strategy plugins, loaded when the scenario is (their names are checked with the built-ins):
   // a path made absolute against the scenario's folder, or a bare file name that dlopen() finds
   // through LD_LIBRARY_PATH. Handed to the agents as strategy.plugins.

@@ -1,0 +1,40 @@
+// A uniform grid over one WorldSnapshot's robots, for many observers that each look a short
+// way (the sheep process's flock): the robots that may lie within reach of a point without
+// measuring every robot of the world. Built once per tick.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "herding_control/world_snapshot.hpp"
+
+namespace herding_control {
+
+class NeighbourGrid {
+ public:
+  // Cells at least reach_m wide (wider when the world is large against the reach, so the grid
+  // stays small); `world` must outlive the grid.
+  NeighbourGrid(const WorldSnapshot& world, double reach_m);
+
+  // Indices into world.robots, ascending (so in id order), of every robot nearer than
+  // reach_m to `p` (and some further ones: the cells round p's). Replaces *out.
+  void candidates(const Eigen::Vector2d& p, std::vector<std::size_t>* out) const;
+
+  const WorldSnapshot& world() const { return world_; }
+  double reach_m() const { return reach_m_; }
+
+ private:
+  long cell_of(double v, double origin) const;
+
+  const WorldSnapshot& world_;
+  double reach_m_;
+  double cell_m_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0;
+  long nx_ = 1, ny_ = 1;
+  std::vector<std::size_t> cell_start_;  // robots of cell c: order_[cell_start_[c] .. [c + 1])
+  std::vector<std::size_t> order_;       // robot indices by cell, ascending within a cell
+};
+
+}  // namespace herding_control
