@@ -62,8 +62,11 @@ void NeighbourGrid::candidates(const Eigen::Vector2d& p, std::vector<std::size_t
   for (long y = std::max(0L, iy - 1); y <= std::min(ny_ - 1, iy + 1); ++y) {
     for (long x = std::max(0L, ix - 1); x <= std::min(nx_ - 1, ix + 1); ++x) {
       const std::size_t c = static_cast<std::size_t>(y * nx_ + x);
-      out->insert(out->end(), order_.begin() + static_cast<std::ptrdiff_t>(cell_start_[c]),
-                  order_.begin() + static_cast<std::ptrdiff_t>(cell_start_[c + 1]));
+      for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        // The test perception makes, on the same difference: only those it could accept.
+        const std::size_t i = order_[k];
+        if ((world_.robots[i].position_m - p).norm() <= reach_m_) out->push_back(i);
+      }
     }
   }
   std::sort(out->begin(), out->end());

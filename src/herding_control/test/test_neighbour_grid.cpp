@@ -65,8 +65,8 @@ TEST(NeighbourGrid, PerceptionThroughTheGridIsThePlainPerception) {
   }
 }
 
-// Tests that the candidates round any point, on or off the robots' box, include every robot
-// within reach and come in ascending order.
+// Tests that the candidates round any point, on or off the robots' box, are exactly the robots
+// within reach, in ascending order.
 TEST(NeighbourGrid, CandidatesHoldEveryRobotInReach) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> anywhere(-6.0, 6.0);
@@ -80,8 +80,8 @@ TEST(NeighbourGrid, CandidatesHoldEveryRobotInReach) {
       grid.candidates(p, &found);
       EXPECT_TRUE(std::is_sorted(found.begin(), found.end()));
       for (std::size_t i = 0; i < world.robots.size(); ++i) {
-        if ((world.robots[i].position_m - p).norm() > reach_m) continue;
-        EXPECT_TRUE(std::binary_search(found.begin(), found.end(), i))
+        const bool in_reach = (world.robots[i].position_m - p).norm() <= reach_m;
+        EXPECT_EQ(std::binary_search(found.begin(), found.end(), i), in_reach)
             << "trial " << trial << " robot " << i;
       }
     }

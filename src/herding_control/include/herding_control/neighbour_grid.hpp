@@ -18,8 +18,8 @@ class NeighbourGrid {
   // stays small); `world` must outlive the grid.
   NeighbourGrid(const WorldSnapshot& world, double reach_m);
 
-  // Indices into world.robots, ascending (so in id order), of every robot nearer than
-  // reach_m to `p` (and some further ones: the cells round p's). Replaces *out.
+  // Indices into world.robots, ascending (so in id order), of the robots within reach_m of
+  // `p` (|position - p| <= reach_m, as perception computes it). Replaces *out.
   void candidates(const Eigen::Vector2d& p, std::vector<std::size_t>* out) const;
 
   const WorldSnapshot& world() const { return world_; }
