@@ -360,3 +360,26 @@ TEST(EpisodeMonitor, FailureReportsTheFirstReallocationByAnotherDog) {
             std::string::npos)
       << m.text_summary();
 }
+
+// Tests that a monitor keeping no trajectory rows reports everything else exactly as one that
+// keeps them (summary, events), and that its trajectories are the header alone; the rows of the
+// one that keeps them name every robot and each dog's target by the scenario's names.
+TEST(EpisodeMonitor, NoTrajectoryRowsChangeNothingElse) {
+  const auto s = scenario();
+  er::EpisodeMonitor kept(plan(s, 2), "test"), dropped(plan(s, 2), "test");
+  dropped.set_keep_trajectories(false);
+  for (er::EpisodeMonitor* m : {&kept, &dropped}) {
+    std::uint64_t k = 0;
+    for (; k < 15; ++k) m->observe(at(k, 0.0, 0.0));
+    m->note_signal(1, 14, false, 12, -1);
+    for (; k < 60 && !m->finished(); ++k) m->observe(at(k, 0.5, k < 30 ? 0.0 : 0.5));
+  }
+  EXPECT_EQ(kept.summary(), dropped.summary());
+  EXPECT_EQ(kept.events_jsonl(), dropped.events_jsonl());
+  EXPECT_EQ(dropped.trajectories_csv(),
+            "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n");
+  const std::string rows = kept.trajectories_csv();
+  EXPECT_NE(rows.find(",1,D1,dog,"), std::string::npos);
+  EXPECT_NE(rows.find(",12,S2,sheep,"), std::string::npos);
+  EXPECT_NE(rows.find(",1,0,S2\n"), std::string::npos) << "D1's target, by name";
+}
