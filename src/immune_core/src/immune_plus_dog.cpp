@@ -64,27 +64,51 @@ ImmunePlusParams ImmunePlusParams::from_parameters(const Parameters& params,
 
 std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
   std::vector<std::size_t> out;
+  out.reserve(obs.sheep.size());
   for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
     if (!obs.arena.safety_zone.contains(obs.sheep[i].position_m.x(), obs.sheep[i].position_m.y()))
       out.push_back(i);
   }
-  // Union-find over the outside sheep; O(n^2) pairs, n is at most a few dozen.
+  // Union-find over the outside sheep. The pairs within link_m are found by a sweep along x
+  // (every pair was a tenth of a 10/100 episode's CPU, and grows with the square of the
+  // flock); the groups do not depend on the order of the unions.
   std::vector<std::size_t> parent(out.size());
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   const auto root = [&parent](std::size_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  for (std::size_t a = 0; a < out.size(); ++a) {
-    for (std::size_t b = a + 1; b < out.size(); ++b) {
-      const double d = (obs.sheep[out[a]].position_m - obs.sheep[out[b]].position_m).norm();
+  const auto x_of = [&](std::size_t a) { return obs.sheep[out[a]].position_m.x(); };
+  std::vector<std::size_t> by_x(out.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
+    return x_of(a) < x_of(b) || (x_of(a) == x_of(b) && a < b);
+  });
+  // A margin far above rounding: a pair the norm below links is never skipped.
+  const double reach_m = link_m + 1e-9;
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    const std::size_t a = by_x[i];
+    const Eigen::Vector2d& pa = obs.sheep[out[a]].position_m;
+    for (std::size_t j = i + 1; j < by_x.size(); ++j) {
+      const std::size_t b = by_x[j];
+      const Eigen::Vector2d& pb = obs.sheep[out[b]].position_m;
+      if (pb.x() - pa.x() > reach_m) break;
+      if (std::abs(pb.y() - pa.y()) > reach_m) continue;
+      const double d = (pa - pb).norm();
       if (d <= link_m) parent[root(a)] = root(b);
     }
   }
-  std::map<std::size_t, SheepGroup> by_root;
-  for (std::size_t a = 0; a < out.size(); ++a) by_root[root(a)].members.push_back(out[a]);
   std::vector<SheepGroup> groups;
-  for (auto& [r, g] : by_root) {
+  std::vector<std::size_t> group_of_root(out.size(), out.size());
+  for (std::size_t a = 0; a < out.size(); ++a) {
+    std::size_t& g = group_of_root[root(a)];
+    if (g == out.size()) {
+      g = groups.size();
+      groups.emplace_back();
+    }
+    groups[g].members.push_back(out[a]);
+  }
+  for (SheepGroup& g : groups) {
     double rear_m = -1.0;
     for (std::size_t i : g.members) {
       const SeenAgent& s = obs.sheep[i];
@@ -96,7 +120,6 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
       }
     }
     g.centre_m /= static_cast<double>(g.members.size());
-    groups.push_back(std::move(g));
   }
   std::sort(groups.begin(), groups.end(),
             [](const SheepGroup& a, const SheepGroup& b) { return a.rear_id < b.rear_id; });
@@ -118,6 +141,33 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   const double L2 = d.squaredNorm();
   const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
   return (a + t * d - p).norm();
+}
+
+// Whether one of `penned` (sorted by x) stands nearer than clear_m to the segment from-to.
+// Only those in the box round the segment are measured: a point outside it by more than
+// clear_m (and a margin far above rounding) is further than that from every point of the
+// segment, so the answer is the same.
+bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector2d& from,
+                 const Eigen::Vector2d& to, double clear_m) {
+  const double reach_m = clear_m + 1e-9;
+  const double x_min = std::min(from.x(), to.x()) - reach_m;
+  const double x_max = std::max(from.x(), to.x()) + reach_m;
+  const double y_min = std::min(from.y(), to.y()) - reach_m;
+  const double y_max = std::max(from.y(), to.y()) + reach_m;
+  // And those nearer than clear_m to the segment's line: the line is never further from a point
+  // than the segment is.
+  const Eigen::Vector2d along = to - from;
+  const double length_m = along.norm();
+  const double line_reach = reach_m * length_m;  // |cross| = distance to the line x length
+  auto q = std::lower_bound(penned.begin(), penned.end(), x_min,
+                            [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
+  for (; q != penned.end() && q->x() <= x_max; ++q) {
+    if (q->y() < y_min || q->y() > y_max) continue;
+    const Eigen::Vector2d rel = *q - from;
+    if (std::abs(along.x() * rel.y() - along.y() * rel.x()) > line_reach) continue;
+    if (segment_distance(from, to, *q) < clear_m) return true;
+  }
+  return false;
 }
 
 // Unit vectors of the aim point's ring, counter-clockwise from +x.
@@ -209,8 +259,10 @@ void ImmunePlusDog::concentrations(const Observation& obs, Antibodies* ab) const
     const std::int32_t id = ab->ids[i];
     // Eq. 2 over the peers that chose this antigen and are better placed: both sides compare
     // the affinities of the same (last) tick, so exactly one of two equal dogs yields.
-    const auto last = last_g_.find(id);
-    const double mine = last != last_g_.end() ? last->second : ab->g[i];
+    const auto last = std::lower_bound(
+        last_g_.begin(), last_g_.end(), id,
+        [](const std::pair<std::int32_t, double>& e, std::int32_t v) { return e.first < v; });
+    const double mine = last != last_g_.end() && last->first == id ? last->second : ab->g[i];
     double S = 0.0;
     int coupled = 0;
     for (const PeerSignal* p : fresh_) {
@@ -314,6 +366,31 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
   }
 }
 
+const std::vector<Eigen::Vector2d>& ImmunePlusDog::penned_sheep(const Observation& obs) const {
+  AimCache& cache = aim_cache_;
+  if (cache.filled_for == &obs) return cache.penned;  // decide() found them for this tick
+  cache.scratch.clear();
+  for (const auto& s : obs.sheep) {
+    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
+      cache.scratch.push_back(s.position_m);
+  }
+  std::sort(cache.scratch.begin(), cache.scratch.end(),
+            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+            });
+  // Which staging points have a free entry depends on the pen alone, not on the sheep asked
+  // about: kept while the same sheep stand in the same zone.
+  const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
+  if (cache.scratch != cache.penned || centre != cache.centre_m ||
+      obs.arena.safety_zone.radius_m != cache.radius_m) {
+    cache.penned.swap(cache.scratch);
+    cache.centre_m = centre;
+    cache.radius_m = obs.arena.safety_zone.radius_m;
+    cache.stage_free.assign(kAimRing, -1);
+  }
+  return cache.penned;
+}
+
 Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
                                          const Eigen::Vector2d& sheep_m) const {
   // Where in the zone to send a sheep: the centre, unless sheep already in the zone stand on
@@ -323,17 +400,9 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   const double r = obs.arena.safety_zone.radius_m;
   const double clear_m = params_.aim_clearance_m;
   const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
-  // The penned sheep, found once: every way below is checked against them only (a dog asks
-  // this for each antigen every tick; a 100-sheep flock made it most of an episode's CPU).
-  std::vector<Eigen::Vector2d> penned;
-  for (const auto& s : obs.sheep) {
-    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
-      penned.push_back(s.position_m);
-  }
+  const std::vector<Eigen::Vector2d>& penned = penned_sheep(obs);
   const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
-    return std::any_of(penned.begin(), penned.end(), [&](const Eigen::Vector2d& q) {
-      return segment_distance(from, p, q) < clear_m;
-    });
+    return way_blocked(penned, from, p, clear_m);
   };
   if (!blocked_from(sheep_m, centre)) return centre;
   // A free entry point inside the zone, the nearest; if the sheep is wedged among penned ones
@@ -341,16 +410,17 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   // which an entry is free: the sheep goes round the penned ones first.
   const auto& unit = ring_directions();
   std::array<Eigen::Vector2d, kAimRing> entries;
-  for (int k = 0; k < kAimRing; ++k) entries[k] = centre + 0.6 * r * unit[k];
-  Eigen::Vector2d best = centre;
-  double best_m = 1e300;
-  for (const Eigen::Vector2d& p : entries) {
-    if (!blocked_from(sheep_m, p) && (p - sheep_m).norm() < best_m) {
-      best_m = (p - sheep_m).norm();
-      best = p;
-    }
+  std::array<std::pair<double, int>, kAimRing> nearest;
+  for (int k = 0; k < kAimRing; ++k) {
+    entries[k] = centre + 0.6 * r * unit[k];
+    nearest[k] = {(entries[k] - sheep_m).norm(), k};
   }
-  if (best_m < 1e300) return best;
+  // Nearest first, ties in ring order: the first with a free way is the nearest free one.
+  std::sort(nearest.begin(), nearest.end());
+  for (const auto& [m, k] : nearest) {
+    if (m < 1e300 && !blocked_from(sheep_m, entries[k])) return entries[k];
+  }
+  const Eigen::Vector2d best = centre;
   // Staging points nearest first (ties in ring order): the first with a free entry is the one.
   std::array<std::pair<double, int>, kAimRing> stages;
   for (int k = 0; k < kAimRing; ++k) {
@@ -360,10 +430,12 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   for (const auto& [m, k] : stages) {
     if (m <= 0.5 * clear_m) continue;
     const Eigen::Vector2d stage = centre + (r + 2.0 * clear_m) * unit[k];
-    const bool entry = std::any_of(entries.begin(), entries.end(), [&](const Eigen::Vector2d& p) {
-      return !blocked_from(stage, p);
-    });
-    if (entry) return stage;
+    std::int8_t& entry = aim_cache_.stage_free[static_cast<std::size_t>(k)];
+    if (entry < 0) {
+      entry = std::any_of(entries.begin(), entries.end(),
+                          [&](const Eigen::Vector2d& p) { return !blocked_from(stage, p); });
+    }
+    if (entry > 0) return stage;
   }
   return best;
 }
@@ -436,9 +508,7 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
   // through the zone scared penned sheep out again (most exits from the zone at 3/5).
   if (params_.pen_clearance_m <= 0.0) return goal;
   const double Rp = obs.arena.safety_zone.radius_m + params_.pen_clearance_m;
-  bool penned = false;
-  for (const auto& s : obs.sheep)
-    penned = penned || obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y());
+  const bool penned = !penned_sheep(obs).empty();
   const Eigen::Vector2d& C = centre_of(obs.arena.safety_zone);
   const Eigen::Vector2d to_dog = obs.position_m - C, to_goal = goal - C;
   const double dog_m = to_dog.norm();
@@ -558,6 +628,14 @@ Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
 }
 
 Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {
+  // The penned sheep once for the whole tick (aim_point is asked once per antigen), forgotten
+  // when decide returns: another observation may later stand at the same address.
+  struct PenScope {
+    AimCache& cache;
+    ~PenScope() { cache.filled_for = nullptr; }
+  } pen_scope{aim_cache_};
+  penned_sheep(obs);
+  aim_cache_.filled_for = &obs;
   collect_fresh_peers(obs, peers);
   Antibodies ab;
   affinities(obs, &ab);
@@ -580,7 +658,9 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   }
   concentrations(obs, &ab);
   last_g_.clear();
-  for (std::size_t i = 0; i < ab.ids.size(); ++i) last_g_[ab.ids[i]] = ab.g[i];
+  // The ids are the groups' rear sheep: unique, and in id order as the groups are.
+  for (std::size_t i = 0; i < ab.ids.size(); ++i) last_g_.emplace_back(ab.ids[i], ab.g[i]);
+  std::sort(last_g_.begin(), last_g_.end());
   alloc.concentrations = ab.A;
   const int best = ImmuneNetwork::select(ab.A);
   const std::size_t b = static_cast<std::size_t>(best);
