@@ -12,24 +12,23 @@ namespace herding_dds {
 
 namespace {
 constexpr std::size_t kHeaderBytes = 4;
-// Cyclone's XCDR version numbers (CDR_ENC_VERSION_1/2 in its internal q_protocol.h).
+// Cyclone's XCDR version number of CDR_BE/CDR_LE (CDR_ENC_VERSION_1 in its q_protocol.h).
 constexpr std::uint32_t kXcdr1 = 1;
-constexpr std::uint32_t kXcdr2 = 2;
 
-// The encapsulation identifiers of plain (final) types: XCDR1 CDR_BE/LE, XCDR2 PLAIN/D/PL.
+// Only XCDR1 (CDR_BE 0x0000, CDR_LE 0x0001) is accepted. Cyclone 0.10.x's normaliser checks
+// only 4 bytes for each 8-byte value of an XCDR2 body (the alignment, not the size: fixed
+// upstream in 11.0, commit 9dd9e7527), so a truncated XCDR2 sample passes it, is byte-swapped
+// past the end of the buffer when big-endian, and read past it either way (fuzz_cdr, with
+// that normaliser built with ASan: corpus/cdr/crash-xcdr2-be-truncated-uint64). Every writer
+// of the workspace, and ROS 2's rmw_cyclonedds, writes XCDR1 for these @final types.
 struct Encapsulation {
   bool valid = false;
   bool big_endian = false;
-  std::uint32_t xcdr_version = 0;
 };
 Encapsulation encapsulation_of(const std::uint8_t* header) {
   const unsigned id = (static_cast<unsigned>(header[0]) << 8) | header[1];
   Encapsulation e;
-  if (id <= 0x0001) {
-    e = {true, id == 0x0000, kXcdr1};
-  } else if (id >= 0x0006 && id <= 0x000b) {
-    e = {true, id % 2 == 0, kXcdr2};
-  }
+  if (id <= 0x0001) e = {true, id == 0x0000};
   return e;
 }
 }  // namespace
@@ -61,11 +60,11 @@ bool decode_cdr(TopicType type, const std::uint8_t* data, std::size_t size, void
   const auto body_size = static_cast<std::uint32_t>(body.size());
   std::uint32_t offset = 0;
   if (dds_stream_normalize_data(reinterpret_cast<char*>(body.data()), &offset, body_size, bswap,
-                                e.xcdr_version, type.descriptor()->m_ops) == nullptr) {
+                                kXcdr1, type.descriptor()->m_ops) == nullptr) {
     return false;
   }
   dds_istream_t is;
-  dds_istream_init(&is, body_size, body.data(), e.xcdr_version);
+  dds_istream_init(&is, body_size, body.data(), kXcdr1);
   dds_stream_read(&is, static_cast<char*>(sample), type.descriptor()->m_ops);
   dds_istream_fini(&is);
   return true;

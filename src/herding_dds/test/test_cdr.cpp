@@ -79,3 +79,24 @@ TEST(Cdr, RefusesMalformedBytes) {
   b.back() = 'x';  // no NUL
   EXPECT_TRUE(refused(b));
 }
+
+// Tests that XCDR2 bodies are refused, well-formed or not: Cyclone 0.10's normaliser checks 4
+// bytes for each 8-byte XCDR2 value, so these bytes would reach it and be read past the end
+// (corpus/cdr/crash-xcdr2-be-truncated-uint64 of herding_fuzz is the same flaw found by fuzzing).
+TEST(Cdr, RefusesXcdr2Bodies) {
+  // id 7, seq 9 (4-aligned in XCDR2), string "herd": a valid XCDR2 sample, in both byte orders.
+  const std::vector<std::uint8_t> xcdr2_le = {0x00, 0x07, 0, 0, 7, 0, 0, 0,   9,   0,   0,   0, 0,
+                                              0,    0,    0, 5, 0, 0, 0, 'h', 'e', 'r', 'd', 0};
+  std::vector<std::uint8_t> xcdr2_be = {0x00, 0x06, 0, 0, 0, 0, 0, 7,   0,   0,   0,   0, 0,
+                                        0,    0,    9, 0, 0, 0, 5, 'h', 'e', 'r', 'd', 0};
+  for (const auto& bytes : {xcdr2_le, xcdr2_be}) {
+    EXPECT_FALSE(decode_cdr<herding_dds_test_Sample>(bytes.data(), bytes.size(),
+                                                     [](const herding_dds_test_Sample&) {}));
+  }
+  // The same sample as XCDR1 (seq 8-aligned) decodes: only the encoding is refused.
+  const std::vector<std::uint8_t> xcdr1_be = {0x00, 0x00, 0, 0, 0,   0,   0,   7,   0, 0,
+                                              0,    0,    0, 0, 0,   0,   0,   0,   0, 9,
+                                              0,    0,    0, 5, 'h', 'e', 'r', 'd', 0};
+  EXPECT_TRUE(decode_cdr<herding_dds_test_Sample>(xcdr1_be.data(), xcdr1_be.size(),
+                                                  [](const herding_dds_test_Sample&) {}));
+}

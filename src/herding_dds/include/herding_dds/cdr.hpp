@@ -1,9 +1,9 @@
 #pragma once
-// CDR bytes as they cross the wire (a 4-byte encapsulation header, then the XCDR1 or XCDR2
-// body) to and from a generated type, without a participant: what a reader does to a received
-// sample. Decoding validates the bytes first with Cyclone's own normaliser (the check every
-// received sample passes), so malformed input is refused instead of read out of bounds; it is
-// the entry point of the CDR fuzz target (src/herding_fuzz).
+// CDR bytes as they cross the wire (a 4-byte encapsulation header, then the XCDR1 body) to
+// and from a generated type, without a participant: what a reader does to a received sample.
+// Decoding validates the bytes first with Cyclone's own normaliser (the check every received
+// sample passes), so malformed input is refused instead of read out of bounds; it is the entry
+// point of the CDR fuzz target (src/herding_fuzz).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -15,8 +15,8 @@ namespace herding_dds {
 // Little-endian XCDR1 with its encapsulation header (CDR_LE), as Cyclone writes @final types.
 std::vector<std::uint8_t> encode_cdr(TopicType type, const void* sample);
 // Decodes into *sample (zero-initialised storage of `type`); false, with *sample untouched,
-// for bytes that are not a valid sample of `type`. Free a decoded sample's contents with
-// free_sample_contents.
+// for bytes that are not a valid XCDR1 sample of `type` (XCDR2 is refused: see cdr.cpp). Free a
+// decoded sample's contents with free_sample_contents.
 bool decode_cdr(TopicType type, const std::uint8_t* data, std::size_t size, void* sample);
 void free_sample_contents(TopicType type, void* sample);
 
