@@ -10,7 +10,8 @@ add_library(herding_dds SHARED
   src/error.cpp src/domain_config.cpp src/participant.cpp src/qos.cpp src/listeners.cpp
   src/waitset.cpp src/shutdown.cpp src/writer.cpp src/scheduling.cpp src/serialized_reader.cpp
   src/cdr.cpp src/writer_tracker.cpp
-  src/parent_watch.cpp src/endpoint_identity.cpp src/security.cpp src/episode_channel.cpp)
+  src/parent_watch.cpp src/endpoint_identity.cpp src/security.cpp src/credentials.cpp
+  src/episode_channel.cpp)
 target_include_directories(herding_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)
@@ -22,8 +23,10 @@ find_path(HERDING_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
 if(NOT HERDING_DDS_SECURITY_PLUGIN_DIR)
   set(HERDING_DDS_SECURITY_PLUGIN_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian)
 endif()
+# Where make-security lands (below), for programs that make credentials on first use.
 target_compile_definitions(herding_dds PRIVATE
-  HERDING_DDS_SECURITY_PLUGIN_DIR="${HERDING_DDS_SECURITY_PLUGIN_DIR}")
+  HERDING_DDS_SECURITY_PLUGIN_DIR="${HERDING_DDS_SECURITY_PLUGIN_DIR}"
+  HERDING_DDS_MAKE_SECURITY="${CMAKE_INSTALL_PREFIX}/lib/${PROJECT_NAME}/make-security")
 
 add_executable(herding_dds_config apps/herding_dds_config.cpp)
 target_link_libraries(herding_dds_config PRIVATE herding_dds)

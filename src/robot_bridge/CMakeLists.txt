@@ -150,6 +150,12 @@ if(BUILD_TESTING)
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
         "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
+  # The program's secured default, --insecure and the UDP key rule (docs/reliability.md).
+  herding_add_gtest(test_bridge_security SOURCES test/test_bridge_security.cpp
+    LIBRARIES robot_bridge herding_testing::herding_testing DOMAIN_ID 172 TIMEOUT 120
+    ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
+        "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
+        "ODE_WORLD_SHARE_DIR=${ode_world_DIR}/../../ode_world")
   herding_add_gtest(test_bridge_topics SOURCES test/test_bridge_topics.cpp
     LIBRARIES robot_bridge herding_recording::testing)
   # The bridge and ode_world's server side by side, each from its own configuration format.

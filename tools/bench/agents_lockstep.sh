@@ -40,10 +40,10 @@ comm: {peer_wait_timeout_s: 0.2, start_with_dogs: [$(IFS=,; echo "${dogs[*]}")]}
 YAML
 pids=()
 for id in "${dogs[@]}"; do
-  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" 2>"$work/dog$id.err" & pids+=($!)
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" --insecure 2>"$work/dog$id.err" & pids+=($!)
 done
 for ids in "${sheep_procs[@]}"; do
-  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
+  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" --insecure 2>"$work/sheep$ids.err" & pids+=($!)
 done
 cpu0=$(busy_cpu_us)
 "$test_world" "${world_dogs[@]}" --sched "$sched" \

@@ -79,10 +79,10 @@ physics_of() { sed -n 's/.*physics \([0-9.]*\) us per tick.*/\1/p' "$work/world_
 
 pids=()
 for id in "${dogs[@]}"; do
-  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" 2>"$work/dog$id.err" & pids+=($!)
+  "$bin/dog_agent" --config "$work/agent.yaml" --robot-id $id --sched "$sched" --insecure 2>"$work/dog$id.err" & pids+=($!)
 done
 for ids in "${sheep_procs[@]}"; do
-  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" 2>"$work/sheep$ids.err" & pids+=($!)
+  "$bin/sheep_agent" --config "$work/agent.yaml" --robot-ids "$ids" --sched "$sched" --insecure 2>"$work/sheep$ids.err" & pids+=($!)
 done
 cpu0=$(busy_cpu_us)
 lock_short=$(world_run "$work/lockstep.yaml" $short)

@@ -35,7 +35,7 @@ TEST(ExampleStrategy, DogAgentRunsItByName) {
   const std::string config = ::testing::TempDir() + "example_strategy.yaml";
   std::ofstream(config) << "strategy: {name: example-behind, params: {offset_m: 0.1}}\n";
   ChildProcess dog({std::getenv("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "1",
-                    "--plugin", std::getenv("EXAMPLE_STRATEGY_PLUGIN")});
+                    "--insecure", "--plugin", std::getenv("EXAMPLE_STRATEGY_PLUGIN")});
   EXPECT_TRUE(dog.wait_for_line("\\(example-behind\\) running", 20.0)) << dog.output();
   EXPECT_EQ(dog.stop(SIGTERM, 5.0), 0) << dog.output();
 }

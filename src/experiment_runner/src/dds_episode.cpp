@@ -374,6 +374,7 @@ void DdsEpisode::start_dog(std::uint32_t id) {
   // The strategy and its parameters come from dogs.yaml alone (ProcessConfigs), so reused
   // processes serve every strategy of a batch the way fresh ones do.
   argv.insert(argv.end(), session_args_.begin(), session_args_.end());
+  if (o_.security_dir.empty()) argv.push_back("--insecure");  // agents default to secured
   spawn("dog_agent[" + std::to_string(id) + "]", argv, dog + ".log", identity(dog));
 }
 
@@ -434,6 +435,7 @@ std::optional<EpisodeResult> DdsEpisode::start_processes() {
                                       "--robot-ids", sheep_ids,  "--sched",
                                       sched_,        "--stats",  logs_ + "sheep_agent.stats.json"};
     sargv.insert(sargv.end(), session_args_.begin(), session_args_.end());
+    if (o_.security_dir.empty()) sargv.push_back("--insecure");
     spawn("sheep_agent", sargv, "sheep_agent.log", identity("sheep"));
   } catch (const std::exception& e) {
     for (const auto& exit : reuse_ ? reuse_->stop() : sup_.stop_all()) reaped_.push_back(exit);

@@ -3,7 +3,8 @@
 // is --secure DIR, else $HERDING_DDS_SECURITY, else the user's cache
 // ($XDG_CACHE_HOME or ~/.cache, /herding/dds-security). Identities the scenario needs and the
 // folder lacks are made there first by herding_dds' make-security (openssl), under a lock, so
-// parallel batch episodes make them once.
+// parallel batch episodes make them once (herding_dds/credentials.hpp, shared with the
+// programs started by hand).
 #pragma once
 
 #include <string>

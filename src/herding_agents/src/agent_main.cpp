@@ -24,6 +24,7 @@
 #include "herding_control/agent_config.hpp"
 #include "herding_control/dog_brain.hpp"
 #include "herding_control/sheep_brain.hpp"
+#include "herding_dds/credentials.hpp"
 #include "herding_dds/episode_channel.hpp"
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/participant.hpp"
@@ -332,6 +333,7 @@ struct AgentOptions {
   std::uint32_t robot_id = 0;
   std::vector<std::string> plugins;
   SessionOptions session;
+  bool insecure = false;       // --insecure: an unsecured bus
   CLI::Option* one = nullptr;  // --robot-id, for an agent that has it
 };
 
@@ -357,6 +359,10 @@ void add_agent_options(CLI::App& app, const AgentKind& kind, AgentOptions* o) {
                  std::string("shared library registering extra behaviours (repeatable; also ") +
                      kind.behaviour_section + ".plugins and HERDING_AGENTS_PLUGINS)");
   add_session_options(app, &o->session);
+  app.add_flag("--insecure", o->insecure,
+               "join an unsecured bus (default: DDS Security with the credentials "
+               "experiment_runner uses: $HERDING_DDS_SECURITY, else the user cache, made on "
+               "first use; docs/reliability.md)");
   app.footer("Exit codes: 0 after SIGINT/SIGTERM, 1 DDS failure, 2 bad command line or config.");
 }
 
@@ -395,6 +401,17 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
         kind.one_robot_option ? "robot " + std::to_string(ids[i]) : "robots " + o.ids_text;
     units[i].what = std::string(kind.program) + " " + robots + " (" + behaviour + ")";
   }
+  // The runner's credentials unless --insecure (or the identity its environment names); dogs
+  // of one process present the first dog's identity (permissions are per role).
+  herding_dds::ProgramSecurity security;
+  security.program = kind.program;
+  security.identity = kind.one_robot_option ? "dog_" + std::to_string(ids.front()) : "sheep";
+  if (kind.one_robot_option) security.dog_ids = ids;
+  security.insecure = o.insecure;
+  security.insecure_risk =
+      "forge the WorldState and ArenaInfo these agents steer by, stop or drive their robots, "
+      "and send VelocityCommands and ImmuneSignals in their name";
+  herding_dds::secure_this_program(security);
   return serve(shutdown, config, std::move(units), o.session.episodes ? &factory : nullptr);
 }
 

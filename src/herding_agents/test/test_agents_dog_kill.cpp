@@ -33,9 +33,12 @@ comm: {liveliness_lease_s: 0.5, peer_wait_timeout_s: 0.05, start_with_dogs: [1, 
   ChildProcess world({env("HERDING_TEST_WORLD"), "--dog", "1,-0.9,-0.3,0", "--dog", "2,-0.9,0.3,0",
                       "--sheep", "10,-0.5,-0.5,0", "--wait-for", "3", "--max-ticks", "6000",
                       "--min-tick-wall", "0.01", "--deadline", "0.3"});
-  ChildProcess dog1({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "1"});
-  ChildProcess dog2({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "2"});
-  ChildProcess sheep({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"});
+  ChildProcess dog1(
+      {env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "1", "--insecure"});
+  ChildProcess dog2(
+      {env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", "2", "--insecure"});
+  ChildProcess sheep(
+      {env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10", "--insecure"});
   // Kill dog 2 once dog 1 has heard it and the lockstep world (which steps a tick only when
   // every live controller answered it) has run 50 ticks with both dogs.
   ASSERT_TRUE(dog1.wait_for_line("peer dog 2 joined", 30.0)) << dog1.output_tail();

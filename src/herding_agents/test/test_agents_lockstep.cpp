@@ -46,13 +46,13 @@ struct Agents {
       processes.push_back(std::make_unique<ChildProcess>(argv));
     };
     if (dogs_in_one_process) {
-      start({env("HERDING_DOG_AGENT"), "--config", config, "--robot-ids", "1,2"});
+      start({env("HERDING_DOG_AGENT"), "--config", config, "--robot-ids", "1,2", "--insecure"});
     } else {
       for (const char* id : {"1", "2"}) {
-        start({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", id});
+        start({env("HERDING_DOG_AGENT"), "--config", config, "--robot-id", id, "--insecure"});
       }
     }
-    start({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10"});
+    start({env("HERDING_SHEEP_AGENT"), "--config", config, "--robot-ids", "10", "--insecure"});
   }
   // Stops them all; what they said, their exit lines too, stays readable.
   void stop() {

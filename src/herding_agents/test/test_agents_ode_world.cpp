@@ -106,11 +106,11 @@ class OdeWorldEpisode {
     world_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{env("HERDING_ODE_WORLD"), "--config", server});
     for (const char* id : {"1", "2"}) {
-      dogs_.push_back(std::make_unique<ChildProcess>(
-          std::vector<std::string>{env("HERDING_DOG_AGENT"), "--config", dogs, "--robot-id", id}));
+      dogs_.push_back(std::make_unique<ChildProcess>(std::vector<std::string>{
+          env("HERDING_DOG_AGENT"), "--config", dogs, "--robot-id", id, "--insecure"}));
     }
     sheep_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-        env("HERDING_SHEEP_AGENT"), "--config", sheep, "--robot-ids", "11"});
+        env("HERDING_SHEEP_AGENT"), "--config", sheep, "--robot-ids", "11", "--insecure"});
   }
   ~OdeWorldEpisode() { stop_all(); }
 

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "herding_cli/program.hpp"
+#include "herding_dds/credentials.hpp"
 #include "herding_dds/shutdown.hpp"
 #include "robot_bridge/bridge.hpp"
 #include "robot_bridge/fleet_config.hpp"
@@ -43,6 +44,7 @@ int run_main(int argc, char** argv) {
   double duration_s = 0.0;
   double stats_period_s = 10.0;
   std::string record_path;
+  bool insecure = false;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--domain-id", domain_id, "DDS domain id (default: ROS_DOMAIN_ID)")
       ->check(CLI::Range(0, 232));
@@ -54,6 +56,10 @@ int run_main(int argc, char** argv) {
   app.add_option("--record", record_path,
                  "record the bus (herding topics, e-stop, ROS 2 robots' topics) to this MCAP "
                  "file, written as FILE.partial and renamed when the bridge stops");
+  app.add_flag("--insecure", insecure,
+               "an unsecured DDS bus (default: DDS Security as identity 'world' with the "
+               "credentials experiment_runner uses: $HERDING_DDS_SECURITY, else the user cache, "
+               "made on first use; docs/reliability.md)");
   if (const auto rc = herding_cli::parse(app, argc, argv)) return *rc;
 
   robot_bridge::FleetConfig config;
@@ -69,6 +75,16 @@ int run_main(int argc, char** argv) {
   }
   try {
     herding_dds::ShutdownSignal shutdown;  // before any DDS entity or thread
+    // The bridge stands where ode_world stands: it presents the world's identity, whose
+    // permissions read the e-stop only from the operator's (tools/make-security).
+    herding_dds::ProgramSecurity security;
+    security.program = "robot_bridge";
+    security.identity = "world";
+    security.insecure = insecure;
+    security.insecure_risk =
+        "engage and clear the e-stop, drive every robot of this fleet with VelocityCommands, "
+        "and forge the WorldState and ArenaInfo the agents steer by";
+    herding_dds::secure_this_program(security);
     robot_bridge::BridgeOptions options;
     if (domain_id >= 0) options.domain_id = static_cast<std::uint32_t>(domain_id);
     options.record_path = record_path;

@@ -308,6 +308,16 @@ void validate(const FleetConfig& c, const std::string& where) {
         (!is_loopback(c.udp.vision_bind.address) || !is_loopback(c.udp.radio_target.address))) {
       fail("udp", "non-loopback address needs 'udp.allow_non_loopback: true'");
     }
+    // Off loopback anyone on that network could send camera frames (move the robots in the
+    // bridge's world) and radio frames (drive them): the link must be authenticated.
+    if ((!is_loopback(c.udp.vision_bind.address) || !is_loopback(c.udp.radio_target.address)) &&
+        !c.udp.auth_key) {
+      fail("udp.auth_key_file",
+           "required on a non-loopback link (vision_bind " + c.udp.vision_bind.address +
+               ", radio_target " + c.udp.radio_target.address +
+               "): without a key anyone on that network can forge camera frames and drive "
+               "the robots");
+    }
     if (c.bridge.world_state_max_rate_hz < c.udp.camera_rate_hz) {
       fail("bridge.world_state_max_rate_hz",
            "below udp.camera_rate_hz: camera frames would be dropped from WorldState");

@@ -71,6 +71,12 @@ TEST(FleetConfig, LoadsTheAuthKeyFileBesideTheFleetFile) {
   ASSERT_TRUE(c.udp.auth_key.has_value());
   const std::uint8_t byte = 7;
   EXPECT_EQ(c.udp.auth_key->mac(&byte, 1), FrameKey::from_hex(std::string(64, 'e')).mac(&byte, 1));
+  // With the key, a link off loopback is accepted (without one it is refused: the table below).
+  const auto off_loopback = parse_fleet_config(
+      "udp: {auth_key_file: fleet.key, vision_bind: 0.0.0.0:9000, allow_non_loopback: true}\n"
+      "robots:\n  - {id: 1, role: dog, transport: udp}\n",
+      "fleet.yaml", dir);
+  EXPECT_EQ(off_loopback.udp.vision_bind.address, "0.0.0.0");
   std::filesystem::remove_all(dir);
 }
 
@@ -120,6 +126,9 @@ TEST(FleetConfig, RejectsBadValues) {
        "out of range"},
       {"udp: {vision_bind: 10.0.0.5:9000}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
        "allow_non_loopback"},
+      {"udp: {vision_bind: 10.0.0.5:9000, allow_non_loopback: true}\nrobots:\n  - {id: 1, role: "
+       "dog, transport: udp}\n",
+       "udp.auth_key_file: required on a non-loopback link (vision_bind 10.0.0.5"},
       {"udp: {vision_bind: '127.0.0.1:99999'}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",
        "port"},
       {"udp: {vision_bind: localhost}\nrobots:\n  - {id: 1, role: dog, transport: udp}\n",

@@ -73,10 +73,13 @@ TEST(PhysicalScenario, TwoDogsOneSheepThroughBridge) {
   arrived.attach_reader(world.handle(), 1);
 
   Child emulator({emulator_exe, "--fleet", fleet_path});
-  Child bridge({bridge_exe, "--fleet", fleet_path, "--stats-period-s", "5"});
-  Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1"});
-  Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2"});
-  Child sheep11({sheep, "--config", scenarios + "/agent_sheep.yaml", "--robot-ids", "11"});
+  // Unsecured: this test's own participant watches the WorldState (test_bridge_security
+  // covers the secured default).
+  Child bridge({bridge_exe, "--fleet", fleet_path, "--stats-period-s", "5", "--insecure"});
+  Child dog1({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "1", "--insecure"});
+  Child dog2({dog, "--config", scenarios + "/agent_dog.yaml", "--robot-id", "2", "--insecure"});
+  Child sheep11(
+      {sheep, "--config", scenarios + "/agent_sheep.yaml", "--robot-ids", "11", "--insecure"});
 
   const double zone_x = 0.0, zone_y = 0.0, zone_r = 0.25, hold_s = 1.0, limit_s = 60.0;
   const auto start = std::chrono::steady_clock::now();

@@ -140,8 +140,9 @@ TEST(BridgeRecord, RecordsFleetRunUntilSigterm) {
                                      herding_dds::QosProfile::kCommands);
 
   Child emulator({emulator_exe, "--fleet", files.emulator_fleet});
-  Child bridge(
-      {bridge_exe, "--fleet", files.bridge_fleet, "--record", mcap, "--stats-period-s", "0"});
+  // Unsecured: the agents' side above is this test's own participant.
+  Child bridge({bridge_exe, "--fleet", files.bridge_fleet, "--record", mcap, "--stats-period-s",
+                "0", "--insecure"});
   // The bridge and its recorder: both must hear every command, e-stop and odom.
   ASSERT_TRUE(agents.commands.wait_for_readers(2, 10.0)) << bridge.output_tail();
   ASSERT_TRUE(estop.wait_for_readers(2, 10.0));
