@@ -10,11 +10,14 @@
 # Benchmark figures in docs/performance.md before 2026-12-13 used the half value.
 ddsperf_rtt() {
   local secs=${2:-5}
-  "$top/tools/ddsperf-local" -D$((secs + 2)) pong "$1" >/dev/null 2>&1 &
+  # On the caller's domain (ROS_DOMAIN_ID), not Cyclone's default 0 that others may use.
+  local domain=()
+  [ -n "${ROS_DOMAIN_ID:-}" ] && domain=(-i "$ROS_DOMAIN_ID")
+  "$top/tools/ddsperf-local" "${domain[@]}" -D$((secs + 2)) pong "$1" >/dev/null 2>&1 &
   local pong_pid=$!
   sleep 0.5
   local out
-  out=$("$top/tools/ddsperf-local" -D"$secs" ping "$1" 2>&1)
+  out=$("$top/tools/ddsperf-local" "${domain[@]}" -D"$secs" ping "$1" 2>&1)
   wait $pong_pid || true
   # The cross-check on stderr: ping-pong back to back, so one second holds cnt round trips.
   echo "$out" | awk -v mode="$1" '/ 50% /{for(i=1;i<=NF;i++){if($i=="50%")p=$(i+1); if($i=="99%")q=$(i+1); if($i=="mean")m=$(i+1); if($i=="cnt")c=$(i+1)}}
