@@ -30,6 +30,35 @@ void print_summary(const robot_bridge::FleetConfig& c) {
   }
 }
 
+// The counters line, every --stats-period-s.
+void print_counters(const robot_bridge::BridgeStats& s) {
+  std::fprintf(
+      stderr,
+      "robot_bridge: world_states %llu commands %llu vision ok %llu dropped %llu "
+      "radio %llu watchdog %llu geofence %llu estop %s recorded %llu\n",
+      static_cast<unsigned long long>(s.world_states), static_cast<unsigned long long>(s.commands),
+      static_cast<unsigned long long>(s.link.accepted),
+      static_cast<unsigned long long>(s.link.dropped()),
+      static_cast<unsigned long long>(s.link.radio_sent),
+      static_cast<unsigned long long>(s.safety.watchdog_stops),
+      static_cast<unsigned long long>(s.safety.geofence_stops),
+      s.estop_engaged ? "ENGAGED" : "clear", static_cast<unsigned long long>(s.recorded_messages));
+}
+
+// The bridge stands where ode_world stands: it presents the world's identity, whose
+// permissions read the e-stop only from the operator's (tools/make-security). Unless
+// `insecure`: then a warning of what anyone on the network can do.
+void secure_the_bus(bool insecure) {
+  herding_dds::ProgramSecurity security;
+  security.program = "robot_bridge";
+  security.identity = "world";
+  security.insecure = insecure;
+  security.insecure_risk =
+      "engage and clear the e-stop, drive every robot of this fleet with VelocityCommands, "
+      "and forge the WorldState and ArenaInfo the agents steer by";
+  herding_dds::secure_this_program(security);
+}
+
 // The program; main() reports an exception that escapes it (its command-line set-up is
 // outside its own handlers) and exits non-zero instead of calling std::terminate.
 int run_main(int argc, char** argv) {
@@ -75,16 +104,7 @@ int run_main(int argc, char** argv) {
   }
   try {
     herding_dds::ShutdownSignal shutdown;  // before any DDS entity or thread
-    // The bridge stands where ode_world stands: it presents the world's identity, whose
-    // permissions read the e-stop only from the operator's (tools/make-security).
-    herding_dds::ProgramSecurity security;
-    security.program = "robot_bridge";
-    security.identity = "world";
-    security.insecure = insecure;
-    security.insecure_risk =
-        "engage and clear the e-stop, drive every robot of this fleet with VelocityCommands, "
-        "and forge the WorldState and ArenaInfo the agents steer by";
-    herding_dds::secure_this_program(security);
+    secure_the_bus(insecure);
     robot_bridge::BridgeOptions options;
     if (domain_id >= 0) options.domain_id = static_cast<std::uint32_t>(domain_id);
     options.record_path = record_path;
@@ -99,19 +119,7 @@ int run_main(int argc, char** argv) {
       if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
       if (stats_period_s > 0 && now - last_stats >= std::chrono::duration<double>(stats_period_s)) {
         last_stats = now;
-        const auto s = bridge.stats();
-        std::fprintf(stderr,
-                     "robot_bridge: world_states %llu commands %llu vision ok %llu dropped %llu "
-                     "radio %llu watchdog %llu geofence %llu estop %s recorded %llu\n",
-                     static_cast<unsigned long long>(s.world_states),
-                     static_cast<unsigned long long>(s.commands),
-                     static_cast<unsigned long long>(s.link.accepted),
-                     static_cast<unsigned long long>(s.link.dropped()),
-                     static_cast<unsigned long long>(s.link.radio_sent),
-                     static_cast<unsigned long long>(s.safety.watchdog_stops),
-                     static_cast<unsigned long long>(s.safety.geofence_stops),
-                     s.estop_engaged ? "ENGAGED" : "clear",
-                     static_cast<unsigned long long>(s.recorded_messages));
+        print_counters(bridge.stats());
       }
     }
     const bool failed = bridge.failed();
