@@ -73,6 +73,7 @@ if(BUILD_TESTING)
     LIBRARIES herding_dds)
   herding_add_gtest(test_episode_channel SOURCES test/test_episode_channel.cpp
     LIBRARIES herding_dds)
+  herding_add_gtest(test_credentials SOURCES test/test_credentials.cpp LIBRARIES herding_dds)
   herding_add_gtest(test_security SOURCES test/test_security.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 152)
   herding_add_gtest(test_serialized_reader SOURCES test/test_serialized_reader.cpp
