@@ -145,6 +145,29 @@ int line_past_max_depth(const std::string& xml) {
   return 0;
 }
 
+// The line of the first byte that does not belong to a well-formed UTF-8 sequence, 0 if
+// none. TinyXML copies a name's multi-byte character by its lead byte's length without
+// looking for the end of the text: a lead byte last read past it (fuzz_urdf, ASan:
+// corpus/urdf/crash-utf8-lead-byte-at-end).
+int line_of_bad_utf8(const std::string& xml) {
+  int line = 1;
+  for (std::size_t i = 0; i < xml.size();) {
+    const auto c = static_cast<unsigned char>(xml[i]);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xe  ? 3
+                          : (c >> 3) == 0x1e ? 4
+                                             : 0;
+    if (n == 0 || i + n > xml.size()) return line;
+    for (std::size_t k = 1; k < n; ++k) {
+      if ((static_cast<unsigned char>(xml[i + k]) & 0xc0) != 0x80) return line;
+    }
+    if (c == '\n') ++line;
+    i += n;
+  }
+  return 0;
+}
+
 // urdfdom reports a joint loop as "no root link"; walk the joints ourselves to name it.
 std::string diagnose_tree(const std::string& xml) {
   TiXmlDocument doc;
@@ -636,6 +659,10 @@ RobotModel RobotModel::load_string(const std::string& urdf_xml, const std::strin
   if (const int line = line_past_max_depth(urdf_xml)) {
     throw ModelError(source_name + ":" + std::to_string(line) + ": invalid URDF: elements nested " +
                      "deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+  }
+  if (const int line = line_of_bad_utf8(urdf_xml)) {
+    throw ModelError(source_name + ":" + std::to_string(line) +
+                     ": invalid URDF: not UTF-8 (a byte outside a well-formed sequence)");
   }
   // urdfdom either misreports tree errors (a loop is "no root link") or silently keeps the
   // last of two parents: check the joint graph first.

@@ -288,5 +288,20 @@ TEST(RobotModelErrors, DeepNestingIsRefusedBeforeParsing) {
   EXPECT_NO_THROW(ode_world::RobotModel::load_string(ok, "ok.urdf"));
 }
 
+// Tests that text that is not UTF-8 is refused, naming the line, before TinyXML reads it (it
+// read past the end for a lead byte last: corpus/urdf/crash-utf8-lead-byte-at-end), while
+// well-formed multi-byte characters pass.
+TEST(RobotModelErrors, NonUtf8IsRefusedBeforeParsing) {
+  const std::string cut = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"a\xd0";
+  const std::string e = error_of("cut.urdf", cut);
+  EXPECT_NE(e.find("cut.urdf:3: invalid URDF: not UTF-8"), std::string::npos) << e;
+  EXPECT_NE(error_of("latin1.urdf", "<robot name=\"caf\xe9\"/>").find("latin1.urdf:1: "),
+            std::string::npos);
+  const std::string ok =
+      replace(read(kMiroSot), "</robot>",
+              "<!-- Colour \xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x91 -->\n</robot>");
+  EXPECT_NO_THROW(ode_world::RobotModel::load_string(ok, "ok.urdf"));
+}
+
 }  // namespace
 }  // namespace ode_world
