@@ -8,7 +8,11 @@ episode i of a sequence is seed first + s*K + i - 1 (what `batch --carry-memory 
 order; a fresh batch of the same seeds is the paired control). Writes OUT_PREFIX.md (per
 episode index 1..K and label: sequences, success with its 95% Wilson interval, mean time to
 herd of the successes with its 95% interval, mean share of the flock in at the end, memory
-hit rate and size) and OUT_PREFIX.{png,svg}.
+hit rate and size) and OUT_PREFIX.{png,svg}. Where the memory reports decisions_changed
+(immune_plus's response memory) the table also gives the time to herd with each failure counted
+at its time limit (so both arms average the same episodes), the decisions the memory changed
+and the responses it judged per episode, and a paired line per episode index: sequences whose
+outcome differs between the first two labels.
 """
 import json
 import math
@@ -70,8 +74,18 @@ def curve(eps, k):
         mem = [j["memory"] for j in at if "memory" in j]
         hit = mean_ci([m["hit_rate"] for m in mem])
         size = mean_ci([m["size_total"] for m in mem])
+        # A failure counts at its time limit, so both arms average over the same episodes.
+        capped = mean_ci([j["time_to_herd_s"] if j["outcome"] == "success" else j["sim_time_s"]
+                          for j in at])
+        changed = mean_ci([m.get("decisions_changed_total", 0) for m in mem])
+        judged = mean_ci([m.get("responses_worked_total", 0) + m.get("responses_failed_total", 0)
+                          for m in mem])
         rows.append({"i": i, "n": len(at), "success": len(ok) / len(at) if at else float("nan"),
-                     "lo": lo, "hi": hi, "herd": herd, "frac": frac, "hit": hit, "size": size})
+                     "lo": lo, "hi": hi, "herd": herd, "frac": frac, "hit": hit, "size": size,
+                     "capped": capped, "changed": changed, "judged": judged,
+                     "outcomes": {(s - first) // k: j["outcome"] for s, j in eps.items()
+                                  if (s - first) % k == i - 1},
+                     "responses": any("decisions_changed_total" in m for m in mem)})
     return rows
 
 
@@ -84,16 +98,33 @@ def main():
     for arg in sys.argv[3:]:
         label, folder = arg.split("=", 1)
         curves.append((label, curve(episodes(folder), k)))
+    responses = any(r["responses"] for _, rows in curves for r in rows)
     lines = ["| memory | episode | sequences | success [95% Wilson] | time to herd, mean "
-             "[95% CI] (s) | in zone at end, mean | memory hit rate, mean | memory size, mean |",
-             "|---|---|---|---|---|---|---|---|"]
+             "[95% CI] (s) | in zone at end, mean | memory hit rate, mean | memory size, mean |"
+             + (" time to herd or limit, mean [95% CI] (s) | decisions changed, mean | responses "
+                "judged, mean |" if responses else ""),
+             "|---|---|---|---|---|---|---|---|" + ("---|---|---|" if responses else "")]
     for label, rows in curves:
         for r in rows:
             h, f, hit, size = r["herd"], r["frac"], r["hit"], r["size"]
-            lines.append(
-                f"| {label} | {r['i']} | {r['n']} | {100 * r['success']:.0f}% "
-                f"[{100 * r['lo']:.0f}-{100 * r['hi']:.0f}%] | {h[0]:.2f} [{h[1]:.2f}-{h[2]:.2f}] "
-                f"| {100 * f[0]:.0f}% | {100 * hit[0]:.1f}% | {size[0]:.0f} |")
+            line = (f"| {label} | {r['i']} | {r['n']} | {100 * r['success']:.0f}% "
+                    f"[{100 * r['lo']:.0f}-{100 * r['hi']:.0f}%] | {h[0]:.2f} [{h[1]:.2f}-"
+                    f"{h[2]:.2f}] | {100 * f[0]:.0f}% | {100 * hit[0]:.1f}% | {size[0]:.0f} |")
+            if responses:
+                c = r["capped"]
+                line += (f" {c[0]:.1f} [{c[1]:.1f}-{c[2]:.1f}] | {r['changed'][0]:.1f} | "
+                         f"{r['judged'][0]:.1f} |")
+            lines.append(line)
+    if responses and len(curves) >= 2:
+        (a, ra), (b, rb) = curves[0], curves[1]
+        lines += ["", f"| episode | {a} success, {b} failure | {a} failure, {b} success |",
+                  "|---|---|---|"]
+        for x, y in zip(ra, rb):
+            both = set(x["outcomes"]) & set(y["outcomes"])
+            ok_a = {q for q in both if x["outcomes"][q] == "success"}
+            ok_b = {q for q in both if y["outcomes"][q] == "success"}
+            win, loss = len(ok_a - ok_b), len(ok_b - ok_a)
+            lines.append(f"| {x['i']} | {win} | {loss} |")
     with open(prefix + ".md", "w") as out:
         out.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -15,7 +16,7 @@
 #include "herding_control/controller_host.hpp"
 #include "herding_control/dog_brain.hpp"
 #include "herding_control/sheep_brain.hpp"
-#include "immune_core/immune_memory.hpp"
+#include "immune_core/memory_base.hpp"
 #include "inproc_world.hpp"
 #include "result_writer.hpp"
 
@@ -52,35 +53,42 @@ class InprocAgents {
     started_.push_back(id);
   }
   // The episode is over: every dog's finish() (a memory base is saved, memory.save), and what
-  // each dog's memory did: {dogs: {name: {size, lookups, hits, hit_rate}}, totals}; empty
-  // for strategies without one.
+  // each dog's memory did: {dogs: {name: {size, lookups, hits, hit_rate, and the memory's own
+  // counters()}}, totals, counters summed as <name>_total}; empty for strategies without one.
   nlohmann::json finish(const Scenario& s) {
     auto share = [](std::uint64_t k, std::uint64_t n) {
       return n ? static_cast<double>(k) / static_cast<double>(n) : 0.0;
     };
     nlohmann::json out = nlohmann::json::object();
     std::uint64_t lookups = 0, hits = 0, size = 0;
+    std::map<std::string, std::uint64_t> counted;
     for (std::size_t i = 0; i < dogs_.size(); ++i) {
       dogs_[i]->controller().finish();
       const auto* brain = dynamic_cast<const hc::DogBrain*>(&dogs_[i]->controller());
-      const immune_core::ImmuneMemory* m = brain ? brain->memory() : nullptr;
+      const immune_core::MemoryBase* m = brain ? brain->memory() : nullptr;
       if (m == nullptr) continue;
       const RobotSpec* r = s.find(started_[i]);
-      out[r ? r->name : std::to_string(started_[i])] = {
-          {"size", m->size()},
-          {"lookups", m->lookups()},
-          {"hits", m->hits()},
-          {"hit_rate", share(m->hits(), m->lookups())}};
+      nlohmann::json dog = {{"size", m->size()},
+                            {"lookups", m->lookups()},
+                            {"hits", m->hits()},
+                            {"hit_rate", share(m->hits(), m->lookups())}};
+      for (const auto& [name, n] : m->counters()) {
+        dog[name] = n;
+        counted[name] += n;
+      }
+      out[r ? r->name : std::to_string(started_[i])] = dog;
       lookups += m->lookups();
       hits += m->hits();
       size += m->size();
     }
     if (out.empty()) return out;
-    return {{"dogs", out},
-            {"size_total", size},
-            {"lookups_total", lookups},
-            {"hits_total", hits},
-            {"hit_rate", share(hits, lookups)}};
+    nlohmann::json totals = {{"dogs", out},
+                             {"size_total", size},
+                             {"lookups_total", lookups},
+                             {"hits_total", hits},
+                             {"hit_rate", share(hits, lookups)}};
+    for (const auto& [name, n] : counted) totals[name + "_total"] = n;
+    return totals;
   }
   bool started(std::uint32_t id) const {
     return std::find(started_.begin(), started_.end(), id) != started_.end();

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "immune_core/immune_memory.hpp"
+#include "immune_core/memory_base.hpp"
 #include "immune_core/registry.hpp"
 
 namespace herding_control {
@@ -24,7 +24,7 @@ std::unique_ptr<DogBrain> DogBrain::make(std::uint32_t robot_id, const AgentConf
       config);
   brain->memory_save_dir_ = config.memory.save_dir;
   const bool keeps = !config.memory.load_dir.empty() || !config.memory.save_dir.empty();
-  immune_core::ImmuneMemory* memory = brain->strategy_->memory_base();
+  immune_core::MemoryBase* memory = brain->strategy_->memory_base();
   if (keeps && memory == nullptr) {
     throw std::invalid_argument("strategy '" + config.strategy.name +
                                 "' has no memory base to load or save (memory: in " +
@@ -46,7 +46,7 @@ std::string DogBrain::memory_file(const std::string& dir, std::uint32_t robot_id
 }
 
 void DogBrain::finish() {
-  immune_core::ImmuneMemory* memory = strategy_->memory_base();
+  immune_core::MemoryBase* memory = strategy_->memory_base();
   if (memory_save_dir_.empty() || memory == nullptr) return;
   std::filesystem::create_directories(memory_save_dir_);
   memory->save(memory_file(memory_save_dir_, ids_.front()));

@@ -133,7 +133,7 @@ TEST(DogBrain, MemoryBaseIsLoadedAndSaved) {
   first->decide(two_dogs_two_sheep(), arena(), {}, &signals);
   immune_core::MemoryKey key;
   key.pattern = {1, 2, 3};
-  first->strategy().memory_base()->store(key, 10, 0);
+  dynamic_cast<immune_core::ImmuneMemory&>(*first->strategy().memory_base()).store(key, 10, 0);
   first->finish();
   ASSERT_TRUE(std::filesystem::exists(DogBrain::memory_file(dir, 1)));
 
@@ -142,8 +142,9 @@ TEST(DogBrain, MemoryBaseIsLoadedAndSaved) {
   const auto second = DogBrain::make(1, again);
   ASSERT_NE(second->memory(), nullptr);
   EXPECT_EQ(second->memory()->size(), first->memory()->size());
-  ASSERT_NE(second->memory()->find(key), nullptr);
-  EXPECT_EQ(second->memory()->find(key)->antibody, 10);
+  const auto& loaded = dynamic_cast<const immune_core::ImmuneMemory&>(*second->memory());
+  ASSERT_NE(loaded.find(key), nullptr);
+  EXPECT_EQ(loaded.find(key)->antibody, 10);
 
   try {
     DogBrain::make(2, again);  // no dog_2.memory

@@ -51,6 +51,7 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0)
       .bind("pen_clearance_m", &p->pen_clearance_m, 0.0, 100.0)
       .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
+  ResponseMemoryParams::bind(b, &p->response_memory);
   return b;
 }
 
@@ -147,7 +148,8 @@ ImmunePlusDog::ImmunePlusDog(const ImmunePlusParams& params)
         p.rho_0_m = params.contact_rho_0_m;
         return p;
       }()),
-      network_(params.network) {}
+      network_(params.network),
+      response_memory_(params.response_memory) {}
 
 void ImmunePlusDog::reset() {
   last_g_.clear();
@@ -155,6 +157,7 @@ void ImmunePlusDog::reset() {
   progress_target_ = kNoSheep;
   exhausted_until_s_.clear();
   approach_side_ = 0;
+  response_memory_.consolidate();  // the episode's evidence counts from the next one
 }
 
 double ImmunePlusDog::group_affinity(const Observation& obs, const Eigen::Vector2d& X,
@@ -236,9 +239,29 @@ void ImmunePlusDog::concentrations(const Observation& obs, Antibodies* ab) const
     }
     if (!expressed) K += params_.switch_cost;
     if (exhausted) K += params_.field.F_max;
+    if (!ab->memory_K.empty()) K += ab->memory_K[i];
     ab->exhausted[i] = exhausted;
     ab->A[i] = net.alpha * ab->g[i] + stimulation - K;
   }
+}
+
+void ImmunePlusDog::recall_responses(const Observation& obs, Antibodies* ab) {
+  // Only antigens not expressed last tick: the memory weighs which response to take up; one
+  // running is judged by its progress (exhaustion), as without memory.
+  bool any = false;
+  std::vector<double> shift(ab->ids.size(), 0.0);
+  for (std::size_t i = 0; i < ab->ids.size(); ++i) {
+    const SheepGroup& grp = ab->groups[i];
+    const bool expressed = std::any_of(grp.members.begin(), grp.members.end(), [&](std::size_t m) {
+      return obs.sheep[m].id == last_target_;
+    });
+    if (expressed) continue;
+    const Eigen::Vector2d& rear_m = find_sheep(obs, grp.rear_id)->position_m;
+    shift[i] = response_memory_.death_rate_shift(
+        ResponseMemory::situation(obs, obs.position_m, rear_m, grp.members.size()));
+    any = any || shift[i] != 0.0;
+  }
+  if (any) ab->memory_K = std::move(shift);
 }
 
 std::uint32_t ImmunePlusDog::slice_target(const Observation& obs, const SheepGroup& group,
@@ -521,6 +544,8 @@ Eigen::Vector2d ImmunePlusDog::wait_clear(const Observation& obs) const {
 }
 
 Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSignal>& peers) {
+  const bool remembers = params_.response_memory.enabled;
+  if (remembers) response_memory_.observe(obs);
   collect_fresh_peers(obs, peers);
   Antibodies ab;
   affinities(obs, &ab);
@@ -536,11 +561,13 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   alloc.antibody_ids = ab.ids;
   alloc.affinities = ab.g;
   if (ab.ids.empty()) {
+    if (remembers) response_memory_.leave();
     last_g_.clear();
     last_target_ = kNoSheep;
     d.signals.push_back(std::move(alloc));
     return d;
   }
+  if (remembers) recall_responses(obs, &ab);
   concentrations(obs, &ab);
   last_g_.clear();
   for (std::size_t i = 0; i < ab.ids.size(); ++i) last_g_[ab.ids[i]] = ab.g[i];
@@ -548,12 +575,18 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   const int best = ImmuneNetwork::select(ab.A);
   const std::size_t b = static_cast<std::size_t>(best);
   const std::int32_t chosen = ab.ids[b];
+  if (!ab.memory_K.empty()) {
+    std::vector<double> without(ab.A);
+    for (std::size_t i = 0; i < without.size(); ++i) without[i] += ab.memory_K[i];
+    response_memory_.note_decision(ImmuneNetwork::select(without) != best);
+  }
   if (!admits(ab.groups[b], ab.coupled[b]) || (ab.exhausted[b] && peer_waiting(ab.ids[b]))) {
     // Every antigen already has its dogs, or the best one left is the antigen this dog's
     // response failed on (the only one it sees, or all are) and a peer waits: wait outside
     // the flock, choosing none, so no peer counts this dog among those driving a group.
     // Holding an exhausted antigen kept every other dog suppressed while nothing moved: a
     // deadlock, not herding. A dog alone keeps it (standing aside would only idle).
+    if (remembers) response_memory_.leave();
     last_target_ = kNoSheep;
     progress_target_ = kNoSheep;  // back on it, the dog gets a full stall window again
     d.velocity_mps = wait_clear(obs);
@@ -565,7 +598,20 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   alloc.chosen_antibody = chosen;
   d.chosen_antibody = chosen;
   const std::uint32_t target = slice_target(obs, ab.groups[b], chosen);
+  if (remembers && target != last_target_) {
+    const Eigen::Vector2d& rear_m = find_sheep(obs, ab.groups[b].rear_id)->position_m;
+    response_memory_.begin(
+        ResponseMemory::situation(obs, obs.position_m, rear_m, ab.groups[b].members.size()), target,
+        (find_sheep(obs, target)->position_m - centre_of(obs.arena.safety_zone)).norm());
+  }
+  const auto exhausted_before = exhausted_until_s_.find(target);
+  const double until_before_s =
+      exhausted_before != exhausted_until_s_.end() ? exhausted_before->second : -1.0;
   track_progress(obs, target);
+  if (remembers && exhausted_until_s_.count(target) &&
+      exhausted_until_s_[target] != until_before_s) {
+    response_memory_.exhausted(target);
+  }
   if (target != last_target_) approach_side_ = 0;
   last_target_ = target;
   alloc.target_sheep_id = target;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "immune_core/immune_plus_dog.hpp"
 #include "immune_core/paper_sheep.hpp"
@@ -348,6 +350,62 @@ TEST(ImmunePlusDog, WaitingDogKeepsOutOfThePensRange) {
   o.position_m = {0.8, -0.3};  // 0.8 m from the penned sheep: it stands
   ImmunePlusDog dog2;
   EXPECT_LT(dog2.decide(o, {peer_signal(o, 1, near, 11)}).velocity_mps.norm(), 1e-9);
+}
+
+// Tests that with the response memory on but empty (a fresh memory) the dog decides exactly as
+// without it, tick by tick, while it records how its first response ended (exhausted: failed).
+TEST(ImmunePlusDog, FreshResponseMemoryChangesNothingAndRecords) {
+  ImmunePlusParams on;
+  on.response_memory.enabled = true;
+  ImmunePlusDog plain, remembering(on);
+  EXPECT_EQ(plain.memory_base(), nullptr);
+  ASSERT_EQ(remembering.memory_base(), &remembering.response_memory());
+  Observation o = scene(1, {-0.7, 0.0});
+  o.sheep = {{11, {-0.4, 0.0}}, {12, {-0.4, -0.7}}};
+  const ResponseSituation first =
+      ResponseMemory::situation(o, o.position_m, o.sheep[0].position_m, 1);
+  for (int k = 0; k < 100; ++k) {
+    o.tick = static_cast<std::uint64_t>(k);
+    o.time_s = 0.02 * k;
+    const Decision a = plain.decide(o, {}), b = remembering.decide(o, {});
+    ASSERT_EQ(a.target_sheep_id, b.target_sheep_id) << k;
+    ASSERT_EQ(a.velocity_mps, b.velocity_mps) << k;
+    ASSERT_EQ(a.signals.at(0).concentrations, b.signals.at(0).concentrations) << k;
+  }
+  ASSERT_TRUE(remembering.response_memory().find(first));
+  EXPECT_EQ(remembering.response_memory().find(first)->failed, 1u);
+  EXPECT_EQ(remembering.response_memory().hits(), 0u);
+}
+
+// Tests that a carried memory changes a decision: the dog that, fresh, takes up the nearer
+// sheep 11 first, takes up sheep 12 once it has loaded a file in which responses begun in 11's
+// situation failed and those in 12's worked (the secondary response), and counts the change.
+TEST(ImmunePlusDog, CarriedResponseMemoryChangesTheChoice) {
+  ImmunePlusParams on;
+  on.response_memory.enabled = true;
+  Observation o = scene(1, {-0.7, 0.0});
+  o.sheep = {{11, {-0.4, 0.0}}, {12, {-0.4, -0.7}}};
+  ImmunePlusDog fresh(on);
+  EXPECT_EQ(fresh.decide(o, {}).target_sheep_id, 11u);
+
+  ResponseMemory earlier;
+  Observation penned = o;
+  penned.sheep = {{12, centre_of(o.arena.safety_zone)}};
+  for (int k = 0; k < 10; ++k) {
+    earlier.begin(ResponseMemory::situation(o, o.position_m, o.sheep[0].position_m, 1), 11, 1.0);
+    earlier.exhausted(11);
+    earlier.begin(ResponseMemory::situation(o, o.position_m, o.sheep[1].position_m, 1), 12, 1.0);
+    earlier.observe(penned);
+  }
+  const std::string path = ::testing::TempDir() + "/immune_plus_carried_" +
+                           std::to_string(reinterpret_cast<std::uintptr_t>(&o)) + ".memory";
+  earlier.save(path);
+  ImmunePlusDog carried(on);
+  carried.memory_base()->load(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(carried.decide(o, {}).target_sheep_id, 12u);
+  EXPECT_EQ(carried.response_memory().hits(), 2u);
+  EXPECT_EQ(carried.response_memory().counters().at("decisions_changed"), 1u);
 }
 
 // Tests that the registry builds immune_plus and rejects an unknown parameter by name.

@@ -38,7 +38,7 @@ class DogBrain : public RobotController {
   // Saves the memory base to config.memory.save_dir/dog_<id>.memory (if set).
   void finish() override;
   // The strategy's memory base; nullptr for a strategy without one.
-  const immune_core::ImmuneMemory* memory() const { return strategy_->memory_base(); }
+  const immune_core::MemoryBase* memory() const { return strategy_->memory_base(); }
   static std::string memory_file(const std::string& dir, std::uint32_t robot_id);
 
   // The observation built for the last decision (perception applied) and the decision.

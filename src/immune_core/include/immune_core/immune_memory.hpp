@@ -17,6 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "immune_core/memory_base.hpp"
+
 namespace immune_core {
 
 struct MemoryKey {
@@ -47,7 +49,7 @@ struct MemoryParams {
   double max_strength = 5.0;
 };
 
-class ImmuneMemory {
+class ImmuneMemory : public MemoryBase {
  public:
   explicit ImmuneMemory(const MemoryParams& params = {});
 
@@ -60,19 +62,19 @@ class ImmuneMemory {
   bool weaken(const MemoryKey& key, std::int32_t antibody);
 
   const MemoryEntry* find(const MemoryKey& key) const;
-  std::size_t size() const { return entries_.size(); }
+  std::size_t size() const override { return entries_.size(); }
   /// recall() calls and hits since construction or reset_counters() (the hit rate a
   /// researcher reads in summary.json); load() keeps them.
-  std::uint64_t lookups() const { return lookups_; }
-  std::uint64_t hits() const { return hits_; }
+  std::uint64_t lookups() const override { return lookups_; }
+  std::uint64_t hits() const override { return hits_; }
   void reset_counters() { lookups_ = hits_ = 0; }
   int capacity() const { return params_.capacity; }
   void clear() { entries_.clear(); }
 
   /// Throws std::runtime_error naming the file (and line, for load) on failure. load()
   /// replaces the content; entries beyond capacity are evicted by the policy above.
-  void save(const std::string& path) const;
-  void load(const std::string& path);
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
 
  private:
   void evict_one();

@@ -37,6 +37,10 @@
 //   PaperSheep's does, points best at the zone (not the ideal point clamped to the walls);
 // * penned sheep flee a dog like any other: a dog whose way crosses the zone goes round it
 //   (pen_clearance_m outside its edge), and a waiting dog keeps out of their flight range.
+//
+// With response_memory on, it keeps how its responses ended, by situation, and shifts K_i of
+// antibodies it has not taken up yet by that evidence from earlier episodes (ResponseMemory,
+// docs/immune_model.md section 11.5); off, or empty, nothing changes.
 #pragma once
 
 #include <cstdint>
@@ -47,6 +51,7 @@
 #include "immune_core/immune_network.hpp"
 #include "immune_core/parameters.hpp"
 #include "immune_core/potential_field.hpp"
+#include "immune_core/response_memory.hpp"
 #include "immune_core/strategy.hpp"
 
 namespace immune_core {
@@ -80,6 +85,7 @@ struct ImmunePlusParams {
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
   double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
   bool wait_clear_of_pen = true;     ///< a waiting dog keeps out of penned sheep's range too
+  ResponseMemoryParams response_memory;  ///< off by default: no memory base
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
   /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
@@ -105,6 +111,11 @@ class ImmunePlusDog : public DogStrategy {
   void reset() override;
   std::string name() const override { return "immune_plus"; }
   const ImmunePlusParams& params() const { return params_; }
+  /// The response memory when response_memory is on, else nullptr.
+  MemoryBase* memory_base() override {
+    return params_.response_memory.enabled ? &response_memory_ : nullptr;
+  }
+  ResponseMemory& response_memory() { return response_memory_; }
 
   /// Where the dog stands to drive the sheep at `sheep_m` towards its aim point in the zone.
   Eigen::Vector2d driving_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
@@ -117,13 +128,16 @@ class ImmunePlusDog : public DogStrategy {
     std::vector<SheepGroup> groups;
     std::vector<std::int32_t> ids;
     std::vector<double> g, A;
-    std::vector<int> coupled;     ///< better placed peers that chose the antigen
-    std::vector<bool> exhausted;  ///< this dog's antibody to the antigen is dying off
+    std::vector<int> coupled;      ///< better placed peers that chose the antigen
+    std::vector<bool> exhausted;   ///< this dog's antibody to the antigen is dying off
+    std::vector<double> memory_K;  ///< the response memory's shift of K_i (empty: none)
   };
   void collect_fresh_peers(const Observation& obs, const std::vector<PeerSignal>& peers);
   void affinities(const Observation& obs, Antibodies* ab) const;
   /// Eq. 2 with the better-placed-peer coupling, then eq. 1; fills ab->A and ab->coupled.
   void concentrations(const Observation& obs, Antibodies* ab) const;
+  /// The response memory's shifts of K_i for the antigens not expressed last tick.
+  void recall_responses(const Observation& obs, Antibodies* ab);
   /// The sheep this dog drives in `group`: the rear member of its lateral slice.
   std::uint32_t slice_target(const Observation& obs, const SheepGroup& group,
                              std::int32_t group_id) const;
@@ -157,6 +171,7 @@ class ImmunePlusDog : public DogStrategy {
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
   int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
+  ResponseMemory response_memory_;
 };
 
 }  // namespace immune_core

@@ -10,7 +10,7 @@
 
 namespace immune_core {
 
-class ImmuneMemory;
+class MemoryBase;
 
 /// One dog's decision maker. Called once per control tick with the dog's observation and the
 /// latest signal of each peer (any order; stale or own signals are ignored by implementations).
@@ -24,7 +24,7 @@ class DogStrategy {
   virtual std::string name() const = 0;
   /// The memory base of a strategy that has one (the immune dogs), to load, save and count;
   /// nullptr for the others.
-  virtual ImmuneMemory* memory_base() { return nullptr; }
+  virtual MemoryBase* memory_base() { return nullptr; }
 };
 
 /// One sheep's behaviour: the planar velocity it wants this tick (world frame, m/s).
