@@ -264,6 +264,30 @@ void ImmunePlusDog::recall_responses(const Observation& obs, Antibodies* ab) {
   if (any) ab->memory_K = std::move(shift);
 }
 
+void ImmunePlusDog::note_memory_decision(const Antibodies& ab, int best) {
+  std::vector<double> without(ab.A);
+  for (std::size_t i = 0; i < without.size(); ++i) without[i] += ab.memory_K[i];
+  response_memory_.note_decision(ImmuneNetwork::select(without) != best);
+}
+
+void ImmunePlusDog::track_remembered_progress(const Observation& obs, const SheepGroup& group,
+                                              std::uint32_t target) {
+  // A new target begins a response; exhaustion in track_progress ends it as failed.
+  if (target != last_target_) {
+    const Eigen::Vector2d& rear_m = find_sheep(obs, group.rear_id)->position_m;
+    response_memory_.begin(
+        ResponseMemory::situation(obs, obs.position_m, rear_m, group.members.size()), target,
+        (find_sheep(obs, target)->position_m - centre_of(obs.arena.safety_zone)).norm());
+  }
+  const auto before = exhausted_until_s_.find(target);
+  const double until_before_s = before != exhausted_until_s_.end() ? before->second : -1.0;
+  track_progress(obs, target);
+  const auto after = exhausted_until_s_.find(target);
+  if (after != exhausted_until_s_.end() && after->second != until_before_s) {
+    response_memory_.exhausted(target);
+  }
+}
+
 std::uint32_t ImmunePlusDog::slice_target(const Observation& obs, const SheepGroup& group,
                                           std::int32_t group_id) const {
   // The dogs on this antigen (peers by their last choice, this dog by its current one), in
@@ -575,11 +599,7 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   const int best = ImmuneNetwork::select(ab.A);
   const std::size_t b = static_cast<std::size_t>(best);
   const std::int32_t chosen = ab.ids[b];
-  if (!ab.memory_K.empty()) {
-    std::vector<double> without(ab.A);
-    for (std::size_t i = 0; i < without.size(); ++i) without[i] += ab.memory_K[i];
-    response_memory_.note_decision(ImmuneNetwork::select(without) != best);
-  }
+  if (!ab.memory_K.empty()) note_memory_decision(ab, best);
   if (!admits(ab.groups[b], ab.coupled[b]) || (ab.exhausted[b] && peer_waiting(ab.ids[b]))) {
     // Every antigen already has its dogs, or the best one left is the antigen this dog's
     // response failed on (the only one it sees, or all are) and a peer waits: wait outside
@@ -598,19 +618,10 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   alloc.chosen_antibody = chosen;
   d.chosen_antibody = chosen;
   const std::uint32_t target = slice_target(obs, ab.groups[b], chosen);
-  if (remembers && target != last_target_) {
-    const Eigen::Vector2d& rear_m = find_sheep(obs, ab.groups[b].rear_id)->position_m;
-    response_memory_.begin(
-        ResponseMemory::situation(obs, obs.position_m, rear_m, ab.groups[b].members.size()), target,
-        (find_sheep(obs, target)->position_m - centre_of(obs.arena.safety_zone)).norm());
-  }
-  const auto exhausted_before = exhausted_until_s_.find(target);
-  const double until_before_s =
-      exhausted_before != exhausted_until_s_.end() ? exhausted_before->second : -1.0;
-  track_progress(obs, target);
-  if (remembers && exhausted_until_s_.count(target) &&
-      exhausted_until_s_[target] != until_before_s) {
-    response_memory_.exhausted(target);
+  if (remembers) {
+    track_remembered_progress(obs, ab.groups[b], target);
+  } else {
+    track_progress(obs, target);
   }
   if (target != last_target_) approach_side_ = 0;
   last_target_ = target;

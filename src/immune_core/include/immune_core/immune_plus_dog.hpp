@@ -138,6 +138,11 @@ class ImmunePlusDog : public DogStrategy {
   void concentrations(const Observation& obs, Antibodies* ab) const;
   /// The response memory's shifts of K_i for the antigens not expressed last tick.
   void recall_responses(const Observation& obs, Antibodies* ab);
+  /// Counts whether the memory's shifts changed this tick's choice `best`.
+  void note_memory_decision(const Antibodies& ab, int best);
+  /// track_progress with the response memory told of a new response and of its exhaustion.
+  void track_remembered_progress(const Observation& obs, const SheepGroup& group,
+                                 std::uint32_t target);
   /// The sheep this dog drives in `group`: the rear member of its lateral slice.
   std::uint32_t slice_target(const Observation& obs, const SheepGroup& group,
                              std::int32_t group_id) const;
