@@ -36,7 +36,9 @@ void ResponseMemoryParams::bind(ParameterBinder& b, ResponseMemoryParams* p) {
       .bind_int("response_memory_min_evidence", &p->min_evidence, 1, 1000000)
       .bind("response_memory_prior_weight", &p->prior_weight, 1e-6, 1e6)
       .bind("response_memory_progress_m", &p->progress_m, 0.0, 100.0)
-      .bind_int("response_memory_capacity", &p->capacity, 1, 10000000);
+      .bind_int("response_memory_capacity", &p->capacity, 1, 10000000)
+      .bind_int("response_memory_against", &p->against, 0, 1)
+      .bind_bool("response_memory_lowers", &p->lowers);
 }
 
 ResponseMemory::ResponseMemory(const ResponseMemoryParams& params) : params_(params) {
@@ -99,14 +101,29 @@ double ResponseMemory::death_rate_shift(const ResponseSituation& s) {
   const ResponseRecord& e = it->second.usable;
   const double n = static_cast<double>(e.worked) + static_cast<double>(e.failed);
   if (n < params_.min_evidence) return 0.0;
-  // The key's failure share, drawn towards the dog's own mean by prior_weight pseudo-responses
-  // (a key seen twice says little), against that mean: a memory in which every response
-  // failed alike shifts nothing, only what sets a situation apart does.
+  // The key's failure share, drawn towards a mean by prior_weight pseudo-responses (a key seen
+  // twice says little), against that mean: a memory in which every response failed alike
+  // shifts nothing, only what sets a situation apart does. The mean is the dog's over every
+  // key, or (against 1) that of the same sheep situation from every place of the dog: then a
+  // sheep that is hard from anywhere shifts nothing (the order in which sheep are taken stays
+  // the network's), only where the dog stands does.
   const double all = static_cast<double>(usable_worked_ + usable_failed_);
-  const double mean = (static_cast<double>(usable_failed_) + 1.0) / (all + 2.0);
+  double mean = (static_cast<double>(usable_failed_) + 1.0) / (all + 2.0);
+  if (params_.against == 1) {
+    ResponseSituation low = s, high = s;
+    low.bands[5] = low.bands[6] = 0;
+    high.bands[5] = kResponseBandCounts[5];
+    high.bands[6] = 0;
+    double worked = 0.0, failed = 0.0;
+    for (auto k = records_.lower_bound(low); k != records_.end() && k->first < high; ++k) {
+      worked += k->second.usable.worked;
+      failed += k->second.usable.failed;
+    }
+    mean = failed / (worked + failed);  // the key is among them: not empty
+  }
   const double share =
       (static_cast<double>(e.failed) + params_.prior_weight * mean) / (n + params_.prior_weight);
-  const double shift = params_.weight * (share - mean);
+  const double shift = params_.lowers || share > mean ? params_.weight * (share - mean) : 0.0;
   if (shift != 0.0) ++hits_;
   return shift;
 }

@@ -404,7 +404,7 @@ TEST(ImmunePlusDog, CarriedResponseMemoryChangesTheChoice) {
   carried.memory_base()->load(path);
   std::remove(path.c_str());
   EXPECT_EQ(carried.decide(o, {}).target_sheep_id, 12u);
-  EXPECT_EQ(carried.response_memory().hits(), 2u);
+  EXPECT_EQ(carried.response_memory().hits(), 1u);  // 11's situation; 12's is not lowered
   EXPECT_EQ(carried.response_memory().counters().at("decisions_changed"), 1u);
 }
 

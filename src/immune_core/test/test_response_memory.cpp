@@ -123,8 +123,11 @@ TEST(ResponseMemory, ResponsesAreJudgedByHowTheyEnd) {
 // Tests that evidence of the running episode shifts nothing until it is consolidated (at the
 // episode's end, or loaded from its file): an empty memory leaves today's decisions alone.
 TEST(ResponseMemory, EvidenceCountsFromTheNextEpisode) {
-  ResponseMemory m;
-  const ResponseSituation bad = key({0, 0, 0, 2, 0, 0, 0}), good = key({3, 0, 0, 1, 0, 0, 0});
+  ResponseMemoryParams p;
+  p.lowers = true;
+  ResponseMemory m(p);
+  // One sheep situation, from in front (failed) and from behind (worked).
+  const ResponseSituation bad = key({0, 0, 0, 2, 0, 3, 1}), good = key({0, 0, 0, 2, 0, 0, 0});
   record(&m, bad, 0, 5);
   record(&m, good, 5, 0);
   EXPECT_EQ(m.death_rate_shift(bad), 0.0);
@@ -136,11 +139,14 @@ TEST(ResponseMemory, EvidenceCountsFromTheNextEpisode) {
   EXPECT_EQ(m.hits(), 2u);
 }
 
-// Tests that the shift follows the failure share against the dog's own mean: a key that failed
-// more than the others raises K_i, one that worked more lowers it, a memory where every key
-// ended alike shifts none, and a key with less than min_evidence responses shifts nothing.
+// Tests that with `against` 0 the shift follows the failure share against the dog's own mean:
+// a key that failed more than the others raises K_i, one that worked more lowers it, a memory
+// where every key ended alike shifts none, and a key with less than min_evidence responses
+// shifts nothing.
 TEST(ResponseMemory, ShiftIsTheFailureShareAgainstTheMean) {
   ResponseMemoryParams p;
+  p.against = 0;
+  p.lowers = true;
   p.min_evidence = 3;
   ResponseMemory m(p);
   const ResponseSituation bad = key({0, 0, 0, 2, 0, 0, 0}), good = key({3, 0, 0, 1, 0, 0, 0}),
@@ -162,6 +168,36 @@ TEST(ResponseMemory, ShiftIsTheFailureShareAgainstTheMean) {
   EXPECT_NEAR(alike.death_rate_shift(bad), 0.0, 1e-12);
 }
 
+// Tests that with `against` 1 (the default) only where the dog stood counts: of one sheep
+// situation, the place from which responses failed raises K_i and (with `lowers`) the one from
+// which they worked lowers it, while a sheep situation that failed from everywhere alike
+// shifts nothing (though it fails more than the dog's mean); by default nothing is lowered.
+TEST(ResponseMemory, ShiftIsThePlaceAgainstTheSameSheepSituation) {
+  ResponseMemoryParams p;
+  p.lowers = true;
+  ResponseMemory m(p);
+  const ResponseSituation behind = key({0, 0, 0, 2, 0, 0, 0}), front = key({0, 0, 0, 2, 0, 3, 1});
+  const ResponseSituation hard_behind = key({0, 1, 3, 0, 1, 0, 0}),
+                          hard_front = key({0, 1, 3, 0, 1, 3, 1});
+  record(&m, behind, 6, 1);
+  record(&m, front, 1, 6);
+  record(&m, hard_behind, 1, 6);
+  record(&m, hard_front, 1, 6);
+  record(&m, key({3, 0, 0, 0, 0, 0, 0}), 20, 0);  // the dog's easy sheep
+  m.consolidate();
+  EXPECT_GT(m.death_rate_shift(front), 0.3);
+  EXPECT_LT(m.death_rate_shift(behind), -0.3);
+  EXPECT_NEAR(m.death_rate_shift(hard_front), 0.0, 1e-12);
+  EXPECT_NEAR(m.death_rate_shift(hard_behind), 0.0, 1e-12);
+
+  ResponseMemory raises_only;
+  record(&raises_only, behind, 6, 1);
+  record(&raises_only, front, 1, 6);
+  raises_only.consolidate();
+  EXPECT_GT(raises_only.death_rate_shift(front), 0.3);
+  EXPECT_EQ(raises_only.death_rate_shift(behind), 0.0);
+}
+
 // Tests that a memory saved and loaded again holds the same evidence, all of it usable, that
 // equal memories give equal files, and that the file is "response_memory 1" then sorted keys.
 TEST(ResponseMemory, SaveAndLoadKeepTheEvidence) {
@@ -178,7 +214,9 @@ TEST(ResponseMemory, SaveAndLoadKeepTheEvidence) {
   EXPECT_EQ(header, "response_memory 1");
   EXPECT_EQ(first, "0 1 2 2 0 3 1 0 4");
 
-  ResponseMemory loaded;
+  ResponseMemoryParams against_mean;
+  against_mean.against = 0;  // `a` is alone in its sheep situation
+  ResponseMemory loaded(against_mean);
   loaded.load(path);
   EXPECT_EQ(loaded.size(), 2u);
   EXPECT_EQ(loaded.find(b)->worked, 2u);

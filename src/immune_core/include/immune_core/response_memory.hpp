@@ -9,10 +9,12 @@
 // responses begun in it worked (the sheep reached the zone, or it was brought at least
 // progress_m nearer before the dog left it) and how many failed (the antigen was exhausted).
 //
-// Secondary response: at the next episode a key's failure share, against the dog's own mean,
-// shifts the natural death K_i of the antibody in that situation (raised where responses
-// failed, lowered where they worked) for antigens the dog does not express yet, so it takes
-// up a response that worked before first and one that failed before last. Evidence gathered
+// Secondary response: at the next episode a key's failure share, against the mean of the
+// same sheep situation met from other places of the dog (or, `against` 0, the dog's mean),
+// raises the natural death K_i of the antibody in that situation where responses failed more
+// (and, with `lowers`, lowers it where they worked better) for antigens the dog does not
+// express yet, so it leaves a sheep it failed on from where it stands to a peer placed as
+// responses worked. Evidence gathered
 // in an episode counts from the next one (consolidate(), load()): an empty memory changes no
 // decision, so a fresh `immune_plus` is today's.
 //
@@ -37,11 +39,18 @@ class ParameterBinder;
 
 struct ResponseMemoryParams {
   bool enabled = false;       ///< off: immune_plus has no memory base at all
-  double weight = 2.0;        ///< K_i shift per unit of failure share above the dog's mean
+  double weight = 2.0;        ///< K_i shift per unit of failure share above the mean
   int min_evidence = 2;       ///< responses a key needs before it shifts K_i
   double prior_weight = 2.0;  ///< pseudo-responses at the dog's mean failure share per key
   double progress_m = 0.1;    ///< a response left after this much progress worked
   int capacity = 4096;        ///< keys; the least evidenced go first when full
+  /// What a key's failure share is held against: 0 the dog's mean over every key, 1 the mean
+  /// of the same sheep situation over every place of the dog (the dog's part alone counts).
+  int against = 1;
+  /// Whether responses that worked better than the mean lower K_i too (else only those that
+  /// failed more raise it: lowering K_i of antibodies not expressed pulls dogs off their
+  /// running responses, docs/results.md).
+  bool lowers = false;
 
   /// Binds the parameters as response_memory, response_memory_weight, ... onto `b`.
   static void bind(ParameterBinder& b, ResponseMemoryParams* p);
