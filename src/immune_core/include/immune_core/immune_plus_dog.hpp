@@ -39,6 +39,10 @@
 // * penned sheep flee a dog like any other: a dog whose way crosses the zone goes round it
 //   (pen_clearance_m outside its edge), and a waiting dog keeps out of their flight range;
 // * a dog whose way crosses an obstacle or a failed robot goes round it by the tangent.
+//
+// With response_memory on, it keeps how its responses ended, by situation, and shifts K_i of
+// antibodies it has not taken up yet by that evidence from earlier episodes (ResponseMemory,
+// docs/immune_model.md section 11.6); off, or empty, nothing changes.
 #pragma once
 
 #include <cstdint>
@@ -50,6 +54,7 @@
 #include "immune_core/immune_network.hpp"
 #include "immune_core/parameters.hpp"
 #include "immune_core/potential_field.hpp"
+#include "immune_core/response_memory.hpp"
 #include "immune_core/strategy.hpp"
 
 namespace immune_core {
@@ -86,6 +91,7 @@ struct ImmunePlusParams {
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
   double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
   bool wait_clear_of_pen = true;     ///< a waiting dog keeps out of penned sheep's range too
+  ResponseMemoryParams response_memory;  ///< off by default: no memory base
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
   /// Defaults overridden by `params`; throws ParameterError naming an unknown or bad key.
@@ -111,6 +117,11 @@ class ImmunePlusDog : public DogStrategy {
   void reset() override;
   std::string name() const override { return "immune_plus"; }
   const ImmunePlusParams& params() const { return params_; }
+  /// The response memory when response_memory is on, else nullptr.
+  MemoryBase* memory_base() override {
+    return params_.response_memory.enabled ? &response_memory_ : nullptr;
+  }
+  ResponseMemory& response_memory() { return response_memory_; }
 
   /// Where the dog stands to drive the sheep at `sheep_m` towards its aim point in the zone.
   Eigen::Vector2d driving_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
@@ -123,13 +134,21 @@ class ImmunePlusDog : public DogStrategy {
     std::vector<SheepGroup> groups;
     std::vector<std::int32_t> ids;
     std::vector<double> g, A;
-    std::vector<int> coupled;     ///< better placed peers that chose the antigen
-    std::vector<bool> exhausted;  ///< this dog's antibody to the antigen is dying off
+    std::vector<int> coupled;      ///< better placed peers that chose the antigen
+    std::vector<bool> exhausted;   ///< this dog's antibody to the antigen is dying off
+    std::vector<double> memory_K;  ///< the response memory's shift of K_i (empty: none)
   };
   void collect_fresh_peers(const Observation& obs, const std::vector<PeerSignal>& peers);
   void affinities(const Observation& obs, Antibodies* ab) const;
   /// Eq. 2 with the better-placed-peer coupling, then eq. 1; fills ab->A and ab->coupled.
   void concentrations(const Observation& obs, Antibodies* ab) const;
+  /// The response memory's shifts of K_i for the antigens not expressed last tick.
+  void recall_responses(const Observation& obs, Antibodies* ab);
+  /// Counts whether the memory's shifts changed this tick's choice `best`.
+  void note_memory_decision(const Antibodies& ab, int best);
+  /// track_progress with the response memory told of a new response and of its exhaustion.
+  void track_remembered_progress(const Observation& obs, const SheepGroup& group,
+                                 std::uint32_t target);
   /// The sheep this dog drives in `group`: the rear member of its lateral slice.
   std::uint32_t slice_target(const Observation& obs, const SheepGroup& group,
                              std::int32_t group_id) const;
@@ -181,6 +200,7 @@ class ImmunePlusDog : public DogStrategy {
   };
   mutable AimCache aim_cache_;
   int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
+  ResponseMemory response_memory_;
 };
 
 }  // namespace immune_core
