@@ -1,5 +1,5 @@
 # Learning-curve study of the response memory (docs/results.md, "A memory that learns"):
-# gen_4dogs_10sheep.yaml with immune_plus's response memory on (docs/immune_model.md 11.5).
+# gen_4dogs_10sheep.yaml with immune_plus's response memory on (docs/immune_model.md 11.6).
 # Generalisation suite, 4 dogs / 10 sheep (issue 15, docs/results.md): every seed draws the dogs,
 # the sheep and the safety zone anywhere in the MiroSot field (the zone whole, 5 cm from the
 # walls; sheep 10 cm clear of it; no dog within 0.3 m of a sheep, the paper sheep's flee radius
