@@ -11,7 +11,8 @@ add_library(herding_config SHARED
   src/config_error.cpp
   src/document.cpp
   src/node.cpp
-  src/map_schema.cpp)
+  src/map_schema.cpp
+  src/utf8.cpp)
 target_include_directories(herding_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # Node wraps a YAML::Node, so yaml-cpp is part of the public interface.
@@ -21,7 +22,7 @@ add_library(herding_config::herding_config ALIAS herding_config)
 herding_export(TARGETS herding_config DEPENDENCIES "yaml-cpp")
 
 if(BUILD_TESTING)
-  foreach(_t config_error document node map_schema)
+  foreach(_t config_error document node map_schema utf8)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES herding_config TIMEOUT 60)
   endforeach()
 endif()

@@ -10,6 +10,7 @@
 
 #include "herding_config/document.hpp"
 #include "herding_config/map_schema.hpp"
+#include "herding_config/utf8.hpp"
 #include "immune_core/parameters.hpp"
 #include "immune_core/plugin_loader.hpp"
 #include "immune_core/registry.hpp"
@@ -456,27 +457,12 @@ void add_robot(const Node& n, RobotSpec rs, Scenario* s) {
 // folder results/<name>: valid UTF-8 without control characters (JSON and CSV would carry
 // them broken), and for a folder name no '/', "." or ".." (it must stay inside results/).
 std::optional<std::string> bad_name(const std::string& name, bool folder) {
-  std::size_t i = 0;
-  while (i < name.size()) {
-    const auto c = static_cast<unsigned char>(name[i]);
-    const std::size_t len = c < 0x80           ? 1
-                            : (c >> 5) == 0x6  ? 2
-                            : (c >> 4) == 0xE  ? 3
-                            : (c >> 3) == 0x1E ? 4
-                                               : 0;
-    if (len == 0 || i + len > name.size())
-      return "not valid UTF-8 (byte " + std::to_string(i) + ")";
-    std::uint32_t cp = len == 1 ? c : c & (0x7F >> len);
-    for (std::size_t k = 1; k < len; ++k) {
-      const auto cc = static_cast<unsigned char>(name[i + k]);
-      if ((cc >> 6) != 0x2) return "not valid UTF-8 (byte " + std::to_string(i + k) + ")";
-      cp = (cp << 6) | (cc & 0x3F);
-    }
-    const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
-    if (cp < least[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
-      return "not valid UTF-8 (byte " + std::to_string(i) + ")";
-    if (cp < 0x20 || cp == 0x7F) return "a control character (byte " + std::to_string(i) + ")";
-    i += len;
+  for (std::size_t i = 0; i < name.size();) {
+    const herding_config::Utf8Char ch = herding_config::utf8_char_at(name, i);
+    if (!ch.valid) return "not valid UTF-8 (byte " + std::to_string(ch.bad_byte) + ")";
+    if (ch.code_point < 0x20 || ch.code_point == 0x7F)
+      return "a control character (byte " + std::to_string(i) + ")";
+    i += ch.length;
   }
   if (folder && name.empty())
     return std::string("empty: the name is the output folder results/<name>");

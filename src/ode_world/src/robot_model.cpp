@@ -16,6 +16,8 @@
 #include <set>
 #include <sstream>
 
+#include "herding_config/utf8.hpp"
+
 namespace ode_world {
 
 namespace {
@@ -152,18 +154,10 @@ int line_past_max_depth(const std::string& xml) {
 int line_of_bad_utf8(const std::string& xml) {
   int line = 1;
   for (std::size_t i = 0; i < xml.size();) {
-    const auto c = static_cast<unsigned char>(xml[i]);
-    const std::size_t n = c < 0x80           ? 1
-                          : (c >> 5) == 0x6  ? 2
-                          : (c >> 4) == 0xe  ? 3
-                          : (c >> 3) == 0x1e ? 4
-                                             : 0;
-    if (n == 0 || i + n > xml.size()) return line;
-    for (std::size_t k = 1; k < n; ++k) {
-      if ((static_cast<unsigned char>(xml[i + k]) & 0xc0) != 0x80) return line;
-    }
-    if (c == '\n') ++line;
-    i += n;
+    const herding_config::Utf8Char ch = herding_config::utf8_char_at(xml, i);
+    if (!ch.valid) return line;
+    if (ch.code_point == '\n') ++line;
+    i += ch.length;
   }
   return 0;
 }
