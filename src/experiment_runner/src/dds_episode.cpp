@@ -603,6 +603,13 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
     obs.robots.push_back(
         {r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
   }
+  if (wait_for_start_ && w.tick == 0) {
+    // The world steps past tick 0 only once we say we have it (each copy of it is answered:
+    // a republished one means the world has not heard us yet).
+    hm::WorldControl recorded{};
+    recorded.action = hm::control::kRecorded;
+    bus_->control.write(recorded);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (monitor_.finished()) return;
   if (!got_first_ || w.tick > tick_) last_progress_ = Clock::now();

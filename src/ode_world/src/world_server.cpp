@@ -68,6 +68,11 @@ struct WorldServer::Impl {
     // to come up, and a run does not depend on that timing.
     std::set<std::uint32_t> awaited_spawned;
     bool start_received = false;  // a WorldControl START (clock.wait_for_start)
+    // The runner's WorldControl RECORDED: it has tick 0. A volatile reader that matched the
+    // world's writer a moment before tick 0 can still miss it (Cyclone syncs a new reader to
+    // the writer's next heartbeat), so after START the world republishes tick 0 until the
+    // runner says it has it: the record then never lacks tick 0 (issue 28, seen under load).
+    bool tick0_recorded = false;
     std::map<std::uint32_t, herding_msgs::VelocityCommand> pending;
     std::vector<PendingControl> controls;
     std::map<std::uint32_t, bool> in_zone;
@@ -277,6 +282,8 @@ struct WorldServer::Impl {
       if (!info.valid_data || !from_controlling_participant(info.publication_handle)) return;
       if (c.action == herding_msgs::control::kStart) {
         episode.start_received = true;
+      } else if (c.action == herding_msgs::control::kRecorded) {
+        episode.tick0_recorded = true;
       } else {
         episode.controls.push_back({c});
       }
@@ -463,7 +470,9 @@ struct WorldServer::Impl {
       drain_commands(tick, true);
       const auto want = awaited(starting);
       // Nobody to wait for (and past the start): the world runs on its own.
-      bool complete = want.empty() ? !starting : all_in(want);
+      const bool commands_in = want.empty() ? !starting : all_in(want);
+      const bool awaiting_runner = starting && episode.start_received && !episode.tick0_recorded;
+      bool complete = commands_in && !awaiting_runner;
       const double waited_s = std::chrono::duration<double>(now - episode.lockstep.start).count();
       if (!complete && stopping.load()) return -1.0;  // stopped mid-tick: not stepped
       if (!complete && waited_s >= limit_s) {
@@ -475,7 +484,9 @@ struct WorldServer::Impl {
         if (starting) episode.awaited_at_start.clear();
         for (auto id : missing) episode.awaited_spawned.erase(id);  // waited for once, not again
         event(herding_msgs::event::kCommandDeadlineMissed, 0,
-              "tick " + std::to_string(tick) + ": no command from robots " + join_ids(missing) +
+              "tick " + std::to_string(tick) + ": no " +
+                  (missing.empty() ? std::string("RECORDED from the runner")
+                                   : "command from robots " + join_ids(missing)) +
                   " within " + std::to_string(limit_s) + " s");
         if (episode.stats.deadline_misses <= 5 || episode.stats.deadline_misses % 100 == 0) {
           warn("tick " + std::to_string(tick) + ": stepping without commands from robots " +
@@ -497,7 +508,8 @@ struct WorldServer::Impl {
         publish_state();  // a controller that joined late missed the first one (volatile)
         episode.lockstep.last_publish = now;
       }
-      if (arm_command_gate(want, tick)) continue;  // completed meanwhile
+      // Only the runner's RECORDED missing: the control reader's waitset wakes this thread.
+      if (!commands_in && arm_command_gate(want, tick)) continue;  // completed meanwhile
       return std::max(std::min(limit_s - waited_s, config.republish_s), 1e-4);
     }
   }

@@ -59,6 +59,7 @@ constexpr uint8_t kDespawn = herding_msgs_msg_WorldControl_Constants_DESPAWN;
 constexpr uint8_t kFail = herding_msgs_msg_WorldControl_Constants_FAIL;
 constexpr uint8_t kRevive = herding_msgs_msg_WorldControl_Constants_REVIVE;
 constexpr uint8_t kStart = herding_msgs_msg_WorldControl_Constants_START;
+constexpr uint8_t kRecorded = herding_msgs_msg_WorldControl_Constants_RECORDED;
 }  // namespace control
 
 // ROS 2 topic names on the wire (rmw_cyclonedds: "rt/" + the ROS name).
