@@ -218,10 +218,9 @@ void print_strategy(const Cell& cell, const std::string& strategy, const std::ve
     std::printf(", -");
   }
   if (partial) {
-    std::sort(fractions.begin(), fractions.end());
-    const std::size_t n = fractions.size();
-    const double median = 0.5 * (fractions[(n - 1) / 2] + fractions[n / 2]);
-    std::printf(", in zone %.0f %% (min %.0f %%)", 100.0 * median, 100.0 * fractions[0]);
+    const double median = herding_stats::quantile(fractions, 0.5);
+    const double lowest = *std::min_element(fractions.begin(), fractions.end());
+    std::printf(", in zone %.0f %% (min %.0f %%)", 100.0 * median, 100.0 * lowest);
   }
 }
 
