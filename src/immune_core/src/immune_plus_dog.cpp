@@ -51,6 +51,7 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("wall_escape_m", &p->wall_escape_m, 0.0, 100.0)
       .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0)
       .bind("pen_clearance_m", &p->pen_clearance_m, 0.0, 100.0)
+      .bind("detour_hysteresis_rad", &p->detour_hysteresis_rad, 0.0, 3.14159)
       .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
   ResponseMemoryParams::bind(b, &p->response_memory);
   return b;
@@ -208,6 +209,7 @@ void ImmunePlusDog::reset() {
   progress_target_ = kNoSheep;
   exhausted_until_s_.clear();
   approach_side_ = 0;
+  detour_side_ = 0;
   response_memory_.consolidate();  // the episode's evidence counts from the next one
 }
 
@@ -589,6 +591,8 @@ Eigen::Vector2d ImmunePlusDog::obstacle_detour(const Observation& obs,
   const Eigen::Vector2d& X = obs.position_m;
   double nearest_m = 1e300;
   Eigen::Vector2d way = goal;
+  int side = 0;
+  Eigen::Vector2d disc = Eigen::Vector2d::Constant(1e300);
   for (const auto& c : discs) {
     const Eigen::Vector2d C(c.x_m, c.y_m);
     const double R = c.radius_m + params_.wall_clearance_m;
@@ -599,10 +603,23 @@ Eigen::Vector2d ImmunePlusDog::obstacle_detour(const Observation& obs,
     nearest_m = dog_m;
     const double phi = std::acos(std::min(1.0, R / dog_m));
     const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
-    const double a = std::atan2(to_dog.y(), to_dog.x()) + (cross >= 0 ? phi : -phi);
+    side = cross >= 0 ? 1 : -1;
+    disc = C;
+    // Seen from the disc, how far the goal is off straight behind it from the dog: near 0 both
+    // ways round are as long, and the side kept from the last tick yields only to one clearly
+    // shorter (chosen afresh each tick, the side flipped and the dog stood turning beside a
+    // failed peer: dog_failure, issue 27).
+    const double off_behind_rad = M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
+    if (detour_side_ != 0 && side != detour_side_ && (C - detour_disc_m_).norm() < 0.02 &&
+        off_behind_rad < params_.detour_hysteresis_rad) {
+      side = detour_side_;
+    }
+    const double a = std::atan2(to_dog.y(), to_dog.x()) + side * phi;
     way = clamped(obs.arena.bounds, C + 1.05 * R * Eigen::Vector2d(std::cos(a), std::sin(a)),
                   params_.wall_clearance_m);
   }
+  detour_side_ = side;
+  detour_disc_m_ = disc;
   return way;
 }
 

@@ -346,6 +346,33 @@ TEST(ImmunePlusDog, DogGoesRoundAFailedRobotOnItsWay) {
   EXPECT_LT(v.y() / v.norm(), -0.4);  // round it, on the side of the goal (below the line)
 }
 
+// Tests that a dog going round a failed robot keeps the side it took while its goal stays
+// nearly straight behind the robot: chosen afresh each tick, a goal crossing the line flipped
+// the side and the dog stood turning beside the wreck (dog_failure: 18 of 100 episodes stalled
+// over 5 s); a goal clearly to the other side still changes it.
+TEST(ImmunePlusDog, DogGoingRoundAFailedRobotKeepsItsSide) {
+  const auto heading_y = [](ImmunePlusDog& dog, double sheep_y, std::uint64_t tick) {
+    Observation o = scene(1, {-0.4, 0.0});
+    o.arena.safety_zone.y_m = 0.0;  // straight ahead: the goal lies on the line when y is 0
+    o.tick = tick;
+    o.time_s = 0.02 * static_cast<double>(tick);
+    o.sheep = {{11, {0.2, sheep_y}}};
+    o.failed_robots = {{-0.2, 0.0, 0.0375}};
+    const Eigen::Vector2d v = dog.decide(o, {}).velocity_mps;
+    return v.y() / v.norm();
+  };
+  ImmunePlusDog kept;
+  const double first = heading_y(kept, -0.01, 10);
+  ASSERT_GT(std::abs(first), 0.4);
+  EXPECT_GT(heading_y(kept, 0.01, 11) * first, 0.0);  // the goal crossed the line: same side
+  EXPECT_LT(heading_y(kept, 0.3, 12) * first, 0.0);   // clearly the other side: it changes
+  ImmunePlusParams afresh;
+  afresh.detour_hysteresis_rad = 0.0;
+  ImmunePlusDog flipping(afresh);
+  const double before = heading_y(flipping, -0.01, 10);
+  EXPECT_LT(heading_y(flipping, 0.01, 11) * before, 0.0);
+}
+
 // Tests that a sheep whose way to the zone centre is blocked by a penned sheep is aimed past
 // it: the dog's drive leaves the straight sheep-to-centre line.
 TEST(ImmunePlusDog, PennedSheepOnTheWayMoveTheAim) {

@@ -90,7 +90,11 @@ struct ImmunePlusParams {
   double wall_escape_m = 0.04;       ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
   double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
-  bool wait_clear_of_pen = true;     ///< a waiting dog keeps out of penned sheep's range too
+  /// A dog going round an obstacle or failed robot keeps the side it took unless the other is
+  /// shorter by more than this (the goal's angle off straight behind the disc; 0: each tick
+  /// afresh, which flipped the side of a goal behind the disc, and the dog stood turning).
+  double detour_hysteresis_rad = 0.6;
+  bool wait_clear_of_pen = true;         ///< a waiting dog keeps out of penned sheep's range too
   ResponseMemoryParams response_memory;  ///< off by default: no memory base
 
   static ParameterBinder binder(ImmunePlusParams* p, const std::string& owner);
@@ -200,6 +204,9 @@ class ImmunePlusDog : public DogStrategy {
   };
   mutable AimCache aim_cache_;
   int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
+  /// The disc obstacle_detour went round last tick and on which side (+1 counter-clockwise).
+  mutable Eigen::Vector2d detour_disc_m_ = Eigen::Vector2d::Constant(1e300);
+  mutable int detour_side_ = 0;
   ResponseMemory response_memory_;
 };
 
