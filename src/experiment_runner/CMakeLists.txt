@@ -128,6 +128,14 @@ if(BUILD_TESTING)
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
       EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   endforeach()
+  # bus.mcap of a short DDS episode read by Foxglove's ROS 2 decoders (node; tools/setup runs
+  # npm ci in tools/js/ros2_bag).
+  herding_add_gtest(test_ros2_bag SOURCES test/test_ros2_bag.cpp
+    LIBRARIES herding_testing::herding_testing DOMAIN_ID 220 TIMEOUT 170)
+  target_compile_definitions(test_ros2_bag PRIVATE
+    SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"
+    ROS2_BAG_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools/js/ros2_bag"
+    EXPERIMENT_RUNNER_EXE="$<TARGET_FILE:experiment_runner_exe>")
   # A recorded run judged by a scenario's rules, from recordings written by the test (no DDS).
   herding_add_gtest(test_recording_judge SOURCES test/test_recording_judge.cpp
     LIBRARIES experiment_runner TIMEOUT 60)

@@ -169,6 +169,12 @@ if(BUILD_TESTING)
              test_physical_scenario test_record test_bridge_topics test_arena_agreement)
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()
+  # --record's file read by Foxglove's ROS 2 decoders (tools/setup runs npm ci there).
+  target_compile_definitions(test_record PRIVATE
+    ROS2_BAG_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools/js/ros2_bag")
+  # --record's file read by Foxglove's ROS 2 decoders (tools/setup runs npm ci there).
+  target_compile_definitions(test_record PRIVATE
+    ROS2_BAG_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools/js/ros2_bag")
 endif()
 
 herding_add_benchmark(bench_robot_bridge SOURCES bench/bench_robot_bridge.cpp

@@ -96,13 +96,16 @@ class Judge {
       const auto topic = wanted.find(channel.topic);
       if (topic == wanted.end()) continue;
       const auto schema = file.schemas.find(channel.schema_id);
-      if (schema == file.schemas.end() || schema->second.encoding != "omgidl" ||
+      // ros2msg: a ROS 2 bag (bus.mcap now, or rosbag2's); omgidl: bus.mcap before it was one.
+      if (schema == file.schemas.end() ||
+          (schema->second.encoding != "ros2msg" && schema->second.encoding != "omgidl") ||
           channel.message_encoding != "cdr") {
         throw RecordingError(path_ + ": " + channel.topic +
-                             ": needs an omgidl schema and cdr messages to be read");
+                             ": needs a ros2msg or omgidl schema and cdr messages to be read");
       }
       try {
-        topic->second->decoders[id] = std::make_shared<hr::CdrDecoder>(schema->second.data);
+        topic->second->decoders[id] = std::make_shared<hr::CdrDecoder>(hr::CdrDecoder::of_schema(
+            schema->second.encoding, schema->second.name, schema->second.data));
       } catch (const std::exception& e) {
         throw RecordingError(path_ + ": " + channel.topic + ": schema: " + e.what());
       }

@@ -26,12 +26,17 @@ er::EpisodePlan physical_plan() {
       er::load_scenario(std::string(SCENARIO_DIR) + "/physical_2dogs_1sheep.yaml"), {});
 }
 
-// Writes a recording with herding_recording's channels and schemas, as BusRecorder does.
+// Writes a recording with herding_recording's channels and schemas: ros2msg as BusRecorder
+// does, or omgidl as it did before bus.mcap was a ROS 2 bag (or another encoding, refused).
 class RecordingWriter {
  public:
-  explicit RecordingWriter(const std::string& path) : writer_(path) {
+  explicit RecordingWriter(const std::string& path, const std::string& encoding = "ros2msg")
+      : writer_(path) {
     for (const hr::RecordedTopic& t : hr::herding_topics()) {
-      const std::uint16_t schema = writer_.add_schema(t.type.name(), "omgidl", t.schema_idl);
+      const bool ros2 = encoding == "ros2msg";
+      const std::uint16_t schema =
+          writer_.add_schema(ros2 ? t.ros2_type : std::string(t.type.name()), encoding,
+                             ros2 ? t.schema_msg : t.schema_idl);
       channels_[t.dds_topic] = writer_.add_channel(schema, hr::ros_topic_name(t.dds_topic), "cdr");
     }
   }
@@ -122,6 +127,37 @@ TEST(RecordingJudge, JudgesASimulatedRunByTheScenarioRules) {
   EXPECT_EQ(judged.recording["time"], "sim time");
   EXPECT_EQ(judged.recording["session_id"], 7);
   EXPECT_NE(m.trajectories_csv().find(",11,"), std::string::npos);
+}
+
+// Tests that a recording from before bus.mcap was a ROS 2 bag (omgidl schemas) is judged the
+// same as a ros2msg one, and that a schema encoding the judge cannot read is refused naming
+// the topic and the encodings it reads.
+TEST(RecordingJudge, JudgesOldOmgidlRecordingsAndRefusesOtherEncodings) {
+  std::map<std::string, double> time_to_herd_s;
+  for (const char* encoding : {"ros2msg", "omgidl"}) {
+    const std::string path = temp_path(std::string("judge_") + encoding + ".mcap");
+    RecordingWriter rec(path, encoding);
+    rec.write(hm::topics::kArenaInfo, arena_info(0.25));
+    write_run(rec, {});
+    rec.close();
+    const er::JudgedRecording judged = er::judge_recording(path, physical_plan());
+    EXPECT_EQ(judged.monitor->outcome(), er::Outcome::kSuccess) << encoding;
+    time_to_herd_s[encoding] = judged.monitor->summary()["time_to_herd_s"].get<double>();
+  }
+  EXPECT_EQ(time_to_herd_s["ros2msg"], time_to_herd_s["omgidl"]);
+  const std::string path = temp_path("judge_jsonschema.mcap");
+  RecordingWriter rec(path, "jsonschema");
+  write_run(rec, {});
+  rec.close();
+  try {
+    er::judge_recording(path, physical_plan());
+    FAIL() << "a jsonschema recording was judged";
+  } catch (const er::RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "/herding/world_state: needs a ros2msg or omgidl schema and cdr messages"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Tests that a real fleet's recording (robot_bridge: ROS time stamps, robots listed not alive

@@ -187,7 +187,9 @@ TEST(RunCli, PaperScenarioOverDdsSucceeds) {
     const auto& ch = f.channels.at(m.channel_id);
     const auto& schema = f.schemas.at(ch.schema_id);
     nlohmann::json d;
-    ASSERT_NO_THROW(d = hr::CdrDecoder(schema.data).decode(schema.name, m.data)) << ch.topic;
+    ASSERT_NO_THROW(d = hr::CdrDecoder::of_schema(schema.encoding, schema.name, schema.data)
+                            .decode(schema.name, m.data))
+        << ch.topic;
     ++per_topic[ch.topic];
     if (ch.topic == "/herding/world_state") {
       EXPECT_GE(d["tick"].get<std::uint64_t>(), last_tick);  // republished ticks repeat

@@ -1,12 +1,14 @@
 #include "herding_recording/bus_recorder.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
 #include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/serialized_reader.hpp"
 #include "herding_recording/mcap_writer.hpp"
+#include "herding_recording/rosbag2_metadata.hpp"
 
 namespace herding_recording {
 
@@ -30,6 +32,7 @@ struct BusRecorder::Channel {
   herding_dds::SerializedReader reader;
   std::uint16_t channel_id = 0;
   std::string dds_topic;
+  Rosbag2Topic bag_topic;  // what the rosbag2 metadata says of it (without the count)
 };
 
 BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
@@ -39,22 +42,30 @@ BusRecorder::BusRecorder(const herding_dds::Participant& participant, const std:
     if (!seen.insert(t.dds_topic).second) {
       throw std::invalid_argument("bus recorder: topic " + t.dds_topic + " listed twice");
     }
-    if (!mcap_path.empty() && t.schema_idl.empty()) {
-      throw std::invalid_argument("bus recorder: no omgidl schema for " +
+    if (!mcap_path.empty() && (t.schema_msg.empty() || t.ros2_type.empty())) {
+      throw std::invalid_argument("bus recorder: no ros2msg schema for " +
                                   std::string(t.type.name()) + " (topic " + t.dds_topic + ")");
     }
   }
   if (!mcap_path.empty()) {
     McapWriterOptions mcap;
+    mcap.profile = "ros2";
     mcap.library = options.library;
     writer_ = std::make_unique<McapWriter>(mcap_path, mcap);
+    file_name_ = std::filesystem::path(mcap_path).filename().string();
   }
   for (const RecordedTopic& t : topics) {
     auto ch = std::make_unique<Channel>(participant, t, options.depth);
     if (writer_) {
-      const auto schema = writer_->add_schema(t.type.name(), "omgidl", t.schema_idl);
-      ch->channel_id = writer_->add_channel(schema, ros_topic_name(t.dds_topic), "cdr",
-                                            {{"dds_topic", t.dds_topic}});
+      // As rosbag2's MCAP storage writes a topic: ros2msg schema named by the ROS 2 type,
+      // cdr messages, the publishers' QoS; the DDS name too, for tools that look it up.
+      ch->bag_topic = {ros_topic_name(t.dds_topic), t.ros2_type,
+                       offered_qos_profiles_yaml(t.profile), 0};
+      const auto schema = writer_->add_schema(t.ros2_type, "ros2msg", t.schema_msg);
+      ch->channel_id =
+          writer_->add_channel(schema, ch->bag_topic.name, "cdr",
+                               {{"offered_qos_profiles", ch->bag_topic.offered_qos_profiles},
+                                {"dds_topic", t.dds_topic}});
     }
     ch->dds_topic = t.dds_topic;
     channels_.push_back(std::move(ch));
@@ -131,7 +142,17 @@ void BusRecorder::stop() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!open_) return;
   open_ = false;
-  if (writer_) writer_->close();
+  if (writer_) {
+    // The metadata rosbag2 writes when it closes a bag: what `ros2 bag info` shows.
+    Rosbag2Bag bag{
+        file_name_, writer_->start_ns(), writer_->end_ns(), writer_->message_count(), {}};
+    for (const auto& ch : channels_) {
+      bag.topics.push_back(ch->bag_topic);
+      bag.topics.back().message_count = writer_->channel_message_count(ch->channel_id);
+    }
+    writer_->add_metadata("rosbag2", {{"serialized_metadata", rosbag2_serialized_metadata(bag)}});
+    writer_->close();
+  }
   writer_.reset();
   if (!error_.empty()) throw std::runtime_error("bus recorder: " + error_);
 }

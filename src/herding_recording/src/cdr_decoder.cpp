@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstring>
 #include <set>
+#include <sstream>
 
 namespace herding_recording {
 
@@ -304,6 +305,140 @@ CdrDecoder::CdrDecoder(const std::string& idl_text) {
   }
 }
 
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") + 1 - b);
+}
+
+// "pkg/Type" or "pkg/msg/Type" -> "pkg/msg/Type"; a bare "Type" is of `package`.
+std::string msg_type_name(const std::string& type, const std::string& package) {
+  const auto slash = type.find('/');
+  if (slash == std::string::npos) return package + "/msg/" + type;
+  if (type.find('/', slash + 1) != std::string::npos) return type;
+  return type.substr(0, slash) + "/msg/" + type.substr(slash + 1);
+}
+
+}  // namespace
+
+CdrDecoder CdrDecoder::of_schema(const std::string& encoding, const std::string& name,
+                                 const std::string& data) {
+  if (encoding == "omgidl") return CdrDecoder(data);
+  if (encoding == "ros2msg") {
+    CdrDecoder d;
+    d.parse_ros2msg(name, data);
+    return d;
+  }
+  throw CdrError("schema encoding '" + encoding + "' is neither ros2msg nor omgidl");
+}
+
+// Sections split by a line of '=' and a "MSG: pkg/Type" line, the first one `root_type`'s.
+// Field lines are "type name [default]"; "type NAME=value" lines are constants.
+void CdrDecoder::parse_ros2msg(const std::string& root_type, const std::string& text) {
+  struct Pending {
+    std::string struct_name, member, type;
+    std::size_t line;
+  };
+  std::vector<Pending> pending;
+  std::string current = msg_type_name(root_type, "");
+  if (current.find("/msg/") == std::string::npos || current.rfind("/", 0) == 0) {
+    throw CdrError("ros2msg schema name '" + root_type + "' is not pkg/msg/Type");
+  }
+  structs_[current];
+  std::istringstream in(text);
+  std::string raw;
+  std::size_t line_no = 0;
+  bool expect_msg_line = false;
+  const auto fail = [&](const std::string& what) {
+    throw CdrError("ros2msg " + current + " line " + std::to_string(line_no) + ": " + what);
+  };
+  while (std::getline(in, raw)) {
+    ++line_no;
+    const std::string line = trim(raw.substr(0, raw.find('#')));
+    if (expect_msg_line) {
+      if (line.rfind("MSG:", 0) != 0) fail("expected 'MSG: pkg/Type' after the '=' line");
+      const std::string dep = trim(line.substr(4));
+      current = msg_type_name(dep, "");
+      if (dep.find('/') == std::string::npos) fail("'" + dep + "' is not pkg/Type");
+      if (structs_.count(current)) fail("second definition of " + current);
+      structs_[current];
+      line_no = 0;
+      expect_msg_line = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    if (line.find_first_not_of('=') == std::string::npos && line.size() >= 3) {
+      expect_msg_line = true;
+      continue;
+    }
+    const auto space = line.find_first_of(" \t");
+    if (space == std::string::npos) fail("'" + line + "' is not 'type name'");
+    const std::string type = line.substr(0, space);
+    std::string rest = trim(line.substr(space));
+    const auto name_end = rest.find_first_of(" \t=");
+    const std::string name = rest.substr(0, name_end);
+    if (name_end != std::string::npos && trim(rest.substr(name_end)).rfind('=', 0) == 0) {
+      continue;  // a constant: not on the wire
+    }
+    pending.push_back({current, name, type, line_no});
+  }
+  if (expect_msg_line) fail("ends after a '=' line");
+  for (const Pending& p : pending) {
+    structs_[p.struct_name].members.push_back(
+        {p.member, ros2msg_type(p.type, p.struct_name, p.member, p.line)});
+  }
+}
+
+// A field's type: "base", "base[]", "base[N]" or "base[<=N]"; base a primitive, a bounded
+// string or a message of this schema (bare names are of the field's own package).
+CdrDecoder::TypeRef CdrDecoder::ros2msg_type(const std::string& type,
+                                             const std::string& struct_name,
+                                             const std::string& member, std::size_t line) const {
+  static const std::map<std::string, std::string> kPrimitive = {
+      {"bool", "boolean"},   {"byte", "octet"},   {"char", "uint8"},    {"float32", "float"},
+      {"float64", "double"}, {"int8", "int8"},    {"uint8", "uint8"},   {"int16", "int16"},
+      {"uint16", "uint16"},  {"int32", "int32"},  {"uint32", "uint32"}, {"int64", "int64"},
+      {"uint64", "uint64"},  {"string", "string"}};
+  const auto fail = [&](const std::string& what) {
+    throw CdrError("ros2msg " + struct_name + " line " + std::to_string(line) + ": " + what);
+  };
+  TypeRef ref;
+  std::string base = type;
+  const auto bracket = base.find('[');
+  if (bracket != std::string::npos) {
+    const auto close = base.find(']', bracket);
+    if (close == std::string::npos || close + 1 != base.size()) {
+      fail("bad array type '" + type + "'");
+    }
+    const std::string bound = base.substr(bracket + 1, close - bracket - 1);
+    base = base.substr(0, bracket);
+    if (bound.empty() || bound.rfind("<=", 0) == 0) {
+      ref.sequence = true;
+    } else {
+      try {
+        ref.array = static_cast<std::size_t>(std::stoul(bound));
+      } catch (const std::exception&) {
+        fail("bad array length '" + bound + "'");
+      }
+      if (ref.array == 0) fail("array length 0");
+    }
+  }
+  if (base.rfind("string<=", 0) == 0) base = "string";  // bounded string: same on the wire
+  if (const auto prim = kPrimitive.find(base); prim != kPrimitive.end()) {
+    ref.name = prim->second;
+  } else if (base == "wstring") {
+    fail("wstring is not supported");
+  } else {
+    ref.name = msg_type_name(base, struct_name.substr(0, struct_name.find('/')));
+    if (!structs_.count(ref.name)) {
+      fail("type '" + base + "' of field '" + member + "' has no MSG: section");
+    }
+  }
+  return ref;
+}
+
 std::string CdrDecoder::resolve(const std::string& name,
                                 const std::vector<std::string>& scope) const {
   if (name.rfind("::", 0) == 0) {
@@ -381,6 +516,7 @@ nlohmann::json CdrDecoder::decode(const std::string& type_name, const std::uint8
   }
   std::string n = type_name;
   if (n.rfind("::", 0) == 0) n = n.substr(2);
+  if (n.find('/') != std::string::npos) n = msg_type_name(n, "");
   Stream s(data + 4, size - 4);
   nlohmann::json out = decode_struct(n, s);
   // XCDR1 writers may pad the payload to a multiple of 4; anything more is a type mismatch.

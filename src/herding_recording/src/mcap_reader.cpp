@@ -193,6 +193,11 @@ class McapParser {
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   std::vector<PendingChunkIndex> chunk_indexes_;
+  std::set<std::uint64_t> metadata_offsets_;
+  struct PendingMetadataIndex {
+    std::uint64_t offset, metadata_offset;
+  };
+  std::vector<PendingMetadataIndex> metadata_indexes_;
   std::uint64_t summary_start_ = 0;
 };
 
@@ -259,8 +264,23 @@ void McapParser::record(const RecordView& r, bool first) {
     case mcap::kFooter:
       footer(r);
       break;
+    case mcap::kMetadata: {
+      if (data_end_seen_) throw McapFormatError(at(name_, r.offset) + ": Metadata after DataEnd");
+      Cursor c(r.body, r.length, at(name_, r.offset) + " Metadata");
+      McapMetadata m;
+      m.name = c.str();
+      m.metadata = c.str_map();
+      metadata_offsets_.insert(r.offset);
+      file_.metadata.push_back(std::move(m));
+      break;
+    }
+    case mcap::kMetadataIndex: {
+      Cursor c(r.body, r.length, at(name_, r.offset) + " MetadataIndex");
+      metadata_indexes_.push_back({r.offset, c.u64()});
+      break;
+    }
     default:
-      break;  // other records (attachments, metadata, summary offsets) are not checked
+      break;  // other records (attachments, summary offsets) are not checked
   }
 }
 
@@ -342,8 +362,14 @@ void McapParser::footer(const RecordView& r) {
   footer_seen_ = true;
 }
 
-// Chunk and message indexes point at records that are there.
+// Chunk, message and metadata indexes point at records that are there.
 void McapParser::check_indexes() const {
+  for (const auto& mi : metadata_indexes_) {
+    if (!metadata_offsets_.count(mi.metadata_offset)) {
+      throw McapFormatError(at(name_, mi.offset) + ": MetadataIndex points at offset " +
+                            std::to_string(mi.metadata_offset) + ", which is not a Metadata");
+    }
+  }
   for (const auto& ci : chunk_indexes_) {
     if (!chunk_offsets_.count(ci.chunk_offset)) {
       throw McapFormatError(at(name_, ci.offset) + ": ChunkIndex points at offset " +

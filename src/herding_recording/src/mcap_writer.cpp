@@ -161,6 +161,19 @@ void McapWriter::write_message(std::uint16_t channel_id, std::uint64_t log_time_
   }
 }
 
+void McapWriter::add_metadata(const std::string& name,
+                              const std::map<std::string, std::string>& metadata) {
+  if (!file_) throw std::logic_error("mcap: metadata after close");
+  close_chunk();
+  Buffer b;
+  b.str(name);
+  map_str(&b, metadata);
+  std::vector<std::uint8_t> rec;
+  mcap::append_record(&rec, mcap::kMetadata, b.bytes());
+  metadata_indexes_.push_back({offset_, rec.size(), name});
+  write_raw(rec.data(), rec.size());
+}
+
 void McapWriter::close_chunk() {
   if (!chunk_open_) return;
   Buffer body;
@@ -250,7 +263,7 @@ std::vector<std::uint8_t> McapWriter::statistics_record() const {
   b.u16(static_cast<std::uint16_t>(schemas_.size()));
   b.u32(static_cast<std::uint32_t>(channels_.size()));
   b.u32(0);  // attachments
-  b.u32(0);  // metadata
+  b.u32(static_cast<std::uint32_t>(metadata_indexes_.size()));
   b.u32(static_cast<std::uint32_t>(chunk_indexes_.size()));
   b.u64(start_ns_);
   b.u64(end_ns_);
@@ -262,6 +275,18 @@ std::vector<std::uint8_t> McapWriter::statistics_record() const {
   std::vector<std::uint8_t> rec;
   mcap::append_record(&rec, mcap::kStatistics, b.bytes());
   return rec;
+}
+
+std::vector<std::uint8_t> McapWriter::metadata_index_records() const {
+  std::vector<std::uint8_t> recs;
+  for (const auto& mi : metadata_indexes_) {
+    Buffer b;
+    b.u64(mi.offset);
+    b.u64(mi.length);
+    b.str(mi.name);
+    mcap::append_record(&recs, mcap::kMetadataIndex, b.bytes());
+  }
+  return recs;
 }
 
 std::vector<std::uint8_t> McapWriter::chunk_index_records() const {
@@ -309,6 +334,7 @@ void McapWriter::close() {
   group(mcap::kSchema, schema_records());
   group(mcap::kChannel, channel_records());
   group(mcap::kStatistics, statistics_record());
+  group(mcap::kMetadataIndex, metadata_index_records());
   group(mcap::kChunkIndex, chunk_index_records());
   const std::uint64_t summary_offset_start = summary_start + summary.size();
   const std::vector<std::uint8_t> recs = summary_offset_records(groups);

@@ -13,6 +13,8 @@
 #include "herding_recording/mcap_reader.hpp"
 #include "herding_testing/poll_until.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 namespace hr = herding_recording;
 namespace hm = herding_msgs;
 using herding_dds::QosProfile;
@@ -23,10 +25,11 @@ std::string temp_path(const std::string& name) {
 }
 }  // namespace
 
-// Tests that the recorder writes every herding topic as an MCAP channel with its ROS name,
-// its omgidl schema and cdr encoding, and that every recorded message - the wire bytes with
-// their encapsulation header - decodes with nothing but its channel's schema to the values
-// that were published.
+// Tests that the recorder writes a ROS 2 bag: profile ros2, every herding topic as a channel
+// with its ROS name, its ros2msg schema named by the ROS 2 type, cdr encoding and the offered
+// QoS, the rosbag2 metadata with each topic's count; and that every recorded message - the wire
+// bytes with their encapsulation header - decodes with nothing but its channel's schema to the
+// values that were published.
 TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
   const auto path = temp_path("bus.mcap");
   // The recorder's readers keep deeper histories than the application's topics: Cyclone
@@ -104,17 +107,51 @@ TEST(BusRecorder, RecordsEveryTopicDecodableWithItsSchema) {
   }
   const auto f = hr::McapReader::read(path);
   EXPECT_TRUE(f.complete);
+  EXPECT_EQ(f.profile, "ros2");
   ASSERT_EQ(f.channels.size(), 7u);
+  for (const auto& [id, ch] : f.channels) {
+    const YAML::Node qos = YAML::Load(ch.metadata.at("offered_qos_profiles"));
+    ASSERT_TRUE(qos.IsSequence()) << ch.topic;
+    EXPECT_EQ(qos[0]["reliability"].as<std::string>(), "reliable") << ch.topic;
+    if (ch.topic == "/herding/arena_info") {
+      EXPECT_EQ(qos[0]["durability"].as<std::string>(), "transient_local");
+      EXPECT_EQ(qos[0]["depth"].as<int>(), 1);
+    }
+    if (ch.topic == "/herding/world_state") {
+      EXPECT_EQ(qos[0]["durability"].as<std::string>(), "volatile");
+      EXPECT_EQ(qos[0]["history"].as<std::string>(), "keep_last");
+      EXPECT_EQ(qos[0]["depth"].as<int>(), 4);
+      EXPECT_EQ(f.schemas.at(ch.schema_id).name, "herding_msgs/msg/WorldState");
+    }
+  }
+  ASSERT_EQ(f.metadata.size(), 1u);
+  EXPECT_EQ(f.metadata[0].name, "rosbag2");
+  const YAML::Node bag = YAML::Load(f.metadata[0].metadata.at("serialized_metadata"));
+  EXPECT_EQ(bag["version"].as<int>(), 9);
+  EXPECT_EQ(bag["storage_identifier"].as<std::string>(), "mcap");
+  EXPECT_EQ(bag["message_count"].as<std::size_t>(), f.messages.size());
+  EXPECT_EQ(bag["relative_file_paths"][0].as<std::string>(),
+            std::to_string(::getpid()) + "_bus.mcap");
+  std::map<std::string, std::size_t> bag_counts;
+  for (const auto& t : bag["topics_with_message_count"]) {
+    EXPECT_EQ(t["topic_metadata"]["serialization_format"].as<std::string>(), "cdr");
+    EXPECT_TRUE(t["topic_metadata"]["offered_qos_profiles"].IsSequence());
+    bag_counts[t["topic_metadata"]["name"].as<std::string>()] =
+        t["message_count"].as<std::size_t>();
+  }
+  EXPECT_EQ(bag_counts.size(), 7u);
+  EXPECT_EQ(bag_counts["/herding/world_state"], 50u);
+  EXPECT_EQ(bag_counts["/clock"], 0u);
   std::map<std::string, int> per_topic;
   for (const auto& m : f.messages) {
     const auto& ch = f.channels.at(m.channel_id);
     const auto& schema = f.schemas.at(ch.schema_id);
     EXPECT_EQ(ch.message_encoding, "cdr");
-    EXPECT_EQ(schema.encoding, "omgidl");
+    EXPECT_EQ(schema.encoding, "ros2msg");
     ASSERT_GE(m.data.size(), 4u);
     EXPECT_EQ(m.data[0], 0x00);  // CDR_LE encapsulation header as on the wire
     EXPECT_EQ(m.data[1], 0x01);
-    const hr::CdrDecoder d(schema.data);
+    const auto d = hr::CdrDecoder::of_schema(schema.encoding, schema.name, schema.data);
     nlohmann::json j;
     ASSERT_NO_THROW(j = d.decode(schema.name, m.data)) << ch.topic;
     ++per_topic[ch.topic];
@@ -196,11 +233,12 @@ TEST(BusRecorder, RejectsDuplicateTopicsAndMissingSchemas) {
   }
   std::vector<hr::RecordedTopic> no_schema = {
       hr::recorded_topic<hm::Clock>(hm::topics::kClock, QosProfile::kState, "")};
+  no_schema[0].schema_msg.clear();
   try {
     hr::BusRecorder rec(participant, temp_path("no_schema.mcap"), no_schema);
     FAIL() << "missing schema accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no omgidl schema for rosgraph_msgs::msg::dds_::Clock_ "
+    EXPECT_NE(std::string(e.what()).find("no ros2msg schema for rosgraph_msgs::msg::dds_::Clock_ "
                                          "(topic rt/clock)"),
               std::string::npos)
         << e.what();

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "herding_msgs/msgs.hpp"
+#include "herding_recording/ros2_message_definition.hpp"
 
 namespace hr = herding_recording;
 
@@ -111,4 +112,67 @@ TEST(CdrDecoder, ParsesAllSchemasAndRejectsUnsupportedIdl) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
   }
   EXPECT_THROW(hr::CdrDecoder("module m { struct S { Foo x; }; };"), hr::CdrError);
+}
+
+// Tests that a ros2msg schema (WorldState's .msg with its dependencies, as rosbag2 writes it)
+// decodes a sample to exactly what the wire IDL decodes it to: the .msg files describe the
+// bytes the workspace puts on the wire.
+TEST(CdrDecoder, Ros2msgSchemaDecodesLikeTheWireIdl) {
+  const std::string dds_type = "herding_msgs::msg::dds_::WorldState_";
+  const hr::CdrDecoder idl{std::string(herding_msgs::idl_schema(dds_type))};
+  const auto msg = hr::CdrDecoder::of_schema("ros2msg", "herding_msgs/msg/WorldState",
+                                             hr::ros2msg_definition("herding_msgs/msg/WorldState"));
+  EXPECT_TRUE(msg.has_struct("herding_msgs/msg/RobotState"));
+  EXPECT_TRUE(msg.has_struct("builtin_interfaces/msg/Time"));
+  Out o;
+  o.put<std::uint64_t>(12);
+  o.put<std::int32_t>(1);
+  o.put<std::uint32_t>(250000000);
+  o.put<std::uint32_t>(5);
+  o.put<std::uint32_t>(1);
+  o.put<std::uint32_t>(11);
+  o.put<std::uint8_t>(1);
+  for (double v : {0.5, -1.25, 3.0, 0.2, -0.1}) o.put<double>(v);
+  o.put<std::uint8_t>(0);
+  const auto from_msg = msg.decode("herding_msgs/msg/WorldState", o.b);
+  EXPECT_EQ(from_msg, idl.decode(dds_type, o.b));
+  EXPECT_EQ(msg.decode("herding_msgs/WorldState", o.b), from_msg);
+  EXPECT_DOUBLE_EQ(from_msg["robots"][0]["y"].get<double>(), -1.25);
+  EXPECT_EQ(from_msg["robots"][0]["alive"], false);
+  EXPECT_EQ(from_msg["stamp"]["nanosec"], 250000000);
+}
+
+// Tests that arrays, bounded types and constants of a ros2msg text are read as on the wire,
+// and that what the decoder cannot use (a field type without its MSG: section, an unknown
+// schema encoding, a missing MSG: line) is an error naming the type and line.
+TEST(CdrDecoder, Ros2msgArraysConstantsAndErrors) {
+  const std::string text =
+      "# comment\nuint8 KIND=3\nfloat64[2] xy  # fixed\nint32[<=4] ids\nstring<=8 name\n"
+      "Inner inner\n"
+      "================================================================================\n"
+      "MSG: pkg/Inner\nbool on false\n";
+  const auto d = hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/Outer", text);
+  Out o;
+  o.put<double>(1.5);
+  o.put<double>(-2.5);
+  o.put<std::uint32_t>(2);
+  o.put<std::int32_t>(7);
+  o.put<std::int32_t>(8);
+  o.str("dog");
+  o.put<std::uint8_t>(1);
+  const auto j = d.decode("pkg/msg/Outer", o.b);
+  EXPECT_EQ(j, nlohmann::json::parse(
+                   R"({"xy": [1.5, -2.5], "ids": [7, 8], "name": "dog", "inner": {"on": true}})"));
+  try {
+    hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/Outer", "Missing m\n");
+    FAIL() << "missing section accepted";
+  } catch (const hr::CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("ros2msg pkg/msg/Outer line 1: type 'Missing'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(hr::CdrDecoder::of_schema("jsonschema", "x", "{}"), hr::CdrError);
+  EXPECT_THROW(hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "int32 a\n=====\nint32 b\n"),
+               hr::CdrError);
+  EXPECT_THROW(hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "int32[x] a\n"), hr::CdrError);
 }

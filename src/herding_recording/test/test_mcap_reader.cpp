@@ -56,7 +56,7 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
   const auto f = hr::McapReader::read(path);
   EXPECT_TRUE(f.complete);
   EXPECT_TRUE(f.has_summary);
-  EXPECT_EQ(f.profile, "");  // omgidl schemas are outside the ros2 profile
+  EXPECT_EQ(f.profile, "");  // McapWriterOptions' default: no profile
   ASSERT_EQ(f.schemas.size(), 2u);
   ASSERT_EQ(f.channels.size(), 3u);
   EXPECT_EQ(f.channels.at(1).topic, "/a");
@@ -80,6 +80,40 @@ TEST(McapReader, RoundTripsLayoutAndContent) {
   EXPECT_EQ(std::count(data_end, f.opcodes.end(), hr::mcap::kChunk), 0);
   EXPECT_GT(std::count(data_end, f.opcodes.end(), hr::mcap::kChunkIndex), 0);
   EXPECT_GT(std::count(data_end, f.opcodes.end(), hr::mcap::kSummaryOffset), 0);
+  std::remove(path.c_str());
+}
+
+// Tests that Metadata records (rosbag2's, written by the bus recorder at the end) are read back
+// with their map, between chunks, counted in Statistics and indexed in the summary, and the
+// profile given is the Header's.
+TEST(McapReader, RoundTripsMetadataRecordsAndProfile) {
+  const std::string path = temp_path("metadata.mcap");
+  {
+    hr::McapWriterOptions o;
+    o.profile = "ros2";
+    hr::McapWriter w(path, o);
+    const auto s = w.add_schema("pkg/msg/A", "ros2msg", "int32 a\n");
+    const auto c = w.add_channel(s, "/a", "cdr");
+    const std::uint8_t payload[8] = {0, 1, 0, 0, 7, 0, 0, 0};
+    w.write_message(c, 5, 5, payload, sizeof(payload));
+    w.add_metadata("rosbag2", {{"serialized_metadata", "version: 9\n"}});
+    w.write_message(c, 6, 6, payload, sizeof(payload));
+    w.add_metadata("other", {});
+    EXPECT_EQ(w.channel_message_count(c), 2u);
+    EXPECT_EQ(w.start_ns(), 5u);
+    EXPECT_EQ(w.end_ns(), 6u);
+    w.close();
+  }
+  const auto f = hr::McapReader::read(path);
+  EXPECT_TRUE(f.complete);
+  EXPECT_EQ(f.profile, "ros2");
+  ASSERT_EQ(f.metadata.size(), 2u);
+  EXPECT_EQ(f.metadata[0].name, "rosbag2");
+  EXPECT_EQ(f.metadata[0].metadata.at("serialized_metadata"), "version: 9\n");
+  EXPECT_TRUE(f.metadata[1].metadata.empty());
+  EXPECT_EQ(f.messages.size(), 2u);
+  EXPECT_EQ(f.chunk_count, 2u);  // a Metadata record closes the chunk before it
+  EXPECT_EQ(std::count(f.opcodes.begin(), f.opcodes.end(), hr::mcap::kMetadataIndex), 2);
   std::remove(path.c_str());
 }
 

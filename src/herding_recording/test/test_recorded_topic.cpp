@@ -16,22 +16,24 @@ TEST(RecordedTopic, UsesRosTopicNames) {
   EXPECT_EQ(hr::ros_topic_name("plain"), "/plain");
 }
 
-// Tests that every herding topic is listed once, with the profile its writers use and a
-// schema that defines its type (so each channel decodes from the file alone).
+// Tests that every herding topic is listed once, with the profile its writers use, its ROS 2
+// type and a ros2msg schema that defines it (so each channel decodes from the file alone).
 TEST(RecordedTopic, HerdingTopicsCarrySchemasOfTheirTypes) {
   const auto topics = hr::herding_topics();
   ASSERT_EQ(topics.size(), 7u);
   std::set<std::string> names;
   for (const auto& t : topics) {
     names.insert(t.dds_topic);
-    ASSERT_FALSE(t.schema_idl.empty()) << t.dds_topic;
-    const hr::CdrDecoder decoder(t.schema_idl);
-    EXPECT_TRUE(decoder.has_struct(t.type.name())) << t.dds_topic << " " << t.type.name();
+    ASSERT_FALSE(t.schema_msg.empty()) << t.dds_topic;
+    const auto decoder = hr::CdrDecoder::of_schema("ros2msg", t.ros2_type, t.schema_msg);
+    EXPECT_TRUE(decoder.has_struct(t.ros2_type)) << t.dds_topic << " " << t.ros2_type;
     EXPECT_FALSE(t.tap) << t.dds_topic;
   }
   EXPECT_EQ(names.size(), 7u);
   EXPECT_EQ(topics[0].dds_topic, herding_msgs::topics::kWorldState);
   EXPECT_EQ(topics[0].profile, herding_dds::QosProfile::kState);
+  EXPECT_EQ(topics[0].ros2_type, "herding_msgs/msg/WorldState");
+  EXPECT_EQ(topics[4].ros2_type, "rosgraph_msgs/msg/Clock");
   EXPECT_EQ(topics[2].profile, herding_dds::QosProfile::kSignals);
   EXPECT_EQ(topics[3].profile, herding_dds::QosProfile::kLatched);
 }

@@ -95,7 +95,9 @@ void decode_recording(const hr::McapFile& f, Recorded* out) {
     const auto& ch = f.channels.at(m.channel_id);
     const auto& schema = f.schemas.at(ch.schema_id);
     nlohmann::json j;
-    ASSERT_NO_THROW(j = hr::CdrDecoder(schema.data).decode(schema.name, m.data)) << ch.topic;
+    ASSERT_NO_THROW(j = hr::CdrDecoder::of_schema(schema.encoding, schema.name, schema.data)
+                            .decode(schema.name, m.data))
+        << ch.topic;
     ++out->per_topic[ch.topic];
     if (ch.topic == "/herding/world_state") {
       out->ticks.push_back(j["tick"].get<std::uint64_t>());
@@ -122,7 +124,9 @@ void decode_recording(const hr::McapFile& f, Recorded* out) {
 // Tests that `robot_bridge --record FILE` leaves, after SIGTERM, a complete FILE (no
 // FILE.partial) with every topic the bridge publishes and reads - WorldState, Clock, ArenaInfo,
 // VelocityCommand, e-stop, a ROS 2 robot's odom and cmd_vel - every WorldState tick from 0 on
-// without a gap, every command the test sent, and the e-stop's all-zero Twist at the end.
+// without a gap, every command the test sent, and the e-stop's all-zero Twist at the end; and
+// that FILE is a ROS 2 bag as bus.mcap is, which Foxglove's ROS 2 decoders read whole
+// (tools/js/ros2_bag: every ros2msg schema parsed, every message decoded to its bytes).
 TEST(BridgeRecord, RecordsFleetRunUntilSigterm) {
   const std::string bridge_exe = env_or("ROBOT_BRIDGE_EXE", "");
   const std::string emulator_exe = env_or("ROBOT_BRIDGE_EMULATOR_EXE", "");
@@ -194,6 +198,15 @@ TEST(BridgeRecord, RecordsFleetRunUntilSigterm) {
   const hr::McapFile f = hr::McapReader::read(mcap);
   EXPECT_TRUE(f.complete);
   EXPECT_EQ(f.library, "robot_bridge");
+  EXPECT_EQ(f.profile, "ros2");
+  for (const auto& [id, schema] : f.schemas) EXPECT_EQ(schema.encoding, "ros2msg") << schema.name;
+  const std::string js_dir = std::string(ROS2_BAG_JS_DIR);
+  EXPECT_TRUE(access((js_dir + "/node_modules/@mcap/core").c_str(), F_OK) == 0)
+      << js_dir << "/node_modules is missing: tools/setup runs npm ci there";
+  std::string report;
+  EXPECT_EQ(herding_testing::run({"node", js_dir + "/check_ros2_bag.js", mcap}, 60, &report), 0)
+      << report;
+  EXPECT_NE(report.find("/sheep3/odom "), std::string::npos) << report;
   Recorded r;
   decode_recording(f, &r);
   for (const char* t : {"/herding/world_state", "/clock", "/herding/arena_info", "/herding/cmd_vel",

@@ -1,8 +1,10 @@
 // Records DDS topics to MCAP with the serialized samples exactly as they crossed the wire (CDR
-// with its 4-byte encapsulation header, from herding_dds::SerializedReader). Channels use the
-// ROS 2 topic names (the DDS name without "rt/", e.g. "/herding/world_state"), as rosbag2 and
-// Foxglove show them; the DDS name is kept in the channel metadata ("dds_topic"). Schemas are
-// the topics' self-contained omgidl texts (RecordedTopic).
+// with its 4-byte encapsulation header, from herding_dds::SerializedReader), as a ROS 2 bag
+// the way rosbag2's MCAP storage writes one: profile "ros2", channels with the ROS 2 topic
+// names (the DDS name without "rt/", e.g. "/herding/world_state"), ros2msg schemas named by
+// the ROS 2 type (RecordedTopic), cdr messages, each channel's offered_qos_profiles, and the
+// "rosbag2" Metadata record at the end (rosbag2_metadata.hpp). The DDS name is kept in the
+// channel metadata too ("dds_topic").
 //
 // Samples are taken and written where they arrive, in the readers' data-available listeners
 // on Cyclone's receive thread: a thread of our own woken per sample cost a thread wake-up per
@@ -41,7 +43,7 @@ class BusRecorder {
   // the recorder a participant without other readers or writers of those topics: its readers
   // keep a deeper history than the applications', and Cyclone refuses one topic with two QoS
   // in one participant. Throws std::invalid_argument for a topic listed twice or, when
-  // recording to a file, without a schema. Recording starts at once.
+  // recording to a file, without a ros2msg schema. Recording starts at once.
   BusRecorder(const herding_dds::Participant& participant, const std::string& mcap_path,
               std::vector<RecordedTopic> topics, BusRecorderOptions options = {});
   ~BusRecorder();  // stop()s
@@ -77,6 +79,7 @@ class BusRecorder {
   bool open_ = true;
   std::string error_;  // from a listener: reported by flush() and stop()
   std::vector<std::uint8_t> bytes_;
+  std::string file_name_;  // of the recording, for the rosbag2 metadata
   // Taps run under this one (not mutex_): a tap may write to the bus, and the local delivery
   // of that sample runs a recorder listener on the same thread.
   std::recursive_mutex tap_mutex_;

@@ -1,6 +1,7 @@
 // Reads and checks an MCAP file written by McapWriter (or any unchunked/uncompressed MCAP):
 // magic at both ends, record framing, Header first, chunk CRCs, the data-section CRC in
-// DataEnd, the summary CRC in the Footer, chunk and message indexes pointing at real records.
+// DataEnd, the summary CRC in the Footer, chunk, message and metadata indexes pointing at real
+// records.
 // A file cut short (a killed recorder) is read up to its last complete record and reported
 // as not complete instead of failing.
 #pragma once
@@ -34,12 +35,18 @@ struct McapMessage {
   std::vector<std::uint8_t> data;
 };
 
+struct McapMetadata {
+  std::string name;
+  std::map<std::string, std::string> metadata;
+};
+
 struct McapFile {
   std::string profile, library;
   std::map<std::uint16_t, McapSchema> schemas;
   std::map<std::uint16_t, McapChannel> channels;
-  std::vector<McapMessage> messages;  // in file order
-  std::vector<std::uint8_t> opcodes;  // top-level record opcodes in file order
+  std::vector<McapMessage> messages;   // in file order
+  std::vector<McapMetadata> metadata;  // Metadata records, in file order
+  std::vector<std::uint8_t> opcodes;   // top-level record opcodes in file order
   std::size_t chunk_count = 0;
   std::size_t chunk_index_count = 0;
   std::uint64_t statistics_message_count = 0;

@@ -1,8 +1,9 @@
 // A small MCAP (https://mcap.dev, format version 0) writer with no library behind it.
 //
 // Layout: magic, Header, then the data section (Schema and Channel records as they are
-// registered, Chunks of Message records each followed by its MessageIndex records), DataEnd
-// with the data-section CRC, a Summary section (Schemas, Channels, Statistics, ChunkIndexes),
+// registered, Chunks of Message records each followed by its MessageIndex records, Metadata
+// records between chunks), DataEnd with the data-section CRC, a Summary section (Schemas,
+// Channels, Statistics, MetadataIndexes, ChunkIndexes),
 // SummaryOffsets, Footer with the summary CRC, magic. CRC-32 is zlib's.
 //
 // Crash tolerance: a chunk is written and the file flushed when it grows past
@@ -19,8 +20,8 @@
 namespace herding_recording {
 
 struct McapWriterOptions {
-  // No profile: the "ros2" profile implies ros2msg/ros2idl schemas, and ours are omgidl (which
-  // Foxglove reads with cdr messages under any profile).
+  // The Header's profile: "ros2" for ROS 2 bags (ros2msg schemas, cdr messages), as the bus
+  // recorder writes; empty for none.
   std::string profile;
   std::string library = "herding_recording";  // the Header's library: who wrote the file
   std::size_t chunk_size_bytes = std::size_t{256} * 1024;
@@ -45,12 +46,22 @@ class McapWriter {
                             const std::map<std::string, std::string>& metadata = {});
   void write_message(std::uint16_t channel_id, std::uint64_t log_time_ns,
                      std::uint64_t publish_time_ns, const void* data, std::size_t size);
+  // Writes a Metadata record (after the open chunk, which it closes), indexed in the summary.
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata);
   // Writes the open chunk (if any) and fflush()es.
   void flush();
   // Writes the last chunk, DataEnd, summary and footer. Idempotent.
   void close();
 
   std::uint64_t message_count() const { return message_count_; }
+  // Messages written on `channel_id` so far.
+  std::uint64_t channel_message_count(std::uint16_t channel_id) const {
+    const auto it = channel_counts_.find(channel_id);
+    return it == channel_counts_.end() ? 0 : it->second;
+  }
+  // Log times of the first and last message (0 before any).
+  std::uint64_t start_ns() const { return start_ns_; }
+  std::uint64_t end_ns() const { return end_ns_; }
   const std::string& path() const { return path_; }
   // Where the recording is until close(): `path` + ".partial".
   std::string partial_path() const { return path_ + ".partial"; }
@@ -63,6 +74,7 @@ class McapWriter {
   std::vector<std::uint8_t> channel_records() const;
   std::vector<std::uint8_t> statistics_record() const;
   std::vector<std::uint8_t> chunk_index_records() const;
+  std::vector<std::uint8_t> metadata_index_records() const;
 
   std::string path_;
   McapWriterOptions options_;
@@ -87,6 +99,11 @@ class McapWriter {
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
   std::vector<ChunkIndex> chunk_indexes_;
+  struct MetadataIndex {
+    std::uint64_t offset, length;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes_;
   std::map<std::uint16_t, std::uint64_t> channel_counts_;
   std::map<std::uint16_t, std::uint32_t> sequences_;
 
