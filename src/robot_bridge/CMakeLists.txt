@@ -38,7 +38,7 @@ get_target_property(_generated robot_bridge_idl INTERFACE_SOURCES)
 set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
 
 # Self-contained IDL of each ROS 2 type the bridge speaks (includes inlined, in dependency
-# order), for the omgidl schemas of --record's MCAP channels. Regenerated when an .idl changes.
+# order): the omgidl texts of the wire types (ros2_idl_schema). Regenerated when an .idl changes.
 set(_time ${_herding_msgs_idl}/builtin_interfaces/msg/Time.idl)
 set(_g ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs/msg)
 set(_header ${_time} ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs/msg/Header.idl)

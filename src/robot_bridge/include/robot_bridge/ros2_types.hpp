@@ -27,8 +27,9 @@ constexpr const char* kEStopTopic = "rt/herding/estop";
 std::string ros2_topic(const std::string& ros_namespace, const std::string& name);
 
 // Self-contained OMG IDL text of one of the types above by its DDS type name (e.g.
-// "std_msgs::msg::dds_::Bool_"), every type it uses included: MCAP's `omgidl` schema for
-// --record. Empty for an unknown name.
+// "std_msgs::msg::dds_::Bool_"), every type it uses included (MCAP's `omgidl` encoding), for
+// tools that read the wire types; --record writes ros2msg definitions (herding_recording).
+// Empty for an unknown name.
 std::string_view ros2_idl_schema(std::string_view dds_type_name);
 
 // Yaw (rad, about +z) of a quaternion, and the quaternion of a yaw.
