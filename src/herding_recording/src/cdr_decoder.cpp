@@ -270,8 +270,19 @@ class CdrDecoder::Stream {
   }
   std::size_t pos() const { return pos_; }
   std::size_t size() const { return size_; }
+  // Nesting of structs being decoded: a schema whose type contains itself would recurse
+  // until the stack ran out, and a recording's schema is input like any other.
+  void enter_struct(const std::string& name) {
+    constexpr int kMaxNesting = 64;
+    if (++nesting_ > kMaxNesting) {
+      throw CdrError("structs nested deeper than " + std::to_string(kMaxNesting) + " at " + name +
+                     " (a type that contains itself?)");
+    }
+  }
+  void leave_struct() { --nesting_; }
 
  private:
+  int nesting_ = 0;
   const std::uint8_t* p_;
   std::size_t size_;
   std::size_t pos_ = 0;
@@ -417,11 +428,10 @@ CdrDecoder::TypeRef CdrDecoder::ros2msg_type(const std::string& type,
     if (bound.empty() || bound.rfind("<=", 0) == 0) {
       ref.sequence = true;
     } else {
-      try {
-        ref.array = static_cast<std::size_t>(std::stoul(bound));
-      } catch (const std::exception&) {
+      if (bound.size() > 9 || bound.find_first_not_of("0123456789") != std::string::npos) {
         fail("bad array length '" + bound + "'");
       }
+      ref.array = static_cast<std::size_t>(std::stoul(bound));
       if (ref.array == 0) fail("array length 0");
     }
   }
@@ -502,8 +512,10 @@ nlohmann::json CdrDecoder::decode_type(const TypeRef& t, Stream& s, bool element
 nlohmann::json CdrDecoder::decode_struct(const std::string& name, Stream& s) const {
   const auto it = structs_.find(name);
   if (it == structs_.end()) throw CdrError("unknown struct '" + name + "'");
+  s.enter_struct(name);
   nlohmann::json obj = nlohmann::json::object();
   for (const auto& m : it->second.members) obj[m.name] = decode_type(m.type, s, false);
+  s.leave_struct();
   return obj;
 }
 

@@ -144,7 +144,8 @@ TEST(CdrDecoder, Ros2msgSchemaDecodesLikeTheWireIdl) {
 
 // Tests that arrays, bounded types and constants of a ros2msg text are read as on the wire,
 // and that what the decoder cannot use (a field type without its MSG: section, an unknown
-// schema encoding, a missing MSG: line) is an error naming the type and line.
+// schema encoding, a missing MSG: line, a bad array length, a type containing itself) is an
+// error naming the type and line.
 TEST(CdrDecoder, Ros2msgArraysConstantsAndErrors) {
   const std::string text =
       "# comment\nuint8 KIND=3\nfloat64[2] xy  # fixed\nint32[<=4] ids\nstring<=8 name\n"
@@ -175,4 +176,13 @@ TEST(CdrDecoder, Ros2msgArraysConstantsAndErrors) {
   EXPECT_THROW(hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "int32 a\n=====\nint32 b\n"),
                hr::CdrError);
   EXPECT_THROW(hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "int32[x] a\n"), hr::CdrError);
+  EXPECT_THROW(hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "int32[3x] a\n"), hr::CdrError);
+  // A type that contains itself parses, but decoding it stops with an error, not a crash.
+  const auto looped = hr::CdrDecoder::of_schema("ros2msg", "pkg/msg/A", "A inner\n");
+  try {
+    looped.decode("pkg/msg/A", std::vector<std::uint8_t>{0x00, 0x01, 0x00, 0x00});
+    FAIL() << "a self-containing type decoded";
+  } catch (const hr::CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested deeper than"), std::string::npos) << e.what();
+  }
 }
