@@ -38,7 +38,7 @@ get_target_property(_generated robot_bridge_idl INTERFACE_SOURCES)
 set_source_files_properties(${_generated} PROPERTIES COMPILE_OPTIONS "-w")
 
 # Self-contained IDL of each ROS 2 type the bridge speaks (includes inlined, in dependency
-# order), for the omgidl schemas of --record's MCAP channels. Regenerated when an .idl changes.
+# order): the omgidl texts of the wire types (ros2_idl_schema). Regenerated when an .idl changes.
 set(_time ${_herding_msgs_idl}/builtin_interfaces/msg/Time.idl)
 set(_g ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs/msg)
 set(_header ${_time} ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs/msg/Header.idl)
@@ -169,6 +169,12 @@ if(BUILD_TESTING)
              test_physical_scenario test_record test_bridge_topics test_arena_agreement)
     target_compile_definitions(${_t} PRIVATE ROBOT_BRIDGE_SOURCE_DIR="${_src}")
   endforeach()
+  # --record's file read by Foxglove's ROS 2 decoders (tools/setup runs npm ci there).
+  target_compile_definitions(test_record PRIVATE
+    ROS2_BAG_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools/js/ros2_bag")
+  # --record's file read by Foxglove's ROS 2 decoders (tools/setup runs npm ci there).
+  target_compile_definitions(test_record PRIVATE
+    ROS2_BAG_JS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools/js/ros2_bag")
 endif()
 
 herding_add_benchmark(bench_robot_bridge SOURCES bench/bench_robot_bridge.cpp
