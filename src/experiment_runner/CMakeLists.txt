@@ -8,6 +8,7 @@ find_package(herding_dds REQUIRED)
 find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(herding_recording REQUIRED)
+find_package(herding_live REQUIRED)
 find_package(herding_config REQUIRED)
 find_package(herding_scenario REQUIRED)
 find_package(herding_stats REQUIRED)
@@ -43,11 +44,12 @@ experiment_runner_library(judging
   SOURCES src/episode_monitor.cpp src/episode_report.cpp src/result_writer.cpp
   USES experiment_runner_supervision)
 # The two episode engines (DDS processes, in process) and what they share: the process files,
-# the secured bus, the parity check.
+# the secured bus, the parity check; a DDS episode's live view (--live).
 experiment_runner_library(engines
   SOURCES src/process_configs.cpp src/dds_episode.cpp src/episode_security.cpp
           src/bus_guard.cpp src/inproc_world.cpp src/inproc_episode.cpp src/engine_parity.cpp
-  USES experiment_runner_judging ode_world::ode_world herding_recording::herding_recording)
+  USES experiment_runner_judging ode_world::ode_world herding_recording::herding_recording
+       herding_live::herding_live)
 # Monte Carlo batches: episodes as child runs, their domains and fingerprints, the tables.
 experiment_runner_library(batch
   SOURCES src/batch.cpp src/job_domains.cpp src/fingerprint.cpp
@@ -121,8 +123,13 @@ if(BUILD_TESTING)
   # Two jobs: domains 75 and 76.
   herding_add_gtest(test_reused_processes SOURCES test/test_reused_processes.cpp
     LIBRARIES experiment_runner DOMAIN_ID 75 TIMEOUT 700)
+  # A live episode watched with Foxglove's client library (Node; tools/setup installs it).
+  herding_add_gtest(test_live_view SOURCES test/test_live_view.cpp
+    LIBRARIES nlohmann_json::nlohmann_json DOMAIN_ID 180 TIMEOUT 240 REALTIME)
+  target_compile_definitions(test_live_view PRIVATE
+    LIVE_CLIENT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/live")
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
-          test_orphans test_reused_processes)
+          test_orphans test_reused_processes test_live_view)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)
     target_compile_definitions(${_t} PRIVATE
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"

@@ -13,6 +13,7 @@
   <depend>herding_msgs</depend>
   <depend>herding_control</depend>
   <depend>herding_recording</depend>
+  <depend>herding_live</depend>
   <depend>immune_core</depend>
   <depend>ode_world</depend>
   <!-- dog_agent / sheep_agent are started as processes (DDS episodes) -->
@@ -28,6 +29,9 @@
   <test_depend>openssl</test_depend>
   <test_depend>herding_agents</test_depend>
   <test_depend>herding_testing</test_depend>
+  <!-- test_live_view runs Node with Foxglove's npm packages (test/live/package-lock.json):
+       tools/setup installs Debian's nodejs and npm when no node is there (rosdep keys nodejs,
+       npm; not listed here since another build of Node serves as well) and runs npm ci. -->
   <test_depend>benchmark</test_depend>
   <!-- test_slurm_batch: a single-node Slurm (experiment_runner slurm writes sbatch scripts);
        no rosdep key (tools/setup installs Debian's slurm-wlm) -->

@@ -114,6 +114,9 @@ struct RunArgs {
   std::string memory_in, memory_out;
   er::SecurityChoice security;
   bool episodes_from_stdin = false;
+  std::string live;  // [ADDR:]PORT; empty: no live view
+  bool live_allow_remote = false, live_wait = false;
+  double rate_factor = 0.0;  // 0: not given
 };
 
 // What `run` asks of its episode; plan_episode resolves it against the scenario.
@@ -121,7 +124,9 @@ er::EpisodeRequest episode_request(const RunArgs& a) {
   er::EpisodeRequest r;
   if (a.seed_given) r.seed = a.seed;
   r.strategy = a.strategy;
-  r.realtime = a.realtime;
+  // A live episode is watched: real time unless a rate is given (--rate-factor implies it).
+  r.realtime = a.realtime || a.rate_factor > 0 || !a.live.empty();
+  if (a.rate_factor > 0) r.realtime_factor = a.rate_factor;
   r.memory_load_dir = a.memory_in;
   r.memory_save_dir = a.memory_out;
   if (a.jitter_m >= 0) r.start_jitter_m = a.jitter_m;
@@ -189,8 +194,30 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   run->add_option("--out", a.out_dir, "output folder")->default_str("results/<scenario>");
   run->add_flag("--realtime", a.realtime,
                 "world steps on the wall clock instead of lockstep (DDS)");
+  auto* rate =
+      run->add_option("--rate-factor", a.rate_factor,
+                      "real time at X sim seconds per wall second (implies --realtime; DDS)")
+          ->check(CLI::Range(0.05, 20.0))
+          ->default_str("1 with --realtime or --live");
+  auto* live =
+      run->add_option("--live", a.live,
+                      "[ADDR:]PORT: serve the bus live to Foxglove (foxglove.websocket.v1) while "
+                      "the episode runs, in real time unless --rate-factor; ADDR defaults to "
+                      "127.0.0.1, and a non-loopback ADDR is refused without "
+                      "--live-allow-remote (DDS; docs/live_view.md)")
+          ->default_str("none: nothing listens");
+  run->add_flag("--live-allow-remote", a.live_allow_remote,
+                "let --live listen on a non-loopback address: anyone who can reach it sees "
+                "the whole bus, unauthenticated")
+      ->needs(live);
+  run->add_flag("--live-wait", a.live_wait,
+                "hold the episode's start (up to 15 s) until a Foxglove client subscribes to "
+                "/herding/scene")
+      ->needs(live);
   add_security_options(run, a.security);
-  run->add_flag("--inproc", a.inproc, "one process: ode_world library + immune_core, no DDS");
+  run->add_flag("--inproc", a.inproc, "one process: ode_world library + immune_core, no DDS")
+      ->excludes(live)
+      ->excludes(rate);
   run->add_option("--engine", a.engine, "in-process engine: ode (physics) or point (kinematic)")
       ->check(CLI::IsMember({"ode", "point"}))
       ->default_str("the scenario's");
@@ -429,10 +456,19 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
   const er::Scenario s = er::load_scenario(a.scenario_path);  // throws before anything starts
   const std::string out_dir = a.out_dir.empty() ? "results/" + s.name : a.out_dir;
   if (a.episodes_from_stdin) {
-    if (a.inproc || a.realtime) {
+    if (a.inproc || a.realtime || a.rate_factor > 0 || !a.live.empty()) {
       throw CLI::ValidationError("--episodes-from-stdin", "runs lockstep DDS episodes only");
     }
     return worker_command(a, s, out_dir, interrupted);
+  }
+  std::optional<herding_live::ListenAddress> live;
+  if (!a.live.empty()) {
+    try {
+      live = herding_live::parse_listen_address(a.live, a.live_allow_remote);
+    } catch (const std::invalid_argument& e) {  // a bad command line, said as CLI11 would
+      std::cerr << "experiment_runner: " << e.what() << "\n";
+      return herding_cli::kBadCommandLine;
+    }
   }
   const er::EpisodePlan plan = er::plan_episode(s, episode_request(a));  // the one resolution
   er::EpisodeResult r;
@@ -459,6 +495,8 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
     o.interrupted = interrupted;
     o.verbose = !a.quiet;
     o.security_dir = er::prepare_security(a.security, s);
+    o.live = live;
+    o.live_wait = a.live_wait;
     r = er::run_dds_episode(plan, o);
   }
   bool figures = false;  // named in the summary only once they exist

@@ -26,6 +26,7 @@
 #include "herding_dds/security.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_live/live_bus.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_recording/bus_recorder.hpp"
 #include "process_supervisor.hpp"
@@ -237,7 +238,10 @@ class DdsEpisode {
   std::map<std::string, std::string> identity(const std::string& role) const;
   void note_faults_at_end();  // what the children and the guard counted
   bool recorder_ready() const;
+  bool watcher_ready();     // under mutex_: no live wait, or a client watches (or it timed out)
   bool keep_supervising();  // under mutex_; false sets forced_/reason_ or the monitor ended
+  // Under mutex_: whether START is due now (it is written after the lock is released).
+  bool start_due();
   void flush_recorder();
   nlohmann::json note_cpu_times();
 
@@ -285,6 +289,10 @@ class DdsEpisode {
   // How the runner's thread ended the episode, if it did.
   Outcome forced_ = Outcome::kRunning;
   std::string reason_;
+  // The live view outlives the recorder, whose taps serve it.
+  std::optional<herding_live::LiveBus> live_;
+  std::optional<Clock::time_point> watcher_wait_since_;
+  bool watcher_gave_up_ = false;
   std::optional<herding_recording::BusRecorder> recorder_;
 };
 
@@ -380,9 +388,26 @@ std::optional<EpisodeResult> DdsEpisode::open_bus() {
   taps.on_episode_event = [this](const hm::EpisodeEvent& ev, dds_instance_handle_t writer) {
     on_episode_event(ev, writer);
   };
+  auto topics = herding_recording::herding_topics(taps);
+  if (o_.live) {
+    try {
+      herding_live::FoxgloveServerOptions server;
+      server.name = "experiment_runner " + s_.name;
+      server.address = o_.live->address;
+      server.port = o_.live->port;
+      live_.emplace(server);
+      live_->serve(&topics);
+    } catch (const std::exception& e) {
+      return finish(Outcome::kError, e.what());
+    }
+    // Said even with --quiet: it is what the user opens (and what tests wait for).
+    std::cerr << "experiment_runner: live view on " << live_->url()
+              << " (Foxglove: Open connection, Foxglove WebSocket; layout "
+                 "docs/foxglove_layout.json)\n";
+  }
   try {
     recorder_.emplace(bus_->participant, o_.record ? o_.out_dir + "/bus.mcap" : std::string(),
-                      herding_recording::herding_topics(taps),
+                      std::move(topics),
                       herding_recording::BusRecorderOptions{"experiment_runner"});
   } catch (const std::exception& e) {
     for (const auto& exit : sup_.stop_all()) reaped_.push_back(exit);
@@ -677,11 +702,20 @@ bool DdsEpisode::recorder_ready() const {
 void DdsEpisode::supervise() {
   auto last_flush = Clock::now();
   for (;;) {
-    bool starting = true;
+    bool starting = true, start = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      start = start_due();
       if (!keep_supervising()) break;
       starting = !got_first_;
+    }
+    // Written without mutex_ (as the end's EpisodeEvent): the recorder delivers it to its own
+    // reader on this thread under its tap lock, which a WorldState tap on Cyclone's thread may
+    // hold while it waits for mutex_. A START resent as tick 0 arrived deadlocked so.
+    if (start) {
+      hm::WorldControl control{};
+      control.action = hm::control::kStart;
+      bus_->control.write(control);
     }
     bus_->waitset.wait(starting ? 0.002 : 0.05);  // start-up: START goes out as soon as it can
     // A killed runner keeps everything up to the last flush: flush twice a second.
@@ -694,16 +728,17 @@ void DdsEpisode::supervise() {
   finished_at_ = Clock::now();
 }
 
+// Sent again until tick 0 arrives (the world's reader may match late too).
+bool DdsEpisode::start_due() {
+  if (!wait_for_start_ || got_first_ || (start_sent_at_ && seconds_since(*start_sent_at_) <= 0.1) ||
+      !recorder_ready() || !watcher_ready())
+    return false;
+  start_sent_at_ = Clock::now();
+  return true;
+}
+
 bool DdsEpisode::keep_supervising() {
   if (monitor_.finished()) return false;
-  // Sent again until tick 0 arrives (the world's reader may match late too).
-  if (wait_for_start_ && !got_first_ && (!start_sent_at_ || seconds_since(*start_sent_at_) > 0.1) &&
-      recorder_ready()) {
-    hm::WorldControl start{};
-    start.action = hm::control::kStart;
-    bus_->control.write(start);
-    start_sent_at_ = Clock::now();
-  }
   if (o_.interrupted()) {
     forced_ = Outcome::kInterrupted;
     reason_ = "interrupted (Ctrl-C): every child stopped, partial results kept";
@@ -738,6 +773,23 @@ bool DdsEpisode::keep_supervising() {
     reason_ = stall_reason(o_.stall_timeout_s, tick_);
     return false;
   }
+  return true;
+}
+
+// --live-wait: the episode starts once someone watches it (a Foxglove client subscribed to the
+// scene), or after live_wait_s, within the world's own start-up timeout.
+bool DdsEpisode::watcher_ready() {
+  if (!live_ || !o_.live_wait || watcher_gave_up_) return true;
+  if (live_->scene_subscribers() > 0) return true;
+  if (!watcher_wait_since_) {
+    watcher_wait_since_ = Clock::now();
+    std::cerr << "experiment_runner: waiting up to " << duration_text(o_.live_wait_s)
+              << " for a Foxglove client to subscribe to " << herding_live::LiveBus::kSceneTopic
+              << "\n";
+  }
+  if (seconds_since(*watcher_wait_since_) <= o_.live_wait_s) return false;
+  std::cerr << "experiment_runner: nobody watches; starting\n";
+  watcher_gave_up_ = true;
   return true;
 }
 

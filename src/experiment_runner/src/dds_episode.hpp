@@ -8,11 +8,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "episode_monitor.hpp"
+#include "herding_live/listen_address.hpp"
 #include "herding_scenario/scenario.hpp"
 #include "process_configs.hpp"
 
@@ -35,6 +37,11 @@ struct DdsEpisodeOptions {
   // DDS Security credentials (tools/make-security); empty: an unsecured bus. Each child
   // presents its role's identity (world, dog_<id>, sheep), the runner "runner".
   std::string security_dir;
+  // The live view (--live): a Foxglove WebSocket server serving the bus there; none if empty.
+  std::optional<herding_live::ListenAddress> live;
+  // With a live view: START waits (up to live_wait_s) for a client subscribed to the scene.
+  bool live_wait = false;
+  double live_wait_s = 15.0;
 };
 
 struct EpisodeResult {

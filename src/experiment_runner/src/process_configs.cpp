@@ -178,6 +178,8 @@ ProcessConfigs ProcessConfigs::make(const EpisodePlan& plan) {
     y << YAML::Key << "world" << YAML::Value << "world_model.yaml";
     y << YAML::Key << "clock" << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "mode" << YAML::Value << (plan.realtime ? "realtime" : "lockstep");
+    if (plan.realtime && plan.realtime_factor != 1.0)
+      y << YAML::Key << "realtime_factor" << YAML::Value << plan.realtime_factor;
     y << YAML::Key << "command_deadline_s" << YAML::Value << 1.0;
     y << YAML::Key << "startup_timeout_s" << YAML::Value << 30.0;
     // With the runner recording, tick 0 waits for its START: it sends it once its recorder has

@@ -17,10 +17,10 @@ bool is_ipv6(const std::string& a, in6_addr* out) {
 
 std::uint16_t parse_port(const std::string& text, const std::string& whole) {
   if (text.empty() || text.size() > 5 || text.find_first_not_of("0123456789") != std::string::npos)
-    throw std::invalid_argument("--live " + whole + ": the port must be a number 1-65535");
+    throw std::invalid_argument("--live " + whole + ": the port must be a number 0-65535");
   const unsigned long port = std::stoul(text);
-  if (port < 1 || port > 65535)
-    throw std::invalid_argument("--live " + whole + ": the port must be a number 1-65535");
+  if (port > 65535)
+    throw std::invalid_argument("--live " + whole + ": the port must be a number 0-65535");
   return static_cast<std::uint16_t>(port);
 }
 

@@ -199,8 +199,12 @@ json SceneBuilder::scene(const herding_msgs::WorldState& w) const {
 json SceneBuilder::status(const herding_msgs::WorldState& w) const {
   int in_zone = 0, sheep = 0;
   json dogs = json::array();
-  for (std::uint32_t i = 0; i < w.robots._length; ++i) {
-    const auto& r = w.robots._buffer[i];
+  // Dogs by id: a plot's dogs[i] is the same dog all episode.
+  std::map<std::uint32_t, const herding_msgs::RobotState*> by_id;
+  for (std::uint32_t i = 0; i < w.robots._length; ++i)
+    by_id[w.robots._buffer[i].robot_id] = &w.robots._buffer[i];
+  for (const auto& [id, robot] : by_id) {
+    const auto& r = *robot;
     if (r.role != herding_msgs::kRoleDog) {
       ++sheep;
       if (zone_ && std::hypot(r.x - zone_->x, r.y - zone_->y) <= zone_->radius) ++in_zone;

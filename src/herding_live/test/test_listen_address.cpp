@@ -12,6 +12,7 @@ TEST(ListenAddress, PortAloneIsLoopback) {
   const ListenAddress a = parse_listen_address("8765");
   EXPECT_EQ(a.address, "127.0.0.1");
   EXPECT_EQ(a.port, 8765);
+  EXPECT_EQ(parse_listen_address("0").port, 0);  // any free port
 }
 
 // Tests that loopback addresses, IPv4 and IPv6, are taken as given.
@@ -37,7 +38,7 @@ TEST(ListenAddress, RemoteNeedsPermission) {
 
 // Tests that bad ports and names are refused with what is wrong.
 TEST(ListenAddress, BadInput) {
-  for (const char* bad : {"", "0", "65536", "80x", "localhost:8765", "1.2.3:80", "127.0.0.1:"}) {
+  for (const char* bad : {"", "65536", "80x", "localhost:8765", "1.2.3:80", "127.0.0.1:"}) {
     EXPECT_THROW(parse_listen_address(bad), std::invalid_argument) << bad;
   }
 }

@@ -36,6 +36,7 @@ EpisodePlan plan_episode(const Scenario& scenario, const EpisodeRequest& request
   plan.sheep_model = plan.scenario.sheep.behaviour();
   plan.placements = place_robots(plan.scenario, plan.seeds.episode);
   plan.realtime = request.realtime;
+  plan.realtime_factor = request.realtime_factor;
   plan.recorded = request.recorded;
   plan.memory_load_dir = request.memory_load_dir.empty()
                              ? plan.scenario.memory_load_dir

@@ -14,8 +14,9 @@ struct ListenAddress {
 };
 
 // "8765" -> 127.0.0.1:8765; "127.0.0.1:8765", "0.0.0.0:8765", "[::1]:8765". The address must
-// be a numeric IPv4 or IPv6 address, the port 1-65535. Throws std::invalid_argument saying
-// what is wrong; also for a non-loopback address unless `allow_remote`.
+// be a numeric IPv4 or IPv6 address, the port 0-65535 (0: any free one, which the server says).
+// Throws std::invalid_argument saying what is wrong; also for a non-loopback address unless
+// `allow_remote`.
 ListenAddress parse_listen_address(const std::string& text, bool allow_remote = false);
 
 // 127.0.0.0/8 or ::1.

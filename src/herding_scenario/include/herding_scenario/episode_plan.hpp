@@ -24,6 +24,7 @@ struct EpisodeRequest {
   // Named in errors about `strategy` ("--strategy", "--strategies", "STRATEGY").
   std::string strategy_option = "--strategy";
   bool realtime = false;
+  double realtime_factor = 1.0;  // real time: sim seconds per wall second (--rate-factor)
   // experiment_runner's recorder listens to the bus: agents hold their first answer until it
   // hears them (comm.command_readers). False for processes started by hand (configs) and for
   // the in-process engine, where nobody listens.
@@ -54,6 +55,7 @@ struct EpisodePlan {
   BehaviourSpec sheep_model;          // the sheep's model and its parameters
   std::vector<Placement> placements;  // every robot's start pose, sorted by id
   bool realtime = false;
+  double realtime_factor = 1.0;  // real time: sim seconds per wall second
   bool recorded = true;
   std::string memory_load_dir, memory_save_dir;  // the dogs' memory base; empty: none
   std::string engine = "ode";                    // in-process engine: "ode" or "point"
