@@ -8,6 +8,7 @@ find_package(herding_dds REQUIRED)
 find_package(herding_geometry REQUIRED)
 find_package(herding_msgs REQUIRED)
 find_package(herding_recording REQUIRED)
+find_package(herding_live REQUIRED)
 find_package(ode_world REQUIRED)
 find_package(herding_config REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -78,6 +79,7 @@ target_include_directories(robot_bridge PUBLIC
 target_link_libraries(robot_bridge PUBLIC herding_geometry::herding_geometry
                                           herding_msgs::herding_msgs herding_dds::herding_dds
                                           herding_recording::herding_recording
+                                          herding_live::herding_live
                                           CycloneDDS::ddsc Threads::Threads
                                           herding_config::herding_config
                                    PRIVATE ZLIB::ZLIB OpenSSL::Crypto)
@@ -106,7 +108,7 @@ endif()
 
 herding_export(TARGETS ${_exported}
                DEPENDENCIES "CycloneDDS" "herding_dds" "herding_geometry" "herding_msgs"
-                            "herding_recording" "herding_config" "ode_world"
+                            "herding_recording" "herding_live" "herding_config" "ode_world"
                             "Threads")
 foreach(_t ${_ros_idl})
   get_filename_component(_dir ${_t} DIRECTORY)
@@ -148,6 +150,13 @@ if(BUILD_TESTING)
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"
         "ROBOT_BRIDGE_EMULATOR_EXE=$<TARGET_FILE:fleet_emulator>"
         "ROBOT_BRIDGE_DEFAULT_AGENTS_DIR=${_install_root}/herding_agents/lib/herding_agents")
+  # The live view with Foxglove's client library: the Node client test_live_view uses, in
+  # experiment_runner's test folder (tools/setup runs npm ci there).
+  herding_add_gtest(test_live_bridge SOURCES test/test_live_bridge.cpp REALTIME
+    LIBRARIES herding_testing::herding_testing DOMAIN_ID 181 TIMEOUT 90)
+  target_compile_definitions(test_live_bridge PRIVATE
+    ROBOT_BRIDGE_EXE="$<TARGET_FILE:robot_bridge_node>"
+    LIVE_CLIENT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../experiment_runner/test/live")
   herding_add_gtest(test_record SOURCES test/test_record.cpp REALTIME
     LIBRARIES robot_bridge herding_recording::testing herding_testing::herding_testing DOMAIN_ID 104 TIMEOUT 90
     ENV "ROBOT_BRIDGE_EXE=$<TARGET_FILE:robot_bridge_node>"

@@ -12,6 +12,7 @@
   <depend>herding_geometry</depend>
   <depend>herding_msgs</depend>
   <depend>herding_recording</depend>
+  <depend>herding_live</depend>
   <depend>ode_world</depend>
   <!-- ROS 2's cyclonedds (Debian: cyclonedds-dev), idlc included (Debian: cyclonedds-tools) -->
   <depend>cyclonedds</depend>

@@ -74,6 +74,8 @@ int run_main(int argc, char** argv) {
   double stats_period_s = 10.0;
   std::string record_path;
   bool insecure = false;
+  std::string live;
+  bool live_allow_remote = false;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--domain-id", domain_id, "DDS domain id")
       ->check(CLI::Range(0, 232))
@@ -86,6 +88,17 @@ int run_main(int argc, char** argv) {
   app.add_option("--record", record_path,
                  "record the bus (herding topics, e-stop, ROS 2 robots' topics) to this MCAP "
                  "file, written as FILE.partial and renamed when the bridge stops");
+  auto* live_option =
+      app.add_option("--live", live,
+                     "[ADDR:]PORT: serve the bus live to Foxglove (foxglove.websocket.v1): the "
+                     "recorded topics and the scene; ADDR defaults to 127.0.0.1, and a "
+                     "non-loopback ADDR is refused without --live-allow-remote "
+                     "(docs/live_view.md)")
+          ->default_str("none: nothing listens");
+  app.add_flag("--live-allow-remote", live_allow_remote,
+               "let --live listen on a non-loopback address: anyone who can reach it sees the "
+               "whole bus, unauthenticated")
+      ->needs(live_option);
   app.add_flag("--insecure", insecure,
                "an unsecured DDS bus (default: DDS Security as identity 'world' with the "
                "credentials experiment_runner uses: $HERDING_DDS_SECURITY, else the user cache, "
@@ -99,6 +112,15 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "robot_bridge: %s\n", e.what());
     return 2;
   }
+  std::optional<herding_live::ListenAddress> live_address;
+  if (!live.empty()) {
+    try {
+      live_address = herding_live::parse_listen_address(live, live_allow_remote);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "robot_bridge: %s\n", e.what());
+      return 2;
+    }
+  }
   if (check_only) {
     print_summary(config);
     return 0;
@@ -109,6 +131,7 @@ int run_main(int argc, char** argv) {
     robot_bridge::BridgeOptions options;
     if (domain_id >= 0) options.domain_id = static_cast<std::uint32_t>(domain_id);
     options.record_path = record_path;
+    options.live = live_address;
     robot_bridge::Bridge bridge(config, options);
     print_summary(config);
     bridge.start();

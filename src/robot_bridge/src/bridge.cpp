@@ -11,6 +11,7 @@
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_live/live_bus.hpp"
 #include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_recording/bus_recorder.hpp"
@@ -55,13 +56,25 @@ struct Bridge::Impl {
         std::fprintf(stderr, "robot_bridge: %s\n", m.c_str());
       };
     }
-    if (!options.record_path.empty()) {
+    if (!options.record_path.empty() || options.live) {
       // A participant of its own: the recorder's readers keep deeper histories than the
       // bridge's topics, and one topic cannot have two QoS in one participant. Created before
-      // anything is published, so the recording starts with the first sample.
+      // anything is published, so the recording starts with the first sample. The live view
+      // rides on its taps (no file without --record).
       recorder_participant = std::make_unique<herding_dds::Participant>(make_participant(options));
+      auto topics = bridge_topics(c);
+      if (options.live) {
+        herding_live::FoxgloveServerOptions server;
+        server.name = "robot_bridge";
+        server.address = options.live->address;
+        server.port = options.live->port;
+        live = std::make_unique<herding_live::LiveBus>(server);
+        live->serve(&topics);
+        options.log("live view on " + live->url() +
+                    " (Foxglove: Open connection, Foxglove WebSocket; docs/live_view.md)");
+      }
       recorder = std::make_unique<herding_recording::BusRecorder>(
-          *recorder_participant, options.record_path, bridge_topics(c),
+          *recorder_participant, options.record_path, std::move(topics),
           herding_recording::BusRecorderOptions{"robot_bridge"});
     }
     if (c.has_transport(Transport::kUdp)) link = std::make_unique<UdpFleetLink>(c.udp);
@@ -281,6 +294,7 @@ struct Bridge::Impl {
   herding_dds::WaitSet waitset;
   std::unique_ptr<UdpFleetLink> link;
   std::unique_ptr<Ros2Fleet> ros2;
+  std::unique_ptr<herding_live::LiveBus> live;  // outlives the recorder, whose taps serve it
   std::unique_ptr<herding_dds::Participant> recorder_participant;
   std::unique_ptr<herding_recording::BusRecorder> recorder;  // deleted before its participant
   double last_flush_s = 0.0;                                 // control thread only
@@ -338,8 +352,9 @@ void Bridge::stop() {
   if (impl_->recorder) {
     try {
       impl_->recorder->stop();
-      impl_->options.log("recorded " + std::to_string(impl_->recorder->stats().messages) +
-                         " messages to " + impl_->options.record_path);
+      if (!impl_->options.record_path.empty())
+        impl_->options.log("recorded " + std::to_string(impl_->recorder->stats().messages) +
+                           " messages to " + impl_->options.record_path);
     } catch (const std::exception& e) {
       impl_->options.log(std::string("recording failed: ") + e.what());
       impl_->failed.store(true);
@@ -373,6 +388,8 @@ std::vector<TrackedRobot> Bridge::tracked() const {
 }
 
 std::uint16_t Bridge::vision_port() const { return impl_->link ? impl_->link->vision_port() : 0; }
+
+std::uint16_t Bridge::live_port() const { return impl_->live ? impl_->live->port() : 0; }
 
 double Bridge::now_s() const { return impl_->now(); }
 

@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "herding_live/listen_address.hpp"
 #include "robot_bridge/fleet_config.hpp"
 #include "robot_bridge/fleet_tracker.hpp"
 #include "robot_bridge/safety_filter.hpp"
@@ -34,6 +35,8 @@ struct BridgeOptions {
   // Non-empty: records bridge_topics() to this MCAP file from construction to stop(), written
   // as `record_path`.partial and renamed when stop() closes it.
   std::string record_path;
+  // Set: serves the same topics live to Foxglove there (herding_live, docs/live_view.md).
+  std::optional<herding_live::ListenAddress> live;
 };
 
 struct BridgeStats {
@@ -69,7 +72,9 @@ class Bridge {
   std::vector<SafeCommand> last_output() const;
   std::vector<TrackedRobot> tracked() const;
   std::uint16_t vision_port() const;  // the bound port (useful with port 0 in tests)
-  double now_s() const;               // seconds since construction (the WorldState clock)
+  // The live view's port (with options.live; 0 without).
+  std::uint16_t live_port() const;
+  double now_s() const;  // seconds since construction (the WorldState clock)
   // True once a thread stopped on an error (logged); the process should stop and exit non-zero.
   bool failed() const;
 
