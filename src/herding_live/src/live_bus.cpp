@@ -70,19 +70,22 @@ void LiveBus::on_sample(FoxgloveServer::ChannelId channel, const SerializedSampl
 void LiveBus::on_world_state(FoxgloveServer::ChannelId channel, const SerializedSample& sample) {
   std::string scene, status;
   std::uint64_t stamp_ns = 0;
+  // Drawn only for someone: a live run nobody watches costs a decode per state, no more.
+  const bool draw_scene = server_.subscribers(scene_channel_) > 0;
+  const bool draw_status = server_.subscribers(status_channel_) > 0;
   const bool decoded = sample.decode<hm::WorldState>([&](const hm::WorldState& w) {
     stamp_ns = nanoseconds(w.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
-    scene = scene_.scene(w).dump();
-    status = scene_.status(w).dump();
+    if (draw_scene) scene = scene_.scene(w).dump();
+    if (draw_status) status = scene_.status(w).dump();
   });
   if (!decoded) return;
   sim_time_ns_.store(stamp_ns);
   std::vector<std::uint8_t> bytes;
   sample.copy_to(&bytes);
   server_.publish(channel, stamp_ns, bytes.data(), bytes.size());
-  server_.publish(scene_channel_, stamp_ns, scene.data(), scene.size());
-  server_.publish(status_channel_, stamp_ns, status.data(), status.size());
+  if (draw_scene) server_.publish(scene_channel_, stamp_ns, scene.data(), scene.size());
+  if (draw_status) server_.publish(status_channel_, stamp_ns, status.data(), status.size());
   server_.broadcast_time(stamp_ns);
 }
 

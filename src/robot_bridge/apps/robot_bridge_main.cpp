@@ -59,6 +59,38 @@ void secure_the_bus(bool insecure) {
   herding_dds::secure_this_program(security);
 }
 
+// --live and --live-allow-remote (docs/live_view.md).
+struct LiveArgs {
+  std::string address;
+  bool allow_remote = false;
+};
+
+void add_live_options(CLI::App& app, LiveArgs& a) {
+  auto* live =
+      app.add_option("--live", a.address,
+                     "[ADDR:]PORT: serve the bus live to Foxglove (foxglove.websocket.v1): "
+                     "the recorded topics and the scene; ADDR defaults to 127.0.0.1, and "
+                     "a non-loopback ADDR is refused without --live-allow-remote "
+                     "(docs/live_view.md)")
+          ->default_str("none: nothing listens");
+  app.add_flag("--live-allow-remote", a.allow_remote,
+               "let --live listen on a non-loopback address: anyone who can reach it sees the "
+               "whole bus, unauthenticated")
+      ->needs(live);
+}
+
+// False (said on stderr) for an address --live may not listen on.
+bool parse_live(const LiveArgs& a, std::optional<herding_live::ListenAddress>* out) {
+  if (a.address.empty()) return true;
+  try {
+    *out = herding_live::parse_listen_address(a.address, a.allow_remote);
+    return true;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "robot_bridge: %s\n", e.what());
+    return false;
+  }
+}
+
 // The program; main() reports an exception that escapes it (its command-line set-up is
 // outside its own handlers) and exits non-zero instead of calling std::terminate.
 int run_main(int argc, char** argv) {
@@ -74,8 +106,7 @@ int run_main(int argc, char** argv) {
   double stats_period_s = 10.0;
   std::string record_path;
   bool insecure = false;
-  std::string live;
-  bool live_allow_remote = false;
+  LiveArgs live;
   app.add_option("--fleet", fleet_path, "fleet YAML file (see docs/robot_bridge.md)")->required();
   app.add_option("--domain-id", domain_id, "DDS domain id")
       ->check(CLI::Range(0, 232))
@@ -88,17 +119,7 @@ int run_main(int argc, char** argv) {
   app.add_option("--record", record_path,
                  "record the bus (herding topics, e-stop, ROS 2 robots' topics) to this MCAP "
                  "file, written as FILE.partial and renamed when the bridge stops");
-  auto* live_option =
-      app.add_option("--live", live,
-                     "[ADDR:]PORT: serve the bus live to Foxglove (foxglove.websocket.v1): the "
-                     "recorded topics and the scene; ADDR defaults to 127.0.0.1, and a "
-                     "non-loopback ADDR is refused without --live-allow-remote "
-                     "(docs/live_view.md)")
-          ->default_str("none: nothing listens");
-  app.add_flag("--live-allow-remote", live_allow_remote,
-               "let --live listen on a non-loopback address: anyone who can reach it sees the "
-               "whole bus, unauthenticated")
-      ->needs(live_option);
+  add_live_options(app, live);
   app.add_flag("--insecure", insecure,
                "an unsecured DDS bus (default: DDS Security as identity 'world' with the "
                "credentials experiment_runner uses: $HERDING_DDS_SECURITY, else the user cache, "
@@ -113,14 +134,7 @@ int run_main(int argc, char** argv) {
     return 2;
   }
   std::optional<herding_live::ListenAddress> live_address;
-  if (!live.empty()) {
-    try {
-      live_address = herding_live::parse_listen_address(live, live_allow_remote);
-    } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "robot_bridge: %s\n", e.what());
-      return 2;
-    }
-  }
+  if (!parse_live(live, &live_address)) return 2;
   if (check_only) {
     print_summary(config);
     return 0;
