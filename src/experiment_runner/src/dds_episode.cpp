@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -293,6 +294,7 @@ class DdsEpisode {
   std::optional<herding_live::LiveBus> live_;
   std::optional<Clock::time_point> watcher_wait_since_;
   bool watcher_gave_up_ = false;
+  std::atomic<bool> recorded_due_{false};  // tick 0 arrived: the runner's thread answers it
   std::optional<herding_recording::BusRecorder> recorder_;
 };
 
@@ -630,10 +632,11 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
   }
   if (wait_for_start_ && w.tick == 0) {
     // The world steps past tick 0 only once we say we have it (each copy of it is answered:
-    // a republished one means the world has not heard us yet).
-    hm::WorldControl recorded{};
-    recorded.action = hm::control::kRecorded;
-    bus_->control.write(recorded);
+    // a republished one means the world has not heard us yet). Said by the runner's thread,
+    // the one that writes START: a tap writing RECORDED while that thread wrote START
+    // deadlocked on the writer's lock and the recorder's tap lock (seen with --live).
+    recorded_due_ = true;
+    bus_->waitset.wake();
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (monitor_.finished()) return;
@@ -716,6 +719,11 @@ void DdsEpisode::supervise() {
       hm::WorldControl control{};
       control.action = hm::control::kStart;
       bus_->control.write(control);
+    }
+    if (recorded_due_.exchange(false)) {
+      hm::WorldControl recorded{};
+      recorded.action = hm::control::kRecorded;
+      bus_->control.write(recorded);
     }
     bus_->waitset.wait(starting ? 0.002 : 0.05);  // start-up: START goes out as soon as it can
     // A killed runner keeps everything up to the last flush: flush twice a second.
