@@ -127,7 +127,8 @@ if(BUILD_TESTING)
   herding_add_gtest(test_live_view SOURCES test/test_live_view.cpp
     LIBRARIES nlohmann_json::nlohmann_json DOMAIN_ID 180 TIMEOUT 240 REALTIME)
   target_compile_definitions(test_live_view PRIVATE
-    LIVE_CLIENT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/live")
+    LIVE_CLIENT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/live"
+    FOXGLOVE_LAYOUT="${CMAKE_CURRENT_SOURCE_DIR}/../../docs/foxglove_layout.json")
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
           test_orphans test_reused_processes test_live_view)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)

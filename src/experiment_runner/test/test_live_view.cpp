@@ -72,8 +72,9 @@ std::set<std::string> listening_sockets(pid_t pid) {
 // the recorded topics, the scene and the status), at least one message decoded on each, time
 // messages that never go back, and every scene matching the WorldState of its tick (same
 // robots and roles, positions within 1 mm, the same sim-time stamp), with the dogs' labels
-// carrying their concentrations; the episode starts once the client watches (--live-wait),
-// runs paced (--rate-factor) and ends as usual.
+// carrying their concentrations; that every topic and message path of the shipped Foxglove
+// layout (docs/foxglove_layout.json) is advertised and resolves; the episode starts once the
+// client watches (--live-wait), runs paced (--rate-factor) and ends as usual.
 TEST(LiveView, FoxgloveClientDecodesEveryChannelAndTheSceneMatchesWorldState) {
   const std::string node = node_or_fail();
   ASSERT_FALSE(node.empty());
@@ -85,7 +86,8 @@ TEST(LiveView, FoxgloveClientDecodesEveryChannelAndTheSceneMatchesWorldState) {
   ASSERT_TRUE(announced) << runner.output_tail();
   const std::string url = announced->substr(announced->find("ws://"), std::string::npos);
   const std::string address = url.substr(0, url.find(' '));
-  ChildProcess client({node, std::string(LIVE_CLIENT_DIR) + "/check_live_view.js", address});
+  ChildProcess client({node, std::string(LIVE_CLIENT_DIR) + "/check_live_view.js", address,
+                       "--layout", FOXGLOVE_LAYOUT});
   const int client_exit = client.wait_exit(150);
   const std::string said = client.output(ChildProcess::Stream::kStdout);
   EXPECT_EQ(client_exit, 0) << said << "\n"

@@ -4,9 +4,11 @@
 // (the schema the channel advertises: omgidl or ros2msg for CDR, JSON for the scene), and
 // checks each scene against the WorldState of its tick. Ends when the episode's ENDED event
 // arrives (or the server closes); prints one JSON line of what it saw; exit 0 only if all
-// held. Usage: check_live_view.js ws://127.0.0.1:PORT [--bridge]
+// held. Usage: check_live_view.js ws://127.0.0.1:PORT [--bridge] [--layout LAYOUT.json]
 // --bridge: a robot_bridge's bus, with no episode: it ends when the server closes, and needs
 // WorldState, ArenaInfo and the scene only (no agents need be there).
+// --layout: also checks that every topic a Foxglove layout names is advertised, and that each
+// of its message paths (".field", "[index]") resolves in a message received on that topic.
 "use strict";
 
 const path = require("path");
@@ -29,6 +31,9 @@ const { MessageReader: Ros2Reader } = require("@foxglove/rosmsg2-serialization")
 
 const url = process.argv[2];
 const bridge = process.argv.includes("--bridge");
+const layoutAt = process.argv.indexOf("--layout");
+const layout = layoutAt > 0 ? JSON.parse(require("fs").readFileSync(process.argv[layoutAt + 1])) : null;
+const lastMessage = {};  // topic -> the last message decoded on it
 const ENDED = 1;  // EpisodeEvent.ENDED
 const failures = [];
 const fail = (text) => {
@@ -138,6 +143,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   }
   ++counts[sub.channel.topic];
   const topic = sub.channel.topic;
+  lastMessage[topic] = message;
   if (topic === "/herding/world_state") {
     statesByTick.set(String(message.tick), message);
   } else if (topic === "/herding/scene") {
@@ -149,6 +155,40 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
 });
 client.on("error", (e) => fail(`client error: ${e.message || e}`));
 client.on("close", () => finish());
+
+// The layout's topics and message paths: "/topic.a.b[2].c" (no filters), and 3D panels' topics.
+function layoutPaths(config) {
+  const paths = [];
+  for (const panel of Object.values(config.configById)) {
+    for (const p of panel.paths || []) paths.push(p.value);
+    if (panel.topicPath) paths.push(panel.topicPath);
+    for (const topic of Object.keys(panel.topics || {})) paths.push(topic);
+  }
+  return paths;
+}
+
+function checkLayout() {
+  const advertised = new Set([...channels.values()].map((c) => c.channel.topic));
+  for (const path of layoutPaths(layout)) {
+    const topic = path.match(/^[^.[{]*/)[0];
+    if (!advertised.has(topic)) {
+      fail(`layout: ${topic} is not advertised`);
+      continue;
+    }
+    let value = lastMessage[topic];
+    if (value === undefined) {
+      fail(`layout: nothing received on ${topic}`);
+      continue;
+    }
+    for (const [, field, index] of path.slice(topic.length).matchAll(/\.(\w+)|\[(\d+)\]/g)) {
+      value = value === undefined ? undefined : field !== undefined ? value[field] : value[Number(index)];
+    }
+    // A dog beyond the fleet's (dogs[3] with two dogs) is a series Foxglove leaves empty.
+    const dog = path.match(/\.dogs\[(\d+)\]/);
+    const beyond = dog && Number(dog[1]) >= (lastMessage[topic].dogs || []).length;
+    if (value === undefined && !beyond) fail(`layout: ${path} resolves to nothing`);
+  }
+}
 
 let finished = false;
 function finish() {
@@ -162,6 +202,7 @@ function finish() {
   if (scenesChecked === 0) fail("no scene checked");
   if (labelsWithConcentrations === 0 && !bridge) fail("no dog label with its concentrations");
   if (timeMessages === 0) fail("no time message");
+  if (layout) checkLayout();
   console.log(JSON.stringify({ ok: failures.length === 0, failures, counts, scenes_checked: scenesChecked,
     labels_with_concentrations: labelsWithConcentrations, time_messages: timeMessages }));
   client.close();
