@@ -79,3 +79,25 @@ TEST(ProcessConfigs, MemoryFoldersAndRecorderWait) {
   EXPECT_NE(c.dog_agent_yaml.find("command_readers: 0"), std::string::npos) << c.dog_agent_yaml;
   EXPECT_EQ(c.world_server_yaml.find("wait_for_start"), std::string::npos) << c.world_server_yaml;
 }
+
+// Tests that a real-time plan's rate (run --rate-factor) reaches the world's clock, and that a
+// lockstep plan, or real time at 1, writes no rate.
+TEST(ProcessConfigs, RateFactorReachesTheWorldsClock) {
+  er::EpisodeRequest request;
+  request.realtime = true;
+  request.realtime_factor = 4.0;
+  const auto fast =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_NE(fast.world_server_yaml.find("mode: realtime"), std::string::npos)
+      << fast.world_server_yaml;
+  EXPECT_NE(fast.world_server_yaml.find("realtime_factor: 4"), std::string::npos)
+      << fast.world_server_yaml;
+  request.realtime_factor = 1.0;
+  const auto wall =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_EQ(wall.world_server_yaml.find("realtime_factor"), std::string::npos)
+      << wall.world_server_yaml;
+  EXPECT_EQ(
+      er::ProcessConfigs::make(unrecorded_plan(kBase)).world_server_yaml.find("realtime_factor"),
+      std::string::npos);
+}
