@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "herding_control/agent_config.hpp"
 #include "immune_core/plugin_loader.hpp"
 #include "result_writer.hpp"
 
@@ -98,6 +99,17 @@ std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
   }
   y << YAML::Key << "command_readers" << YAML::Value << (recorded ? 2 : 0);  // world, recorder
   if (dogs) y << YAML::Key << "signal_readers" << YAML::Value << (recorded ? 1 : 0);  // recorder
+  if (dogs && !plan.realtime) {
+    // Lockstep: a live peer's signal of tick k-1 is on its way (sent before its command of
+    // k-1, which the world had before it published k); only its delivery can be late. A dog
+    // that gives up first decides on part of the broadcast and the episode differs from in
+    // process: with two CPU hogs per core, tick 1 was decided without the peer's tick-0
+    // signal, which a reader that matched a moment before gets with the writer's next
+    // heartbeat (issue 28). So wait as long as a silent peer may still be live, its
+    // liveliness lease; a dead one is dropped when that runs out.
+    const herding_control::CommConfig comm;
+    y << YAML::Key << "peer_wait_timeout_s" << YAML::Value << comm.liveliness_lease_s;
+  }
   y << YAML::EndMap;
   emit_faults(y, s);
   if (!memory_load.empty() || !memory_save.empty()) {

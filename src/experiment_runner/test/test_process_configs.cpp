@@ -79,3 +79,20 @@ TEST(ProcessConfigs, MemoryFoldersAndRecorderWait) {
   EXPECT_NE(c.dog_agent_yaml.find("command_readers: 0"), std::string::npos) << c.dog_agent_yaml;
   EXPECT_EQ(c.world_server_yaml.find("wait_for_start"), std::string::npos) << c.world_server_yaml;
 }
+
+// Tests that lockstep dogs wait for a peer's previous-tick signal as long as that peer may be
+// live (its liveliness lease), not the agents' default 0.05 s that a loaded machine overran,
+// and that real-time dogs keep the default (a real-time world does not wait for them).
+TEST(ProcessConfigs, LockstepDogsWaitForPeersAsLongAsTheirLease) {
+  er::EpisodeRequest request;
+  const auto lockstep =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_NE(lockstep.dog_agent_yaml.find("peer_wait_timeout_s: 0.5"), std::string::npos)
+      << lockstep.dog_agent_yaml;
+  EXPECT_EQ(lockstep.sheep_agent_yaml.find("peer_wait_timeout_s"), std::string::npos);
+  request.realtime = true;
+  const auto realtime =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_EQ(realtime.dog_agent_yaml.find("peer_wait_timeout_s"), std::string::npos)
+      << realtime.dog_agent_yaml;
+}
