@@ -42,12 +42,17 @@ experiment_runner_library(supervision SOURCES src/process_supervisor.cpp src/dur
 experiment_runner_library(judging
   SOURCES src/episode_monitor.cpp src/episode_report.cpp src/result_writer.cpp
   USES experiment_runner_supervision)
+# The start gate of a recorded episode, the runner's side (START, then RECORDED for tick 0):
+# the DDS engine's and `record`'s.
+experiment_runner_library(start_gate SOURCES src/start_gate.cpp
+  USES herding_recording::herding_recording)
 # The two episode engines (DDS processes, in process) and what they share: the process files,
 # the secured bus, the parity check.
 experiment_runner_library(engines
   SOURCES src/process_configs.cpp src/dds_episode.cpp src/episode_security.cpp
           src/bus_guard.cpp src/inproc_world.cpp src/inproc_episode.cpp src/engine_parity.cpp
-  USES experiment_runner_judging ode_world::ode_world herding_recording::herding_recording)
+  USES experiment_runner_judging experiment_runner_start_gate ode_world::ode_world
+       herding_recording::herding_recording)
 # Monte Carlo batches: episodes as child runs, their domains and fingerprints, the tables.
 experiment_runner_library(batch
   SOURCES src/batch.cpp src/job_domains.cpp src/fingerprint.cpp
@@ -58,7 +63,7 @@ experiment_runner_library(slurm SOURCES src/slurm_job.cpp USES experiment_runner
 # simulated episode is (`judge`).
 experiment_runner_library(replay
   SOURCES src/hand_run_recorder.cpp src/recording_judge.cpp src/judge_command.cpp
-  USES experiment_runner_judging herding_recording::herding_recording)
+  USES experiment_runner_judging experiment_runner_start_gate herding_recording::herding_recording)
 # Everything, for the application and the tests.
 add_library(experiment_runner INTERFACE)
 target_link_libraries(experiment_runner INTERFACE experiment_runner_engines

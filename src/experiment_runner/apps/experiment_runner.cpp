@@ -267,12 +267,22 @@ CLI::App* add_configs_command(CLI::App& app, ConfigsArgs& a) {
   return configs;
 }
 
-CLI::App* add_record_command(CLI::App& app, std::string& path) {
+struct RecordArgs {
+  std::string recording;
+  std::string scenario;  // empty: no start gate
+};
+
+CLI::App* add_record_command(CLI::App& app, RecordArgs& a) {
   auto* record = app.add_subcommand(
       "record",
       "record the bus of processes started by hand (configs' commands, or agents beside "
       "robot_bridge) to an MCAP file until the world ends, for `judge`");
-  record->add_option("recording", path, "MCAP file to write")->required();
+  record->add_option("recording", a.recording, "MCAP file to write")->required();
+  record
+      ->add_option("--scenario", a.scenario,
+                   "the scenario of configs' world, which waits for this recorder: START once "
+                   "every process of the start has matched it, tick 0 held until recorded")
+      ->check(CLI::ExistingFile);
   record->footer(
       "On a secured bus give it the runner's identity: HERDING_DDS_SECURITY=DIR "
       "HERDING_DDS_IDENTITY=runner (configs prints the line).");
@@ -493,7 +503,10 @@ int configs_command(const ConfigsArgs& a) {
   er::EpisodeRequest request;
   if (a.seed_given) request.seed = a.seed;
   request.strategy = a.strategy;
-  request.recorded = false;  // started by hand: no recorder the agents wait for
+  // Recorded by `record --scenario`, which starts the world once it has matched every process
+  // (the world waits for its START) and the agents wait for its readers, as in a runner's own
+  // DDS episode: the recording has the run from tick 0 (issue 28).
+  request.recorded = true;
   const er::EpisodePlan plan = er::plan_episode(er::load_scenario(a.scenario), request);
   const er::Scenario& s = plan.scenario;
   const auto texts = er::ProcessConfigs::make(plan);
@@ -509,8 +522,10 @@ int configs_command(const ConfigsArgs& a) {
   const std::string recording = (out / "bus.mcap").string();
   std::cout << "wrote " << paths.size() << " files to " << a.out << "/\n";
   const auto as = print_bus(security_dir);
-  std::cout << "# first the recorder, for judge (it stops when the world ends)\n"
-            << as("runner") << self_exe() << " record " << recording << "\n"
+  std::cout << "# first the recorder, for judge: the world waits for it to start, and it stops "
+               "when the world ends\n"
+            << as("runner") << self_exe() << " record " << recording << " --scenario "
+            << std::filesystem::absolute(a.scenario).string() << "\n"
             << "# the simulated world (with a real fleet, robot_bridge instead: "
                "docs/robot_bridge.md); it stops at the time limit\n"
             << as("world") << program("ode_world", "ode_world") << " --config " << paths[0] << "\n"
@@ -539,9 +554,16 @@ int configs_command(const ConfigsArgs& a) {
   return 0;
 }
 
-int record_command(const std::string& path, const std::function<bool()>& interrupted) {
-  const er::HandRunRecording r = er::record_hand_run(
-      path, interrupted, [](const std::string& line) { std::cerr << "record: " << line << "\n"; });
+int record_command(const RecordArgs& a, const std::function<bool()>& interrupted) {
+  std::optional<std::size_t> dogs_at_start;
+  if (!a.scenario.empty()) {
+    const er::Scenario s = er::load_scenario(a.scenario);
+    dogs_at_start = 0;
+    for (const auto* d : s.dogs_list()) *dogs_at_start += d->present_at_start ? 1 : 0;
+  }
+  const er::HandRunRecording r =
+      er::record_hand_run(a.recording, dogs_at_start, interrupted,
+                          [](const std::string& line) { std::cerr << "record: " << line << "\n"; });
   return r.world_ended ? 0 : 130;
 }
 
@@ -720,14 +742,14 @@ int run_main(int argc, char** argv) {
   ParityArgs parity_args;
   SlurmArgs slurm_args;
   JudgeArgs judge_args;
-  std::string record_path;
+  RecordArgs record_args;
   auto* run = add_run_command(app, run_args);
   auto* batch = add_batch_command(app, batch_args);
   auto* configs = add_configs_command(app, configs_args);
   auto* merge = add_merge_command(app, merge_args);
   auto* parity = add_parity_command(app, parity_args);
   auto* slurm = add_slurm_command(app, slurm_args);
-  auto* record = add_record_command(app, record_path);
+  auto* record = add_record_command(app, record_args);
   auto* judge = add_judge_command(app, judge_args);
   if (const auto rc = herding_cli::parse(app, argc, argv)) return *rc;
   if (judge->count("--seed") > 0) judge_args.options.seed = judge_args.seed;
@@ -745,7 +767,7 @@ int run_main(int argc, char** argv) {
     }
     if (*merge) return merge_command(merge_args);
     if (*slurm) return slurm_command(slurm_args);
-    if (*record) return record_command(record_path, interrupted);
+    if (*record) return record_command(record_args, interrupted);
     if (*judge) return judge_command(judge_args);
   } catch (const er::BatchMismatchError& e) {
     std::cerr << "experiment_runner: " << e.what() << "\n";

@@ -30,6 +30,7 @@
 #include "herding_recording/bus_recorder.hpp"
 #include "process_supervisor.hpp"
 #include "result_writer.hpp"
+#include "start_gate.hpp"
 
 namespace experiment_runner {
 
@@ -236,8 +237,7 @@ class DdsEpisode {
   // The environment that gives a child its role's identity (empty when unsecured).
   std::map<std::string, std::string> identity(const std::string& role) const;
   void note_faults_at_end();  // what the children and the guard counted
-  bool recorder_ready() const;
-  bool keep_supervising();  // under mutex_; false sets forced_/reason_ or the monitor ended
+  bool keep_supervising();    // under mutex_; false sets forced_/reason_ or the monitor ended
   void flush_recorder();
   nlohmann::json note_cpu_times();
 
@@ -255,8 +255,8 @@ class DdsEpisode {
   // scheduling.hpp). In real time they keep the default policy.
   std::string sched_;
   std::size_t dogs_at_start_ = 0;
-  const bool wait_for_start_;  // recorded episodes: START once the recorder matched
-  std::optional<Clock::time_point> start_sent_at_;
+  const bool wait_for_start_;            // recorded episodes: START once the recorder matched
+  std::optional<StartGate> start_gate_;  // with wait_for_start_, once the bus is open
   EpisodeResult result_;
   std::optional<Clock::time_point> first_state_at_, finished_at_;
   std::vector<ChildExit> reaped_;  // every child that has exited, for its CPU time
@@ -370,6 +370,9 @@ std::optional<EpisodeResult> DdsEpisode::open_bus() {
     return finish(Outcome::kError, e.what());
   }
   last_progress_ = Clock::now();  // the start-up timeout counts from here
+  // The world publishes tick 0 only once its writers have matched our readers in turn (the
+  // other side of the match; ode_world's clock.wait_for_start).
+  if (wait_for_start_) start_gate_.emplace(bus_->control, dogs_at_start_);
   herding_recording::RecorderTaps taps;
   taps.on_world_state = [this](const hm::WorldState& w, dds_instance_handle_t writer) {
     on_world_state(w, writer);
@@ -603,13 +606,7 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
     obs.robots.push_back(
         {r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
   }
-  if (wait_for_start_ && w.tick == 0) {
-    // The world steps past tick 0 only once we say we have it (each copy of it is answered:
-    // a republished one means the world has not heard us yet).
-    hm::WorldControl recorded{};
-    recorded.action = hm::control::kRecorded;
-    bus_->control.write(recorded);
-  }
+  if (start_gate_) start_gate_->on_world_state(w.tick);
   std::lock_guard<std::mutex> lock(mutex_);
   if (monitor_.finished()) return;
   if (!got_first_ || w.tick > tick_) last_progress_ = Clock::now();
@@ -659,19 +656,6 @@ void DdsEpisode::on_episode_event(const hm::EpisodeEvent& ev, dds_instance_handl
   }
 }
 
-// The world waits for START (clock.wait_for_start) until the recorder has matched, on its
-// own side, every writer of the episode's start: a volatile reader that matches a writer
-// late never gets what it wrote before, and the first ticks' states, commands and dog
-// signals were missing from records and judging (seen in the parity test and under load).
-// The world, in turn, publishes tick 0 only once its writers have matched our readers (the
-// other side of the match; issue 28).
-bool DdsEpisode::recorder_ready() const {
-  return recorder_->matched_writers(hm::topics::kWorldState) >= 1 &&
-         recorder_->matched_writers(hm::topics::kVelocityCommand) >= dogs_at_start_ + 1 &&
-         recorder_->matched_writers(hm::topics::kImmuneSignal) >= dogs_at_start_ &&
-         bus_->control.matched_readers() >= 1;
-}
-
 // The lockstep or real-time episode: the taps drive it; this thread sends START, watches
 // the children, Ctrl-C and the clock, and flushes the recording.
 void DdsEpisode::supervise() {
@@ -696,14 +680,7 @@ void DdsEpisode::supervise() {
 
 bool DdsEpisode::keep_supervising() {
   if (monitor_.finished()) return false;
-  // Sent again until tick 0 arrives (the world's reader may match late too).
-  if (wait_for_start_ && !got_first_ && (!start_sent_at_ || seconds_since(*start_sent_at_) > 0.1) &&
-      recorder_ready()) {
-    hm::WorldControl start{};
-    start.action = hm::control::kStart;
-    bus_->control.write(start);
-    start_sent_at_ = Clock::now();
-  }
+  if (start_gate_) start_gate_->poll(*recorder_, got_first_);
   if (o_.interrupted()) {
     forced_ = Outcome::kInterrupted;
     reason_ = "interrupted (Ctrl-C): every child stopped, partial results kept";

@@ -6,18 +6,31 @@
 #include <mutex>
 
 #include "herding_dds/participant.hpp"
+#include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_recording/bus_recorder.hpp"
+#include "start_gate.hpp"
 
 namespace experiment_runner {
 
 HandRunRecording record_hand_run(const std::string& mcap_path,
+                                 std::optional<std::size_t> dogs_at_start,
                                  const std::function<bool()>& interrupted,
                                  const std::function<void(const std::string&)>& log) {
   std::mutex mutex;
   std::condition_variable wake;
-  bool world_ended = false;  // guarded by mutex
+  bool world_ended = false;              // guarded by mutex
+  herding_dds::Participant participant;  // the environment's domain and identity
+  herding_dds::Writer<herding_msgs::WorldControl> control{
+      participant, herding_msgs::topics::kWorldControl, herding_dds::QosProfile::kEvents};
+  std::optional<StartGate> gate;  // outlives the recorder, whose tap answers tick 0
+  if (dogs_at_start) gate.emplace(control, *dogs_at_start);
+  std::atomic<bool> got_state{false};
   herding_recording::RecorderTaps taps;
+  taps.on_world_state = [&](const herding_msgs::WorldState& w, dds_instance_handle_t) {
+    if (gate) gate->on_world_state(w.tick);
+    if (!got_state.exchange(true)) wake.notify_all();
+  };
   // The world's own ENDED (robot 0): ode_world at its max_ticks. A runner's ENDED is the same.
   taps.on_episode_event = [&](const herding_msgs::EpisodeEvent& e, dds_instance_handle_t) {
     if (e.kind != herding_msgs::event::kEnded) return;
@@ -27,7 +40,6 @@ HandRunRecording record_hand_run(const std::string& mcap_path,
     }
     wake.notify_all();
   };
-  herding_dds::Participant participant;  // the environment's domain and identity
   herding_recording::BusRecorder recorder(
       participant, mcap_path, herding_recording::herding_topics(taps),
       herding_recording::BusRecorderOptions{"experiment_runner"});
@@ -37,14 +49,22 @@ HandRunRecording record_hand_run(const std::string& mcap_path,
   bool saw_world = false;
   bool ended = false;
   // Woken by ENDED; otherwise twice a second, to flush (a killed recorder keeps what it wrote)
-  // and to notice a world that left without ENDED (killed, or robot_bridge stopped).
+  // and to notice a world that left without ENDED (killed, or robot_bridge stopped). Until
+  // the first state a gated start is polled every few ms: START goes out as soon as it can.
   constexpr auto kFlushPeriod = std::chrono::milliseconds(500);
+  constexpr auto kStartPollPeriod = std::chrono::milliseconds(2);
+  auto last_flush = std::chrono::steady_clock::now();
   while (!ended && !interrupted()) {
+    const bool starting = gate && !got_state.load();
     {
       std::unique_lock<std::mutex> lock(mutex);
-      wake.wait_for(lock, kFlushPeriod, [&] { return world_ended; });
+      wake.wait_for(lock, starting ? kStartPollPeriod : kFlushPeriod,
+                    [&] { return world_ended || (starting && got_state.load()); });
       ended = world_ended;
     }
+    if (gate) gate->poll(recorder, got_state.load());
+    if (starting && std::chrono::steady_clock::now() - last_flush < kFlushPeriod) continue;
+    last_flush = std::chrono::steady_clock::now();
     recorder.flush();
     const bool world_there = recorder.matched_writers(herding_msgs::topics::kWorldState) > 0;
     if (saw_world && !world_there) ended = true;

@@ -232,7 +232,14 @@ TEST(RunCli, ConfigsWritesTheProcessFilesAndTheirCommands) {
   EXPECT_NE(text.find("dog_agent --config " + dir + "/dogs.yaml --robot-id 2 --exit-with-world\n"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find(" record " + dir + "/bus.mcap\n"), std::string::npos) << text;
+  // The recorder starts the world (it waits for its START): it is told the scenario.
+  EXPECT_NE(
+      text.find(" record " + dir + "/bus.mcap --scenario " +
+                fs::absolute(std::string(SCENARIO_DIR) + "/paper_2dogs_2sheep.yaml").string() +
+                "\n"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(slurp(out + "/world.yaml").find("wait_for_start: true"), std::string::npos);
   EXPECT_NE(text.find(" judge " + dir + "/bus.mcap --scenario "), std::string::npos) << text;
   EXPECT_NE(text.find(" --seed 3 --strategy greedy --out " + dir + "\n"), std::string::npos)
       << text;
