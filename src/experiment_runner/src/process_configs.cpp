@@ -99,6 +99,11 @@ std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
   }
   y << YAML::Key << "command_readers" << YAML::Value << (recorded ? 2 : 0);  // world, recorder
   if (dogs) y << YAML::Key << "signal_readers" << YAML::Value << (recorded ? 1 : 0);  // recorder
+  // Every robot of the scenario, those joining later too: the agents refuse any state of
+  // more or other robots before reading it (issue 28's floods), as the runner's BusGuard does.
+  y << YAML::Key << "world_robots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const auto& r : s.robots) y << r.id;
+  y << YAML::EndSeq;
   if (dogs && !plan.realtime) {
     // Lockstep: a live peer's signal of tick k-1 is on its way (sent before its command of
     // k-1, which the world had before it published k); only its delivery can be late. A dog

@@ -96,3 +96,18 @@ TEST(ProcessConfigs, LockstepDogsWaitForPeersAsLongAsTheirLease) {
   EXPECT_EQ(realtime.dog_agent_yaml.find("peer_wait_timeout_s"), std::string::npos)
       << realtime.dog_agent_yaml;
 }
+
+// Tests that both agents' files list every robot of the scenario, a robot joining later too:
+// what the agents refuse a WorldState of more or other robots by.
+TEST(ProcessConfigs, AgentsKnowEveryRobotOfTheWorld) {
+  std::string text = kBase;
+  const std::string sheep = "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n";
+  text.insert(text.find(sheep) + sheep.size(),
+              "  - {id: 12, role: sheep, joins_later: true, pose: {x_m: 0.1, y_m: 0.1}}\n");
+  text += "events:\n  - {at_s: 3.0, action: spawn, robot: 12}\n";
+  const auto c = er::ProcessConfigs::make(unrecorded_plan(text));
+  EXPECT_NE(c.dog_agent_yaml.find("world_robots: [1, 11, 12]"), std::string::npos)
+      << c.dog_agent_yaml;
+  EXPECT_NE(c.sheep_agent_yaml.find("world_robots: [1, 11, 12]"), std::string::npos)
+      << c.sheep_agent_yaml;
+}

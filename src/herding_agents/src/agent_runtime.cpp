@@ -39,7 +39,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
                            AnswerThread answer_thread)
     : config_(config),
       diag_(diagnostics),
-      validator_(diagnostics),
+      validator_(diagnostics, config.comm.world_robots),
       host_(std::make_unique<ControllerHost>(config, std::move(controller))),
       self_id_(host_->self_id()),
       answer_on_run_thread_(answer_thread == AnswerThread::kRunThread),
@@ -204,6 +204,7 @@ void AgentRuntime::start_episode(const AgentConfig& config,
   if (signal_reader_) signal_reader_->take(discard);
   (void)signal_writers_.take_lost();
   config_ = config;
+  validator_ = SampleValidator(diag_, config_.comm.world_robots);
   host_ = std::move(host);
   start_peers_ = 0;
   for (std::uint32_t id : config_.comm.start_with_dogs) {

@@ -28,6 +28,24 @@ std::optional<WorldSnapshot> SampleValidator::world_state(
                 "robots sequence of length " + std::to_string(msg.robots._length));
     return std::nullopt;
   }
+  if (!world_robots_.empty()) {
+    // A state of more robots than the world has is none of its: refused before its robots
+    // are read, so a flood of huge states costs no more than its count.
+    if (msg.robots._length > world_robots_.size()) {
+      diag_->drop("world_state.oversize",
+                  "tick " + std::to_string(msg.tick) + ": " + std::to_string(msg.robots._length) +
+                      " robots, the world has " + std::to_string(world_robots_.size()));
+      return std::nullopt;
+    }
+    for (std::uint32_t i = 0; i < msg.robots._length; ++i) {
+      if (world_robots_.count(msg.robots._buffer[i].robot_id) == 0) {
+        diag_->drop("world_state.unknown_robot",
+                    "tick " + std::to_string(msg.tick) + ": robot " +
+                        std::to_string(msg.robots._buffer[i].robot_id) + " is not in the world");
+        return std::nullopt;
+      }
+    }
+  }
   WorldSnapshot w;
   w.tick = msg.tick;
   w.time_s = time_s;

@@ -60,6 +60,37 @@ TEST(SampleValidator, MalformedSequenceDropsSample) {
   EXPECT_EQ(d.count("world_state.malformed"), 1u);
 }
 
+// Tests that, given the world's robots, a WorldState of more robots than that is refused before
+// any robot of it is read (its robots here are garbage that the per-robot checks would count),
+// one naming a robot the world does not have is refused whole, and a state of the world's
+// robots passes (issue 28: a rogue's flood of 3000-robot states).
+TEST(SampleValidator, WorldStateOfMoreOrOtherRobotsThanTheWorldHasIsRefused) {
+  BusDiagnostics d(3600.0, [](const std::string&) {});
+  const SampleValidator v(&d, {1, 11, 12});
+  std::vector<herding_msgs::RobotState> flood(3000, robot(7, NAN));
+  herding_msgs::WorldState w{};
+  w.tick = 2;
+  w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(flood);
+  EXPECT_FALSE(v.world_state(w));
+  EXPECT_EQ(d.count("world_state.oversize"), 1u);
+  EXPECT_EQ(d.count("world_state.nan_pose"), 0u) << "its robots were read";
+  std::vector<herding_msgs::RobotState> stranger = {robot(1, 0.1, herding_msgs::kRoleDog),
+                                                    robot(13, 0.2)};
+  w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(stranger);
+  EXPECT_FALSE(v.world_state(w));
+  EXPECT_EQ(d.count("world_state.unknown_robot"), 1u);
+  std::vector<herding_msgs::RobotState> ours = {robot(1, 0.1, herding_msgs::kRoleDog),
+                                                robot(12, 0.2)};
+  w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(ours);
+  const auto s = v.world_state(w);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->robots.size(), 2u);
+  // Without the world's robots (a fleet of unknown size) any count passes.
+  const SampleValidator any(&d);
+  w.robots = herding_dds::borrow_sequence<herding_msgs::RobotStateSeq>(stranger);
+  EXPECT_TRUE(any.world_state(w));
+}
+
 // Tests that ImmuneSignals with unknown levels, differing sequence lengths, NaN affinities or
 // bad motion ids are rejected, and a good one converts both ways.
 TEST(SampleValidator, ImmuneSignalChecks) {

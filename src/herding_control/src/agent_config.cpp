@@ -77,6 +77,7 @@ void read_comm(const Node& n, CommConfig* c) {
       .whole("command_readers", &c->command_readers, 0u, 1000u)
       .whole("signal_readers", &c->signal_readers, 0u, 1000u)
       .whole_list("start_with_dogs", &c->start_with_dogs)
+      .whole_list("world_robots", &c->world_robots)
       .read();
 }
 

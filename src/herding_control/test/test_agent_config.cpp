@@ -31,7 +31,7 @@ strategy:
 sheep_model: {name: strombom, params: {seed: 3}}
 perception: {detection_range_m: 0.7, bearing_noise_std_rad: 0.1, distance_noise_std_m: 0.01, dropout_probability: 0.2}
 control: {max_linear_mps: 0.3, max_angular_radps: 4, heading_gain: 3, position_gain: 1, arrival_tolerance_m: 0.01, allow_reverse: false, default_dt_s: 0.01, robot_radius_m: 0.04}
-comm: {liveliness_lease_s: 0.3, peer_wait_timeout_s: 0.1, resend_interval_s: 0.02, warn_interval_s: 2}
+comm: {liveliness_lease_s: 0.3, peer_wait_timeout_s: 0.1, resend_interval_s: 0.02, warn_interval_s: 2, world_robots: [1, 11]}
 faults:
   - {start_s: 5, end_s: 6, signal_drop_rate: 1.0, perception: {bearing_noise_std_rad: 0.3}}
   - {start_s: 1, end_s: 2}
@@ -46,6 +46,7 @@ faults:
   EXPECT_DOUBLE_EQ(c.perception.dropout_probability, 0.2);
   EXPECT_FALSE(c.control.allow_reverse);
   EXPECT_DOUBLE_EQ(c.comm.liveliness_lease_s, 0.3);
+  EXPECT_EQ(c.comm.world_robots, (std::vector<std::uint32_t>{1, 11}));
   ASSERT_EQ(c.faults.size(), 2u);
   EXPECT_DOUBLE_EQ(c.faults[0].start_s, 1.0);  // sorted by start
   EXPECT_TRUE(c.faults[1].has_bearing_noise);

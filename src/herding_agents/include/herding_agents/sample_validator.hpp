@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
+#include <vector>
 
 #include "herding_agents/bus_diagnostics.hpp"
 #include "herding_control/world_snapshot.hpp"
@@ -19,10 +21,15 @@ using herding_control::WorldSnapshot;
 
 class SampleValidator {
  public:
-  explicit SampleValidator(BusDiagnostics* diagnostics) : diag_(diagnostics) {}
+  // `world_robots`: every robot id the world may have (comm.world_robots); empty: any.
+  explicit SampleValidator(BusDiagnostics* diagnostics,
+                           const std::vector<std::uint32_t>& world_robots = {})
+      : diag_(diagnostics), world_robots_(world_robots.begin(), world_robots.end()) {}
 
   // A WorldState as a snapshot: robots with a non-finite pose or velocity, an unknown role or
-  // a repeated id are dropped (counted); a non-finite stamp drops the whole sample.
+  // a repeated id are dropped (counted); a non-finite stamp drops the whole sample, and so do
+  // more robots than world_robots has ("world_state.oversize", before any robot is read) or
+  // one it does not have ("world_state.unknown_robot").
   std::optional<WorldSnapshot> world_state(const herding_msgs::WorldState& msg) const;
   // The arena an ArenaInfo describes (herding_msgs::read_arena_info): none without finite,
   // ordered bounds and a positive zone radius; bad obstacles dropped. Each problem is counted
@@ -34,6 +41,7 @@ class SampleValidator {
 
  private:
   BusDiagnostics* diag_;
+  std::set<std::uint32_t> world_robots_;
 };
 
 // The DDS sample of a signal to publish; the sequences borrow `signal`'s vectors.

@@ -60,6 +60,11 @@ struct CommConfig {
   // hands out per episode): WorldStates of any other session, and any writer but the first
   // of this one, are dropped. 0: follow whatever world publishes (a restart is a new session).
   std::uint32_t session_id = 0;
+  // Every robot of the world this agent is in, those joining later too (experiment_runner
+  // writes the scenario's): a WorldState of more robots, or of one not listed, is refused
+  // before any robot of it is read, counted and warned about (issue 28: a rogue's flood of
+  // 3000-robot states on an unsecured bus). Empty: any robots (a fleet of unknown size).
+  std::vector<std::uint32_t> world_robots;
   std::string stats_path;  // the agents' --stats: counters as JSON at exit; empty: none
   // The agents' --exit-with-world: run() returns once the world it followed has left the bus
   // (no WorldState writer matched any more), as a hand-started agent should when the world
