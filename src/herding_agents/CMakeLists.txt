@@ -51,6 +51,7 @@ if(BUILD_TESTING)
   # Test-only lockstep test world (point kinematics) for the multi-process tests.
   find_package(herding_testing REQUIRED)
   list(APPEND _libs herding_testing::herding_testing)
+  target_link_libraries(test_agent_runtime PRIVATE herding_testing::herding_testing)  # poll_until
   add_executable(lockstep_test_world test/lockstep_test_world.cpp)
   target_link_libraries(lockstep_test_world PRIVATE herding_agents)
   set(_env "HERDING_DOG_AGENT=$<TARGET_FILE:dog_agent>"

@@ -10,6 +10,7 @@
 #include "herding_agents/agent_runtime.hpp"
 #include "herding_agents/sample_validator.hpp"
 #include "herding_control/dog_brain.hpp"
+#include "herding_testing/poll_until.hpp"
 #include "immune_core/registry.hpp"
 
 using namespace herding_agents;
@@ -72,9 +73,12 @@ struct Fixture {
   BusDiagnostics diag{3600.0, [](const std::string&) {}};
   AgentConfig config;
   std::unique_ptr<AgentRuntime> runtime;
-  explicit Fixture(bool with_arena = true, std::uint32_t session = 0) : bus(with_arena) {
+  explicit Fixture(bool with_arena = true, std::uint32_t session = 0,
+                   std::vector<std::uint32_t> world_robots = {})
+      : bus(with_arena) {
     config.comm.peer_wait_timeout_s = 0.05;
     config.comm.session_id = session;
+    config.comm.world_robots = std::move(world_robots);
     runtime = std::make_unique<AgentRuntime>(
         agent_participant, config,
         std::make_unique<DogBrain>(1, immune_core::make_dog_strategy("immune"), config), &diag);
@@ -108,6 +112,37 @@ TEST(AgentRuntime, AnswersEachTickOnceAndDropsOutOfOrder) {
   EXPECT_GT(f.runtime->stats().decide_s, 0.0);
   EXPECT_EQ(ticks, (std::vector<std::uint64_t>{0, 1, 1}));
   EXPECT_EQ(f.diag.count("world_state.out_of_order"), 1u);
+}
+
+// Tests that an agent told its world's robots (comm.world_robots) does not answer a WorldState
+// of more robots (a flood of 3000) or of a robot that world does not have, counting each, and
+// answers the world's own state of the same tick.
+TEST(AgentRuntime, RefusesStatesOfMoreOrOtherRobotsThanItsWorldHas) {
+  Fixture f(true, 0, {1, 10});
+  f.spin(0.3);  // ArenaInfo (latched) arrives
+  const auto ours = f.bus.robots;
+  f.bus.robots.assign(3000, ours[1]);
+  f.bus.publish(0);
+  f.bus.robots = ours;
+  f.bus.robots[1].robot_id = 11;
+  f.bus.publish(0);
+  ASSERT_TRUE(herding_testing::poll_until(
+      [&] {
+        f.spin(0.01);
+        return f.diag.count("world_state.unknown_robot") > 0;
+      },
+      10.0));
+  EXPECT_EQ(f.diag.count("world_state.oversize"), 1u);
+  EXPECT_TRUE(f.bus.command_ticks().empty());
+  f.bus.robots = ours;
+  f.bus.publish(0);
+  ASSERT_TRUE(herding_testing::poll_until(
+      [&] {
+        f.spin(0.01);
+        return f.runtime->stats().ticks_answered == 1;
+      },
+      10.0));
+  EXPECT_EQ(f.bus.command_ticks(), (std::vector<std::uint64_t>{0}));
 }
 
 // Tests that a WorldState seen before any ArenaInfo is not answered at all (no placeholder
