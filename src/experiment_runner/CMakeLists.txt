@@ -91,6 +91,9 @@ if(BUILD_TESTING)
   find_package(herding_testing REQUIRED)
   herding_add_gtest(test_process_supervisor SOURCES test/test_process_supervisor.cpp
     LIBRARIES experiment_runner herding_testing::herding_testing TIMEOUT 60)
+  # The start gate's answers on a WorldControl writer, read back by a second participant.
+  herding_add_gtest(test_start_gate SOURCES test/test_start_gate.cpp
+    LIBRARIES experiment_runner herding_testing::herding_testing DOMAIN_ID 173 TIMEOUT 60)
   herding_add_gtest(test_bus_guard SOURCES test/test_bus_guard.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
   herding_add_gtest(test_job_domains SOURCES test/test_job_domains.cpp

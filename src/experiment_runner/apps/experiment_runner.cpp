@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "batch.hpp"
@@ -555,11 +556,13 @@ int configs_command(const ConfigsArgs& a) {
 }
 
 int record_command(const RecordArgs& a, const std::function<bool()>& interrupted) {
-  std::optional<std::size_t> dogs_at_start;
+  std::optional<std::set<std::uint32_t>> dogs_at_start;
   if (!a.scenario.empty()) {
     const er::Scenario s = er::load_scenario(a.scenario);
-    dogs_at_start = 0;
-    for (const auto* d : s.dogs_list()) *dogs_at_start += d->present_at_start ? 1 : 0;
+    dogs_at_start.emplace();
+    for (const auto* d : s.dogs_list()) {
+      if (d->present_at_start) dogs_at_start->insert(d->id);
+    }
   }
   const er::HandRunRecording r =
       er::record_hand_run(a.recording, dogs_at_start, interrupted,

@@ -254,9 +254,9 @@ class DdsEpisode {
   // a peer with a sample is not preempted by it before its own next send (herding_dds
   // scheduling.hpp). In real time they keep the default policy.
   std::string sched_;
-  std::size_t dogs_at_start_ = 0;
-  const bool wait_for_start_;            // recorded episodes: START once the recorder matched
-  std::optional<StartGate> start_gate_;  // with wait_for_start_, once the bus is open
+  std::set<std::uint32_t> dogs_at_start_;  // ids of the dogs present at tick 0
+  const bool wait_for_start_;              // recorded episodes: START once the recorder matched
+  std::optional<StartGate> start_gate_;    // with wait_for_start_, once the bus is open
   EpisodeResult result_;
   std::optional<Clock::time_point> first_state_at_, finished_at_;
   std::vector<ChildExit> reaped_;  // every child that has exited, for its CPU time
@@ -306,7 +306,7 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
   monitor_.expect_signal_every_tick(!plan.realtime);
   std::set<std::uint32_t> dog_ids;
   for (const auto* d : s_.dogs_list()) {
-    dogs_at_start_ += d->present_at_start ? 1 : 0;
+    if (d->present_at_start) dogs_at_start_.insert(d->id);
     dog_ids.insert(d->id);
   }
   std::set<std::uint32_t> robot_ids;
@@ -626,11 +626,14 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
 }
 
 void DdsEpisode::on_immune_signal(const hm::ImmuneSignal& sig, dds_instance_handle_t writer) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!guard_->accept_signal(sig, writer)) return;
-  if (sig.level != hm::kLevelAllocation && sig.level != hm::kLevelMotion) return;
-  monitor_.note_signal(sig.sender, sig.tick, sig.level == hm::kLevelMotion, sig.target_sheep_id,
-                       sig.chosen_antibody);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!guard_->accept_signal(sig, writer)) return;
+    if (sig.level != hm::kLevelAllocation && sig.level != hm::kLevelMotion) return;
+    monitor_.note_signal(sig.sender, sig.tick, sig.level == hm::kLevelMotion, sig.target_sheep_id,
+                         sig.chosen_antibody);
+  }
+  if (start_gate_) start_gate_->on_signal(sig.sender, sig.tick);
 }
 
 // A lost controller or a missed deadline, as the world reports it, is a fault of the episode.

@@ -14,7 +14,7 @@
 namespace experiment_runner {
 
 HandRunRecording record_hand_run(const std::string& mcap_path,
-                                 std::optional<std::size_t> dogs_at_start,
+                                 std::optional<std::set<std::uint32_t>> dogs_at_start,
                                  const std::function<bool()>& interrupted,
                                  const std::function<void(const std::string&)>& log) {
   std::mutex mutex;
@@ -30,6 +30,9 @@ HandRunRecording record_hand_run(const std::string& mcap_path,
   taps.on_world_state = [&](const herding_msgs::WorldState& w, dds_instance_handle_t) {
     if (gate) gate->on_world_state(w.tick);
     if (!got_state.exchange(true)) wake.notify_all();
+  };
+  taps.on_immune_signal = [&](const herding_msgs::ImmuneSignal& sig, dds_instance_handle_t) {
+    if (gate) gate->on_signal(sig.sender, sig.tick);
   };
   // The world's own ENDED (robot 0): ode_world at its max_ticks. A runner's ENDED is the same.
   taps.on_episode_event = [&](const herding_msgs::EpisodeEvent& e, dds_instance_handle_t) {

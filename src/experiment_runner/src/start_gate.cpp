@@ -1,16 +1,20 @@
 #include "start_gate.hpp"
 
+#include <utility>
+
 namespace experiment_runner {
 
 namespace hm = herding_msgs;
 
-StartGate::StartGate(herding_dds::Writer<hm::WorldControl>& control, std::size_t dogs_at_start)
-    : control_(control), dogs_at_start_(dogs_at_start) {}
+StartGate::StartGate(herding_dds::Writer<hm::WorldControl>& control,
+                     std::set<std::uint32_t> dogs_at_start)
+    : control_(control), dogs_at_start_(std::move(dogs_at_start)) {}
 
 bool StartGate::ready(const herding_recording::BusRecorder& recorder) const {
+  const std::size_t dogs = dogs_at_start_.size();
   return recorder.matched_writers(hm::topics::kWorldState) >= 1 &&
-         recorder.matched_writers(hm::topics::kVelocityCommand) >= dogs_at_start_ + 1 &&
-         recorder.matched_writers(hm::topics::kImmuneSignal) >= dogs_at_start_ &&
+         recorder.matched_writers(hm::topics::kVelocityCommand) >= dogs + 1 &&
+         recorder.matched_writers(hm::topics::kImmuneSignal) >= dogs &&
          control_.matched_readers() >= 1;
 }
 
@@ -30,6 +34,25 @@ void StartGate::poll(const herding_recording::BusRecorder& recorder, bool tick0_
 
 void StartGate::on_world_state(std::uint64_t tick) {
   if (tick != 0) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    tick0_state_ = true;
+    if (tick0_signals_.size() < dogs_at_start_.size()) return;
+  }
+  send_recorded();
+}
+
+void StartGate::on_signal(std::uint32_t sender, std::uint64_t tick) {
+  if (tick != 0 || dogs_at_start_.count(sender) == 0) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!tick0_signals_.insert(sender).second) return;
+    if (!tick0_state_ || tick0_signals_.size() < dogs_at_start_.size()) return;
+  }
+  send_recorded();
+}
+
+void StartGate::send_recorded() {
   hm::WorldControl recorded{};
   recorded.action = hm::control::kRecorded;
   control_.write(recorded);

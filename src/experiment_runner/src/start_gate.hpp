@@ -1,15 +1,18 @@
 // The runner's side of a recorded episode's start (ode_world's clock.wait_for_start): START
 // once the recorder has matched every writer of the episode's start and the world's control
 // reader has matched our writer, again every kResendS until tick 0 arrives (the world's reader
-// may match late too); then RECORDED for each copy of tick 0 the recorder gets, so the world
-// steps past tick 0 only once the record has it (issue 28). One gate for the runner's own DDS
-// episodes and for `experiment_runner record` beside processes started by hand.
+// may match late too); then RECORDED once the recorder has tick 0's state and every starting
+// dog's tick-0 signal, answering each copy of tick 0 after that, so the world steps past tick
+// 0 only once the record has it (issue 28). One gate for the runner's own DDS episodes and for
+// `experiment_runner record` beside processes started by hand.
 #pragma once
 
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <optional>
+#include <set>
 
 #include "herding_dds/writer.hpp"
 #include "herding_msgs/msgs.hpp"
@@ -20,10 +23,11 @@ namespace experiment_runner {
 class StartGate {
  public:
   static constexpr double kResendS = 0.1;
-  // `control`: the runner's WorldControl writer (outlives the gate); `dogs_at_start`: the
-  // dogs present at tick 0, each with a command and a signal writer (all sheep share one
-  // process and its command writer).
-  StartGate(herding_dds::Writer<herding_msgs::WorldControl>& control, std::size_t dogs_at_start);
+  // `control`: the runner's WorldControl writer (outlives the gate); `dogs_at_start`: the ids
+  // of the dogs present at tick 0, each with a command and a signal writer (all sheep share
+  // one process and its command writer).
+  StartGate(herding_dds::Writer<herding_msgs::WorldControl>& control,
+            std::set<std::uint32_t> dogs_at_start);
 
   // Whether `recorder` has matched, on its side, every writer of the episode's start (a
   // volatile reader that matches a writer late never gets what it wrote before: the first
@@ -33,14 +37,24 @@ class StartGate {
   // Sends START when due: ready, tick 0 not arrived yet, none sent in the last kResendS. From
   // one thread only.
   void poll(const herding_recording::BusRecorder& recorder, bool tick0_arrived);
-  // A WorldState of `tick` reached the recorder: tick 0 is answered with RECORDED, each copy
-  // (a republished one means the world has not heard us yet). From any thread.
+  // A WorldState of `tick`, and a dog's ImmuneSignal of `tick`, reached the recorder. From any
+  // thread. RECORDED goes out for each copy of tick 0 once every starting dog's tick-0 signal
+  // is here too, and when the last of them completes a tick 0 already here: a signal that
+  // missed the recorder (its reader matched the dog's writer a moment late, seen with reused
+  // processes under load) comes again, as the dogs answer each republished tick 0 with their
+  // signals again.
   void on_world_state(std::uint64_t tick);
+  void on_signal(std::uint32_t sender, std::uint64_t tick);
 
  private:
+  void send_recorded();
+
   herding_dds::Writer<herding_msgs::WorldControl>& control_;
-  std::size_t dogs_at_start_;
+  const std::set<std::uint32_t> dogs_at_start_;
   std::optional<std::chrono::steady_clock::time_point> start_sent_at_;
+  std::mutex mutex_;  // the taps' members below
+  bool tick0_state_ = false;
+  std::set<std::uint32_t> tick0_signals_;  // starting dogs whose tick-0 signal is here
 };
 
 }  // namespace experiment_runner
