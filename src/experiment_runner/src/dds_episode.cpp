@@ -32,6 +32,7 @@
 #include "herding_recording/bus_recorder.hpp"
 #include "process_supervisor.hpp"
 #include "result_writer.hpp"
+#include "start_gate.hpp"
 
 namespace experiment_runner {
 
@@ -238,11 +239,8 @@ class DdsEpisode {
   // The environment that gives a child its role's identity (empty when unsecured).
   std::map<std::string, std::string> identity(const std::string& role) const;
   void note_faults_at_end();  // what the children and the guard counted
-  bool recorder_ready() const;
-  bool watcher_ready();     // under mutex_: no live wait, or a client watches (or it timed out)
-  bool keep_supervising();  // under mutex_; false sets forced_/reason_ or the monitor ended
-  // Under mutex_: whether START is due now (it is written after the lock is released).
-  bool start_due();
+  bool watcher_ready();       // under mutex_: no live wait, or a client watches (or it timed out)
+  bool keep_supervising();    // under mutex_; false sets forced_/reason_ or the monitor ended
   void flush_recorder();
   nlohmann::json note_cpu_times();
 
@@ -259,9 +257,9 @@ class DdsEpisode {
   // a peer with a sample is not preempted by it before its own next send (herding_dds
   // scheduling.hpp). In real time they keep the default policy.
   std::string sched_;
-  std::size_t dogs_at_start_ = 0;
-  const bool wait_for_start_;  // recorded episodes: START once the recorder matched
-  std::optional<Clock::time_point> start_sent_at_;
+  std::set<std::uint32_t> dogs_at_start_;  // ids of the dogs present at tick 0
+  const bool wait_for_start_;              // recorded episodes: START once the recorder matched
+  std::optional<StartGate> start_gate_;    // with wait_for_start_, once the bus is open
   EpisodeResult result_;
   std::optional<Clock::time_point> first_state_at_, finished_at_;
   std::vector<ChildExit> reaped_;  // every child that has exited, for its CPU time
@@ -294,7 +292,6 @@ class DdsEpisode {
   std::optional<herding_live::LiveBus> live_;
   std::optional<Clock::time_point> watcher_wait_since_;
   bool watcher_gave_up_ = false;
-  std::atomic<bool> recorded_due_{false};  // tick 0 arrived: the runner's thread answers it
   std::optional<herding_recording::BusRecorder> recorder_;
 };
 
@@ -316,7 +313,7 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
   monitor_.expect_signal_every_tick(!plan.realtime);
   std::set<std::uint32_t> dog_ids;
   for (const auto* d : s_.dogs_list()) {
-    dogs_at_start_ += d->present_at_start ? 1 : 0;
+    if (d->present_at_start) dogs_at_start_.insert(d->id);
     dog_ids.insert(d->id);
   }
   std::set<std::uint32_t> robot_ids;
@@ -380,6 +377,11 @@ std::optional<EpisodeResult> DdsEpisode::open_bus() {
     return finish(Outcome::kError, e.what());
   }
   last_progress_ = Clock::now();  // the start-up timeout counts from here
+  // The world publishes tick 0 only once its writers have matched our readers in turn (the
+  // other side of the match; ode_world's clock.wait_for_start).
+  if (wait_for_start_) {
+    start_gate_.emplace(bus_->control, dogs_at_start_, [this] { bus_->waitset.wake(); });
+  }
   herding_recording::RecorderTaps taps;
   taps.on_world_state = [this](const hm::WorldState& w, dds_instance_handle_t writer) {
     on_world_state(w, writer);
@@ -630,14 +632,7 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
     obs.robots.push_back(
         {r.robot_id, r.role == hm::kRoleDog ? Role::kDog : Role::kSheep, r.x, r.y, r.yaw, r.alive});
   }
-  if (wait_for_start_ && w.tick == 0) {
-    // The world steps past tick 0 only once we say we have it (each copy of it is answered:
-    // a republished one means the world has not heard us yet). Said by the runner's thread,
-    // the one that writes START: a tap writing RECORDED while that thread wrote START
-    // deadlocked on the writer's lock and the recorder's tap lock (seen with --live).
-    recorded_due_ = true;
-    bus_->waitset.wake();
-  }
+  if (start_gate_) start_gate_->on_world_state(w.tick);
   std::lock_guard<std::mutex> lock(mutex_);
   if (monitor_.finished()) return;
   if (!got_first_ || w.tick > tick_) last_progress_ = Clock::now();
@@ -657,11 +652,14 @@ void DdsEpisode::on_world_state(const hm::WorldState& w, dds_instance_handle_t w
 }
 
 void DdsEpisode::on_immune_signal(const hm::ImmuneSignal& sig, dds_instance_handle_t writer) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!guard_->accept_signal(sig, writer)) return;
-  if (sig.level != hm::kLevelAllocation && sig.level != hm::kLevelMotion) return;
-  monitor_.note_signal(sig.sender, sig.tick, sig.level == hm::kLevelMotion, sig.target_sheep_id,
-                       sig.chosen_antibody);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!guard_->accept_signal(sig, writer)) return;
+    if (sig.level != hm::kLevelAllocation && sig.level != hm::kLevelMotion) return;
+    monitor_.note_signal(sig.sender, sig.tick, sig.level == hm::kLevelMotion, sig.target_sheep_id,
+                         sig.chosen_antibody);
+  }
+  if (start_gate_) start_gate_->on_signal(sig.sender, sig.tick);
 }
 
 // A lost controller or a missed deadline, as the world reports it, is a fault of the episode.
@@ -687,44 +685,23 @@ void DdsEpisode::on_episode_event(const hm::EpisodeEvent& ev, dds_instance_handl
   }
 }
 
-// The world waits for START (clock.wait_for_start) until the recorder has matched, on its
-// own side, every writer of the episode's start: a volatile reader that matches a writer
-// late never gets what it wrote before, and the first ticks' states, commands and dog
-// signals were missing from records and judging (seen in the parity test and under load).
-// The world, in turn, publishes tick 0 only once its writers have matched our readers (the
-// other side of the match; issue 28).
-bool DdsEpisode::recorder_ready() const {
-  return recorder_->matched_writers(hm::topics::kWorldState) >= 1 &&
-         recorder_->matched_writers(hm::topics::kVelocityCommand) >= dogs_at_start_ + 1 &&
-         recorder_->matched_writers(hm::topics::kImmuneSignal) >= dogs_at_start_ &&
-         bus_->control.matched_readers() >= 1;
-}
-
 // The lockstep or real-time episode: the taps drive it; this thread sends START, watches
 // the children, Ctrl-C and the clock, and flushes the recording.
 void DdsEpisode::supervise() {
   auto last_flush = Clock::now();
   for (;;) {
-    bool starting = true, start = false;
+    bool starting = true, watched = true;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      start = start_due();
       if (!keep_supervising()) break;
       starting = !got_first_;
+      watched = watcher_ready();
     }
-    // Written without mutex_ (as the end's EpisodeEvent): the recorder delivers it to its own
-    // reader on this thread under its tap lock, which a WorldState tap on Cyclone's thread may
-    // hold while it waits for mutex_. A START resent as tick 0 arrived deadlocked so.
-    if (start) {
-      hm::WorldControl control{};
-      control.action = hm::control::kStart;
-      bus_->control.write(control);
-    }
-    if (recorded_due_.exchange(false)) {
-      hm::WorldControl recorded{};
-      recorded.action = hm::control::kRecorded;
-      bus_->control.write(recorded);
-    }
+    // START and RECORDED are written here, without mutex_ (as the end's EpisodeEvent): the
+    // recorder delivers each to its own reader on this thread under its tap lock, which a
+    // WorldState tap on Cyclone's thread may hold while it waits for mutex_, or while it told
+    // the gate about tick 0. Written from a tap, RECORDED beside a resent START deadlocked so.
+    if (start_gate_) start_gate_->poll(*recorder_, !starting, watched);
     bus_->waitset.wait(starting ? 0.002 : 0.05);  // start-up: START goes out as soon as it can
     // A killed runner keeps everything up to the last flush: flush twice a second.
     if (seconds_since(last_flush) > 0.5) {
@@ -734,15 +711,6 @@ void DdsEpisode::supervise() {
     }
   }
   finished_at_ = Clock::now();
-}
-
-// Sent again until tick 0 arrives (the world's reader may match late too).
-bool DdsEpisode::start_due() {
-  if (!wait_for_start_ || got_first_ || (start_sent_at_ && seconds_since(*start_sent_at_) <= 0.1) ||
-      !recorder_ready() || !watcher_ready())
-    return false;
-  start_sent_at_ = Clock::now();
-  return true;
 }
 
 bool DdsEpisode::keep_supervising() {

@@ -101,3 +101,35 @@ TEST(ProcessConfigs, RateFactorReachesTheWorldsClock) {
       er::ProcessConfigs::make(unrecorded_plan(kBase)).world_server_yaml.find("realtime_factor"),
       std::string::npos);
 }
+
+// Tests that lockstep dogs wait for a peer's previous-tick signal as long as that peer may be
+// live (its liveliness lease), not the agents' default 0.05 s that a loaded machine overran,
+// and that real-time dogs keep the default (a real-time world does not wait for them).
+TEST(ProcessConfigs, LockstepDogsWaitForPeersAsLongAsTheirLease) {
+  er::EpisodeRequest request;
+  const auto lockstep =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_NE(lockstep.dog_agent_yaml.find("peer_wait_timeout_s: 0.5"), std::string::npos)
+      << lockstep.dog_agent_yaml;
+  EXPECT_EQ(lockstep.sheep_agent_yaml.find("peer_wait_timeout_s"), std::string::npos);
+  request.realtime = true;
+  const auto realtime =
+      er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
+  EXPECT_EQ(realtime.dog_agent_yaml.find("peer_wait_timeout_s"), std::string::npos)
+      << realtime.dog_agent_yaml;
+}
+
+// Tests that both agents' files list every robot of the scenario, a robot joining later too:
+// what the agents refuse a WorldState of more or other robots by.
+TEST(ProcessConfigs, AgentsKnowEveryRobotOfTheWorld) {
+  std::string text = kBase;
+  const std::string sheep = "  - {id: 11, role: sheep, pose: {x_m: 0.0, y_m: -0.4}}\n";
+  text.insert(text.find(sheep) + sheep.size(),
+              "  - {id: 12, role: sheep, joins_later: true, pose: {x_m: 0.1, y_m: 0.1}}\n");
+  text += "events:\n  - {at_s: 3.0, action: spawn, robot: 12}\n";
+  const auto c = er::ProcessConfigs::make(unrecorded_plan(text));
+  EXPECT_NE(c.dog_agent_yaml.find("world_robots: [1, 11, 12]"), std::string::npos)
+      << c.dog_agent_yaml;
+  EXPECT_NE(c.sheep_agent_yaml.find("world_robots: [1, 11, 12]"), std::string::npos)
+      << c.sheep_agent_yaml;
+}

@@ -31,9 +31,9 @@ std::string LiveBus::url() const {
 
 void LiveBus::serve(std::vector<herding_recording::RecordedTopic>* topics) {
   for (herding_recording::RecordedTopic& t : *topics) {
-    // The channel bus.mcap has for it: ROS 2 name, CDR, the type's omgidl schema.
+    // The channel bus.mcap has for it: ROS 2 name, CDR, the type's ros2msg definition.
     const auto channel = server_.add_channel({herding_recording::ros_topic_name(t.dds_topic), "cdr",
-                                              t.type.name(), "omgidl", t.schema_idl,
+                                              t.ros2_type, "ros2msg", t.schema_msg,
                                               t.profile == herding_dds::QosProfile::kLatched});
     const bool world_state = t.type == TopicType::of<hm::WorldState>();
     auto tap = std::move(t.tap);
