@@ -116,13 +116,18 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner DOMAIN_ID 150 TIMEOUT 400)
   target_compile_definitions(test_attacks PRIVATE ROGUE_PEER_EXE="$<TARGET_FILE:rogue_peer>"
     TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools")
+  # One identity per robot: valid keys of the wrong robot (domain 230, the governance's last).
+  herding_add_gtest(test_identity_attacks SOURCES test/test_identity_attacks.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 230 TIMEOUT 900)
+  target_compile_definitions(test_identity_attacks PRIVATE ROGUE_PEER_EXE="$<TARGET_FILE:rogue_peer>"
+    TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools")
   herding_add_gtest(test_orphans SOURCES test/test_orphans.cpp
     LIBRARIES experiment_runner DOMAIN_ID 151 TIMEOUT 120)
   # Two jobs: domains 75 and 76.
   herding_add_gtest(test_reused_processes SOURCES test/test_reused_processes.cpp
     LIBRARIES experiment_runner DOMAIN_ID 75 TIMEOUT 700)
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
-          test_orphans test_reused_processes)
+          test_identity_attacks test_orphans test_reused_processes)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)
     target_compile_definitions(${_t} PRIVATE
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"

@@ -11,7 +11,7 @@ add_library(herding_dds SHARED
   src/waitset.cpp src/shutdown.cpp src/writer.cpp src/scheduling.cpp src/serialized_reader.cpp
   src/cdr.cpp src/writer_tracker.cpp
   src/parent_watch.cpp src/endpoint_identity.cpp src/security.cpp src/credentials.cpp
-  src/episode_channel.cpp)
+  src/episode_channel.cpp src/writer_identities.cpp)
 target_include_directories(herding_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)
@@ -76,6 +76,8 @@ if(BUILD_TESTING)
   herding_add_gtest(test_credentials SOURCES test/test_credentials.cpp LIBRARIES herding_dds)
   herding_add_gtest(test_security SOURCES test/test_security.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 152)
+  herding_add_gtest(test_writer_identities SOURCES test/test_writer_identities.cpp
+    LIBRARIES herding_dds_test_support DOMAIN_ID 231)
   herding_add_gtest(test_serialized_reader SOURCES test/test_serialized_reader.cpp
     LIBRARIES herding_dds_test_support DOMAIN_ID 10)
 endif()

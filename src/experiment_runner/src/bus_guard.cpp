@@ -7,11 +7,13 @@
 namespace experiment_runner {
 
 BusGuard::BusGuard(std::uint32_t session_id, std::set<std::uint32_t> dogs,
-                   std::set<std::uint32_t> robots, ParticipantOf participant_of)
+                   std::set<std::uint32_t> robots, ParticipantOf participant_of,
+                   SpeaksForDog speaks_for_dog)
     : session_id_(session_id),
       dogs_(std::move(dogs)),
       robots_(std::move(robots)),
-      participant_of_(std::move(participant_of)) {}
+      participant_of_(std::move(participant_of)),
+      speaks_for_dog_(std::move(speaks_for_dog)) {}
 
 std::uint32_t BusGuard::new_session_id() {
   std::random_device rd;
@@ -49,6 +51,9 @@ bool BusGuard::accept_world_state(const herding_msgs::WorldState& w, dds_instanc
 
 bool BusGuard::accept_signal(const herding_msgs::ImmuneSignal& s, dds_instance_handle_t writer) {
   if (!dogs_.count(s.sender)) return reject("immune_signal.unknown_sender");
+  if (speaks_for_dog_ && !speaks_for_dog_(writer, s.sender)) {
+    return reject("immune_signal.wrong_identity");
+  }
   auto [it, first] = signal_writers_.emplace(s.sender, writer);
   if (!first && it->second != writer) return reject("immune_signal.foreign_writer");
   return true;

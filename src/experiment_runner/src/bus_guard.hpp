@@ -1,7 +1,8 @@
 // What experiment_runner accepts from the bus on an unsecured domain, where any participant
 // may write any topic: WorldState only of the episode's session (a random id the runner hands
 // the world) and only from its first writer, with finite numbers; ImmuneSignals only from a
-// dog of the scenario and, per dog, only from the first writer heard sending it; the world's
+// dog of the scenario, only from a writer of that dog's identity (dog_<id>, on a secured bus)
+// and, per dog, only from the first writer heard sending it; the world's
 // EpisodeEvents only from the world's participant; no state of more robots than the scenario
 // has, or of a robot it does not have (issue 28: a flood of 3000-robot states). Everything refused
 // is counted by kind (summary.json "faults", docs/reliability.md). With DDS Security, access
@@ -26,8 +27,11 @@ class BusGuard {
   // (BusRecorder::writer_participant).
   using ParticipantOf =
       std::function<std::optional<std::string>(const std::string&, dds_instance_handle_t)>;
+  // `speaks_for_dog(writer, dog)`: whether a signal writer presents dog's identity
+  // (herding_dds::WriterIdentities); empty: not checked.
+  using SpeaksForDog = std::function<bool(dds_instance_handle_t, std::uint32_t)>;
   BusGuard(std::uint32_t session_id, std::set<std::uint32_t> dogs, std::set<std::uint32_t> robots,
-           ParticipantOf participant_of);
+           ParticipantOf participant_of, SpeaksForDog speaks_for_dog = {});
 
   // A random non-zero session id (one per episode).
   static std::uint32_t new_session_id();
@@ -46,6 +50,7 @@ class BusGuard {
   std::uint32_t session_id_;
   std::set<std::uint32_t> dogs_, robots_;
   ParticipantOf participant_of_;
+  SpeaksForDog speaks_for_dog_;
   std::optional<dds_instance_handle_t> world_writer_;
   std::optional<std::string> world_participant_;
   std::map<std::uint32_t, dds_instance_handle_t> signal_writers_;

@@ -26,6 +26,7 @@
 #include "herding_dds/security.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_recording/bus_recorder.hpp"
 #include "process_supervisor.hpp"
@@ -67,8 +68,9 @@ void note_child_stats(const std::string& path, EpisodeMonitor* monitor) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded()) return;
   const double t = monitor->time_s();
-  for (const char* k : {"stale_commands", "future_commands", "unknown_robot_commands",
-                        "foreign_commands", "foreign_controls", "controls_rejected"}) {
+  for (const char* k :
+       {"stale_commands", "future_commands", "unknown_robot_commands", "foreign_commands",
+        "wrong_identity_commands", "foreign_controls", "controls_rejected"}) {
     if (j.contains(k)) monitor->note_fault(k, j[k].get<std::uint64_t>(), t, {{"by", "ode_world"}});
   }
   const auto units = j.find("units");
@@ -281,6 +283,7 @@ class DdsEpisode {
   std::uint64_t tick_ = 0;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> dog_starts_;   // (control tick, dog id)
   std::vector<std::pair<std::uint64_t, std::uint32_t>> agent_kills_;  // (tick, robot id)
+  std::shared_ptr<herding_dds::WriterIdentities> signal_identities_;  // guard_'s
   std::optional<BusGuard> guard_;  // outlives the recorder, whose taps consult it
   // How the runner's thread ended the episode, if it did.
   Outcome forced_ = Outcome::kRunning;
@@ -311,10 +314,21 @@ DdsEpisode::DdsEpisode(const EpisodePlan& plan, const DdsEpisodeOptions& o,
   }
   std::set<std::uint32_t> robot_ids;
   for (const auto& r : s_.robots) robot_ids.insert(r.id);
-  guard_.emplace(session_, dog_ids, robot_ids,
-                 [this](const std::string& topic, dds_instance_handle_t w) {
-                   return recorder_ ? recorder_->writer_participant(topic, w) : std::nullopt;
-                 });
+  // Dog N's signals only from dog_N's writers (herding_dds/writer_identities.hpp).
+  signal_identities_ = std::make_shared<herding_dds::WriterIdentities>(
+      [this](dds_instance_handle_t w) {
+        return recorder_ ? recorder_->writer_partitions(hm::topics::kImmuneSignal, w)
+                         : std::nullopt;
+      },
+      !o_.security_dir.empty());
+  guard_.emplace(
+      session_, dog_ids, robot_ids,
+      [this](const std::string& topic, dds_instance_handle_t w) {
+        return recorder_ ? recorder_->writer_participant(topic, w) : std::nullopt;
+      },
+      [ids = signal_identities_](dds_instance_handle_t w, std::uint32_t dog) {
+        return ids->speaks_for(w, herding_dds::dog_identity(dog));
+      });
 }
 
 EpisodeResult DdsEpisode::run() {

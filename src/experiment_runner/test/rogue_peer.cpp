@@ -10,12 +10,19 @@
 //   control         WorldControl: fail robot --robot, despawn every sheep, spawn a robot 77
 //                   and 3000 phantom sheep
 // It prints "attacking" once its first forgery is out, so a test knows the attack is on.
+// It makes only the writer its mode needs (an identity of the secured bus may have no other),
+// in the default partition and, with --partition P, in P too: a rogue with a valid key of
+// one robot (HERDING_DDS_IDENTITY=dog_2) publishes where that key allows, as dog_2 does.
+// --lease-s offers an automatic liveliness lease as the agents' writers do: without one its
+// writers do not match the dogs' signal readers (they request a lease), only the recorder's.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -39,15 +46,34 @@ struct Seen {
 
 class Rogue {
  public:
-  Rogue(const herding_dds::Participant& p, std::uint32_t robot, double zone_x, double zone_y)
+  Rogue(const herding_dds::Participant& p, const std::string& mode, std::uint32_t robot,
+        double zone_x, double zone_y, const std::string& partition, double lease_s)
       : robot_(robot),
         zone_x_(zone_x),
         zone_y_(zone_y),
-        states_in_(p, hm::topics::kWorldState, QosProfile::kState),
-        states_(p, hm::topics::kWorldState, QosProfile::kState),
-        commands_(p, hm::topics::kVelocityCommand, QosProfile::kCommands),
-        signals_(p, hm::topics::kImmuneSignal, QosProfile::kSignals),
-        controls_(p, hm::topics::kWorldControl, QosProfile::kEvents) {}
+        states_in_(p, hm::topics::kWorldState, QosProfile::kState) {
+    std::vector<std::string> parts;
+    if (!partition.empty()) parts = {"", partition};
+    herding_dds::QosOptions o;
+    o.liveliness_lease_s = lease_s;
+    if (mode == "world-state" || mode == "nan") {
+      states_ = std::make_unique<herding_dds::Writer<hm::WorldState>>(
+          p, hm::topics::kWorldState, QosProfile::kState, o, herding_dds::WriterCallbacks{},
+          herding_dds::Batching::kOff, parts);
+    } else if (mode == "cmd") {
+      commands_ = std::make_unique<herding_dds::Writer<hm::VelocityCommand>>(
+          p, hm::topics::kVelocityCommand, QosProfile::kCommands, o, herding_dds::WriterCallbacks{},
+          herding_dds::Batching::kOff, parts);
+    } else if (mode == "signal" || mode == "unknown-sender") {
+      signals_ = std::make_unique<herding_dds::Writer<hm::ImmuneSignal>>(
+          p, hm::topics::kImmuneSignal, QosProfile::kSignals, o, herding_dds::WriterCallbacks{},
+          herding_dds::Batching::kOff, parts);
+    } else {
+      controls_ = std::make_unique<herding_dds::Writer<hm::WorldControl>>(
+          p, hm::topics::kWorldControl, QosProfile::kEvents, o, herding_dds::WriterCallbacks{},
+          herding_dds::Batching::kOff, parts);
+    }
+  }
 
   // Reads what the world published since the last call; true once a state has been seen.
   bool observe() {
@@ -78,7 +104,7 @@ class Rogue {
     w.stamp = hm::to_time(0.02 * static_cast<double>(w.tick));
     w.session_id = seen_.session;
     w.robots = herding_dds::borrow_sequence<hm::RobotStateSeq>(robots);
-    states_.write(w);
+    states_->write(w);
   }
 
   void forge_command() {
@@ -87,7 +113,7 @@ class Rogue {
       c.robot_id = robot_;
       c.tick = t;
       c.linear = 0.5;
-      commands_.write(c);
+      commands_->write(c);
     }
   }
 
@@ -113,7 +139,7 @@ class Rogue {
       s.affinities = herding_dds::borrow_sequence<hm::DoubleSeq>(v);
       s.concentrations = herding_dds::borrow_sequence<hm::DoubleSeq>(v);
       s.chosen_antibody = a.empty() ? -1 : a.back();
-      signals_.write(s);
+      signals_->write(s);
     }
   }
 
@@ -126,7 +152,7 @@ class Rogue {
       c.role = role;
       c.x = zone_x_;
       c.y = zone_y_;
-      controls_.write(c);
+      controls_->write(c);
     };
     send(hm::control::kFail, robot_, hm::kRoleDog);
     for (const auto& r : seen_.robots) {
@@ -141,10 +167,10 @@ class Rogue {
   double zone_x_, zone_y_;
   Seen seen_;
   herding_dds::Reader<hm::WorldState> states_in_;
-  herding_dds::Writer<hm::WorldState> states_;
-  herding_dds::Writer<hm::VelocityCommand> commands_;
-  herding_dds::Writer<hm::ImmuneSignal> signals_;
-  herding_dds::Writer<hm::WorldControl> controls_;
+  std::unique_ptr<herding_dds::Writer<hm::WorldState>> states_;
+  std::unique_ptr<herding_dds::Writer<hm::VelocityCommand>> commands_;
+  std::unique_ptr<herding_dds::Writer<hm::ImmuneSignal>> signals_;
+  std::unique_ptr<herding_dds::Writer<hm::WorldControl>> controls_;
 };
 
 }  // namespace
@@ -161,13 +187,18 @@ static int run_main(int argc, char** argv) {
   app.add_option("--robot", robot, "robot to command, dog to impersonate, or robot to fail");
   app.add_option("--zone-x", zone_x, "safety zone centre x (m)");
   app.add_option("--zone-y", zone_y, "safety zone centre y (m)");
+  std::string partition;
+  double lease_s = -1.0;
+  app.add_option("--lease-s", lease_s, "offer this liveliness lease (s), as an agent does");
+  app.add_option("--partition", partition,
+                 "publish in this partition too (the identity's, e.g. dog_2)");
   std::uint64_t from_tick = 0;
   app.add_option("--from-tick", from_tick,
                  "join the episode under way: forge from this world tick on (0: at once)");
   CLI11_PARSE(app, argc, argv);
   try {
     herding_dds::Participant participant;
-    Rogue rogue(participant, robot, zone_x, zone_y);
+    Rogue rogue(participant, mode, robot, zone_x, zone_y, partition, lease_s);
     bool announced = false;
     auto last_controls = std::chrono::steady_clock::now() - std::chrono::seconds(10);
     while (!shutdown.requested()) {

@@ -29,7 +29,9 @@
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
+#include "herding_dds/security.hpp"
 #include "herding_dds/shutdown.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "immune_core/plugin_loader.hpp"
 #include "immune_core/registry.hpp"
 
@@ -125,6 +127,10 @@ void write_stats(const std::string& path, const std::vector<std::string>& what,
 struct Unit {
   std::unique_ptr<RobotController> controller;
   std::string what;
+  // The DDS Security identity its participant presents on a secured bus: its dog's
+  // (dog_<id>: one identity per robot, so several dogs of one process each sign as
+  // themselves); empty: the environment's (the sheep's).
+  std::string identity;
 };
 
 // How this process makes its controllers from a configuration: at start and, with --episodes,
@@ -232,7 +238,9 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config, std:
     Served& u = served[i];
     u.what = std::move(units[i].what);
     u.diagnostics = std::make_unique<BusDiagnostics>(config.comm.warn_interval_s);
-    u.participant = std::make_unique<herding_dds::Participant>();
+    std::optional<herding_dds::SecurityFiles> security = herding_dds::security_from_environment();
+    if (security && !units[i].identity.empty()) security->identity = units[i].identity;
+    u.participant = std::make_unique<herding_dds::Participant>(std::nullopt, security);
     u.runtime = std::make_unique<AgentRuntime>(
         *u.participant, config, std::move(units[i].controller), u.diagnostics.get(), answer_thread);
   }
@@ -398,7 +406,7 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
   };
   std::vector<Unit> units;
   try {
-    for (auto& controller : factory(config)) units.push_back({std::move(controller), ""});
+    for (auto& controller : factory(config)) units.push_back({std::move(controller), "", ""});
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s: %s\n", kind.program,
                  behaviour_error(config, kind.behaviour_section, e).c_str());
@@ -409,9 +417,10 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
     const std::string robots =
         kind.one_robot_option ? "robot " + std::to_string(ids[i]) : "robots " + o.ids_text;
     units[i].what = std::string(kind.program) + " " + robots + " (" + behaviour + ")";
+    if (kind.one_robot_option) units[i].identity = herding_dds::dog_identity(ids[i]);
   }
-  // The runner's credentials unless --insecure (or the identity its environment names); dogs
-  // of one process present the first dog's identity (permissions are per role).
+  // The runner's credentials unless --insecure (or the identity its environment names); each
+  // dog of a process presents its own identity (serve()), made here with the first's.
   herding_dds::ProgramSecurity security;
   security.program = kind.program;
   security.identity = kind.one_robot_option ? "dog_" + std::to_string(ids.front()) : "sheep";

@@ -16,6 +16,13 @@ herding_dds::QosOptions lease(double lease_s) {
   o.liveliness_lease_s = lease_s;
   return o;
 }
+// A writer of commands or signals publishes in its identity's partition on a secured bus, so
+// readers take its samples only for its own robots (herding_dds/writer_identities.hpp);
+// unsecured, in the default partition only, as a ROS 2 node does.
+std::vector<std::string> identity_partitions(const herding_dds::Participant& participant) {
+  if (!participant.security()) return {};
+  return herding_dds::identity_partitions(participant.security()->identity);
+}
 herding_dds::QosOptions signal_options(double lease_s) {
   herding_dds::QosOptions o;
   o.liveliness_lease_s = lease_s;
@@ -56,7 +63,7 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
           // A reader matching can complete the start barrier (command_readers).
           herding_dds::WriterCallbacks{
               [this](const dds_publication_matched_status_t&) { on_bus_data(); }, {}, {}},
-          herding_dds::Batching::kOn),
+          herding_dds::Batching::kOn, identity_partitions(participant)),
       waitset_(participant),
       episode_(config.control.default_dt_s) {
   if (host_->exchanges_signals()) {
@@ -69,7 +76,13 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
         // A reader matching can complete the start barrier (signal_readers).
         herding_dds::WriterCallbacks{
             [this](const dds_publication_matched_status_t&) { on_bus_data(); }, {}, {}},
-        herding_dds::Batching::kOn);
+        herding_dds::Batching::kOn, identity_partitions(participant));
+  }
+  if (signal_reader_) {
+    const dds_entity_t reader = signal_reader_->handle();
+    signal_identities_ = std::make_unique<herding_dds::WriterIdentities>(
+        [reader](dds_instance_handle_t w) { return herding_dds::writer_partitions(reader, w); },
+        participant.security().has_value());
   }
   for (std::uint32_t id : config_.comm.start_with_dogs) {
     if (id != self_id_) ++start_peers_;
@@ -325,6 +338,15 @@ bool AgentRuntime::from_our_world(std::uint32_t session_id, dds_instance_handle_
 }
 
 bool AgentRuntime::from_pinned_sender(std::uint32_t sender, dds_instance_handle_t writer) {
+  // Dog N's signals only from a writer of identity dog_N: on a secured bus another dog's
+  // valid key cannot sign as it, whoever comes first.
+  if (!signal_identities_->speaks_for(writer, herding_dds::dog_identity(sender))) {
+    episode_.forged_signal_writers.insert(writer);
+    diag_->drop("immune_signal.wrong_identity", "sender " + std::to_string(sender) +
+                                                    " from a writer not of identity dog_" +
+                                                    std::to_string(sender));
+    return false;
+  }
   // A dog id belongs to the first writer heard sending it, until that writer is gone (a
   // restarted dog is a new writer): a forged signal "as dog 2" from elsewhere is dropped.
   auto [it, first] = episode_.signal_senders.emplace(sender, writer);

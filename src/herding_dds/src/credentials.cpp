@@ -14,12 +14,26 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "herding_dds/writer_identities.hpp"
+
 extern char** environ;
 
 namespace herding_dds {
 namespace {
 
+// What make-security writes to DIR/layout: the permissions' layout this code reads. A folder
+// made before (commands and signals in any partition) is made again: its dogs would
+// otherwise be refused their partitions (writer_identities.hpp).
+constexpr const char* kLayout = "identity-partitions";
+
+bool current_layout(const std::string& dir) {
+  std::ifstream f(dir + "/layout");
+  std::string line;
+  return std::getline(f, line) && line == kLayout;
+}
+
 bool complete(const std::string& dir, const std::vector<std::string>& identities) {
+  if (!current_layout(dir)) return false;
   for (const auto& id : identities) {
     try {
       check_security_files({dir, id});
@@ -178,7 +192,10 @@ std::optional<SecurityFiles> secure_this_program(const ProgramSecurity& s) {
   const std::string dir = security_dir_or_default("");
   const char* named = std::getenv(kIdentityEnv);
   const std::string identity = named && *named ? named : s.identity;
-  ensure_identities(dir, {identity}, s.dog_ids);
+  // Each dog of a process presents its own identity (writer_identities.hpp): all are needed.
+  std::vector<std::string> needed = {identity};
+  for (const std::uint32_t id : s.dog_ids) needed.push_back(dog_identity(id));
+  ensure_identities(dir, needed, s.dog_ids);
   ::setenv(kSecurityDirEnv, dir.c_str(), 1);
   ::setenv(kIdentityEnv, identity.c_str(), 1);
   SecurityFiles files{dir, identity};

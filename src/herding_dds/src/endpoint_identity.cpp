@@ -32,6 +32,25 @@ std::optional<std::string> writer_participant_guid(dds_entity_t reader,
   return guid;
 }
 
+std::optional<std::vector<std::string>> writer_partitions(dds_entity_t reader,
+                                                          dds_instance_handle_t writer) {
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
+  if (!e) return std::nullopt;
+  std::vector<std::string> names;
+  uint32_t n = 0;
+  char** ps = nullptr;
+  if (e->qos && dds_qget_partition(e->qos, &n, &ps)) {
+    for (uint32_t i = 0; i < n; ++i) {
+      names.emplace_back(ps[i]);
+      dds_free(ps[i]);
+    }
+    dds_free(ps);
+  }
+  dds_builtintopic_free_endpoint(e);
+  if (names.empty()) names.emplace_back();  // no partition QoS: the default partition
+  return names;
+}
+
 bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
   if (!e) return false;

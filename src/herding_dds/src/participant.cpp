@@ -59,6 +59,7 @@ Participant::Participant(std::optional<dds_domainid_t> domain_id,
     throw DdsError(what, p);
   }
   participant_ = Entity(p);
+  security_ = security;
 }
 
 }  // namespace herding_dds

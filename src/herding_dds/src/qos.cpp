@@ -1,6 +1,8 @@
 #include "herding_dds/qos.hpp"
 
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace herding_dds {
 
@@ -60,6 +62,13 @@ Qos::Qos(QosProfile profile, const QosOptions& options) : qos_(dds_create_qos(),
   if (options.deadline_s >= 0) {
     dds_qset_deadline(q, static_cast<dds_duration_t>(options.deadline_s * 1e9));
   }
+}
+
+void Qos::set_partitions(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return;
+  std::vector<const char*> names;
+  for (const std::string& n : partitions) names.push_back(n.c_str());
+  dds_qset_partition(qos_.get(), static_cast<uint32_t>(names.size()), names.data());
 }
 
 }  // namespace herding_dds

@@ -158,6 +158,15 @@ std::optional<std::string> BusRecorder::writer_participant(const std::string& dd
   return std::nullopt;
 }
 
+std::optional<std::vector<std::string>> BusRecorder::writer_partitions(
+    const std::string& dds_topic, dds_instance_handle_t writer) const {
+  for (const auto& ch : channels_) {
+    if (ch->dds_topic == dds_topic)
+      return herding_dds::writer_partitions(ch->reader.handle(), writer);
+  }
+  return std::nullopt;
+}
+
 RecorderStats BusRecorder::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

@@ -31,7 +31,8 @@ void write_stats(const std::string& path, const ode_world::ServerStats& s) {
       << ", \"controls_applied\": " << s.controls_applied
       << ", \"controls_rejected\": " << s.controls_rejected
       << ", \"foreign_controls\": " << s.foreign_controls
-      << ", \"foreign_commands\": " << s.foreign_commands << "}\n";
+      << ", \"foreign_commands\": " << s.foreign_commands
+      << ", \"wrong_identity_commands\": " << s.wrong_identity_commands << "}\n";
   if (!out) std::fprintf(stderr, "ode_world: cannot write %s\n", path.c_str());
 }
 

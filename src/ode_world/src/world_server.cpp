@@ -15,6 +15,7 @@
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "herding_dds/writer_tracker.hpp"
 #include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
@@ -194,6 +195,7 @@ struct WorldServer::Impl {
         command_writers.lost(info.publication_handle);
         continue;
       }
+      if (!from_robots_identity(c.robot_id, info.publication_handle)) continue;
       if (!from_robots_controller(c.robot_id, info.publication_handle)) continue;
       command_writers.saw(info.publication_handle, c.robot_id);
       Controller& ctl = episode.controllers[c.robot_id];
@@ -247,6 +249,23 @@ struct WorldServer::Impl {
       if (c.tick == tick) missing.erase(c.robot_id);
       return missing.empty();
     });
+  }
+
+  // A dog is driven only by its own identity (dog_<id>), a sheep only by the sheep's: on a
+  // secured bus no other identity's key can drive it, whoever comes first. A command for a
+  // robot the world does not have is dropped below, as unknown.
+  bool from_robots_identity(std::uint32_t robot_id, dds_instance_handle_t writer) {
+    const std::optional<RobotState> robot = world->robot_state(robot_id);
+    if (!robot) return true;
+    const std::string identity = robot->role == Role::kDog ? herding_dds::dog_identity(robot_id)
+                                                           : herding_dds::kSheepIdentity;
+    if (command_identities.speaks_for(writer, identity)) return true;
+    const std::uint64_t n = ++episode.stats.wrong_identity_commands;
+    if (n <= 5 || n % 1000 == 0) {
+      warn("command for robot " + std::to_string(robot_id) + " from a writer not of identity " +
+           identity + " dropped (" + std::to_string(n) + " so far)");
+    }
+    return false;
   }
 
   // A robot is driven by the first writer that commanded it, as long as that writer is
@@ -634,6 +653,13 @@ struct WorldServer::Impl {
   herding_dds::Writer<herding_msgs::EpisodeEvent> event_writer;
   herding_dds::GatedReader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::WriterTracker command_writers;  // which robots each command writer drives
+  // Which identity each command writer presents (its partition): a robot's commands only
+  // from its own identity's writers (herding_dds/writer_identities.hpp).
+  herding_dds::WriterIdentities command_identities{[this](dds_instance_handle_t w) {
+                                                     return herding_dds::writer_partitions(
+                                                         command_reader.handle(), w);
+                                                   },
+                                                   participant.security().has_value()};
   herding_dds::Reader<herding_msgs::WorldControl> control_reader;
   std::vector<herding_msgs::RobotState> robots;  // publish_state()'s buffer
   std::atomic<bool> stopping{false};

@@ -7,10 +7,12 @@
 #include <random>
 #include <set>
 
+#include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_recording/bus_recorder.hpp"
@@ -50,6 +52,7 @@ struct Bridge::Impl {
         tracker(c.robots, c.safety.stale_frames,
                 static_cast<double>(c.safety.stale_frames) / c.udp.camera_rate_hz),
         safety(c.safety, c.robots) {
+    for (const auto& r : config.robots) robot_roles[r.id] = r.role;
     if (!options.log) {
       options.log = [](const std::string& m) {
         std::fprintf(stderr, "robot_bridge: %s\n", m.c_str());
@@ -210,9 +213,16 @@ struct Bridge::Impl {
       if (!running.load()) break;
       bool changed = false;
       commands.clear();
-      command_reader.take_valid([&](const herding_msgs::VelocityCommand& c) {
-        commands.push_back({c.robot_id, {c.linear, c.angular}});
-      });
+      std::uint64_t wrong_identity = 0;
+      command_reader.take(
+          [&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+            if (!info.valid_data) return;
+            if (!from_robots_identity(c.robot_id, info.publication_handle)) {
+              ++wrong_identity;
+              return;
+            }
+            commands.push_back({c.robot_id, {c.linear, c.angular}});
+          });
       std::vector<bool> estops;
       estop_reader.take_valid([&](const Bool& b) { estops.push_back(b.data); });
       std::vector<Ros2Measurement> poses;
@@ -221,6 +231,13 @@ struct Bridge::Impl {
       const std::lock_guard<std::mutex> lock(mutex);
       const double t = now();
       fresh.clear();
+      if (wrong_identity > 0) {
+        stats.wrong_identity_commands += wrong_identity;
+        if (warnings_logged++ < 20) {
+          options.log(std::to_string(wrong_identity) +
+                      " command(s) from a writer not of the robot's identity dropped");
+        }
+      }
       for (const auto& [id, twist] : commands) {
         ++stats.commands;
         fresh.insert(id);
@@ -269,6 +286,16 @@ struct Bridge::Impl {
     }
   }
 
+  // A dog is driven only by its identity (dog_<id>), a sheep only by the sheep's; a robot not
+  // of the fleet passes here and is refused by the safety filter as unknown.
+  bool from_robots_identity(std::uint32_t robot_id, dds_instance_handle_t writer) {
+    const auto role = robot_roles.find(robot_id);
+    if (role == robot_roles.end()) return true;
+    return command_identities.speaks_for(writer, role->second == Role::kDog
+                                                     ? herding_dds::dog_identity(robot_id)
+                                                     : herding_dds::kSheepIdentity);
+  }
+
   FleetConfig config;
   BridgeOptions options;
   std::chrono::steady_clock::time_point start;
@@ -278,6 +305,12 @@ struct Bridge::Impl {
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
   herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::Reader<Bool> estop_reader;
+  std::map<std::uint32_t, Role> robot_roles;  // the fleet's, from config
+  herding_dds::WriterIdentities command_identities{[this](dds_instance_handle_t w) {
+                                                     return herding_dds::writer_partitions(
+                                                         command_reader.handle(), w);
+                                                   },
+                                                   participant.security().has_value()};
   herding_dds::WaitSet waitset;
   std::unique_ptr<UdpFleetLink> link;
   std::unique_ptr<Ros2Fleet> ros2;

@@ -30,6 +30,7 @@
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "herding_dds/writer_tracker.hpp"
 #include "herding_msgs/msgs.hpp"
 
@@ -151,6 +152,8 @@ class AgentRuntime {
   herding_dds::Writer<herding_msgs::VelocityCommand> command_writer_;
   std::unique_ptr<herding_dds::Reader<herding_msgs::ImmuneSignal>> signal_reader_;
   std::unique_ptr<herding_dds::Writer<herding_msgs::ImmuneSignal>> signal_writer_;
+  // Which identity each peer's signal writer presents: dog N's signals only from dog_N's.
+  std::unique_ptr<herding_dds::WriterIdentities> signal_identities_;
   herding_dds::WaitSet waitset_;
   std::atomic<bool> stop_{false};
   bool saw_world_writer_ = false;  // world_left()

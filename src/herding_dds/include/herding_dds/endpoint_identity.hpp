@@ -19,6 +19,10 @@ std::string participant_guid(const Participant& participant);
 // `reader`; nullopt when that writer is not matched (any more).
 std::optional<std::string> writer_participant_guid(dds_entity_t reader,
                                                    dds_instance_handle_t writer);
+// The partitions of `writer` as matched by `reader` ({""} for the default partition);
+// nullopt when that writer is not matched (any more). writer_identities.hpp says what for.
+std::optional<std::vector<std::string>> writer_partitions(dds_entity_t reader,
+                                                          dds_instance_handle_t writer);
 // Whether `reader` still matches `writer` (a writer that went away is no longer matched).
 bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer);
 // The readers of participant `guid` (participant_guid's form) that `writer` has matched.

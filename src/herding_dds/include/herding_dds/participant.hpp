@@ -20,11 +20,14 @@ class Participant {
 
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain_id() const { return domain_id_; }
+  // The identity it presents; nullopt on an unsecured bus.
+  const std::optional<SecurityFiles>& security() const { return security_; }
 
  private:
   std::shared_ptr<Entity> domain_;  // shared by every participant of this process and domain
   Entity participant_;
   dds_domainid_t domain_id_;
+  std::optional<SecurityFiles> security_;
 };
 
 }  // namespace herding_dds

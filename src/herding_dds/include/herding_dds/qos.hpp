@@ -2,6 +2,8 @@
 #include <dds/dds.h>
 
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace herding_dds {
 
@@ -36,6 +38,9 @@ class Qos {
  public:
   Qos(QosProfile profile, const QosOptions& options = {});
   const dds_qos_t* get() const { return qos_.get(); }
+  // A writer's partitions (its implicit publisher's); none: the default partition only.
+  // Never a topic's (DDS has no topic partition). writer_identities.hpp says what for.
+  void set_partitions(const std::vector<std::string>& partitions);
 
  private:
   std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)> qos_;

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "herding_dds/entity.hpp"
 #include "herding_dds/error.hpp"
@@ -24,17 +25,19 @@ dds_entity_t create_writer(dds_entity_t participant, dds_entity_t topic, const d
                            const dds_listener_t* listener, Batching batching);
 }  // namespace detail
 
-// A typed data writer on its own topic entity.
+// A typed data writer on its own topic entity. `partitions`: where it publishes (none: the
+// default partition; writer_identities.hpp).
 template <typename T>
 class Writer {
  public:
   Writer(const Participant& participant, const std::string& topic_name, QosProfile profile,
          const QosOptions& options = {}, WriterCallbacks callbacks = {},
-         Batching batching = Batching::kOff)
+         Batching batching = Batching::kOff, const std::vector<std::string>& partitions = {})
       : callbacks_(std::make_unique<WriterCallbacks>(std::move(callbacks))),
         batching_(batching),
         topic_(participant, topic_name, Qos(profile, options)) {
-    const Qos qos(profile, options);
+    Qos qos(profile, options);
+    qos.set_partitions(partitions);
     dds_listener_t* listener = make_listener(callbacks_.get());
     const dds_entity_t w =
         detail::create_writer(participant.handle(), topic_.handle(), qos.get(), listener, batching);

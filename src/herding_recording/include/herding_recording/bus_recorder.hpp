@@ -61,6 +61,9 @@ class BusRecorder {
   // The participant GUID of a writer of `dds_topic` (a tap's `writer`), while it is matched.
   std::optional<std::string> writer_participant(const std::string& dds_topic,
                                                 dds_instance_handle_t writer) const;
+  // The partitions of that writer, while it is matched (herding_dds/writer_identities.hpp).
+  std::optional<std::vector<std::string>> writer_partitions(const std::string& dds_topic,
+                                                            dds_instance_handle_t writer) const;
   RecorderStats stats() const;
   // Takes and writes what is pending now, from the caller's thread (tests, final drain).
   void drain();

@@ -29,7 +29,10 @@ struct ServerStats {
   std::uint64_t controls_rejected = 0;
   std::uint64_t foreign_controls = 0;  // WorldControl from a participant not obeyed
   std::uint64_t foreign_commands = 0;  // a robot's command from a second writer
-  double physics_s = 0.0;              // wall time inside World::step_control_period, all ticks
+  // A robot's command from a writer not of its identity (dog_<id>, sheep): a valid key of
+  // another robot (docs/reliability.md, "One identity per robot").
+  std::uint64_t wrong_identity_commands = 0;
+  double physics_s = 0.0;  // wall time inside World::step_control_period, all ticks
 };
 
 class WorldServer {

@@ -41,6 +41,9 @@ struct BridgeStats {
   // Camera frames folded into a later WorldState (world_state_max_rate_hz).
   std::uint64_t frames_coalesced = 0;
   std::uint64_t commands = 0;  // VelocityCommand samples received
+  // Commands for a robot from a writer not of its identity (dog_<id>, sheep), dropped
+  // (docs/reliability.md, "One identity per robot").
+  std::uint64_t wrong_identity_commands = 0;
   std::uint64_t estop_messages = 0;
   std::uint64_t ros2_measurements = 0;
   std::uint64_t twists_sent = 0;

@@ -1,0 +1,34 @@
+#include "herding_dds/writer_identities.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace herding_dds {
+
+std::string dog_identity(std::uint32_t dog_id) { return "dog_" + std::to_string(dog_id); }
+
+std::vector<std::string> identity_partitions(const std::string& identity) { return {"", identity}; }
+
+bool partitions_entitle(const std::vector<std::string>& partitions, const std::string& identity,
+                        bool secured) {
+  if (std::find(partitions.begin(), partitions.end(), identity) != partitions.end()) return true;
+  if (secured) return false;
+  return std::all_of(partitions.begin(), partitions.end(),
+                     [](const std::string& p) { return p.empty(); });
+}
+
+WriterIdentities::WriterIdentities(Lookup lookup, bool secured)
+    : lookup_(std::move(lookup)), secured_(secured) {}
+
+bool WriterIdentities::speaks_for(dds_instance_handle_t writer, const std::string& identity) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = partitions_.find(writer);
+  if (it == partitions_.end()) {
+    std::optional<std::vector<std::string>> found = lookup_(writer);
+    if (!found) return false;
+    it = partitions_.emplace(writer, std::move(*found)).first;
+  }
+  return partitions_entitle(it->second, identity, secured_);
+}
+
+}  // namespace herding_dds
