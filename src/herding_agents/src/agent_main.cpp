@@ -29,9 +29,7 @@
 #include "herding_dds/parent_watch.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/scheduling.hpp"
-#include "herding_dds/security.hpp"
 #include "herding_dds/shutdown.hpp"
-#include "herding_dds/writer_identities.hpp"
 #include "immune_core/plugin_loader.hpp"
 #include "immune_core/registry.hpp"
 
@@ -127,10 +125,6 @@ void write_stats(const std::string& path, const std::vector<std::string>& what,
 struct Unit {
   std::unique_ptr<RobotController> controller;
   std::string what;
-  // The DDS Security identity its participant presents on a secured bus: its dog's
-  // (dog_<id>: one identity per robot, so several dogs of one process each sign as
-  // themselves); empty: the environment's (the sheep's).
-  std::string identity;
 };
 
 // How this process makes its controllers from a configuration: at start and, with --episodes,
@@ -238,9 +232,7 @@ int serve(herding_dds::ShutdownSignal& shutdown, const AgentConfig& config, std:
     Served& u = served[i];
     u.what = std::move(units[i].what);
     u.diagnostics = std::make_unique<BusDiagnostics>(config.comm.warn_interval_s);
-    std::optional<herding_dds::SecurityFiles> security = herding_dds::security_from_environment();
-    if (security && !units[i].identity.empty()) security->identity = units[i].identity;
-    u.participant = std::make_unique<herding_dds::Participant>(std::nullopt, security);
+    u.participant = std::make_unique<herding_dds::Participant>();
     u.runtime = std::make_unique<AgentRuntime>(
         *u.participant, config, std::move(units[i].controller), u.diagnostics.get(), answer_thread);
   }
@@ -406,7 +398,7 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
   };
   std::vector<Unit> units;
   try {
-    for (auto& controller : factory(config)) units.push_back({std::move(controller), "", ""});
+    for (auto& controller : factory(config)) units.push_back({std::move(controller), ""});
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s: %s\n", kind.program,
                  behaviour_error(config, kind.behaviour_section, e).c_str());
@@ -417,10 +409,19 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
     const std::string robots =
         kind.one_robot_option ? "robot " + std::to_string(ids[i]) : "robots " + o.ids_text;
     units[i].what = std::string(kind.program) + " " + robots + " (" + behaviour + ")";
-    if (kind.one_robot_option) units[i].identity = herding_dds::dog_identity(ids[i]);
   }
-  // The runner's credentials unless --insecure (or the identity its environment names); each
-  // dog of a process presents its own identity (serve()), made here with the first's.
+  // The runner's credentials unless --insecure (or the identity its environment names).
+  // One identity per robot (docs/reliability.md): a dog signs and commands as dog_<id> only,
+  // and Cyclone 0.10 keeps one identity's permissions per process, so several dogs of one
+  // process cannot each be themselves on the secured bus.
+  if (kind.one_robot_option && ids.size() > 1 && !o.insecure) {
+    std::fprintf(stderr,
+                 "%s: robots %s: several dogs in one process need --insecure: on the secured "
+                 "bus each dog is its own identity (dog_<id>) and a process presents one; "
+                 "start one %s per dog\n",
+                 kind.program, o.ids_text.c_str(), kind.program);
+    return 2;
+  }
   herding_dds::ProgramSecurity security;
   security.program = kind.program;
   security.identity = kind.one_robot_option ? "dog_" + std::to_string(ids.front()) : "sheep";

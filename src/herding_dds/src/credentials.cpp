@@ -14,8 +14,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "herding_dds/writer_identities.hpp"
-
 extern char** environ;
 
 namespace herding_dds {
@@ -192,10 +190,7 @@ std::optional<SecurityFiles> secure_this_program(const ProgramSecurity& s) {
   const std::string dir = security_dir_or_default("");
   const char* named = std::getenv(kIdentityEnv);
   const std::string identity = named && *named ? named : s.identity;
-  // Each dog of a process presents its own identity (writer_identities.hpp): all are needed.
-  std::vector<std::string> needed = {identity};
-  for (const std::uint32_t id : s.dog_ids) needed.push_back(dog_identity(id));
-  ensure_identities(dir, needed, s.dog_ids);
+  ensure_identities(dir, {identity}, s.dog_ids);
   ::setenv(kSecurityDirEnv, dir.c_str(), 1);
   ::setenv(kIdentityEnv, identity.c_str(), 1);
   SecurityFiles files{dir, identity};

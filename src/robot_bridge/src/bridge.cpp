@@ -213,16 +213,7 @@ struct Bridge::Impl {
       if (!running.load()) break;
       bool changed = false;
       commands.clear();
-      std::uint64_t wrong_identity = 0;
-      command_reader.take(
-          [&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
-            if (!info.valid_data) return;
-            if (!from_robots_identity(c.robot_id, info.publication_handle)) {
-              ++wrong_identity;
-              return;
-            }
-            commands.push_back({c.robot_id, {c.linear, c.angular}});
-          });
+      const std::uint64_t wrong_identity = take_commands(&commands);
       std::vector<bool> estops;
       estop_reader.take_valid([&](const Bool& b) { estops.push_back(b.data); });
       std::vector<Ros2Measurement> poses;
@@ -231,13 +222,7 @@ struct Bridge::Impl {
       const std::lock_guard<std::mutex> lock(mutex);
       const double t = now();
       fresh.clear();
-      if (wrong_identity > 0) {
-        stats.wrong_identity_commands += wrong_identity;
-        if (warnings_logged++ < 20) {
-          options.log(std::to_string(wrong_identity) +
-                      " command(s) from a writer not of the robot's identity dropped");
-        }
-      }
+      note_wrong_identity(wrong_identity);
       for (const auto& [id, twist] : commands) {
         ++stats.commands;
         fresh.insert(id);
@@ -283,6 +268,32 @@ struct Bridge::Impl {
         last_flush_s = t;
       }
       (void)tokens;
+    }
+  }
+
+  // Appends the commands taken to `commands`; returns how many were refused as not of their
+  // robot's identity.
+  std::uint64_t take_commands(
+      std::vector<std::pair<std::uint32_t, std::pair<double, double>>>* commands) {
+    std::uint64_t wrong_identity = 0;
+    command_reader.take([&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      if (!from_robots_identity(c.robot_id, info.publication_handle)) {
+        ++wrong_identity;
+        return;
+      }
+      commands->push_back({c.robot_id, {c.linear, c.angular}});
+    });
+    return wrong_identity;
+  }
+
+  // Caller holds the mutex.
+  void note_wrong_identity(std::uint64_t n) {
+    if (n == 0) return;
+    stats.wrong_identity_commands += n;
+    if (warnings_logged++ < 20) {
+      options.log(std::to_string(n) +
+                  " command(s) from a writer not of the robot's identity dropped");
     }
   }
 
