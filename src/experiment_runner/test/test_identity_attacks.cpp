@@ -8,8 +8,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -17,12 +19,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/error.hpp"
 #include "herding_dds/participant.hpp"
+#include "herding_dds/reader.hpp"
 #include "herding_dds/writer.hpp"
 #include "herding_dds/writer_identities.hpp"
 #include "herding_msgs/msgs.hpp"
 #include "herding_testing/child_process.hpp"
+#include "herding_testing/poll_until.hpp"
 
 namespace fs = std::filesystem;
 using herding_testing::ChildProcess;
@@ -131,14 +136,21 @@ TEST_P(IdentityAttacks, ForgeryForAnotherRobotIsRefusedAndResultUnchanged) {
   ASSERT_TRUE(baseline_->summary.is_object()) << baseline_->log;
   ASSERT_EQ(baseline_->summary["outcome"], "success") << baseline_->log;
   const Rogue rogue = rogue_named(name);
-  const Episode ep =
-      run_episode(name + (rogue_first ? "_before" : "_after"), *creds_, rogue, rogue_first);
-  ASSERT_TRUE(ep.summary.is_object()) << ep.log;
-  EXPECT_TRUE(ep.attacked) << "the rogue never attacked:\n" << ep.log;
-  for (const char* key : {"outcome", "ticks", "time_to_herd_s", "allocation_switches_total",
-                          "dog_path_length_total_m", "degraded"}) {
-    EXPECT_EQ(ep.summary[key], baseline_->summary[key]) << key << "\n" << ep.summary.dump(2);
+  // A lockstep episode lasts about 0.4 s of wall time: a rogue started first may still be in
+  // its security handshakes when it ends, and never see a tick to forge. Such a run is
+  // judged too (it must be unchanged) and the episode run again, at most three times.
+  Episode ep;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    ep = run_episode(name + (rogue_first ? "_before_" : "_after_") + std::to_string(attempt),
+                     *creds_, rogue, rogue_first);
+    ASSERT_TRUE(ep.summary.is_object()) << ep.log;
+    for (const char* key : {"outcome", "ticks", "time_to_herd_s", "allocation_switches_total",
+                            "dog_path_length_total_m", "degraded"}) {
+      EXPECT_EQ(ep.summary[key], baseline_->summary[key]) << key << "\n" << ep.summary.dump(2);
+    }
+    if (ep.attacked) break;
   }
+  EXPECT_TRUE(ep.attacked) << "the rogue never attacked in 3 episodes:\n" << ep.log;
   for (const std::string& kind : rogue.refused) {
     EXPECT_GT(fault(ep.summary, kind), 0u)
         << "no " << kind << " among " << ep.summary["faults"].dump();
@@ -202,4 +214,60 @@ TEST(IdentityPermissions, AKeyPublishesOnlyInItsOwnPartition) {
                                                hd::QosProfile::kSignals, {}, {}, hd::Batching::kOff,
                                                hd::identity_partitions("dog_1")));
   fs::remove_all(creds);
+}
+
+// Tests that a revoked key (make-security --revoke) is refused by every participant that
+// has the CA's revocation list, though its holder kept the key, certificate and permissions
+// from before: a dog_1 writer (another process: Cyclone keeps one identity per process)
+// matches the world's command reader, the leaked dog_2 writer never does, and the folder
+// will not make dog_2 again.
+TEST(IdentityRevocation, ARevokedKeyCannotJoinAndIsNotMadeAgain) {
+  namespace hd = herding_dds;
+  namespace hm = herding_msgs;
+  const std::string creds = tmp("revocation");
+  const std::string leaked = tmp("leaked");
+  const std::string maker = std::string(TOOLS_DIR) + "/make-security";
+  std::string said;
+  ASSERT_EQ(herding_testing::run({maker, creds, "--dogs", "1,2"}, 60.0, &said), 0) << said;
+  fs::create_directories(leaked);
+  for (const char* f : {"ca.pem", "governance.p7s"}) fs::copy(creds + "/" + f, leaked + "/" + f);
+  fs::copy(creds + "/dog_2", leaked + "/dog_2", fs::copy_options::recursive);
+  ASSERT_EQ(herding_testing::run({maker, creds, "--revoke", "dog_2"}, 60.0, &said), 0) << said;
+  EXPECT_FALSE(fs::exists(creds + "/dog_2"));
+
+  hd::Participant world(std::nullopt, hd::SecurityFiles{creds, "world"});
+  hd::Reader<hm::VelocityCommand> commands(world, hm::topics::kVelocityCommand,
+                                           hd::QosProfile::kCommands);
+  auto writer_of = [](const std::string& dir, const std::string& identity) {
+    ChildProcess::Options options;
+    options.env = {{"HERDING_DDS_SECURITY", dir}, {"HERDING_DDS_IDENTITY", identity}};
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{ROGUE_PEER_EXE, "cmd", "--partition", identity}, options);
+  };
+  // Whether a writer in `partition` is among those the world's reader matched.
+  auto matched_in = [&](const std::string& partition) {
+    dds_instance_handle_t writers[16];
+    const dds_return_t n = dds_get_matched_publications(commands.handle(), writers, 16);
+    for (dds_return_t i = 0; i < n && i < 16; ++i) {
+      const auto parts = hd::writer_partitions(commands.handle(), writers[i]);
+      if (parts && std::find(parts->begin(), parts->end(), partition) != parts->end()) {
+        return true;
+      }
+    }
+    return false;
+  };
+  const auto dog_1 = writer_of(creds, "dog_1");
+  const auto dog_2 = writer_of(leaked, "dog_2");
+  ASSERT_TRUE(herding_testing::poll_until([&] { return matched_in("dog_1"); }, 20.0))
+      << "the unrevoked dog_1 never matched\n"
+      << dog_1->output();
+  // Authentication is refused at the handshake, which the unrevoked dog has passed by now.
+  EXPECT_FALSE(herding_testing::poll_until([&] { return matched_in("dog_2"); }, 3.0))
+      << "the revoked dog_2 matched";
+
+  const int rc = herding_testing::run({maker, creds, "--dogs", "1,2"}, 60.0, &said);
+  EXPECT_EQ(rc, 2) << said;
+  EXPECT_NE(said.find("dog_2 was revoked"), std::string::npos) << said;
+  fs::remove_all(creds);
+  fs::remove_all(leaked);
 }

@@ -62,6 +62,12 @@ void apply_security(dds_qos_t* qos, const SecurityFiles& f) {
       {"dds.sec.access.permissions", file_uri(id + "/permissions.p7s")},
   };
   for (const auto& [k, v] : props) dds_qset_prop(qos, k.c_str(), v.c_str());
+  // The CA's revocation list (make-security --revoke): peers presenting a revoked
+  // certificate fail authentication here, whatever permissions they still hold.
+  const std::string crl = f.dir + "/crl.pem";
+  if (::access(crl.c_str(), R_OK) == 0) {
+    dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file_uri(crl).c_str());
+  }
 }
 
 }  // namespace herding_dds

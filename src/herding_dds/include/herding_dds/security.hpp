@@ -26,7 +26,8 @@ struct SecurityFiles {
 std::optional<SecurityFiles> security_from_environment();
 // Checks that every file of `files` exists; throws std::runtime_error naming the first missing.
 void check_security_files(const SecurityFiles& files);
-// Sets the dds.sec.* properties of `qos` for `files`.
+// Sets the dds.sec.* properties of `qos` for `files`, and the CA's revocation list when the
+// folder has one (crl.pem, make-security --revoke).
 void apply_security(dds_qos_t* qos, const SecurityFiles& files);
 
 }  // namespace herding_dds
