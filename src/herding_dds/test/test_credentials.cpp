@@ -4,6 +4,8 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -83,4 +85,25 @@ TEST_F(Credentials, AFolderThatCannotBeMadeIsAnError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/herding-creds"), std::string::npos) << e.what();
   }
+}
+
+// Tests that a folder made before permissions named their identity's partition (no `layout`
+// file) is made again on first use, certificates kept: its dogs' permissions then allow
+// their partitions (docs/reliability.md, "One identity per robot").
+TEST_F(Credentials, AFolderOfTheOldLayoutIsMadeAgainKeepingItsCertificates) {
+  const std::string dir = cache_ + "/old";
+  herding_dds::ensure_identities(dir, {"dog_3"}, {3});
+  const auto read = [](const std::string& path) {
+    std::ifstream f(path);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const std::string cert = read(dir + "/dog_3/cert.pem");
+  ASSERT_FALSE(cert.empty());
+  std::filesystem::remove(dir + "/layout");
+  std::ofstream(dir + "/dog_3/permissions.xml") << "old";
+  herding_dds::ensure_identities(dir, {"dog_3"}, {3});
+  EXPECT_EQ(read(dir + "/layout"), "identity-partitions\n");
+  EXPECT_EQ(read(dir + "/dog_3/cert.pem"), cert);
+  EXPECT_NE(read(dir + "/dog_3/permissions.xml").find("<partition>dog_3</partition>"),
+            std::string::npos);
 }
