@@ -34,9 +34,10 @@ void print_summary(const robot_bridge::FleetConfig& c) {
 void print_counters(const robot_bridge::BridgeStats& s) {
   std::fprintf(
       stderr,
-      "robot_bridge: world_states %llu commands %llu vision ok %llu dropped %llu "
-      "radio %llu watchdog %llu geofence %llu estop %s recorded %llu\n",
+      "robot_bridge: world_states %llu commands %llu wrong_identity %llu vision ok %llu "
+      "dropped %llu radio %llu watchdog %llu geofence %llu estop %s recorded %llu\n",
       static_cast<unsigned long long>(s.world_states), static_cast<unsigned long long>(s.commands),
+      static_cast<unsigned long long>(s.wrong_identity_commands),
       static_cast<unsigned long long>(s.link.accepted),
       static_cast<unsigned long long>(s.link.dropped()),
       static_cast<unsigned long long>(s.link.radio_sent),

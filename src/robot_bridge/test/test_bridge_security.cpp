@@ -12,6 +12,8 @@
 #include "herding_dds/error.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
+#include "herding_msgs/msgs.hpp"
 #include "herding_testing/child_process.hpp"
 #include "robot_bridge/ros2_types.hpp"
 
@@ -122,6 +124,33 @@ TEST_F(BridgeSecurity, OnlyTheOperatorMayWriteTheEStop) {
   }
   herding_dds::Participant op(std::nullopt, herding_dds::SecurityFiles{dir, "operator"});
   EXPECT_NO_THROW(herding_dds::Writer<Bool>(op, kEStopTopic, herding_dds::QosProfile::kEvents));
+}
+
+// Tests that the bridge takes a dog's commands only from that dog's identity: the sheep's
+// valid key commanding dog 1 is refused and counted, dog_1's own key is obeyed
+// (docs/reliability.md, "One identity per robot"). One identity per process at a time.
+TEST_F(BridgeSecurity, OnlyTheDogsOwnIdentityCommandsIt) {
+  ChildProcess bridge({bridge_exe(), "--fleet", loopback_fleet(), "--stats-period-s", "0.2"},
+                      defaults());
+  ASSERT_TRUE(bridge.wait_for_line("estop clear", 60.0)) << bridge.output_tail();
+  const std::string dir = herding_dds::security_dir_or_default("");
+  herding_dds::ensure_identities(dir, {"sheep", "dog_1"}, {1});
+  auto command_dog_1 = [&](const std::string& identity) {
+    herding_dds::Participant p(std::nullopt, herding_dds::SecurityFiles{dir, identity});
+    herding_dds::Writer<herding_msgs::VelocityCommand> w(
+        p, herding_msgs::topics::kVelocityCommand, herding_dds::QosProfile::kCommands, {}, {},
+        herding_dds::Batching::kOff, herding_dds::identity_partitions(identity));
+    ASSERT_TRUE(w.wait_for_readers(1, 20.0)) << identity << "\n" << bridge.output_tail();
+    herding_msgs::VelocityCommand c{};
+    c.robot_id = 1;
+    c.linear = 0.05;
+    for (int i = 0; i < 10; ++i) w.write(c);
+    ASSERT_TRUE(w.wait_for_acks(10.0)) << identity;
+  };
+  command_dog_1("sheep");
+  EXPECT_TRUE(bridge.wait_for_line("commands 0 wrong_identity 10 ", 10.0)) << bridge.output_tail();
+  command_dog_1("dog_1");
+  EXPECT_TRUE(bridge.wait_for_line("commands 10 wrong_identity 10 ", 10.0)) << bridge.output_tail();
 }
 
 }  // namespace
