@@ -125,6 +125,11 @@ if(BUILD_TESTING)
     LIBRARIES experiment_runner DOMAIN_ID 150 TIMEOUT 400)
   target_compile_definitions(test_attacks PRIVATE ROGUE_PEER_EXE="$<TARGET_FILE:rogue_peer>"
     TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools")
+  # One identity per robot: valid keys of the wrong robot (domain 230, the governance's last).
+  herding_add_gtest(test_identity_attacks SOURCES test/test_identity_attacks.cpp
+    LIBRARIES experiment_runner DOMAIN_ID 230 TIMEOUT 900)
+  target_compile_definitions(test_identity_attacks PRIVATE ROGUE_PEER_EXE="$<TARGET_FILE:rogue_peer>"
+    TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tools")
   herding_add_gtest(test_orphans SOURCES test/test_orphans.cpp
     LIBRARIES experiment_runner DOMAIN_ID 151 TIMEOUT 120)
   # Two jobs: domains 75 and 76.
@@ -137,7 +142,7 @@ if(BUILD_TESTING)
     LIVE_CLIENT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/live"
     FOXGLOVE_LAYOUT="${CMAKE_CURRENT_SOURCE_DIR}/../../docs/foxglove_layout.json")
   foreach(_t test_batch test_run_cli test_recording_under_load test_realtime_episode test_attacks
-          test_orphans test_reused_processes test_live_view)
+          test_identity_attacks test_orphans test_reused_processes test_live_view)
     target_link_libraries(${_t} PRIVATE herding_testing::herding_testing)
     target_compile_definitions(${_t} PRIVATE
       SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios"

@@ -410,8 +410,18 @@ int start_agent(herding_dds::ShutdownSignal& shutdown, const AgentKind& kind, co
         kind.one_robot_option ? "robot " + std::to_string(ids[i]) : "robots " + o.ids_text;
     units[i].what = std::string(kind.program) + " " + robots + " (" + behaviour + ")";
   }
-  // The runner's credentials unless --insecure (or the identity its environment names); dogs
-  // of one process present the first dog's identity (permissions are per role).
+  // The runner's credentials unless --insecure (or the identity its environment names).
+  // One identity per robot (docs/reliability.md): a dog signs and commands as dog_<id> only,
+  // and Cyclone 0.10 keeps one identity's permissions per process, so several dogs of one
+  // process cannot each be themselves on the secured bus.
+  if (kind.one_robot_option && ids.size() > 1 && !o.insecure) {
+    std::fprintf(stderr,
+                 "%s: robots %s: several dogs in one process need --insecure: on the secured "
+                 "bus each dog is its own identity (dog_<id>) and a process presents one; "
+                 "start one %s per dog\n",
+                 kind.program, o.ids_text.c_str(), kind.program);
+    return 2;
+  }
   herding_dds::ProgramSecurity security;
   security.program = kind.program;
   security.identity = kind.one_robot_option ? "dog_" + std::to_string(ids.front()) : "sheep";

@@ -19,7 +19,19 @@ extern char** environ;
 namespace herding_dds {
 namespace {
 
+// What make-security writes to DIR/layout: the permissions' layout this code reads. A folder
+// made before (commands and signals in any partition) is made again: its dogs would
+// otherwise be refused their partitions (writer_identities.hpp).
+constexpr const char* kLayout = "identity-partitions";
+
+bool current_layout(const std::string& dir) {
+  std::ifstream f(dir + "/layout");
+  std::string line;
+  return std::getline(f, line) && line == kLayout;
+}
+
 bool complete(const std::string& dir, const std::vector<std::string>& identities) {
+  if (!current_layout(dir)) return false;
   for (const auto& id : identities) {
     try {
       check_security_files({dir, id});

@@ -7,10 +7,12 @@
 #include <random>
 #include <set>
 
+#include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/participant.hpp"
 #include "herding_dds/reader.hpp"
 #include "herding_dds/waitset.hpp"
 #include "herding_dds/writer.hpp"
+#include "herding_dds/writer_identities.hpp"
 #include "herding_live/live_bus.hpp"
 #include "herding_msgs/arena_info_builder.hpp"
 #include "herding_msgs/msgs.hpp"
@@ -51,6 +53,7 @@ struct Bridge::Impl {
         tracker(c.robots, c.safety.stale_frames,
                 static_cast<double>(c.safety.stale_frames) / c.udp.camera_rate_hz),
         safety(c.safety, c.robots) {
+    for (const auto& r : config.robots) robot_roles[r.id] = r.role;
     if (!options.log) {
       options.log = [](const std::string& m) {
         std::fprintf(stderr, "robot_bridge: %s\n", m.c_str());
@@ -223,9 +226,7 @@ struct Bridge::Impl {
       if (!running.load()) break;
       bool changed = false;
       commands.clear();
-      command_reader.take_valid([&](const herding_msgs::VelocityCommand& c) {
-        commands.push_back({c.robot_id, {c.linear, c.angular}});
-      });
+      const std::uint64_t wrong_identity = take_commands(&commands);
       std::vector<bool> estops;
       estop_reader.take_valid([&](const Bool& b) { estops.push_back(b.data); });
       std::vector<Ros2Measurement> poses;
@@ -234,6 +235,7 @@ struct Bridge::Impl {
       const std::lock_guard<std::mutex> lock(mutex);
       const double t = now();
       fresh.clear();
+      note_wrong_identity(wrong_identity);
       for (const auto& [id, twist] : commands) {
         ++stats.commands;
         fresh.insert(id);
@@ -282,6 +284,42 @@ struct Bridge::Impl {
     }
   }
 
+  // Appends the commands taken to `commands`; returns how many were refused as not of their
+  // robot's identity.
+  std::uint64_t take_commands(
+      std::vector<std::pair<std::uint32_t, std::pair<double, double>>>* commands) {
+    std::uint64_t wrong_identity = 0;
+    command_reader.take([&](const herding_msgs::VelocityCommand& c, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      if (!from_robots_identity(c.robot_id, info.publication_handle)) {
+        ++wrong_identity;
+        return;
+      }
+      commands->push_back({c.robot_id, {c.linear, c.angular}});
+    });
+    return wrong_identity;
+  }
+
+  // Caller holds the mutex.
+  void note_wrong_identity(std::uint64_t n) {
+    if (n == 0) return;
+    stats.wrong_identity_commands += n;
+    if (warnings_logged++ < 20) {
+      options.log(std::to_string(n) +
+                  " command(s) from a writer not of the robot's identity dropped");
+    }
+  }
+
+  // A dog is driven only by its identity (dog_<id>), a sheep only by the sheep's; a robot not
+  // of the fleet passes here and is refused by the safety filter as unknown.
+  bool from_robots_identity(std::uint32_t robot_id, dds_instance_handle_t writer) {
+    const auto role = robot_roles.find(robot_id);
+    if (role == robot_roles.end()) return true;
+    return command_identities.speaks_for(writer, role->second == Role::kDog
+                                                     ? herding_dds::dog_identity(robot_id)
+                                                     : herding_dds::kSheepIdentity);
+  }
+
   FleetConfig config;
   BridgeOptions options;
   std::chrono::steady_clock::time_point start;
@@ -291,6 +329,12 @@ struct Bridge::Impl {
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
   herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::Reader<Bool> estop_reader;
+  std::map<std::uint32_t, Role> robot_roles;  // the fleet's, from config
+  herding_dds::WriterIdentities command_identities{[this](dds_instance_handle_t w) {
+                                                     return herding_dds::writer_partitions(
+                                                         command_reader.handle(), w);
+                                                   },
+                                                   participant.security().has_value()};
   herding_dds::WaitSet waitset;
   std::unique_ptr<UdpFleetLink> link;
   std::unique_ptr<Ros2Fleet> ros2;
