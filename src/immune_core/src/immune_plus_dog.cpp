@@ -51,6 +51,7 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("wall_escape_m", &p->wall_escape_m, 0.0, 100.0)
       .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0)
       .bind("pen_clearance_m", &p->pen_clearance_m, 0.0, 100.0)
+      .bind_bool("mutate_failed_responses", &p->mutate_failed_responses)
       .bind("detour_hysteresis_rad", &p->detour_hysteresis_rad, 0.0, 3.14159)
       .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
   ResponseMemoryParams::bind(b, &p->response_memory);
@@ -208,6 +209,7 @@ void ImmunePlusDog::reset() {
   last_target_ = kNoSheep;
   progress_target_ = kNoSheep;
   exhausted_until_s_.clear();
+  failed_responses_.clear();
   approach_side_ = 0;
   detour_side_ = 0;
   response_memory_.consolidate();  // the episode's evidence counts from the next one
@@ -397,6 +399,7 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
   if (target != progress_target_ || !engaged ||
       d < progress_distance_m_ - params_.stall_progress_m) {
     const bool same = target == progress_target_;
+    if (same && engaged) failed_responses_.erase(target);
     progress_target_ = target;
     progress_distance_m_ = d;
     progress_time_s_ = obs.time_s;
@@ -410,6 +413,7 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
     still_since_s_ = obs.time_s;
     // No progress on this antigen: its antibody dies off for a while (K_i raised).
     exhausted_until_s_[target] = obs.time_s + params_.exhaustion_s;
+    ++failed_responses_[target];
     progress_time_s_ = obs.time_s;
     progress_distance_m_ = d;
   }
@@ -653,8 +657,22 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
   // scare_radius_m, so a passing dog does not set them off.
   const Eigen::Vector2d& X = obs.position_m;
   const Eigen::Vector2d& sheep_m = find_sheep(obs, target)->position_m;
-  const Eigen::Vector2d goal = obstacle_detour(
-      obs, pen_detour(obs, approach_waypoint(obs, sheep_m, driving_point(obs, sheep_m))));
+  Eigen::Vector2d drive_at = driving_point(obs, sheep_m);
+  const auto failed = failed_responses_.find(target);
+  if (params_.mutate_failed_responses && failed != failed_responses_.end() && failed->second > 0 &&
+      inward_normals(obs.arena.bounds, sheep_m, params_.sheep_wall_slide_m).norm() > 0) {
+    const double turns[4] = {0.0, M_PI_2, -M_PI_2, M_PI};
+    const double a = turns[failed->second % 4];
+    const Eigen::Vector2d off = drive_at - sheep_m;
+    const Eigen::Vector2d turned =
+        sheep_m + Eigen::Vector2d(std::cos(a) * off.x() - std::sin(a) * off.y(),
+                                  std::sin(a) * off.x() + std::cos(a) * off.y());
+    if (obs.arena.bounds.contains(turned.x(), turned.y(), params_.wall_clearance_m)) {
+      drive_at = turned;
+    }
+  }
+  const Eigen::Vector2d goal =
+      obstacle_detour(obs, pen_detour(obs, approach_waypoint(obs, sheep_m, drive_at)));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
   for (const auto& dog : obs.dogs) F += field_.repulsive_force_point(X, dog.position_m);
   // Obstacles (a failed robot among them) repel as the paper's field has them do: a dog that

@@ -273,6 +273,39 @@ TEST(ImmunePlusDog, StalledDogAloneKeepsItsSheep) {
   }
 }
 
+// The dog's velocity 1.0 s and 2.0 s into a scene in which it stands at its driving point
+// behind a sheep 4 cm from the north wall and neither moves (a jammed square sheep).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> velocities_at_a_jammed_sheep(ImmunePlusDog* d) {
+  Observation o = scene(1, {0.0, 0.0});
+  o.sheep = {{11, {0.0, 0.86}}};
+  o.position_m = d->driving_point(o, o.sheep[0].position_m);
+  Eigen::Vector2d at_1s = Eigen::Vector2d::Zero(), at_2s = at_1s;
+  for (int k = 0; k <= 100; ++k) {
+    o.tick = static_cast<std::uint64_t>(k);
+    o.time_s = 0.02 * k;
+    const Eigen::Vector2d v = d->decide(o, {}).velocity_mps;
+    if (k == 50) at_1s = v;
+    if (k == 100) at_2s = v;
+  }
+  return {at_1s, at_2s};
+}
+
+// Tests that a failed response to a sheep at a wall is answered by a mutated antibody: once
+// the antigen is exhausted (standstill_s, 1.5 s) the dog drives from a point turned 90 degrees
+// round the sheep, as it keeps the only antigen; without mutation it stood where it failed
+// (a square sheep that cannot turn there stayed jammed for the rest of the episode).
+TEST(ImmunePlusDog, FailedResponseAtAWallMutatesTheDrivingPoint) {
+  ImmunePlusDog d;
+  const auto [before, after] = velocities_at_a_jammed_sheep(&d);
+  EXPECT_LT(before.norm(), 0.05);
+  EXPECT_GT(after.norm(), 0.1);
+  ImmunePlusParams p;
+  p.mutate_failed_responses = false;
+  ImmunePlusDog unmutated(p);
+  const auto [still_before, still_after] = velocities_at_a_jammed_sheep(&unmutated);
+  EXPECT_LT(still_after.norm(), 0.05);
+}
+
 // Tests that a dog standing still while its sheep does not move gives the antigen up after
 // standstill_s, well before stall_window_s without progress would: it turns to the other sheep.
 TEST(ImmunePlusDog, StandingDogAndSheepExhaustTheAntigenEarly) {

@@ -94,6 +94,10 @@ struct ImmunePlusParams {
   /// shorter by more than this (the goal's angle off straight behind the disc; 0: each tick
   /// afresh, which flipped the side of a goal behind the disc, and the dog stood turning).
   double detour_hysteresis_rad = 0.6;
+  /// A response that failed on a sheep at a wall (its antigen exhausted) is answered by a
+  /// mutated antibody: the driving point turned round the sheep by 90, -90, then 180 degrees
+  /// for each further failure, until the sheep comes nearer the zone (affinity maturation).
+  bool mutate_failed_responses = true;
   bool wait_clear_of_pen = true;         ///< a waiting dog keeps out of penned sheep's range too
   ResponseMemoryParams response_memory;  ///< off by default: no memory base
 
@@ -191,6 +195,7 @@ class ImmunePlusDog : public DogStrategy {
   double still_since_s_ = 0.0;  ///< since when dog and target stood where they are (standstill_m)
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
+  std::map<std::uint32_t, int> failed_responses_;
   // aim_point's memo: the penned sheep (sorted by x) it last saw and, for them, which staging
   // points of the ring have a free entry (-1: not known yet), the same for every antigen of a
   // tick; filled_for is decide()'s observation while decide runs. Mutable because it changes
