@@ -32,6 +32,15 @@ if(BUILD_TESTING)
         "HERDING_EXPERIMENT_RUNNER=${EXPERIMENT_RUNNER}"
         "EXAMPLE_SCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/behind_sheep_1dog_1sheep.yaml")
   add_dependencies(test_behind_sheep_dog example_strategy)
+  # A DDS batch of the plugin on reused and on fresh processes (issue 28): 1 job, domain 61.
+  find_package(nlohmann_json 3 REQUIRED)
+  herding_add_gtest(test_reused_plugin_workers SOURCES test/test_reused_plugin_workers.cpp
+    LIBRARIES herding_testing::herding_testing nlohmann_json::nlohmann_json DOMAIN_ID 61
+    TIMEOUT 500
+    ENV "EXAMPLE_STRATEGY_PLUGIN=$<TARGET_FILE:example_strategy>"
+        "HERDING_EXPERIMENT_RUNNER=${EXPERIMENT_RUNNER}"
+        "TIME_LIMIT_SCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/test/behind_sheep_2dogs_2sheep_2s.yaml")
+  add_dependencies(test_reused_plugin_workers example_strategy)
   # tools/new-package's package built in an overlay on this workspace's install (the CI test
   # that keeps the template building), and the CMake conventions it relies on.
   get_filename_component(_workspace_install ${CMAKE_INSTALL_PREFIX} DIRECTORY)

@@ -11,6 +11,7 @@
   <test_depend>gtest</test_depend>
   <test_depend>experiment_runner</test_depend>
   <test_depend>herding_testing</test_depend>
+  <test_depend>nlohmann-json-dev</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>
