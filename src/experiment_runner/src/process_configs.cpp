@@ -110,10 +110,12 @@ std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
     // that gives up first decides on part of the broadcast and the episode differs from in
     // process: with two CPU hogs per core, tick 1 was decided without the peer's tick-0
     // signal, which a reader that matched a moment before gets with the writer's next
-    // heartbeat (issue 28). So wait as long as a silent peer may still be live, its
-    // liveliness lease; a dead one is dropped when that runs out.
+    // heartbeat (issue 28). So for that one wait as long as a silent peer may still be live,
+    // its liveliness lease; a dead one is dropped when that runs out. Later ticks keep the
+    // short bound: a rogue flooding the signal topic crowds real signals out of the readers'
+    // history, and a lease-long wait for each cost 0.5 s a tick (test_identity_attacks).
     const herding_control::CommConfig comm;
-    y << YAML::Key << "peer_wait_timeout_s" << YAML::Value << comm.liveliness_lease_s;
+    y << YAML::Key << "first_peer_wait_s" << YAML::Value << comm.liveliness_lease_s;
   }
   y << YAML::EndMap;
   emit_faults(y, s);

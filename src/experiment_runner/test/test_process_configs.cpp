@@ -109,13 +109,15 @@ TEST(ProcessConfigs, LockstepDogsWaitForPeersAsLongAsTheirLease) {
   er::EpisodeRequest request;
   const auto lockstep =
       er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
-  EXPECT_NE(lockstep.dog_agent_yaml.find("peer_wait_timeout_s: 0.5"), std::string::npos)
+  EXPECT_NE(lockstep.dog_agent_yaml.find("first_peer_wait_s: 0.5"), std::string::npos)
       << lockstep.dog_agent_yaml;
-  EXPECT_EQ(lockstep.sheep_agent_yaml.find("peer_wait_timeout_s"), std::string::npos);
+  EXPECT_EQ(lockstep.dog_agent_yaml.find("peer_wait_timeout_s"), std::string::npos)
+      << "later ticks keep the short bound: " << lockstep.dog_agent_yaml;
+  EXPECT_EQ(lockstep.sheep_agent_yaml.find("first_peer_wait_s"), std::string::npos);
   request.realtime = true;
   const auto realtime =
       er::ProcessConfigs::make(er::plan_episode(er::parse_scenario(kBase, "t.yaml"), request));
-  EXPECT_EQ(realtime.dog_agent_yaml.find("peer_wait_timeout_s"), std::string::npos)
+  EXPECT_EQ(realtime.dog_agent_yaml.find("first_peer_wait_s"), std::string::npos)
       << realtime.dog_agent_yaml;
 }
 

@@ -463,8 +463,12 @@ bool AgentRuntime::ready_to_answer(SteadyClock::time_point now) const {
   const std::uint64_t prev = episode_.pending->tick - 1;
   if (host_->peers().has_all(prev) && host_->peers().count_at(prev) >= live_peer_writers())
     return true;
-  return std::chrono::duration<double>(now - episode_.pending_since).count() >=
-         config_.comm.peer_wait_timeout_s;
+  return std::chrono::duration<double>(now - episode_.pending_since).count() >= peer_wait_s();
+}
+
+double AgentRuntime::peer_wait_s() const {
+  return episode_.pending && episode_.pending->tick == 1 ? config_.comm.first_peer_wait_s
+                                                         : config_.comm.peer_wait_timeout_s;
 }
 
 bool AgentRuntime::in_start_barrier() const {
@@ -480,7 +484,7 @@ bool AgentRuntime::in_start_barrier() const {
 }
 
 double AgentRuntime::pending_wait_limit_s() const {
-  return in_start_barrier() ? config_.comm.startup_peer_wait_s : config_.comm.peer_wait_timeout_s;
+  return in_start_barrier() ? config_.comm.startup_peer_wait_s : peer_wait_s();
 }
 
 std::size_t AgentRuntime::live_peer_writers() const {

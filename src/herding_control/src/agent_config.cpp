@@ -71,6 +71,7 @@ void read_comm(const Node& n, CommConfig* c) {
   MapSchema(n)
       .real("liveliness_lease_s", &c->liveliness_lease_s, Range::between(0.01, 3600))
       .real("peer_wait_timeout_s", &c->peer_wait_timeout_s, Range::between(0, 60))
+      .real("first_peer_wait_s", &c->first_peer_wait_s, Range::between(0, 60))
       .real("resend_interval_s", &c->resend_interval_s, Range::between(0.001, 60))
       .real("warn_interval_s", &c->warn_interval_s, Range::between(0, 3600))
       .real("startup_peer_wait_s", &c->startup_peer_wait_s, Range::between(0, 3600))

@@ -116,6 +116,9 @@ class AgentRuntime {
   bool ready_to_answer(SteadyClock::time_point now) const;
   bool in_start_barrier() const;
   double pending_wait_limit_s() const;
+  // How long a lockstep tick waits for live peers' previous-tick signals: first_peer_wait_s
+  // for tick 1, peer_wait_timeout_s after.
+  double peer_wait_s() const;
   void note_missing_arena(SteadyClock::time_point now);
   // A WorldState writer was matched and none is now (run()'s thread only).
   bool world_left();

@@ -39,8 +39,11 @@ struct ControlConfig {
 struct CommConfig {
   double liveliness_lease_s = 0.5;    // offered on the ImmuneSignal and VelocityCommand writers
   double peer_wait_timeout_s = 0.05;  // lockstep: longest wait for a peer's previous-tick signal
-  double resend_interval_s = 0.05;    // a republished WorldState tick is re-answered this often
-  double warn_interval_s = 1.0;       // rate limit of bad-input warnings (per kind)
+  // Lockstep, tick 1: longest wait for a peer's tick-0 signal, which a reader that matched the
+  // peer's writer a moment before gets only with the writer's next heartbeat (issue 28).
+  double first_peer_wait_s = 0.05;
+  double resend_interval_s = 0.05;  // a republished WorldState tick is re-answered this often
+  double warn_interval_s = 1.0;     // rate limit of bad-input warnings (per kind)
   // Lockstep start barrier: the dogs of the episode (this one may be listed too). A dog holds
   // its answer to the first tick until it hears every other one on the bus (their signal
   // writers live), at most startup_peer_wait_s, so that whether a peer's first signal counts at
