@@ -4,47 +4,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "herding_testing/child_process.hpp"
+#include "herding_testing/episode_files.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string read_text(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p).rdbuf();
-  return s.str();
-}
-
-std::vector<fs::path> summaries(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().filename() == "summary.json") out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// A summary without what depends on the machine's speed and load (timing, the bus counters in
-// `faults`), as ReusedProcesses compares them; `degraded` is kept.
-nlohmann::json result_fields(const fs::path& summary) {
-  nlohmann::json j = nlohmann::json::parse(read_text(summary));
-  for (const char* k : {"cpu_s", "realtime_factor", "wall_phases_s", "wall_time_s", "faults"}) {
-    j.erase(k);
-  }
-  return j;
-}
-
-}  // namespace
+using herding_testing::read_text;
+using herding_testing::result_fields;
+using herding_testing::summaries;
 
 // Tests that a DDS batch of the plugin strategy on reused processes gives, episode for
 // episode, the results and trajectories of the same batch on fresh processes, in episodes that

@@ -2,15 +2,10 @@
 // scripts): the whole file as text, empty if it cannot be opened.
 #pragma once
 
-#include <fstream>
-#include <iterator>
-#include <string>
+#include "herding_testing/episode_files.hpp"
 
 namespace experiment_runner_test {
 
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using herding_testing::read_text;
 
 }  // namespace experiment_runner_test

@@ -12,31 +12,18 @@
 #include <sstream>
 
 #include "herding_testing/child_process.hpp"
+#include "herding_testing/episode_files.hpp"
 #include "herding_testing/poll_until.hpp"
 #include "immune_core/registry.hpp"
 
 namespace fs = std::filesystem;
 using herding_testing::ChildProcess;
+using herding_testing::read_text;
+using herding_testing::result_fields;
 using herding_testing::run;
+using herding_testing::summaries;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<fs::path> summaries(const std::string& dir) {
-  std::vector<fs::path> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().filename() == "summary.json") out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 // Log files under `dir` whose name ends with `suffix` (e.g. ".2.log": a second set).
 std::set<std::string> logs_ending(const std::string& dir, const std::string& suffix) {
@@ -49,18 +36,6 @@ std::set<std::string> logs_ending(const std::string& dir, const std::string& suf
     }
   }
   return out;
-}
-
-// A summary without what depends on the machine's speed: timing, and the bus counters in
-// `faults`, which count late re-sends and the like and vary from run to run with the load
-// whatever the processes (seen in CI: 2 stale commands in a fresh-process episode, whose
-// trajectories were identical). Whether a fault degraded the episode (`degraded`) is kept.
-nlohmann::json result_fields(const fs::path& summary) {
-  nlohmann::json j = nlohmann::json::parse(read_text(summary));
-  for (const char* k : {"cpu_s", "realtime_factor", "wall_phases_s", "wall_time_s", "faults"}) {
-    j.erase(k);
-  }
-  return j;
 }
 
 // The pid of the running `exe` whose command line names `text` (a test's own folder).
