@@ -51,6 +51,22 @@ std::optional<std::vector<std::string>> writer_partitions(dds_entity_t reader,
   return names;
 }
 
+std::vector<dds_instance_handle_t> matched_writers(dds_entity_t reader) {
+  // The call returns how many match, filling at most the room given; writers can match
+  // between two calls, so ask again until all fit.
+  std::vector<dds_instance_handle_t> handles(16);
+  for (;;) {
+    const dds_return_t n = check(
+        dds_get_matched_publications(reader, handles.data(), handles.size()),
+        "dds_get_matched_publications");
+    if (static_cast<std::size_t>(n) <= handles.size()) {
+      handles.resize(static_cast<std::size_t>(n));
+      return handles;
+    }
+    handles.resize(static_cast<std::size_t>(n) + 16);
+  }
+}
+
 bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
   if (!e) return false;

@@ -31,4 +31,13 @@ bool WriterIdentities::speaks_for(dds_instance_handle_t writer, const std::strin
   return partitions_entitle(it->second, identity, secured_);
 }
 
+void WriterIdentities::remember(const std::vector<dds_instance_handle_t>& writers) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (dds_instance_handle_t w : writers) {
+    if (partitions_.count(w)) continue;
+    std::optional<std::vector<std::string>> found = lookup_(w);
+    if (found) partitions_.emplace(w, std::move(*found));
+  }
+}
+
 }  // namespace herding_dds

@@ -47,6 +47,46 @@ TEST(WriterIdentities, LooksEachWriterUpOnceAndRefusesAnUnmatchedOne) {
   EXPECT_EQ(lookups[1], 1);
 }
 
+// Tests that a writer remembered while it was matched still speaks for its identity after it
+// left (its last samples taken late), and that remembering looks up each writer once.
+TEST(WriterIdentities, AWriterRememberedAtMatchingSpeaksForItsIdentityAfterLeaving) {
+  bool matched = true;
+  int lookups = 0;
+  herding_dds::WriterIdentities ids(
+      [&](dds_instance_handle_t) -> std::optional<std::vector<std::string>> {
+        ++lookups;
+        if (!matched) return std::nullopt;
+        return std::vector<std::string>{"", "dog_1"};
+      },
+      true);
+  ids.remember({1});
+  ids.remember({1});
+  matched = false;
+  EXPECT_TRUE(ids.speaks_for(1, "dog_1"));
+  EXPECT_FALSE(ids.speaks_for(1, "sheep"));
+  EXPECT_EQ(lookups, 1);
+}
+
+// Tests that matched_writers lists every writer a reader matches, past the first guess of room.
+TEST(WriterIdentities, MatchedWritersListsEveryMatchedWriter) {
+  herding_dds::Participant p;
+  herding_dds::Reader<herding_dds_test_Keyless> reader(p, "identity_list_test",
+                                                       herding_dds::QosProfile::kEvents);
+  std::vector<std::unique_ptr<herding_dds::Writer<herding_dds_test_Keyless>>> writers;
+  for (int i = 0; i < 20; ++i) {
+    writers.push_back(std::make_unique<herding_dds::Writer<herding_dds_test_Keyless>>(
+        p, "identity_list_test", herding_dds::QosProfile::kEvents));
+  }
+  ASSERT_TRUE(reader.wait_for_writers(20, 10.0));
+  std::vector<dds_instance_handle_t> listed = herding_dds::matched_writers(reader.handle());
+  ASSERT_EQ(listed.size(), 20u);
+  for (const auto& w : writers) {
+    dds_instance_handle_t h = 0;
+    ASSERT_EQ(dds_get_instance_handle(w->handle(), &h), DDS_RETCODE_OK);
+    EXPECT_NE(std::find(listed.begin(), listed.end(), h), listed.end());
+  }
+}
+
 // Tests that a reader learns the partitions a matched writer publishes in (the writer's
 // QoS, as Writer's `partitions` set it), and the default partition of one without any.
 TEST(WriterIdentities, AReaderSeesTheMatchedWritersPartitions) {

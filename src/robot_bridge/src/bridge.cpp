@@ -87,6 +87,16 @@ struct Bridge::Impl {
     }
     waitset.attach_reader(command_reader.handle(), kTokenCommands);
     waitset.attach_reader(estop_reader.handle(), kTokenEStop);
+    // A command writer's identity is learnt when it matches, so the commands of a writer that
+    // writes and leaves before the control loop takes them are still judged by who wrote them.
+    command_reader.listen(herding_dds::ReaderCallbacks{
+        {},
+        [this, reader = command_reader.handle()](const dds_subscription_matched_status_t&) {
+          command_identities.remember(herding_dds::matched_writers(reader));
+        },
+        {},
+        {}});
+    command_identities.remember(herding_dds::matched_writers(command_reader.handle()));
     std::random_device rd;
     session_id = rd();
     publish_arena();
@@ -324,17 +334,18 @@ struct Bridge::Impl {
   BridgeOptions options;
   std::chrono::steady_clock::time_point start;
   herding_dds::Participant participant;
+  // Before command_reader: its listener uses this until the reader is deleted.
+  herding_dds::WriterIdentities command_identities{[this](dds_instance_handle_t w) {
+                                                     return herding_dds::writer_partitions(
+                                                         command_reader.handle(), w);
+                                                   },
+                                                   participant.security().has_value()};
   herding_dds::Writer<herding_msgs::WorldState> world_state_writer;
   herding_dds::Writer<herding_msgs::Clock> clock_writer;
   herding_dds::Writer<herding_msgs::ArenaInfo> arena_writer;
   herding_dds::Reader<herding_msgs::VelocityCommand> command_reader;
   herding_dds::Reader<Bool> estop_reader;
   std::map<std::uint32_t, Role> robot_roles;  // the fleet's, from config
-  herding_dds::WriterIdentities command_identities{[this](dds_instance_handle_t w) {
-                                                     return herding_dds::writer_partitions(
-                                                         command_reader.handle(), w);
-                                                   },
-                                                   participant.security().has_value()};
   herding_dds::WaitSet waitset;
   std::unique_ptr<UdpFleetLink> link;
   std::unique_ptr<Ros2Fleet> ros2;

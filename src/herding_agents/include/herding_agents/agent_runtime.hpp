@@ -150,13 +150,13 @@ class AgentRuntime {
 
   // Which dog each peer's signal writer speaks for; before the readers (their listeners use it).
   herding_dds::WriterTracker signal_writers_;
+  // Which identity each peer's signal writer presents: dog N's signals only from dog_N's.
+  std::unique_ptr<herding_dds::WriterIdentities> signal_identities_;
   herding_dds::Reader<herding_msgs::WorldState> world_reader_;
   herding_dds::Reader<herding_msgs::ArenaInfo> arena_reader_;
   herding_dds::Writer<herding_msgs::VelocityCommand> command_writer_;
   std::unique_ptr<herding_dds::Reader<herding_msgs::ImmuneSignal>> signal_reader_;
   std::unique_ptr<herding_dds::Writer<herding_msgs::ImmuneSignal>> signal_writer_;
-  // Which identity each peer's signal writer presents: dog N's signals only from dog_N's.
-  std::unique_ptr<herding_dds::WriterIdentities> signal_identities_;
   herding_dds::WaitSet waitset_;
   std::atomic<bool> stop_{false};
   bool saw_world_writer_ = false;  // world_left()

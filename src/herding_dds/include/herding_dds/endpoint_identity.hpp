@@ -23,6 +23,9 @@ std::optional<std::string> writer_participant_guid(dds_entity_t reader,
 // nullopt when that writer is not matched (any more). writer_identities.hpp says what for.
 std::optional<std::vector<std::string>> writer_partitions(dds_entity_t reader,
                                                           dds_instance_handle_t writer);
+// The writers `reader` matches now (their instance handles, as in a sample's
+// publication_handle).
+std::vector<dds_instance_handle_t> matched_writers(dds_entity_t reader);
 // Whether `reader` still matches `writer` (a writer that went away is no longer matched).
 bool matches_writer(dds_entity_t reader, dds_instance_handle_t writer);
 // The readers of participant `guid` (participant_guid's form) that `writer` has matched.

@@ -41,6 +41,11 @@ class WriterIdentities {
   // Whether `writer` (a sample's publication_handle) may speak for `identity`. A writer that is
   // no longer matched may not. Any thread.
   bool speaks_for(dds_instance_handle_t writer, const std::string& identity);
+  // Looks up the writers not yet known while they are matched. Call it when the reader
+  // matches a writer (on_subscription_matched, with matched_writers(reader)): a sample taken
+  // after its writer left, as from a writer that writes and exits, is then still judged by
+  // who wrote it, not refused for a lookup that came too late. Any thread.
+  void remember(const std::vector<dds_instance_handle_t>& writers);
 
  private:
   Lookup lookup_;
