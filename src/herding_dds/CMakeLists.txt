@@ -5,6 +5,7 @@ find_package(herding_cmake REQUIRED)
 herding_package()
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # reads the validity of DDS Security identities (security.cpp)
 
 add_library(herding_dds SHARED
   src/error.cpp src/domain_config.cpp src/participant.cpp src/qos.cpp src/listeners.cpp
@@ -14,7 +15,8 @@ add_library(herding_dds SHARED
   src/episode_channel.cpp src/writer_identities.cpp)
 target_include_directories(herding_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(herding_dds PUBLIC CycloneDDS::ddsc Threads::Threads
+  PRIVATE OpenSSL::Crypto)
 add_library(herding_dds::herding_dds ALIAS herding_dds)
 # Cyclone's DDS Security plugins: Debian ships them beside libddsc, outside the linker's path.
 find_path(HERDING_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so

@@ -9,6 +9,8 @@
   <buildtool_depend>herding_cmake</buildtool_depend>
   <!-- ROS 2's cyclonedds (Debian: cyclonedds-dev), idlc included (Debian: cyclonedds-tools) -->
   <depend>cyclonedds</depend>
+  <!-- OpenSSL 3: an identity's certificate validity, checked before Cyclone is handed it -->
+  <depend>libssl-dev</depend>
   <test_depend>gtest</test_depend>
   <test_depend>herding_testing</test_depend>
   <!-- tools/make-security makes the DDS Security credentials; the attack tests run it -->
