@@ -95,18 +95,16 @@ AgentRuntime::AgentRuntime(const herding_dds::Participant& participant, const Ag
     // A peer appearing (or going) can complete the start barrier or end a peer wait.
     // A signal writer's identity is learnt when it matches (writer_identities.hpp), so the
     // last signals of a dog that then leaves are still judged by who wrote them.
-    signal_reader_->listen(
-        herding_dds::ReaderCallbacks{[this] { on_bus_data(); },
-                                     [this, reader = signal_reader_->handle()](
-                                         const dds_subscription_matched_status_t&) {
-                                       signal_identities_->remember(
-                                           herding_dds::matched_writers(reader));
-                                     },
-                                     [this](const dds_liveliness_changed_status_t& status) {
-                                       signal_writers_.on_liveliness_changed(status);
-                                       on_bus_data();
-                                     },
-                                     {}});
+    signal_reader_->listen(herding_dds::ReaderCallbacks{
+        [this] { on_bus_data(); },
+        [this, reader = signal_reader_->handle()](const dds_subscription_matched_status_t&) {
+          signal_identities_->remember(herding_dds::matched_writers(reader));
+        },
+        [this](const dds_liveliness_changed_status_t& status) {
+          signal_writers_.on_liveliness_changed(status);
+          on_bus_data();
+        },
+        {}});
     signal_identities_->remember(herding_dds::matched_writers(signal_reader_->handle()));
   }
   {

@@ -56,9 +56,9 @@ std::vector<dds_instance_handle_t> matched_writers(dds_entity_t reader) {
   // between two calls, so ask again until all fit.
   std::vector<dds_instance_handle_t> handles(16);
   for (;;) {
-    const dds_return_t n = check(
-        dds_get_matched_publications(reader, handles.data(), handles.size()),
-        "dds_get_matched_publications");
+    const dds_return_t n =
+        check(dds_get_matched_publications(reader, handles.data(), handles.size()),
+              "dds_get_matched_publications");
     if (static_cast<std::size_t>(n) <= handles.size()) {
       handles.resize(static_cast<std::size_t>(n));
       return handles;

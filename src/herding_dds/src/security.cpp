@@ -24,8 +24,8 @@ std::string plugin(const char* name) {
 std::string file_uri(const std::string& path) { return "file:" + path; }
 
 std::string where(const SecurityFiles& f) {
-  return "DDS Security (" + std::string(kSecurityDirEnv) + "=" + f.dir + ", " + kIdentityEnv +
-         "=" + f.identity + "): ";
+  return "DDS Security (" + std::string(kSecurityDirEnv) + "=" + f.dir + ", " + kIdentityEnv + "=" +
+         f.identity + "): ";
 }
 
 std::string printed(const ASN1_TIME* t) {
@@ -66,7 +66,8 @@ void check_permissions_validity(const SecurityFiles& f, const std::string& path)
     const std::size_t a = text.find(open);
     if (a == std::string::npos) return {};
     const std::size_t b = text.find(close, a);
-    return b == std::string::npos ? std::string() : text.substr(a + open.size(), b - a - open.size());
+    return b == std::string::npos ? std::string()
+                                  : text.substr(a + open.size(), b - a - open.size());
   };
   const std::string not_after = value("not_after");
   const std::string not_before = value("not_before");

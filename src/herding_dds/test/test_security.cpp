@@ -76,11 +76,11 @@ printf '[ca]\ndefault_ca=t\n[t]\ndatabase=old.txt\nnew_certs_dir=.\ndefault_md=s
 openssl req -new -key dog_1/key.pem -sha256 -subj /C=NL/O=herding/CN=dog_1 -out old.csr
 openssl ca -batch -config old.cnf -keyfile ca.key -cert ca.pem -in old.csr -notext -preserveDN \
   -startdate 20200101000000Z -enddate 20200102000000Z -out dog_1/cert.pem
-)")) << dir << "/test_script.log";
+)")) << dir
+     << "/test_script.log";
   std::string error = join_error(dir, "dog_1");
   EXPECT_NE(error.find("the certificate " + dir + "/dog_1/cert.pem expired on Jan  2 00:00:00 " +
-                       "2020 GMT; peers refuse it (renew: tools/make-security " + dir +
-                       " --renew"),
+                       "2020 GMT; peers refuse it (renew: tools/make-security " + dir + " --renew"),
             std::string::npos)
       << error;
   ASSERT_TRUE(run_in(dir, R"(
@@ -88,7 +88,8 @@ cp cert.valid dog_1/cert.pem
 sed 's#<not_after>[^<]*</not_after>#<not_after>2020-01-02T00:00:00</not_after>#' \
   dog_1/permissions.xml > old.xml
 openssl smime -sign -in old.xml -text -out dog_1/permissions.p7s -signer ca.pem -inkey ca.key
-)")) << dir << "/test_script.log";
+)")) << dir
+     << "/test_script.log";
   error = join_error(dir, "dog_1");
   EXPECT_NE(error.find("the permissions " + dir +
                        "/dog_1/permissions.p7s expired on 2020-01-02T00:00:00 UTC"),
