@@ -119,11 +119,13 @@ Episode* IdentityAttacks::baseline_ = nullptr;
 Rogue rogue_named(const std::string& name) {
   if (name == "dog2_commands_sheep11") return {"cmd", "11", "dog_2", {"wrong_identity_commands"}};
   if (name == "sheep_drives_dog1") return {"cmd", "1", "sheep", {"wrong_identity_commands"}};
-  // The runner refuses them for the record, dog 1's agent for its decisions.
+  // The runner refuses them for the record, dog 1's agent for its decisions, and dog 2's as
+  // signals of its own id from another writer.
   return {"signal",
           "2",
           "dog_1",
-          {"rejected.immune_signal.wrong_identity", "agent.immune_signal.wrong_identity"}};
+          {"rejected.immune_signal.wrong_identity", "agent.immune_signal.wrong_identity",
+           "agent.immune_signal.own_id"}};
 }
 
 }  // namespace
@@ -155,13 +157,17 @@ TEST_P(IdentityAttacks, ForgeryForAnotherRobotIsRefusedAndResultUnchanged) {
     EXPECT_GT(fault(ep.summary, kind), 0u)
         << "no " << kind << " among " << ep.summary["faults"].dump();
   }
+  // A refused writer is no peer to wait for: dog 2, which dropped the signals "of its own id"
+  // unjudged, counted the rogue live and waited for it on 313-337 of about 316 ticks.
+  EXPECT_LT(fault(ep.summary, "peer_wait_timeouts"), 30u) << ep.summary["faults"].dump();
   std::printf(
       "%s: outcome %s, %s ticks; refused:", (name + (rogue_first ? " before" : " after")).c_str(),
       ep.summary["outcome"].dump().c_str(), ep.summary["ticks"].dump().c_str());
   for (const std::string& kind : rogue.refused) {
     std::printf(" %s=%llu", kind.c_str(), static_cast<unsigned long long>(fault(ep.summary, kind)));
   }
-  std::printf("\n");
+  std::printf(" peer_wait_timeouts=%llu\n",
+              static_cast<unsigned long long>(fault(ep.summary, "peer_wait_timeouts")));
 }
 
 INSTANTIATE_TEST_SUITE_P(ValidKeyOfAnotherRobot, IdentityAttacks,

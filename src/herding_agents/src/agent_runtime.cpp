@@ -286,7 +286,15 @@ void AgentRuntime::drain_signals() {
   signal_reader_->take([&](const herding_msgs::ImmuneSignal& msg, const dds_sample_info_t& info) {
     // No data: the last writer went away; each writer's loss comes from signal_writers_.
     if (!info.valid_data) return;
-    if (msg.sender == self_id_) return;  // our own broadcast
+    if (msg.sender == self_id_) {
+      // Our own broadcast never comes back (ignore_own_participant): this is another writer
+      // using our id. Judged forged, so it is no peer to wait for: counted live and never
+      // heard, it made this dog wait out its peer timeout on every tick.
+      episode_.forged_signal_writers.insert(info.publication_handle);
+      diag_->drop("immune_signal.own_id",
+                  "sender " + std::to_string(msg.sender) + " (this dog) from another writer");
+      return;
+    }
     auto signal = validator_.immune_signal(msg);
     if (!signal || !from_pinned_sender(msg.sender, info.publication_handle)) return;
     // Only the sender's own writer speaks for it: a forger's writer must not keep a dead dog
@@ -507,7 +515,19 @@ std::size_t AgentRuntime::live_peer_writers() const {
     if (herding_dds::matches_writer(signal_reader_->handle(), w)) ++still_matched;
   }
   const auto alive = static_cast<std::size_t>(status.alive_count);
-  return alive > still_matched ? alive - still_matched : 0;
+  const std::size_t live = alive > still_matched ? alive - still_matched : 0;
+  // Peers are dogs, not writers: on a secured bus two writers of one identity (a leaked key
+  // beside its dog, silent until it forges) are one peer, heard when that dog is, and a
+  // writer of this dog's own identity is none.
+  std::set<std::string> identities;
+  const std::string own = herding_dds::dog_identity(self_id_);
+  for (dds_instance_handle_t w : herding_dds::matched_writers(signal_reader_->handle())) {
+    if (rejected.count(w)) continue;
+    const std::optional<std::string> identity = signal_identities_->identity_of(w);
+    if (!identity) return live;  // unsecured, or not judged: count writers
+    if (*identity != own) identities.insert(*identity);
+  }
+  return std::min(live, identities.size());
 }
 
 void AgentRuntime::answer(SteadyClock::time_point now) {

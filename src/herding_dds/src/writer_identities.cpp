@@ -31,6 +31,21 @@ bool WriterIdentities::speaks_for(dds_instance_handle_t writer, const std::strin
   return partitions_entitle(it->second, identity, secured_);
 }
 
+std::optional<std::string> WriterIdentities::identity_of(dds_instance_handle_t writer) {
+  if (!secured_) return std::nullopt;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = partitions_.find(writer);
+  if (it == partitions_.end()) {
+    std::optional<std::vector<std::string>> found = lookup_(writer);
+    if (!found) return std::nullopt;
+    it = partitions_.emplace(writer, std::move(*found)).first;
+  }
+  for (const std::string& p : it->second) {
+    if (!p.empty()) return p;
+  }
+  return std::nullopt;
+}
+
 void WriterIdentities::remember(const std::vector<dds_instance_handle_t>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (dds_instance_handle_t w : writers) {

@@ -67,6 +67,21 @@ TEST(WriterIdentities, AWriterRememberedAtMatchingSpeaksForItsIdentityAfterLeavi
   EXPECT_EQ(lookups, 1);
 }
 
+// Tests that a writer's identity is its partition other than "" on a secured bus, and that
+// an unsecured bus, where partitions prove nothing, names no identity.
+TEST(WriterIdentities, IdentityOfAWriterIsItsOwnPartitionOnASecuredBusOnly) {
+  const auto lookup = [](dds_instance_handle_t w) -> std::optional<std::vector<std::string>> {
+    if (w == 1) return std::vector<std::string>{"", "dog_4"};
+    if (w == 2) return std::vector<std::string>{""};
+    return std::nullopt;
+  };
+  herding_dds::WriterIdentities secured(lookup, true), unsecured(lookup, false);
+  EXPECT_EQ(secured.identity_of(1), std::optional<std::string>("dog_4"));
+  EXPECT_EQ(secured.identity_of(2), std::nullopt);
+  EXPECT_EQ(secured.identity_of(3), std::nullopt);
+  EXPECT_EQ(unsecured.identity_of(1), std::nullopt);
+}
+
 // Tests that matched_writers lists every writer a reader matches, past the first guess of room.
 TEST(WriterIdentities, MatchedWritersListsEveryMatchedWriter) {
   herding_dds::Participant p;

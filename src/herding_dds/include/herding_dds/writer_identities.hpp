@@ -46,6 +46,9 @@ class WriterIdentities {
   // after its writer left, as from a writer that writes and exits, is then still judged by
   // who wrote it, not refused for a lookup that came too late. Any thread.
   void remember(const std::vector<dds_instance_handle_t>& writers);
+  // The identity `writer` presents: its partition other than "" (secured bus only; nullopt on
+  // an unsecured one, where a partition proves nothing, or for a writer not matched).
+  std::optional<std::string> identity_of(dds_instance_handle_t writer);
 
  private:
   Lookup lookup_;
