@@ -117,6 +117,19 @@ void EpisodeMonitor::note_signal(std::uint32_t dog_id, std::uint64_t tick, bool 
   if (finished()) return;
   held_signals_.push_back({tick, dog_id, motion_level, target_sheep_id, chosen_antibody});
   auto [it, fresh] = signalled_through_.emplace(dog_id, tick);
+  if (fresh && expect_signal_every_tick_) {
+    // The first signal of a dog present at start: lockstep has it answer every tick from 0,
+    // so those before it are lost. A dog spawned later starts answering when its process is
+    // up, some ticks after its robot appears: not counted.
+    bool at_start = false;
+    for (const auto* d : scenario_.dogs_list())
+      at_start = at_start || (d->id == dog_id && d->present_at_start);
+    if (at_start && tick > 0) {
+      missing_signals_ += tick;
+      note_event(static_cast<double>(tick) / scenario_.control_rate_hz, "signals_missing",
+                 {{"dog", name_of(dog_id)}, {"first", 0}, {"last", tick - 1}});
+    }
+  }
   if (!fresh) {
     if (expect_signal_every_tick_ && tick > it->second + 1) {
       missing_signals_ += tick - it->second - 1;

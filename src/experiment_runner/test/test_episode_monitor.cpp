@@ -292,6 +292,21 @@ TEST(EpisodeMonitor, LostDogSignalsAreCountedInLockstepOnly) {
   }
 }
 
+// Tests that in lockstep the signals a dog present at start lost before its first one (ticks
+// 0-1 here) are counted in missing_signals and make the episode degraded (issue 28).
+TEST(EpisodeMonitor, SignalsLostBeforeADogsFirstAreCountedInLockstep) {
+  const auto s = scenario();
+  er::EpisodeMonitor m(plan(s, 1), "test");
+  m.expect_signal_every_tick(true);
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    m.observe(at(k, 0.0, 0.0));
+    if (k >= 2) m.note_signal(1, k, false, 11, -1);
+  }
+  const auto j = m.summary();
+  EXPECT_EQ(j["missing_signals"], 2);
+  EXPECT_EQ(j["degraded"], true);
+}
+
 // Tests that a success reached after a controller was lost is flagged degraded, and that
 // every fault is counted in summary.json and listed (bounded) in events.jsonl and the text.
 TEST(EpisodeMonitor, LostControllerMakesASuccessDegradedAndFaultsAreListed) {
