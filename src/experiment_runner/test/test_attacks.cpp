@@ -2,7 +2,6 @@
 // loopback domain forges each kind of sample issue 17 found accepted; the episode's result
 // must be the one it has without the rogue, and the forgeries must show as refused faults.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "attacked_run.hpp"
 #include "herding_testing/child_process.hpp"
 
 namespace fs = std::filesystem;
@@ -68,16 +68,10 @@ Episode run_episode(const std::string& name, const std::string& rogue_mode,
     argv.push_back("--insecure");
   }
   ChildProcess runner(argv);
-  const int rc = runner.wait_exit(150.0);
-  EXPECT_NE(rc, ChildProcess::kRunning) << name << ": the runner hung";
-  EXPECT_EQ(rc, 0) << name << ": runner exit " << rc << "\n" << runner.output_tail();
-  ep.log = runner.output();
-  if (rogue) {
-    // It says so on its first forgery; by the runner's end that has happened or never will.
-    ep.attacked = rogue->wait_for_line("attacking", 1.0).has_value();
-    rogue->stop(SIGTERM, 3.0);
-    ep.log += rogue->output();
-  }
+  const experiment_runner_test::AttackedRun run =
+      experiment_runner_test::finish_attacked_run(name, runner, rogue);
+  ep.log = run.log;
+  ep.attacked = run.attacked;
   ep.summary = read_json(out + "/summary.json");
   return ep;
 }

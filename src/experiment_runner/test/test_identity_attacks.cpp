@@ -5,7 +5,6 @@
 // tick it sees) and after it (joining at tick 25). Every forgery must be refused and counted,
 // and the result must be the secured run's without the rogue.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "attacked_run.hpp"
 #include "herding_dds/endpoint_identity.hpp"
 #include "herding_dds/error.hpp"
 #include "herding_dds/participant.hpp"
@@ -75,15 +75,10 @@ Episode run_episode(const std::string& name, const std::string& creds,
   ChildProcess runner(
       {EXPERIMENT_RUNNER_EXE, "run", kScenario, "--out", out, "--no-figures", "--secure", creds});
   if (rogue && !rogue_first) start_rogue();
-  const int rc = runner.wait_exit(150.0);
-  EXPECT_NE(rc, ChildProcess::kRunning) << name << ": the runner hung";
-  EXPECT_EQ(rc, 0) << name << ": runner exit " << rc << "\n" << runner.output_tail();
-  ep.log = runner.output();
-  if (rogue_process) {
-    ep.attacked = rogue_process->wait_for_line("attacking", 1.0).has_value();
-    rogue_process->stop(SIGTERM, 3.0);
-    ep.log += rogue_process->output();
-  }
+  const experiment_runner_test::AttackedRun run =
+      experiment_runner_test::finish_attacked_run(name, runner, rogue_process);
+  ep.log = run.log;
+  ep.attacked = run.attacked;
   std::ifstream in(out + "/summary.json");
   ep.summary = nlohmann::json::parse(in, nullptr, false);
   return ep;

@@ -20,27 +20,28 @@ bool partitions_entitle(const std::vector<std::string>& partitions, const std::s
 WriterIdentities::WriterIdentities(Lookup lookup, bool secured)
     : lookup_(std::move(lookup)), secured_(secured) {}
 
-bool WriterIdentities::speaks_for(dds_instance_handle_t writer, const std::string& identity) {
-  std::lock_guard<std::mutex> lock(mutex_);
+const std::vector<std::string>* WriterIdentities::partitions_of(dds_instance_handle_t writer) {
   auto it = partitions_.find(writer);
   if (it == partitions_.end()) {
     std::optional<std::vector<std::string>> found = lookup_(writer);
-    if (!found) return false;
+    if (!found) return nullptr;
     it = partitions_.emplace(writer, std::move(*found)).first;
   }
-  return partitions_entitle(it->second, identity, secured_);
+  return &it->second;
+}
+
+bool WriterIdentities::speaks_for(dds_instance_handle_t writer, const std::string& identity) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::vector<std::string>* partitions = partitions_of(writer);
+  return partitions && partitions_entitle(*partitions, identity, secured_);
 }
 
 std::optional<std::string> WriterIdentities::identity_of(dds_instance_handle_t writer) {
   if (!secured_) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = partitions_.find(writer);
-  if (it == partitions_.end()) {
-    std::optional<std::vector<std::string>> found = lookup_(writer);
-    if (!found) return std::nullopt;
-    it = partitions_.emplace(writer, std::move(*found)).first;
-  }
-  for (const std::string& p : it->second) {
+  const std::vector<std::string>* partitions = partitions_of(writer);
+  if (!partitions) return std::nullopt;
+  for (const std::string& p : *partitions) {
     if (!p.empty()) return p;
   }
   return std::nullopt;
@@ -48,11 +49,7 @@ std::optional<std::string> WriterIdentities::identity_of(dds_instance_handle_t w
 
 void WriterIdentities::remember(const std::vector<dds_instance_handle_t>& writers) {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (dds_instance_handle_t w : writers) {
-    if (partitions_.count(w)) continue;
-    std::optional<std::vector<std::string>> found = lookup_(w);
-    if (found) partitions_.emplace(w, std::move(*found));
-  }
+  for (dds_instance_handle_t w : writers) partitions_of(w);
 }
 
 }  // namespace herding_dds

@@ -51,6 +51,10 @@ class WriterIdentities {
   std::optional<std::string> identity_of(dds_instance_handle_t writer);
 
  private:
+  // The cached partitions of `writer`, looked up on first use; nullptr when it is not matched
+  // (and not yet known). Caller holds mutex_.
+  const std::vector<std::string>* partitions_of(dds_instance_handle_t writer);
+
   Lookup lookup_;
   bool secured_;
   std::mutex mutex_;
