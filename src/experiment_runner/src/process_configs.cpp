@@ -46,11 +46,50 @@ void emit_faults(YAML::Emitter& y, const Scenario& s) {
   y << YAML::EndSeq;
 }
 
+// The agents' comm block: start barrier, readers to wait for, the world's robots, and in
+// lockstep the first tick's peer wait.
+void emit_comm(YAML::Emitter& y, const EpisodePlan& plan, bool dogs) {
+  // The lockstep start barrier (herding_agents CommConfig): every dog present at the start
+  // hears the others before the first tick, so runs do not depend on discovery timing; and
+  // with the runner recording, every agent's first command waits until the recorder's reader
+  // matched too, or the recording would lack the commands of the first ticks.
+  const Scenario& s = plan.scenario;
+  const bool recorded = plan.recorded;
+  y << YAML::Key << "comm" << YAML::Value << YAML::BeginMap;
+  if (dogs) {
+    y << YAML::Key << "start_with_dogs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto* d : s.dogs_list()) {
+      if (d->present_at_start) y << d->id;
+    }
+    y << YAML::EndSeq;
+  }
+  y << YAML::Key << "command_readers" << YAML::Value << (recorded ? 2 : 0);  // world, recorder
+  if (dogs) y << YAML::Key << "signal_readers" << YAML::Value << (recorded ? 1 : 0);  // recorder
+  // Every robot of the scenario, those joining later too: the agents refuse any state of
+  // more or other robots before reading it (issue 28's floods), as the runner's BusGuard does.
+  y << YAML::Key << "world_robots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const auto& r : s.robots) y << r.id;
+  y << YAML::EndSeq;
+  if (dogs && !plan.realtime) {
+    // Lockstep: a live peer's signal of tick k-1 is on its way (sent before its command of
+    // k-1, which the world had before it published k); only its delivery can be late. A dog
+    // that gives up first decides on part of the broadcast and the episode differs from in
+    // process: with two CPU hogs per core, tick 1 was decided without the peer's tick-0
+    // signal, which a reader that matched a moment before gets with the writer's next
+    // heartbeat (issue 28). So for that one wait as long as a silent peer may still be live,
+    // its liveliness lease; a dead one is dropped when that runs out. Later ticks keep the
+    // short bound: a live writer that never answers (a rogue's, before the agents judged it
+    // forged; a stopped process) cost a lease-long wait, 0.5 s, every tick.
+    const herding_control::CommConfig comm;
+    y << YAML::Key << "first_peer_wait_s" << YAML::Value << comm.liveliness_lease_s;
+  }
+  y << YAML::EndMap;
+}
+
 std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
   const Scenario& s = plan.scenario;
   const TeamSpec& team = dogs ? s.dogs : s.sheep;
   const BehaviourSpec& behaviour = dogs ? plan.strategy : plan.sheep_model;
-  const bool recorded = plan.recorded;
   const std::string memory_load = dogs ? plan.memory_load_dir : "";
   const std::string memory_save = dogs ? plan.memory_save_dir : "";
   YAML::Emitter y;
@@ -85,39 +124,7 @@ std::string agent_yaml(const EpisodePlan& plan, bool dogs) {
   y << YAML::Key << "default_dt_s" << YAML::Value << 1.0 / s.control_rate_hz;
   y << YAML::Key << "robot_radius_m" << YAML::Value << s.robot_radius_m;
   y << YAML::EndMap;
-  // The lockstep start barrier (herding_agents CommConfig): every dog present at the start
-  // hears the others before the first tick, so runs do not depend on discovery timing; and
-  // with the runner recording, every agent's first command waits until the recorder's reader
-  // matched too, or the recording would lack the commands of the first ticks.
-  y << YAML::Key << "comm" << YAML::Value << YAML::BeginMap;
-  if (dogs) {
-    y << YAML::Key << "start_with_dogs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const auto* d : s.dogs_list()) {
-      if (d->present_at_start) y << d->id;
-    }
-    y << YAML::EndSeq;
-  }
-  y << YAML::Key << "command_readers" << YAML::Value << (recorded ? 2 : 0);  // world, recorder
-  if (dogs) y << YAML::Key << "signal_readers" << YAML::Value << (recorded ? 1 : 0);  // recorder
-  // Every robot of the scenario, those joining later too: the agents refuse any state of
-  // more or other robots before reading it (issue 28's floods), as the runner's BusGuard does.
-  y << YAML::Key << "world_robots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const auto& r : s.robots) y << r.id;
-  y << YAML::EndSeq;
-  if (dogs && !plan.realtime) {
-    // Lockstep: a live peer's signal of tick k-1 is on its way (sent before its command of
-    // k-1, which the world had before it published k); only its delivery can be late. A dog
-    // that gives up first decides on part of the broadcast and the episode differs from in
-    // process: with two CPU hogs per core, tick 1 was decided without the peer's tick-0
-    // signal, which a reader that matched a moment before gets with the writer's next
-    // heartbeat (issue 28). So for that one wait as long as a silent peer may still be live,
-    // its liveliness lease; a dead one is dropped when that runs out. Later ticks keep the
-    // short bound: a rogue flooding the signal topic crowds real signals out of the readers'
-    // history, and a lease-long wait for each cost 0.5 s a tick (test_identity_attacks).
-    const herding_control::CommConfig comm;
-    y << YAML::Key << "first_peer_wait_s" << YAML::Value << comm.liveliness_lease_s;
-  }
-  y << YAML::EndMap;
+  emit_comm(y, plan, dogs);
   emit_faults(y, s);
   if (!memory_load.empty() || !memory_save.empty()) {
     y << YAML::Key << "memory" << YAML::Value << YAML::BeginMap;
