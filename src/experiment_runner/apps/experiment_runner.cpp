@@ -266,7 +266,8 @@ CLI::App* add_batch_command(CLI::App& app, BatchArgs& a) {
                   "DDS: new world and agent processes for every episode (default: each job "
                   "keeps its processes from one episode to the next)");
   add_security_options(batch, a.security);
-  batch->add_flag("--no-figures", a.no_figures, "skip plot_batch.py");
+  batch->add_flag("--no-figures", a.no_figures,
+                  "skip plot_batch.py and the figures of the episodes --keep keeps");
   batch
       ->add_option("--carry-memory", a.carry_memory,
                    "K: seeds run in sequences of K per strategy, each episode starting from the "
@@ -651,6 +652,7 @@ int batch_command(const BatchArgs& a, const std::function<bool()>& interrupted) 
   o.carry_memory = a.carry_memory;
   if (a.carry_memory > 0) er::check_has_memory_base(s, o.strategies, "--carry-memory");
   o.keep = a.keep;
+  o.episode_figures = !a.no_figures;
   o.seeds = a.seeds;
   o.first_seed = a.first;
   o.jobs = a.jobs;

@@ -301,14 +301,15 @@ std::vector<std::string> episode_argv(const BatchOptions& o, const BatchItem& it
   return argv;
 }
 
-// --keep: an episode that is kept gets its figures; one that is not loses trajectories.csv
-// and events.jsonl (written because it might have failed), DDS runs their bus.mcap too.
-void keep_or_drop_trajectories(const std::string& keep, const std::string& dir) {
+// --keep: an episode that is kept gets its figures (unless `figures` is off); one that is
+// not loses trajectories.csv and events.jsonl (written because it might have failed), DDS
+// runs their bus.mcap too.
+void keep_or_drop_trajectories(const std::string& keep, bool figures, const std::string& dir) {
   if (keep == "none") return;
   const auto j = read_summary(dir + "/summary.json");
   const bool success = j && text(*j, "outcome", "") == "success";
   if (keep == "all" || !success) {
-    if (j) run_plot_script(find_plot_script("plot_episode.py"), dir);
+    if (j && figures) run_plot_script(find_plot_script("plot_episode.py"), dir);
     return;
   }
   std::error_code ec;
@@ -414,7 +415,7 @@ class ReusedBatch {
     ++rep_.ran;
     unfinished_.erase(it.dir);
     check_ended(it.strategy + "/" + std::to_string(it.seed), how, w.log, it, rep_);
-    keep_or_drop_trajectories(o_.keep, it.dir);
+    keep_or_drop_trajectories(o_.keep, o_.episode_figures, it.dir);
     w.item.reset();
   }
 
@@ -576,7 +577,7 @@ BatchReport run_batch(const BatchOptions& o) {
       unfinished.erase(it.dir);
       if (domains) domains->release(it.domain_id);
       check_exited(exit, it, rep);
-      keep_or_drop_trajectories(o.keep, it.dir);
+      keep_or_drop_trajectories(o.keep, o.episode_figures, it.dir);
     }
     progress.show(done, rep.planned, std::chrono::duration<double>(Clock::now() - start).count(),
                   rep.ran);

@@ -59,6 +59,7 @@ struct BatchOptions {
   // Which episodes keep trajectories.csv, events.jsonl and figures/: "none", "failed" (every
   // outcome but success: rerun with trajectories) or "all".
   std::string keep = "none";
+  bool episode_figures = true;  // kept episodes get plot_episode.py's figures (--no-figures: none)
 };
 
 // Throws StrategyChoiceError naming `option` for a strategy without a memory base.

@@ -371,22 +371,38 @@ TEST(Batch, CarryMemoryChainsEpisodesInOrder) {
 }
 
 // Tests that --keep failed keeps trajectories only of episodes that did not succeed (here all
-// succeed: none is kept, the summaries are), and --keep all keeps them with their figures.
+// succeed: none is kept, the summaries are), and --keep all keeps them with their figures
+// unless --no-figures is given (a 600 s episode of 56 robots took over 8 min to plot).
 TEST(Batch, KeepsTrajectoriesOfTheEpisodesAsked) {
   const std::string out = ::testing::TempDir() + "/batch_keep_" + std::to_string(::getpid());
   fs::remove_all(out);
   const std::string scenario = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
-  for (const char* keep : {"failed", "all"}) {
-    const std::string dir = out + "_" + keep;
-    ASSERT_EQ(run({EXPERIMENT_RUNNER_EXE, "batch", scenario, "--seeds", "2", "--strategies",
-                   "immune", "--engine", "point", "--keep", keep, "--out", dir, "--no-figures"},
-                  120.0),
-              0);
+  struct Case {
+    const char* keep;
+    bool figures;
+  };
+  for (const Case c : {Case{"failed", false}, Case{"all", false}, Case{"all", true}}) {
+    const std::string dir = out + "_" + c.keep + (c.figures ? "_figures" : "");
+    std::vector<std::string> argv = {EXPERIMENT_RUNNER_EXE,
+                                     "batch",
+                                     scenario,
+                                     "--seeds",
+                                     "2",
+                                     "--strategies",
+                                     "immune",
+                                     "--engine",
+                                     "point",
+                                     "--keep",
+                                     c.keep,
+                                     "--out",
+                                     dir};
+    if (!c.figures) argv.push_back("--no-figures");
+    ASSERT_EQ(run(argv, 120.0), 0) << dir;
     for (const char* seed : {"seed_1", "seed_2"}) {
       const std::string ep = dir + "/episodes/immune/" + seed;
       ASSERT_EQ(read_json(ep + "/summary.json")["outcome"], "success");
-      EXPECT_EQ(fs::exists(ep + "/trajectories.csv"), std::string(keep) == "all") << ep;
-      EXPECT_EQ(fs::exists(ep + "/figures/episode.png"), std::string(keep) == "all") << ep;
+      EXPECT_EQ(fs::exists(ep + "/trajectories.csv"), std::string(c.keep) == "all") << ep;
+      EXPECT_EQ(fs::exists(ep + "/figures/episode.png"), c.figures) << ep;
     }
     fs::remove_all(dir);
   }
