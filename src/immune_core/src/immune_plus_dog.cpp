@@ -51,6 +51,8 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("wall_escape_m", &p->wall_escape_m, 0.0, 100.0)
       .bind("sheep_wall_slide_m", &p->sheep_wall_slide_m, 0.0, 100.0)
       .bind("pen_clearance_m", &p->pen_clearance_m, 0.0, 100.0)
+      .bind("pen_keep_out_m", &p->pen_keep_out_m, 0.0, 100.0)
+      .bind("pen_step_rad", &p->pen_step_rad, 1e-3, 3.14159)
       .bind_bool("mutate_failed_responses", &p->mutate_failed_responses)
       .bind("detour_hysteresis_rad", &p->detour_hysteresis_rad, 0.0, 3.14159)
       .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
@@ -211,6 +213,7 @@ void ImmunePlusDog::reset() {
   exhausted_until_s_.clear();
   failed_responses_.clear();
   approach_side_ = 0;
+  pen_side_ = 0;
   detour_side_ = 0;
   response_memory_.consolidate();  // the episode's evidence counts from the next one
 }
@@ -554,33 +557,82 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
   return round(approach_side_);
 }
 
-Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs,
-                                          const Eigen::Vector2d& goal) const {
+Eigen::Vector2d ImmunePlusDog::out_of_pen(const Observation& obs, const Eigen::Vector2d& p) const {
+  // A way round a sheep near a zone wider than the circle (scaled cells: 0.6 m against 0.35 m)
+  // ran through the penned flock; its points are kept out of the keep-out circle.
+  const double Rk = obs.arena.safety_zone.radius_m + params_.pen_keep_out_m;
+  const Eigen::Vector2d& C = centre_of(obs.arena.safety_zone);
+  const Eigen::Vector2d d = p - C;
+  if (params_.pen_keep_out_m <= 0.0 || d.norm() >= Rk || penned_sheep(obs).empty()) return p;
+  const Eigen::Vector2d u =
+      d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
+  return clamped(obs.arena.bounds, C + 1.05 * Rk * u, params_.wall_clearance_m);
+}
+
+Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs, const Eigen::Vector2d& goal) {
   // A dog whose straight way to its goal crosses the pen (the zone and pen_clearance_m round
   // it) while sheep are penned goes round it by the tangent on the goal's side: running
   // through the zone scared penned sheep out again (most exits from the zone at 3/5).
-  if (params_.pen_clearance_m <= 0.0) return goal;
+  if (params_.pen_clearance_m <= 0.0 || penned_sheep(obs).empty()) {
+    pen_side_ = 0;
+    return goal;
+  }
   const double Rp = obs.arena.safety_zone.radius_m + params_.pen_clearance_m;
-  const bool penned = !penned_sheep(obs).empty();
   const Eigen::Vector2d& C = centre_of(obs.arena.safety_zone);
   const Eigen::Vector2d to_dog = obs.position_m - C, to_goal = goal - C;
   const double dog_m = to_dog.norm();
-  if (!penned || dog_m <= Rp || to_goal.norm() <= Rp) return goal;
-  if (segment_distance(obs.position_m, goal, C) >= Rp) return goal;
   const double dog_rad = std::atan2(to_dog.y(), to_dog.x());
-  const double phi = std::acos(std::min(1.0, Rp / dog_m));
   const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
-  const auto tangent = [&](int side) {
-    const double a = dog_rad + side * phi;
-    return Eigen::Vector2d(C + 1.05 * Rp * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  const double m = params_.wall_clearance_m;
+  const auto inside_walls = [&](const Eigen::Vector2d& p) {
+    return obs.arena.bounds.contains(p.x(), p.y(), m);
   };
-  const int side = cross >= 0 ? 1 : -1;
-  const Eigen::Vector2d first = tangent(side);
-  if (obs.arena.bounds.contains(first.x(), first.y(), params_.wall_clearance_m)) return first;
-  const Eigen::Vector2d other = tangent(-side);
-  return obs.arena.bounds.contains(other.x(), other.y(), params_.wall_clearance_m)
-             ? other
-             : clamped(obs.arena.bounds, first, params_.wall_clearance_m);
+  if (dog_m > Rp && to_goal.norm() > Rp && segment_distance(obs.position_m, goal, C) < Rp) {
+    pen_side_ = 0;
+    const double phi = std::acos(std::min(1.0, Rp / dog_m));
+    const auto tangent = [&](int side) {
+      const double a = dog_rad + side * phi;
+      return Eigen::Vector2d(C + 1.05 * Rp * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    };
+    const int side = cross >= 0 ? 1 : -1;
+    const Eigen::Vector2d first = tangent(side);
+    if (inside_walls(first)) return first;
+    const Eigen::Vector2d other = tangent(-side);
+    return inside_walls(other) ? other : clamped(obs.arena.bounds, first, m);
+  }
+  // The zone itself and pen_keep_out_m round it, for every dog and every goal outside it (a
+  // dog bringing a sheep over the edge has its goal behind that sheep, outside, and its way
+  // there does not cross). Far off, the tangent; near it or inside, a point pen_step_rad
+  // further round, so the dog walks round the edge instead of standing at a tangent point
+  // beside itself.
+  const double Rk = obs.arena.safety_zone.radius_m + params_.pen_keep_out_m;
+  if (params_.pen_keep_out_m <= 0.0 || to_goal.norm() <= Rk ||
+      segment_distance(obs.position_m, goal, C) >= Rk) {
+    pen_side_ = 0;
+    return goal;
+  }
+  int side = cross >= 0 ? 1 : -1;
+  // A goal nearly opposite the dog is as near both ways round: the side kept from last tick
+  // holds there (afresh each tick it flipped with every step, as round a failed robot).
+  const double off_behind_rad = M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
+  if (pen_side_ != 0 && side != pen_side_ && off_behind_rad < params_.detour_hysteresis_rad) {
+    side = pen_side_;
+  }
+  const auto round = [&](int s) -> Eigen::Vector2d {
+    if (dog_m > 1.3 * Rk) {
+      const double a = dog_rad + s * std::acos(std::min(1.0, Rk / dog_m));
+      return C + 1.05 * Rk * Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    const double a = dog_rad + s * params_.pen_step_rad;
+    return C + std::max(dog_m, 1.05 * Rk) * Eigen::Vector2d(std::cos(a), std::sin(a));
+  };
+  Eigen::Vector2d way = round(side);
+  if (!inside_walls(way) && inside_walls(round(-side))) {
+    side = -side;
+    way = round(side);
+  }
+  pen_side_ = side;
+  return inside_walls(way) ? way : clamped(obs.arena.bounds, way, m);
 }
 
 Eigen::Vector2d ImmunePlusDog::obstacle_detour(const Observation& obs,
@@ -671,8 +723,9 @@ Eigen::Vector2d ImmunePlusDog::drive(const Observation& obs, const SheepGroup& g
       drive_at = turned;
     }
   }
-  const Eigen::Vector2d goal =
-      obstacle_detour(obs, pen_detour(obs, approach_waypoint(obs, sheep_m, drive_at)));
+  Eigen::Vector2d way = approach_waypoint(obs, sheep_m, drive_at);
+  if (way != drive_at) way = out_of_pen(obs, way);
+  const Eigen::Vector2d goal = obstacle_detour(obs, pen_detour(obs, way));
   Eigen::Vector2d F = params_.drive_gain_per_s * field_.attractive_force(X, goal);
   for (const auto& dog : obs.dogs) F += field_.repulsive_force_point(X, dog.position_m);
   // Obstacles (a failed robot among them) repel as the paper's field has them do: a dog that

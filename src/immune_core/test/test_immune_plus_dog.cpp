@@ -527,6 +527,37 @@ TEST(ImmunePlusDog, PassingDogGoesRoundThePen) {
   EXPECT_GT(v.normalized().dot(old2.decide(o, {}).velocity_mps.normalized()), 0.999);
 }
 
+// Tests that a dog whose way to a sheep on the zone's far edge crosses the zone goes round it
+// (the wider pen detour leaves that way alone: the sheep's driving point lies inside the pen),
+// and that a dog inside the zone heads out of it before going on; without pen_keep_out_m both
+// run through the penned sheep. A dog crossing the zone so scared a penned flock of 50 out in
+// scaled 6/50 seed 71 (46 sheep in at 356 s, 16 at 366 s).
+TEST(ImmunePlusDog, DogGoesRoundTheZoneToASheepOnItsFarEdge) {
+  // A scaled cell's zone (0.6 m), wider than the way round a sheep (approach_radius_m 0.35 m).
+  Observation o = scene(1, {-1.2, 0.0});
+  o.arena.bounds = {-3.0, 3.0, -2.0, 2.0};
+  o.arena.safety_zone = {0.0, 0.0, 0.6};
+  o.sheep = {{11, {0.65, 0.02}}, {12, {0.05, 0.0}}};  // 12 is penned, 11 5 cm outside
+  ImmunePlusParams keep_out;
+  keep_out.pen_keep_out_m = 0.05;
+  ImmunePlusParams through = keep_out;
+  through.pen_keep_out_m = 0.0;
+  const Eigen::Vector2d centre(0.0, 0.0);
+  ImmunePlusDog dog(keep_out), old(through);
+  const Decision d = dog.decide(o, {});
+  ASSERT_EQ(d.target_sheep_id, 11u);
+  EXPECT_GT(ray_distance(o.position_m, d.velocity_mps, centre), 0.6);
+  EXPECT_LT(ray_distance(o.position_m, old.decide(o, {}).velocity_mps, centre), 0.4);
+
+  o.position_m = {0.0, -0.3};  // inside the zone, the sheep due north beyond it
+  o.sheep = {{11, {0.0, 0.65}}, {12, {-0.1, 0.1}}};
+  ImmunePlusDog inside(keep_out), inside_old(through);
+  const Decision out = inside.decide(o, {});
+  ASSERT_EQ(out.target_sheep_id, 11u);
+  EXPECT_GT(out.velocity_mps.dot(o.position_m - centre), 0.0);  // outwards first
+  EXPECT_LT(inside_old.decide(o, {}).velocity_mps.dot(o.position_m - centre), 0.0);
+}
+
 // Tests that a dog no antigen admits moves out of the flight range of penned sheep too (one
 // waiting beside the zone scared them out), and stands where none is near.
 TEST(ImmunePlusDog, WaitingDogKeepsOutOfThePensRange) {

@@ -90,6 +90,13 @@ struct ImmunePlusParams {
   double wall_escape_m = 0.04;       ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
   double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
+  /// A dog whose straight way to a goal outside the zone crosses the zone and this margin round
+  /// it goes round instead, wherever it starts, and its way round a sheep keeps out of it
+  /// (pen_clearance_m covers only dogs and goals outside the wider pen; 0: off). A dog running
+  /// through the zone to a sheep on its far edge scared the penned flock out, and the sheep it
+  /// scared drew more dogs through (docs/immune_model.md 11.8).
+  double pen_keep_out_m = 0.05;
+  double pen_step_rad = 0.5;  ///< how far round the zone the next waypoint lies near it
   /// A dog going round an obstacle or failed robot keeps the side it took unless the other is
   /// shorter by more than this (the goal's angle off straight behind the disc; 0: each tick
   /// afresh, which flipped the side of a goal behind the disc, and the dog stood turning).
@@ -167,8 +174,10 @@ class ImmunePlusDog : public DogStrategy {
   /// behind enough, else a point on the way round the sheep (the side chosen is kept).
   Eigen::Vector2d approach_waypoint(const Observation& obs, const Eigen::Vector2d& sheep_m,
                                     const Eigen::Vector2d& goal);
+  /// `p` moved radially out of the zone and pen_keep_out_m round it while sheep are penned.
+  Eigen::Vector2d out_of_pen(const Observation& obs, const Eigen::Vector2d& p) const;
   /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen.
-  Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
+  Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal);
   /// `goal`, or a tangent point round the nearest obstacle or failed robot whose clearance
   /// (wall_clearance_m) the straight way to it crosses.
   Eigen::Vector2d obstacle_detour(const Observation& obs, const Eigen::Vector2d& goal) const;
@@ -212,6 +221,7 @@ class ImmunePlusDog : public DogStrategy {
   /// The disc obstacle_detour went round last tick and on which side (+1 counter-clockwise).
   mutable Eigen::Vector2d detour_disc_m_ = Eigen::Vector2d::Constant(1e300);
   mutable int detour_side_ = 0;
+  int pen_side_ = 0;  ///< the side pen_detour went round the zone last tick (0: straight)
   ResponseMemory response_memory_;
 };
 
