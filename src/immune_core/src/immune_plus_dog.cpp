@@ -605,9 +605,13 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs, const Eigen::V
   // there does not cross). Far off, the tangent; near it or inside, a point pen_step_rad
   // further round, so the dog walks round the edge instead of standing at a tangent point
   // beside itself.
+  // A dog already inside the circle whose way leads out (nowhere nearer the centre than the
+  // dog) takes it: detoured, it stood at the zone's edge turning from one side to the other
+  // (scaled 6/50 seed 15, 27 s).
   const double Rk = obs.arena.safety_zone.radius_m + params_.pen_keep_out_m;
-  if (params_.pen_keep_out_m <= 0.0 || to_goal.norm() <= Rk ||
-      segment_distance(obs.position_m, goal, C) >= Rk) {
+  const double way_m = segment_distance(obs.position_m, goal, C);
+  if (params_.pen_keep_out_m <= 0.0 || to_goal.norm() <= Rk || way_m >= Rk ||
+      way_m >= dog_m - 0.005) {
     pen_side_ = 0;
     return goal;
   }

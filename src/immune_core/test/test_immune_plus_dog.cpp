@@ -558,6 +558,31 @@ TEST(ImmunePlusDog, DogGoesRoundTheZoneToASheepOnItsFarEdge) {
   EXPECT_LT(inside_old.decide(o, {}).velocity_mps.dot(o.position_m - centre), 0.0);
 }
 
+// Tests that a dog standing at the zone's edge, inside the keep-out circle, whose way leads out
+// to its sheep takes it, tick after tick: detoured, it turned from one side to the other each
+// tick and stood (scaled 6/50 seed 15, 27 s).
+TEST(ImmunePlusDog, DogAtTheZonesEdgeLeavesItForASheepOutside) {
+  Observation o = scene(1, {0.6, 0.0});
+  o.arena.bounds = {-3.0, 3.0, -2.0, 2.0};
+  o.arena.safety_zone = {0.0, 0.0, 0.6};
+  o.sheep = {{11, {0.7, 0.4}}, {12, {0.0, 0.05}}};  // 12 is penned
+  ImmunePlusDog dog;
+  ASSERT_GT(dog.params().pen_keep_out_m, 0.0);
+  Eigen::Vector2d previous = Eigen::Vector2d::Zero();
+  for (int tick = 0; tick < 5; ++tick) {
+    o.tick = 10 + tick;
+    const Decision d = dog.decide(o, {});
+    ASSERT_EQ(d.target_sheep_id, 11u);
+    ASSERT_GT(d.velocity_mps.norm(), 0.05) << "tick " << tick;
+    EXPECT_GT(d.velocity_mps.dot(o.position_m), 0.0) << "tick " << tick;  // not into the zone
+    if (tick > 0) {
+      EXPECT_GT(d.velocity_mps.normalized().dot(previous.normalized()), 0.8) << "tick " << tick;
+    }
+    previous = d.velocity_mps;
+    o.position_m += 0.02 * d.velocity_mps;  // one 20 ms control step
+  }
+}
+
 // Tests that a dog no antigen admits moves out of the flight range of penned sheep too (one
 // waiting beside the zone scared them out), and stands where none is near.
 TEST(ImmunePlusDog, WaitingDogKeepsOutOfThePensRange) {
