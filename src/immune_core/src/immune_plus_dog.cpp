@@ -558,8 +558,9 @@ Eigen::Vector2d ImmunePlusDog::approach_waypoint(const Observation& obs,
 }
 
 Eigen::Vector2d ImmunePlusDog::out_of_pen(const Observation& obs, const Eigen::Vector2d& p) const {
-  // A way round a sheep near a zone wider than the circle (scaled cells: 0.6 m against 0.35 m)
-  // ran through the penned flock; its points are kept out of the keep-out circle.
+  // The way round a sheep beside a zone wider than that way's radius (scaled cells: 0.6 m
+  // against approach_radius_m 0.35 m) ran through the penned flock; its points are kept out
+  // of the keep-out circle.
   const double Rk = obs.arena.safety_zone.radius_m + params_.pen_keep_out_m;
   const Eigen::Vector2d& C = centre_of(obs.arena.safety_zone);
   const Eigen::Vector2d d = p - C;

@@ -176,7 +176,8 @@ class ImmunePlusDog : public DogStrategy {
                                     const Eigen::Vector2d& goal);
   /// `p` moved radially out of the zone and pen_keep_out_m round it while sheep are penned.
   Eigen::Vector2d out_of_pen(const Observation& obs, const Eigen::Vector2d& p) const;
-  /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen.
+  /// `goal`, or a tangent point round the pen when the straight way to it crosses the pen, or
+  /// a point round the zone's keep-out circle when the way crosses that (pen_keep_out_m).
   Eigen::Vector2d pen_detour(const Observation& obs, const Eigen::Vector2d& goal);
   /// `goal`, or a tangent point round the nearest obstacle or failed robot whose clearance
   /// (wall_clearance_m) the straight way to it crosses.
