@@ -148,6 +148,21 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   return (a + t * d - p).norm();
 }
 
+// The point 1.05 R_m from C on the tangent to the circle (C, R_m) from a point dog_m from C at
+// angle dog_rad, on `side` (+1 counter-clockwise): the way round a disc or the pen.
+Eigen::Vector2d tangent_point(const Eigen::Vector2d& C, double R_m, double dog_rad, double dog_m,
+                              int side) {
+  const double a = dog_rad + side * std::acos(std::min(1.0, R_m / dog_m));
+  return C + 1.05 * R_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+}
+
+// Seen from a disc's centre, how far the goal (to_goal from it) is off straight behind it from
+// the dog (to_dog): near 0 both ways round are as long.
+double off_behind_rad(const Eigen::Vector2d& to_dog, const Eigen::Vector2d& to_goal) {
+  const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
+  return M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
+}
+
 // Whether one of `penned` (sorted by x) stands nearer than clear_m to the segment from-to.
 // Only those in the box round the segment are measured: a point outside it by more than
 // clear_m (and a margin far above rounding) is further than that from every point of the
@@ -588,17 +603,13 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs, const Eigen::V
   const auto inside_walls = [&](const Eigen::Vector2d& p) {
     return obs.arena.bounds.contains(p.x(), p.y(), m);
   };
-  if (dog_m > Rp && to_goal.norm() > Rp && segment_distance(obs.position_m, goal, C) < Rp) {
+  const double way_m = segment_distance(obs.position_m, goal, C);
+  if (dog_m > Rp && to_goal.norm() > Rp && way_m < Rp) {
     pen_side_ = 0;
-    const double phi = std::acos(std::min(1.0, Rp / dog_m));
-    const auto tangent = [&](int side) {
-      const double a = dog_rad + side * phi;
-      return Eigen::Vector2d(C + 1.05 * Rp * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    };
     const int side = cross >= 0 ? 1 : -1;
-    const Eigen::Vector2d first = tangent(side);
+    const Eigen::Vector2d first = tangent_point(C, Rp, dog_rad, dog_m, side);
     if (inside_walls(first)) return first;
-    const Eigen::Vector2d other = tangent(-side);
+    const Eigen::Vector2d other = tangent_point(C, Rp, dog_rad, dog_m, -side);
     return inside_walls(other) ? other : clamped(obs.arena.bounds, first, m);
   }
   // The zone itself and pen_keep_out_m round it, for every dog and every goal outside it (a
@@ -610,7 +621,6 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs, const Eigen::V
   // dog) takes it: detoured, it stood at the zone's edge turning from one side to the other
   // (scaled 6/50 seed 15, 27 s).
   const double Rk = obs.arena.safety_zone.radius_m + params_.pen_keep_out_m;
-  const double way_m = segment_distance(obs.position_m, goal, C);
   if (params_.pen_keep_out_m <= 0.0 || to_goal.norm() <= Rk || way_m >= Rk ||
       way_m >= dog_m - 0.005) {
     pen_side_ = 0;
@@ -619,15 +629,12 @@ Eigen::Vector2d ImmunePlusDog::pen_detour(const Observation& obs, const Eigen::V
   int side = cross >= 0 ? 1 : -1;
   // A goal nearly opposite the dog is as near both ways round: the side kept from last tick
   // holds there (afresh each tick it flipped with every step, as round a failed robot).
-  const double off_behind_rad = M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
-  if (pen_side_ != 0 && side != pen_side_ && off_behind_rad < params_.detour_hysteresis_rad) {
+  if (pen_side_ != 0 && side != pen_side_ &&
+      off_behind_rad(to_dog, to_goal) < params_.detour_hysteresis_rad) {
     side = pen_side_;
   }
   const auto round = [&](int s) -> Eigen::Vector2d {
-    if (dog_m > 1.3 * Rk) {
-      const double a = dog_rad + s * std::acos(std::min(1.0, Rk / dog_m));
-      return C + 1.05 * Rk * Eigen::Vector2d(std::cos(a), std::sin(a));
-    }
+    if (dog_m > 1.3 * Rk) return tangent_point(C, Rk, dog_rad, dog_m, s);
     const double a = dog_rad + s * params_.pen_step_rad;
     return C + std::max(dog_m, 1.05 * Rk) * Eigen::Vector2d(std::cos(a), std::sin(a));
   };
@@ -662,21 +669,18 @@ Eigen::Vector2d ImmunePlusDog::obstacle_detour(const Observation& obs,
     if (dog_m <= R || to_goal.norm() <= R || segment_distance(X, goal, C) >= R) continue;
     if (dog_m >= nearest_m) continue;
     nearest_m = dog_m;
-    const double phi = std::acos(std::min(1.0, R / dog_m));
     const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
     side = cross >= 0 ? 1 : -1;
     disc = C;
-    // Seen from the disc, how far the goal is off straight behind it from the dog: near 0 both
-    // ways round are as long, and the side kept from the last tick yields only to one clearly
-    // shorter (chosen afresh each tick, the side flipped and the dog stood turning beside a
-    // failed peer: dog_failure, issue 27).
-    const double off_behind_rad = M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
+    // The side kept from the last tick yields only to one clearly shorter (chosen afresh each
+    // tick, the side flipped and the dog stood turning beside a failed peer: dog_failure,
+    // issue 27).
     if (detour_side_ != 0 && side != detour_side_ && (C - detour_disc_m_).norm() < 0.02 &&
-        off_behind_rad < params_.detour_hysteresis_rad) {
+        off_behind_rad(to_dog, to_goal) < params_.detour_hysteresis_rad) {
       side = detour_side_;
     }
-    const double a = std::atan2(to_dog.y(), to_dog.x()) + side * phi;
-    way = clamped(obs.arena.bounds, C + 1.05 * R * Eigen::Vector2d(std::cos(a), std::sin(a)),
+    way = clamped(obs.arena.bounds,
+                  tangent_point(C, R, std::atan2(to_dog.y(), to_dog.x()), dog_m, side),
                   params_.wall_clearance_m);
   }
   detour_side_ = side;
