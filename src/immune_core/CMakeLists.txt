@@ -16,6 +16,7 @@ add_library(immune_core SHARED
   src/idiotypic_coupling.cpp
   src/immune_memory.cpp
   src/response_memory.cpp
+  src/zone_entries.cpp
   src/immune_dog.cpp
   src/immune_plus_dog.cpp
   src/greedy_dog.cpp
@@ -36,7 +37,7 @@ herding_export(TARGETS immune_core DEPENDENCIES "Eigen3 3.3" "herding_geometry")
 
 if(BUILD_TESTING)
   foreach(_t parameters registry antigen potential_field immune_network idiotypic_coupling
-             immune_memory response_memory immune_dog immune_plus_dog greedy_dog strombom_dog lama_dog paper_sheep strombom_sheep)
+             immune_memory response_memory zone_entries immune_dog immune_plus_dog greedy_dog strombom_dog lama_dog paper_sheep strombom_sheep)
     herding_add_gtest(test_${_t} SOURCES test/test_${_t}.cpp LIBRARIES immune_core TIMEOUT 60)
   endforeach()
   # A plugin built only for the test: loading it must register its strategy.

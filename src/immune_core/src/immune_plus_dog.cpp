@@ -139,15 +139,6 @@ const SeenAgent* find_sheep(const Observation& obs, std::uint32_t id) {
   return nullptr;
 }
 
-// Distance from p to the segment a-b.
-double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                        const Eigen::Vector2d& p) {
-  const Eigen::Vector2d d = b - a;
-  const double L2 = d.squaredNorm();
-  const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
-}
-
 // The point 1.05 R_m from C on the tangent to the circle (C, R_m) from a point dog_m from C at
 // angle dog_rad, on `side` (+1 counter-clockwise): the way round a disc or the pen.
 Eigen::Vector2d tangent_point(const Eigen::Vector2d& C, double R_m, double dog_rad, double dog_m,
@@ -161,47 +152,6 @@ Eigen::Vector2d tangent_point(const Eigen::Vector2d& C, double R_m, double dog_r
 double off_behind_rad(const Eigen::Vector2d& to_dog, const Eigen::Vector2d& to_goal) {
   const double cross = to_dog.x() * to_goal.y() - to_dog.y() * to_goal.x();
   return M_PI - std::abs(std::atan2(cross, to_dog.dot(to_goal)));
-}
-
-// Whether one of `penned` (sorted by x) stands nearer than clear_m to the segment from-to.
-// Only those in the box round the segment are measured: a point outside it by more than
-// clear_m (and a margin far above rounding) is further than that from every point of the
-// segment, so the answer is the same.
-bool way_blocked(const std::vector<Eigen::Vector2d>& penned, const Eigen::Vector2d& from,
-                 const Eigen::Vector2d& to, double clear_m) {
-  const double reach_m = clear_m + 1e-9;
-  const double x_min = std::min(from.x(), to.x()) - reach_m;
-  const double x_max = std::max(from.x(), to.x()) + reach_m;
-  const double y_min = std::min(from.y(), to.y()) - reach_m;
-  const double y_max = std::max(from.y(), to.y()) + reach_m;
-  // And those nearer than clear_m to the segment's line: the line is never further from a point
-  // than the segment is.
-  const Eigen::Vector2d along = to - from;
-  const double length_m = along.norm();
-  const double line_reach = reach_m * length_m;  // |cross| = distance to the line x length
-  auto q = std::lower_bound(penned.begin(), penned.end(), x_min,
-                            [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
-  for (; q != penned.end() && q->x() <= x_max; ++q) {
-    if (q->y() < y_min || q->y() > y_max) continue;
-    const Eigen::Vector2d rel = *q - from;
-    if (std::abs(along.x() * rel.y() - along.y() * rel.x()) > line_reach) continue;
-    if (segment_distance(from, to, *q) < clear_m) return true;
-  }
-  return false;
-}
-
-// Unit vectors of the aim point's ring, counter-clockwise from +x.
-constexpr int kAimRing = 24;
-const std::array<Eigen::Vector2d, kAimRing>& ring_directions() {
-  static const std::array<Eigen::Vector2d, kAimRing> unit = [] {
-    std::array<Eigen::Vector2d, kAimRing> u;
-    for (int k = 0; k < kAimRing; ++k) {
-      const double a = 2.0 * M_PI * k / kAimRing;
-      u[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
-    }
-    return u;
-  }();
-  return unit;
 }
 
 int index_of(const std::vector<std::int32_t>& ids, std::int32_t id) {
@@ -219,7 +169,8 @@ ImmunePlusDog::ImmunePlusDog(const ImmunePlusParams& params)
         return p;
       }()),
       network_(params.network),
-      response_memory_(params.response_memory) {}
+      response_memory_(params.response_memory),
+      zone_entries_(params.aim_clearance_m) {}
 
 void ImmunePlusDog::reset() {
   last_g_.clear();
@@ -230,6 +181,7 @@ void ImmunePlusDog::reset() {
   approach_side_ = 0;
   pen_side_ = 0;
   detour_side_ = 0;
+  zone_entries_.clear();
   response_memory_.consolidate();  // the episode's evidence counts from the next one
 }
 
@@ -438,77 +390,17 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
 }
 
 const std::vector<Eigen::Vector2d>& ImmunePlusDog::penned_sheep(const Observation& obs) const {
-  AimCache& cache = aim_cache_;
-  if (cache.filled_for == &obs) return cache.penned;  // decide() found them for this tick
-  cache.scratch.clear();
-  for (const auto& s : obs.sheep) {
-    if (obs.arena.safety_zone.contains(s.position_m.x(), s.position_m.y()))
-      cache.scratch.push_back(s.position_m);
-  }
-  std::sort(cache.scratch.begin(), cache.scratch.end(),
-            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-            });
-  // Which staging points have a free entry depends on the pen alone, not on the sheep asked
-  // about: kept while the same sheep stand in the same zone.
-  const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
-  if (cache.scratch != cache.penned || centre != cache.centre_m ||
-      obs.arena.safety_zone.radius_m != cache.radius_m) {
-    cache.penned.swap(cache.scratch);
-    cache.centre_m = centre;
-    cache.radius_m = obs.arena.safety_zone.radius_m;
-    cache.stage_free.assign(kAimRing, -1);
-  }
-  return cache.penned;
+  if (filled_for_ != &obs) zone_entries_.observe(obs);  // decide() found them for this tick
+  return zone_entries_.penned();
 }
 
 Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
                                          const Eigen::Vector2d& sheep_m) const {
   // Where in the zone to send a sheep: the centre, unless sheep already in the zone stand on
-  // the way; then the nearest of a ring of points inside the zone with a free way. Sheep
-  // penned at the zone's edge otherwise block the last ones out at the edge (a dog pushing a
-  // sheep into a penned one is a force balance nothing resolves).
-  const double r = obs.arena.safety_zone.radius_m;
-  const double clear_m = params_.aim_clearance_m;
-  const Eigen::Vector2d centre = centre_of(obs.arena.safety_zone);
-  const std::vector<Eigen::Vector2d>& penned = penned_sheep(obs);
-  const auto blocked_from = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& p) {
-    return way_blocked(penned, from, p, clear_m);
-  };
-  if (!blocked_from(sheep_m, centre)) return centre;
-  // A free entry point inside the zone, the nearest; if the sheep is wedged among penned ones
-  // (no entry free from where it is), the nearest staging point just outside the zone from
-  // which an entry is free: the sheep goes round the penned ones first.
-  const auto& unit = ring_directions();
-  std::array<Eigen::Vector2d, kAimRing> entries;
-  std::array<std::pair<double, int>, kAimRing> nearest;
-  for (int k = 0; k < kAimRing; ++k) {
-    entries[k] = centre + 0.6 * r * unit[k];
-    nearest[k] = {(entries[k] - sheep_m).norm(), k};
-  }
-  // Nearest first, ties in ring order: the first with a free way is the nearest free one.
-  std::sort(nearest.begin(), nearest.end());
-  for (const auto& [m, k] : nearest) {
-    if (m < 1e300 && !blocked_from(sheep_m, entries[k])) return entries[k];
-  }
-  const Eigen::Vector2d best = centre;
-  // Staging points nearest first (ties in ring order): the first with a free entry is the one.
-  std::array<std::pair<double, int>, kAimRing> stages;
-  for (int k = 0; k < kAimRing; ++k) {
-    stages[k] = {(centre + (r + 2.0 * clear_m) * unit[k] - sheep_m).norm(), k};
-  }
-  std::sort(stages.begin(), stages.end());
-  for (const auto& [m, k] : stages) {
-    if (m <= 0.5 * clear_m) continue;
-    const Eigen::Vector2d stage = centre + (r + 2.0 * clear_m) * unit[k];
-    std::int8_t& entry = aim_cache_.stage_free[static_cast<std::size_t>(k)];
-    if (entry < 0) {
-      entry = std::any_of(entries.begin(), entries.end(),
-                          [&](const Eigen::Vector2d& p) { return !blocked_from(stage, p); });
-    }
-    if (entry > 0) return stage;
-  }
-  return best;
+  // the way (a dog pushing a sheep into a penned one is a force balance nothing resolves);
+  // ZoneEntries has the rest.
+  penned_sheep(obs);
+  return zone_entries_.aim_point(obs, sheep_m);
 }
 
 Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,
@@ -775,11 +667,11 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   // The penned sheep once for the whole tick (aim_point is asked once per antigen), forgotten
   // when decide returns: another observation may later stand at the same address.
   struct PenScope {
-    AimCache& cache;
-    ~PenScope() { cache.filled_for = nullptr; }
-  } pen_scope{aim_cache_};
+    const Observation*& filled_for;
+    ~PenScope() { filled_for = nullptr; }
+  } pen_scope{filled_for_};
   penned_sheep(obs);
-  aim_cache_.filled_for = &obs;
+  filled_for_ = &obs;
   const bool remembers = params_.response_memory.enabled;
   if (remembers) response_memory_.observe(obs);
   collect_fresh_peers(obs, peers);

@@ -56,6 +56,7 @@
 #include "immune_core/potential_field.hpp"
 #include "immune_core/response_memory.hpp"
 #include "immune_core/strategy.hpp"
+#include "immune_core/zone_entries.hpp"
 
 namespace immune_core {
 
@@ -206,24 +207,17 @@ class ImmunePlusDog : public DogStrategy {
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
   std::map<std::uint32_t, int> failed_responses_;
-  // aim_point's memo: the penned sheep (sorted by x) it last saw and, for them, which staging
-  // points of the ring have a free entry (-1: not known yet), the same for every antigen of a
-  // tick; filled_for is decide()'s observation while decide runs. Mutable because it changes
-  // no answer, only how soon it is found.
-  struct AimCache {
-    const Observation* filled_for = nullptr;
-    std::vector<Eigen::Vector2d> penned, scratch;
-    Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
-    double radius_m = -1.0;
-    std::vector<std::int8_t> stage_free;
-  };
-  mutable AimCache aim_cache_;
   int approach_side_ = 0;  ///< +1 counter-clockwise, -1 clockwise round the sheep, 0 none yet
   /// The disc obstacle_detour went round last tick and on which side (+1 counter-clockwise).
   mutable Eigen::Vector2d detour_disc_m_ = Eigen::Vector2d::Constant(1e300);
   mutable int detour_side_ = 0;
   int pen_side_ = 0;  ///< the side pen_detour went round the zone last tick (0: straight)
   ResponseMemory response_memory_;
+  // The penned sheep and the ways into the zone, for decide()'s observation while decide runs
+  // (filled_for_) or for the one asked about. Mutable because they change no answer, only how
+  // soon it is found.
+  mutable ZoneEntries zone_entries_;
+  mutable const Observation* filled_for_ = nullptr;
 };
 
 }  // namespace immune_core

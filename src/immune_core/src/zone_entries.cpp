@@ -1,0 +1,188 @@
+#include "immune_core/zone_entries.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <utility>
+
+namespace immune_core {
+
+const std::array<Eigen::Vector2d, kAimRing>& ring_directions() {
+  static const std::array<Eigen::Vector2d, kAimRing> unit = [] {
+    std::array<Eigen::Vector2d, kAimRing> u;
+    for (int k = 0; k < kAimRing; ++k) {
+      const double a = 2.0 * M_PI * k / kAimRing;
+      u[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    return u;
+  }();
+  return unit;
+}
+
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                        const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = b - a;
+  const double L2 = d.squaredNorm();
+  const double t = L2 > 1e-12 ? std::clamp((p - a).dot(d) / L2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+namespace {
+// Ways of sheep positions not asked for this many ticks are dropped (a moving sheep is a new
+// position every tick).
+constexpr std::uint64_t kForgetAfterTicks = 2;
+}  // namespace
+
+void ZoneEntries::clear() {
+  sheep_ways_.clear();
+  for (auto& s : stage_ways_) s = StageWays{};
+}
+
+void ZoneEntries::observe(const Observation& obs) {
+  ++generation_;
+  const auto& zone = obs.arena.safety_zone;
+  scratch_.clear();
+  order_.clear();
+  for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
+    const Eigen::Vector2d& p = obs.sheep[i].position_m;
+    if (zone.contains(p.x(), p.y())) order_.push_back(static_cast<int>(i));
+  }
+  const auto by_x = [&](int a, int b) {
+    const Eigen::Vector2d &p = obs.sheep[static_cast<std::size_t>(a)].position_m,
+                          &q = obs.sheep[static_cast<std::size_t>(b)].position_m;
+    return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
+  };
+  std::sort(order_.begin(), order_.end(), by_x);
+  penned_.clear();
+  penned_index_.clear();
+  for (int i : order_) {
+    penned_.push_back(obs.sheep[static_cast<std::size_t>(i)].position_m);
+    penned_index_.push_back(i);
+  }
+  const Eigen::Vector2d centre = centre_of(zone);
+  if (centre != centre_m_ || zone.radius_m != radius_m_) {
+    centre_m_ = centre;
+    radius_m_ = zone.radius_m;
+    const auto& unit = ring_directions();
+    const double r = radius_m_;
+    for (int k = 0; k < kAimRing; ++k) {
+      entries_[k] = centre_m_ + 0.6 * r * unit[k];
+      stages_[k] = centre_m_ + (r + 2.0 * clear_m_) * unit[k];
+    }
+    clear();
+  }
+  if (generation_ % 16 == 0) {
+    for (auto it = sheep_ways_.begin(); it != sheep_ways_.end();) {
+      it = it->second.generation + kForgetAfterTicks < generation_ ? sheep_ways_.erase(it)
+                                                                   : std::next(it);
+    }
+  }
+}
+
+int ZoneEntries::blocker(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  // Only the penned sheep in the box round the way are measured: a point outside it by more
+  // than clear_m (and a margin far above rounding) is further than that from every point of
+  // the way, so the answer is the same.
+  const double reach_m = clear_m_ + 1e-9;
+  const double x_min = std::min(from.x(), to.x()) - reach_m;
+  const double x_max = std::max(from.x(), to.x()) + reach_m;
+  const double y_min = std::min(from.y(), to.y()) - reach_m;
+  const double y_max = std::max(from.y(), to.y()) + reach_m;
+  // And those nearer than clear_m to the way's line: the line is never further from a point
+  // than the segment is.
+  const Eigen::Vector2d along = to - from;
+  const double line_reach = reach_m * along.norm();  // |cross| = distance to the line x length
+  const auto first = std::lower_bound(penned_.begin(), penned_.end(), x_min,
+                                      [](const Eigen::Vector2d& p, double x) { return p.x() < x; });
+  for (auto q = first; q != penned_.end() && q->x() <= x_max; ++q) {
+    if (q->y() < y_min || q->y() > y_max) continue;
+    const Eigen::Vector2d rel = *q - from;
+    if (std::abs(along.x() * rel.y() - along.y() * rel.x()) > line_reach) continue;
+    if (segment_distance(from, to, *q) < clear_m_)
+      return penned_index_[static_cast<std::size_t>(q - penned_.begin())];
+  }
+  return -1;
+}
+
+bool ZoneEntries::blocked(const Observation& obs, Witness* w, const Eigen::Vector2d& from,
+                          const Eigen::Vector2d& to) const {
+  // The witness still stands where it blocked the way (so it is still penned: the zone is the
+  // same, else everything was forgotten): the way is still blocked.
+  if (w->index >= 0 && static_cast<std::size_t>(w->index) < obs.sheep.size() &&
+      obs.sheep[static_cast<std::size_t>(w->index)].position_m == w->position_m) {
+    return true;
+  }
+  w->index = blocker(from, to);
+  if (w->index < 0) return false;
+  w->position_m = obs.sheep[static_cast<std::size_t>(w->index)].position_m;
+  return true;
+}
+
+bool ZoneEntries::entry_free_from_stage(const Observation& obs, int k) {
+  StageWays& s = stage_ways_[static_cast<std::size_t>(k)];
+  if (s.generation == generation_) return s.state == 1;
+  s.generation = generation_;
+  const Eigen::Vector2d& stage = stages_[static_cast<std::size_t>(k)];
+  if (s.state == 1) {
+    // The entry free last time, measured again; if it is blocked now every entry is.
+    Witness w;
+    if (!blocked(obs, &w, stage, entries_[static_cast<std::size_t>(s.free_entry)])) return true;
+  }
+  s.state = 2;
+  for (int j = 0; j < kAimRing; ++j) {
+    if (!blocked(obs, &s.blocked[static_cast<std::size_t>(j)], stage,
+                 entries_[static_cast<std::size_t>(j)])) {
+      s.state = 1;
+      s.free_entry = j;
+      return true;
+    }
+  }
+  return false;
+}
+
+ZoneEntries::SheepWays& ZoneEntries::ways_of(const Eigen::Vector2d& sheep_m) {
+  PositionKey key;
+  const double x = sheep_m.x(), y = sheep_m.y();
+  std::memcpy(&key.x, &x, sizeof x);
+  std::memcpy(&key.y, &y, sizeof y);
+  auto [it, fresh] = sheep_ways_.try_emplace(key);
+  SheepWays& w = it->second;
+  w.generation = generation_;
+  if (!fresh) return w;
+  // Nearest first, ties in ring order, as a stable order of (distance, index).
+  std::array<std::pair<double, int>, kAimRing> nearest, stages;
+  for (int k = 0; k < kAimRing; ++k) {
+    nearest[k] = {(entries_[k] - sheep_m).norm(), k};
+    stages[k] = {(stages_[k] - sheep_m).norm(), k};
+  }
+  std::sort(nearest.begin(), nearest.end());
+  std::sort(stages.begin(), stages.end());
+  for (int n = 0; n < kAimRing; ++n) {
+    w.nearest_entries[n] = static_cast<std::uint8_t>(nearest[n].second);
+    w.nearest_stages[n] = static_cast<std::uint8_t>(stages[n].second);
+    w.stage_too_near[n] = stages[n].first <= 0.5 * clear_m_;
+    w.entry_skipped[n] = !(nearest[n].first < 1e300);  // a non-finite position has no way in
+  }
+  return w;
+}
+
+Eigen::Vector2d ZoneEntries::aim_point(const Observation& obs, const Eigen::Vector2d& sheep_m) {
+  SheepWays& w = ways_of(sheep_m);
+  if (!blocked(obs, &w.blocked[0], sheep_m, centre_m_)) return centre_m_;
+  // The first entry, nearest first, with a free way; if the sheep is wedged among penned ones
+  // (no entry free from where it is), the nearest staging point from which an entry is free:
+  // the sheep goes round the penned ones first.
+  for (int n = 0; n < kAimRing; ++n) {
+    if (w.entry_skipped[n]) continue;
+    const Eigen::Vector2d& entry = entries_[w.nearest_entries[n]];
+    if (!blocked(obs, &w.blocked[static_cast<std::size_t>(n) + 1], sheep_m, entry)) return entry;
+  }
+  for (int n = 0; n < kAimRing; ++n) {
+    if (w.stage_too_near[n]) continue;
+    if (entry_free_from_stage(obs, w.nearest_stages[n])) return stages_[w.nearest_stages[n]];
+  }
+  return centre_m_;
+}
+
+}  // namespace immune_core
