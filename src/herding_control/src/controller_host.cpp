@@ -56,10 +56,11 @@ void ControllerHost::start_session(std::uint64_t tick) {
 ControllerHost::Answer ControllerHost::answer(const WorldSnapshot& world,
                                               const ArenaConfig& arena) {
   Answer out;
-  std::vector<immune_core::PeerSignal> peers;
+  std::vector<immune_core::PeerSignal>& peers = peers_;  // reused: its signals' capacity stays
+  if (!controller_->exchanges_signals()) peers.clear();
   if (controller_->exchanges_signals()) {
     tracker_.forget_after(world.tick);  // stale future ticks (e.g. of a previous session)
-    peers = tracker_.signals_for(world.tick);
+    tracker_.signals_for(world.tick, &peers);
     // Peers are the dogs of this world: a signal from any other id (a stray process, a wrong
     // --robot-id) never reaches the strategy. Checked against this tick's state, which holds
     // every dog that could have sent a tick k-1 signal.

@@ -1,5 +1,6 @@
 #include "herding_control/peer_tracker.hpp"
 
+#include <algorithm>
 #include <iterator>
 
 namespace herding_control {
@@ -18,7 +19,22 @@ bool PeerTracker::add(const immune_core::PeerSignal& signal, bool delivered) {
     history.erase(history.lower_bound(Key{signal.tick + 1, 0}), history.end());
   }
   const Key key{signal.tick, static_cast<std::uint8_t>(signal.level)};
-  history[key] = Entry{signal, delivered};
+  const auto same = history.find(key);
+  if (same != history.end()) {
+    same->second = Entry{signal, delivered};
+  } else if (!history.empty() && history.begin()->first.first + history_ticks_ <
+                                     std::max(key.first, history.rbegin()->first.first)) {
+    // The oldest entry, which the pruning below would drop, lends its node and its vectors'
+    // capacity to the new one: a dog hears every peer every tick, and allocating each signal
+    // anew was a tenth of a 10/100 episode's allocations.
+    auto node = history.extract(history.begin());
+    node.key() = key;
+    node.mapped().signal = signal;
+    node.mapped().delivered = delivered;
+    history.insert(std::move(node));
+  } else {
+    history.emplace(key, Entry{signal, delivered});
+  }
   // Bounded memory: keep the last history_ticks_ ticks of this peer.
   const std::uint64_t newest = history.rbegin()->first.first;
   while (!history.empty() && history.begin()->first.first + history_ticks_ < newest) {
@@ -49,6 +65,13 @@ std::vector<std::uint32_t> PeerTracker::missing(std::uint64_t tick) const {
 
 std::vector<immune_core::PeerSignal> PeerTracker::signals_for(std::uint64_t tick) const {
   std::vector<immune_core::PeerSignal> out;
+  signals_for(tick, &out);
+  return out;
+}
+
+void PeerTracker::signals_for(std::uint64_t tick, std::vector<immune_core::PeerSignal>* out) const {
+  // Copied into the elements already there, so their vectors' capacity is reused.
+  std::size_t n = 0;
   for (const auto& [sender, history] : peers_) {
     // The peer's broadcast of its newest tick before `tick` that was delivered (every level of
     // that one tick, so allocation and motion signals of different ticks never mix).
@@ -65,10 +88,16 @@ std::vector<immune_core::PeerSignal> PeerTracker::signals_for(std::uint64_t tick
     if (!found) continue;
     for (auto it = history.lower_bound(Key{chosen, 0}); it != end && it->first.first == chosen;
          ++it) {
-      if (it->second.delivered) out.push_back(it->second.signal);
+      if (!it->second.delivered) continue;
+      if (n < out->size()) {
+        (*out)[n] = it->second.signal;
+      } else {
+        out->push_back(it->second.signal);
+      }
+      ++n;
     }
   }
-  return out;
+  out->resize(n);
 }
 
 std::string PeerTracker::heard_range(std::uint32_t sender) const {

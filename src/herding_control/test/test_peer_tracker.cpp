@@ -129,3 +129,39 @@ TEST(PeerTracker, OutOfOrderAndRepeatedSignalsKeepKeyOrder) {
   EXPECT_EQ(s[0].chosen_antibody, 77);
   EXPECT_EQ(t.heard_range(2), "4-5");
 }
+
+// Tests that the signals kept, once the oldest entries lend their storage to new ones, are the
+// newest ones whole (their sequences of every length, never an older signal's leftovers), and
+// that the buffer form of signals_for answers as the returning one.
+TEST(PeerTracker, ReusedEntriesHoldTheNewSignalsWhole) {
+  PeerTracker t(1, 4);
+  std::vector<PeerSignal> buffer;
+  for (std::uint64_t tick = 0; tick < 40; ++tick) {
+    for (std::uint32_t sender : {2u, 3u}) {
+      PeerSignal s = sig(sender, tick);
+      const std::size_t n = (tick * 7 + sender) % 5;  // 0-4 antibodies, shrinking and growing
+      for (std::size_t i = 0; i < n; ++i) {
+        s.antibody_ids.push_back(static_cast<std::int32_t>(100 * tick + i));
+        s.affinities.push_back(static_cast<double>(tick) + 0.1 * static_cast<double>(i));
+        s.concentrations.push_back(-static_cast<double>(tick));
+      }
+      t.add(s, tick % 3 != 1);  // every third signal lost
+    }
+    t.signals_for(tick + 1, &buffer);
+    const std::vector<PeerSignal> fresh = t.signals_for(tick + 1);
+    ASSERT_EQ(buffer.size(), fresh.size());
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      const PeerSignal& s = buffer[k];
+      EXPECT_EQ(s.sender, fresh[k].sender);
+      EXPECT_EQ(s.tick, fresh[k].tick);
+      EXPECT_EQ(s.antibody_ids, fresh[k].antibody_ids);
+      EXPECT_EQ(s.affinities, fresh[k].affinities);
+      EXPECT_EQ(s.concentrations, fresh[k].concentrations);
+      // The newest delivered tick of that peer, with exactly its own antibodies.
+      const std::uint64_t expected_tick = tick % 3 != 1 ? tick : tick - 1;
+      EXPECT_EQ(s.tick, expected_tick);
+      EXPECT_EQ(s.antibody_ids.size(), (s.tick * 7 + s.sender) % 5);
+      for (std::int32_t id : s.antibody_ids) EXPECT_EQ(id / 100, static_cast<std::int32_t>(s.tick));
+    }
+  }
+}

@@ -62,6 +62,7 @@ class ControllerHost {
   std::uint32_t self_id_;
   FaultSchedule faults_;
   PeerTracker tracker_;
+  std::vector<immune_core::PeerSignal> peers_;  ///< answer()'s signals of the peers, reused
 };
 
 }  // namespace herding_control

@@ -36,6 +36,8 @@ class PeerTracker {
   // What the strategy gets when deciding `tick`: per live peer, every delivered signal of its
   // newest tick before `tick` (in lockstep, tick - 1), ordered by sender then level.
   std::vector<immune_core::PeerSignal> signals_for(std::uint64_t tick) const;
+  // The same into *out, reusing its elements (out's earlier contents are replaced).
+  void signals_for(std::uint64_t tick, std::vector<immune_core::PeerSignal>* out) const;
   // Forgets signals stamped after `tick` (a world restart; stale ticks of the old session).
   void forget_after(std::uint64_t tick);
   // The ticks kept from `sender`, "first-last", or "none" (for diagnostics).
