@@ -56,9 +56,11 @@ void ControllerHost::start_session(std::uint64_t tick) {
 ControllerHost::Answer ControllerHost::answer(const WorldSnapshot& world,
                                               const ArenaConfig& arena) {
   Answer out;
-  std::vector<immune_core::PeerSignal>& peers = peers_;  // reused: its signals' capacity stays
-  if (!controller_->exchanges_signals()) peers.clear();
-  if (controller_->exchanges_signals()) {
+  // Reused from tick to tick: signals_for copies into its elements, keeping their capacity.
+  std::vector<immune_core::PeerSignal>& peers = peers_;
+  if (!controller_->exchanges_signals()) {
+    peers.clear();
+  } else {
     tracker_.forget_after(world.tick);  // stale future ticks (e.g. of a previous session)
     tracker_.signals_for(world.tick, &peers);
     // Peers are the dogs of this world: a signal from any other id (a stray process, a wrong

@@ -21,7 +21,8 @@ bool PeerTracker::add(const immune_core::PeerSignal& signal, bool delivered) {
   const Key key{signal.tick, static_cast<std::uint8_t>(signal.level)};
   const auto same = history.find(key);
   if (same != history.end()) {
-    same->second = Entry{signal, delivered};
+    same->second.signal = signal;
+    same->second.delivered = delivered;
   } else if (!history.empty() && history.begin()->first.first + history_ticks_ <
                                      std::max(key.first, history.rbegin()->first.first)) {
     // The oldest entry, which the pruning below would drop, lends its node and its vectors'
