@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <numeric>
+#include <iterator>
 #include <utility>
 
 namespace immune_core {
@@ -42,7 +42,6 @@ void ZoneEntries::clear() {
 void ZoneEntries::observe(const Observation& obs) {
   ++generation_;
   const auto& zone = obs.arena.safety_zone;
-  scratch_.clear();
   order_.clear();
   for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
     const Eigen::Vector2d& p = obs.sheep[i].position_m;

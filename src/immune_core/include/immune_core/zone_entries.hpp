@@ -90,7 +90,7 @@ class ZoneEntries {
   SheepWays& ways_of(const Eigen::Vector2d& sheep_m);
 
   double clear_m_;
-  std::vector<Eigen::Vector2d> penned_, scratch_;
+  std::vector<Eigen::Vector2d> penned_;
   std::vector<int> penned_index_;  ///< obs.sheep index of each of penned_
   std::vector<int> order_;
   Eigen::Vector2d centre_m_ = Eigen::Vector2d::Zero();
