@@ -66,7 +66,10 @@ immune_core::Observation DogBrain::observe(const WorldSnapshot& world,
   obs.yaw_rad = self->yaw_rad;
   obs.velocity_mps =
       self->linear_mps * Eigen::Vector2d(std::cos(self->yaw_rad), std::sin(self->yaw_rad));
-  for (const Detection& d : perception_.perceive(world, id, faults_.perception_at(world.time_s))) {
+  const std::vector<Detection> seen =
+      perception_.perceive(world, id, faults_.perception_at(world.time_s));
+  obs.sheep.reserve(seen.size());  // one allocation, not one per doubling
+  for (const Detection& d : seen) {
     if (!d.alive) {
       // A failed robot stays in the way.
       obs.failed_robots.push_back({d.position_m.x(), d.position_m.y(), robot_radius_m_});

@@ -68,8 +68,16 @@ ImmunePlusParams ImmunePlusParams::from_parameters(const Parameters& params,
 }
 
 std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
-  std::vector<std::size_t> out;
-  out.reserve(obs.sheep.size());
+  SheepGrouping work;
+  std::vector<SheepGroup> groups;
+  group_sheep(obs, link_m, &work, &groups);
+  return groups;
+}
+
+void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
+                 std::vector<SheepGroup>* groups) {
+  std::vector<std::size_t>& out = work->outside;
+  out.clear();
   for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
     if (!obs.arena.safety_zone.contains(obs.sheep[i].position_m.x(), obs.sheep[i].position_m.y()))
       out.push_back(i);
@@ -77,14 +85,16 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
   // Union-find over the outside sheep. The pairs within link_m are found by a sweep along x
   // (every pair was a tenth of a 10/100 episode's CPU, and grows with the square of the
   // flock); the groups do not depend on the order of the unions.
-  std::vector<std::size_t> parent(out.size());
+  std::vector<std::size_t>& parent = work->parent;
+  parent.resize(out.size());
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   const auto root = [&parent](std::size_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
   const auto x_of = [&](std::size_t a) { return obs.sheep[out[a]].position_m.x(); };
-  std::vector<std::size_t> by_x(out.size());
+  std::vector<std::size_t>& by_x = work->by_x;
+  by_x.resize(out.size());
   std::iota(by_x.begin(), by_x.end(), std::size_t{0});
   std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
     return x_of(a) < x_of(b) || (x_of(a) == x_of(b) && a < b);
@@ -103,17 +113,24 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
       if (d <= link_m) parent[root(a)] = root(b);
     }
   }
-  std::vector<SheepGroup> groups;
-  std::vector<std::size_t> group_of_root(out.size(), out.size());
+  // The groups' vectors are kept (resize, not clear) so their members' storage is reused.
+  std::size_t count = 0;
+  std::vector<std::size_t>& group_of_root = work->group_of_root;
+  group_of_root.assign(out.size(), out.size());
   for (std::size_t a = 0; a < out.size(); ++a) {
     std::size_t& g = group_of_root[root(a)];
     if (g == out.size()) {
-      g = groups.size();
-      groups.emplace_back();
+      g = count++;
+      if (groups->size() < count) groups->emplace_back();
+      SheepGroup& fresh = (*groups)[g];
+      fresh.members.clear();
+      fresh.rear_id = 0;
+      fresh.centre_m.setZero();
     }
-    groups[g].members.push_back(out[a]);
+    (*groups)[g].members.push_back(out[a]);
   }
-  for (SheepGroup& g : groups) {
+  groups->resize(count);
+  for (SheepGroup& g : *groups) {
     double rear_m = -1.0;
     for (std::size_t i : g.members) {
       const SeenAgent& s = obs.sheep[i];
@@ -126,9 +143,8 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
     }
     g.centre_m /= static_cast<double>(g.members.size());
   }
-  std::sort(groups.begin(), groups.end(),
+  std::sort(groups->begin(), groups->end(),
             [](const SheepGroup& a, const SheepGroup& b) { return a.rear_id < b.rear_id; });
-  return groups;
 }
 
 namespace {
@@ -205,7 +221,7 @@ void ImmunePlusDog::collect_fresh_peers(const Observation& obs,
 }
 
 void ImmunePlusDog::affinities(const Observation& obs, Antibodies* ab) const {
-  ab->groups = group_sheep(obs, params_.group_link_m);
+  group_sheep(obs, params_.group_link_m, &grouping_, &ab->groups);
   for (const SheepGroup& grp : ab->groups) {
     ab->ids.push_back(static_cast<std::int32_t>(grp.rear_id));
     ab->g.push_back(group_affinity(obs, obs.position_m, find_sheep(obs, grp.rear_id)->position_m));
@@ -675,7 +691,10 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   const bool remembers = params_.response_memory.enabled;
   if (remembers) response_memory_.observe(obs);
   collect_fresh_peers(obs, peers);
-  Antibodies ab;
+  Antibodies& ab = ab_;
+  ab.ids.clear();
+  ab.g.clear();
+  ab.memory_K.clear();
   affinities(obs, &ab);
   Decision d;
   d.target_m = obs.position_m;

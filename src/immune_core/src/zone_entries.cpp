@@ -32,11 +32,51 @@ namespace {
 // Ways of sheep positions not asked for this many ticks are dropped (a moving sheep is a new
 // position every tick).
 constexpr std::uint64_t kForgetAfterTicks = 2;
+// How often the forgotten ways are swept out: kept longer, a moving flock's ways outgrew the
+// caches (hundreds of positions of about 1 kB per dog).
+constexpr std::uint64_t kSweepTicks = 4;
+
+std::size_t position_hash(std::uint64_t x, std::uint64_t y) {
+  // splitmix64's finaliser over both coordinates: a cheap, well-spread hash for a mask.
+  std::uint64_t h = x * 0x9E3779B97F4A7C15ull ^ (y + 0x632BE59BD9B4E019ull + (x << 6) + (x >> 2));
+  h ^= h >> 30;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return static_cast<std::size_t>(h);
+}
 }  // namespace
 
 void ZoneEntries::clear() {
-  sheep_ways_.clear();
+  pool_.clear();
+  spare_.clear();
+  index_.clear();
+  live_ = 0;
   for (auto& s : stage_ways_) s = StageWays{};
+}
+
+void ZoneEntries::reindex(bool forget) {
+  std::size_t capacity = 16;
+  if (forget) {
+    for (std::size_t i = 0; i < pool_.size(); ++i) {
+      SheepWays& w = pool_[i];
+      if (w.used && w.generation + kForgetAfterTicks < generation_) {
+        w.used = false;
+        spare_.push_back(static_cast<std::uint32_t>(i));
+        --live_;
+      }
+    }
+  }
+  while (capacity < 2 * (live_ + 1)) capacity *= 2;
+  index_.assign(capacity, IndexEntry{});
+  const std::size_t mask = capacity - 1;
+  for (std::size_t i = 0; i < pool_.size(); ++i) {
+    if (!pool_[i].used) continue;
+    std::size_t h = position_hash(pool_[i].key.x, pool_[i].key.y) & mask;
+    while (index_[h].slot != 0) h = (h + 1) & mask;
+    index_[h] = {pool_[i].key, static_cast<std::uint32_t>(i + 1)};
+  }
 }
 
 void ZoneEntries::observe(const Observation& obs) {
@@ -71,12 +111,7 @@ void ZoneEntries::observe(const Observation& obs) {
     }
     clear();
   }
-  if (generation_ % 16 == 0) {
-    for (auto it = sheep_ways_.begin(); it != sheep_ways_.end();) {
-      it = it->second.generation + kForgetAfterTicks < generation_ ? sheep_ways_.erase(it)
-                                                                   : std::next(it);
-    }
-  }
+  if (generation_ % kSweepTicks == 0 && live_ > 0) reindex(true);
 }
 
 int ZoneEntries::blocker(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
@@ -145,10 +180,36 @@ ZoneEntries::SheepWays& ZoneEntries::ways_of(const Eigen::Vector2d& sheep_m) {
   const double x = sheep_m.x(), y = sheep_m.y();
   std::memcpy(&key.x, &x, sizeof x);
   std::memcpy(&key.y, &y, sizeof y);
-  auto [it, fresh] = sheep_ways_.try_emplace(key);
-  SheepWays& w = it->second;
+  if (index_.size() < 2 * (live_ + 1)) reindex(false);
+  const std::size_t mask = index_.size() - 1;
+  std::size_t h = position_hash(key.x, key.y) & mask;
+  for (; index_[h].slot != 0; h = (h + 1) & mask) {
+    if (index_[h].key == key) {
+      SheepWays& w = pool_[index_[h].slot - 1];
+      w.generation = generation_;
+      return w;
+    }
+  }
+  std::uint32_t slot;
+  if (!spare_.empty()) {
+    slot = spare_.back();
+    spare_.pop_back();
+  } else {
+    slot = static_cast<std::uint32_t>(pool_.size());
+    pool_.emplace_back();
+  }
+  index_[h] = {key, slot + 1};
+  ++live_;
+  SheepWays& w = pool_[slot];
+  w.key = key;
+  w.used = true;
   w.generation = generation_;
-  if (!fresh) return w;
+  w.ordered = false;
+  for (Witness& b : w.blocked) b.index = -1;
+  return w;
+}
+
+void ZoneEntries::order_ways(SheepWays* w, const Eigen::Vector2d& sheep_m) const {
   // Nearest first, ties in ring order, as a stable order of (distance, index).
   std::array<std::pair<double, int>, kAimRing> nearest, stages;
   for (int k = 0; k < kAimRing; ++k) {
@@ -158,17 +219,18 @@ ZoneEntries::SheepWays& ZoneEntries::ways_of(const Eigen::Vector2d& sheep_m) {
   std::sort(nearest.begin(), nearest.end());
   std::sort(stages.begin(), stages.end());
   for (int n = 0; n < kAimRing; ++n) {
-    w.nearest_entries[n] = static_cast<std::uint8_t>(nearest[n].second);
-    w.nearest_stages[n] = static_cast<std::uint8_t>(stages[n].second);
-    w.stage_too_near[n] = stages[n].first <= 0.5 * clear_m_;
-    w.entry_skipped[n] = !(nearest[n].first < 1e300);  // a non-finite position has no way in
+    w->nearest_entries[n] = static_cast<std::uint8_t>(nearest[n].second);
+    w->nearest_stages[n] = static_cast<std::uint8_t>(stages[n].second);
+    w->stage_too_near[n] = stages[n].first <= 0.5 * clear_m_;
+    w->entry_skipped[n] = !(nearest[n].first < 1e300);  // a non-finite position has no way in
   }
-  return w;
+  w->ordered = true;
 }
 
 Eigen::Vector2d ZoneEntries::aim_point(const Observation& obs, const Eigen::Vector2d& sheep_m) {
   SheepWays& w = ways_of(sheep_m);
   if (!blocked(obs, &w.blocked[0], sheep_m, centre_m_)) return centre_m_;
+  if (!w.ordered) order_ways(&w, sheep_m);
   // The first entry, nearest first, with a free way; if the sheep is wedged among penned ones
   // (no entry free from where it is), the nearest staging point from which an entry is free:
   // the sheep goes round the penned ones first.

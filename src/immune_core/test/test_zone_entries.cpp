@@ -88,6 +88,9 @@ TEST(ZoneEntries, RememberedWaysAnswerAsFreshOnes) {
       staged += (a - c).norm() > o.arena.safety_zone.radius_m;
     }
   }
+  // Positions not asked for lately are forgotten: 44 sheep, a fifth moving each tick, need a
+  // few ticks' worth of positions, not 400.
+  EXPECT_LT(warm.remembered(), 44u * 8u);
   // The three kinds of answer were all given often.
   EXPECT_GT(not_centre, asked / 10);
   EXPECT_GT(staged, asked / 50);

@@ -125,6 +125,15 @@ struct SheepGroup {
 /// Groups of the sheep outside the zone: single linkage at `link_m`, ordered by rear id.
 std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m);
 
+/// The work space of group_sheep, kept from tick to tick so that grouping allocates nothing.
+struct SheepGrouping {
+  std::vector<std::size_t> outside, parent, by_x, group_of_root;
+};
+
+/// group_sheep into *groups, reusing its members' storage and *work.
+void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
+                 std::vector<SheepGroup>* groups);
+
 class ImmunePlusDog : public DogStrategy {
  public:
   explicit ImmunePlusDog(const ImmunePlusParams& params = {});
@@ -217,6 +226,10 @@ class ImmunePlusDog : public DogStrategy {
   // (filled_for_) or for the one asked about. Mutable because they change no answer, only how
   // soon it is found.
   mutable ZoneEntries zone_entries_;
+  // Scratch of decide(), kept so that a tick reuses their storage: the antibodies (groups and
+  // their members among them) and group_sheep's work space.
+  Antibodies ab_;
+  mutable SheepGrouping grouping_;
   mutable const Observation* filled_for_ = nullptr;
 };
 

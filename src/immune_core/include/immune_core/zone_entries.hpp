@@ -13,7 +13,6 @@
 
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,16 +48,27 @@ class ZoneEntries {
   /// Forgets every remembered way (the answers do not change, only how soon they are found).
   void clear();
 
+  /// Sheep positions whose ways are remembered: those asked for in the last few ticks only.
+  std::size_t remembered() const { return live_; }
+
  private:
   /// A penned sheep that blocked a way: its index in obs.sheep and where it stood.
   struct Witness {
     int index = -1;
     Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
   };
-  /// Per sheep position: the order of its entries and stages, and the blockers of its ways
+  struct PositionKey {
+    std::uint64_t x = 0, y = 0;  ///< the bits of the position's doubles
+    bool operator==(const PositionKey& o) const { return x == o.x && y == o.y; }
+  };
+  /// Per sheep position: the order of its entries and stages (filled when first needed: a
+  /// sheep with a free way to the centre never needs them), and the blockers of its ways
   /// (0: to the centre; 1 + n: to its n-th nearest entry).
   struct SheepWays {
+    PositionKey key;
+    bool used = false;  ///< false: a spare slot
     std::uint64_t generation = 0;
+    bool ordered = false;
     std::array<std::uint8_t, kAimRing> nearest_entries{}, nearest_stages{};
     std::array<bool, kAimRing> stage_too_near{}, entry_skipped{};
     std::array<Witness, kAimRing + 1> blocked;
@@ -71,15 +81,6 @@ class ZoneEntries {
     int free_entry = -1;
     std::array<Witness, kAimRing> blocked;
   };
-  struct PositionKey {
-    std::uint64_t x, y;
-    bool operator==(const PositionKey& o) const { return x == o.x && y == o.y; }
-  };
-  struct PositionHash {
-    std::size_t operator()(const PositionKey& k) const {
-      return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ull ^ (k.y + (k.x >> 7)));
-    }
-  };
 
   /// Index into obs.sheep of a penned sheep nearer than clear_m to the way from-to, or -1.
   int blocker(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
@@ -88,6 +89,10 @@ class ZoneEntries {
                const Eigen::Vector2d& to) const;
   bool entry_free_from_stage(const Observation& obs, int k);
   SheepWays& ways_of(const Eigen::Vector2d& sheep_m);
+  void order_ways(SheepWays* w, const Eigen::Vector2d& sheep_m) const;
+  /// Rebuilds index_ (capacity a power of two, at least twice the ways kept) from pool_,
+  /// dropping the ways not asked for in kForgetAfterTicks ticks when `forget`.
+  void reindex(bool forget);
 
   double clear_m_;
   std::vector<Eigen::Vector2d> penned_;
@@ -97,7 +102,18 @@ class ZoneEntries {
   double radius_m_ = -1.0;
   std::array<Eigen::Vector2d, kAimRing> entries_, stages_;
   std::array<StageWays, kAimRing> stage_ways_;
-  std::unordered_map<PositionKey, SheepWays, PositionHash> sheep_ways_;
+  // The ways of each sheep position asked for lately, in a pool whose slots are reused (a
+  // moving sheep is a new position every tick), found through an open-addressed index of
+  // position and pool slot + 1 (0: empty), probed without touching the pool. A node-based
+  // hash map spent most of this on its division and on cache misses into its large nodes.
+  struct IndexEntry {
+    PositionKey key;
+    std::uint32_t slot = 0;
+  };
+  std::vector<SheepWays> pool_;
+  std::vector<std::uint32_t> spare_;  ///< pool slots free for reuse
+  std::vector<IndexEntry> index_;
+  std::size_t live_ = 0;  ///< pool slots in use
   std::uint64_t generation_ = 0;
 };
 
