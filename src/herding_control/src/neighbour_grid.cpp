@@ -11,20 +11,27 @@ namespace {
 constexpr long kMaxCellsAcross = 256;
 }  // namespace
 
-NeighbourGrid::NeighbourGrid(const WorldSnapshot& world, double reach_m)
+NeighbourGrid::NeighbourGrid(const WorldSnapshot& world, double reach_m, bool dogs_only)
     : world_(world), reach_m_(reach_m) {
-  if (world.robots.empty()) {
+  std::vector<std::size_t> kept;
+  kept.reserve(world.robots.size());
+  for (std::size_t i = 0; i < world.robots.size(); ++i) {
+    if (!dogs_only || world.robots[i].role == Role::kDog) kept.push_back(i);
+  }
+  if (kept.empty()) {
     cell_start_.assign(2, 0);
     return;
   }
-  double x1 = world.robots.front().position_m.x(), y1 = world.robots.front().position_m.y();
+  double x1 = world.robots[kept.front()].position_m.x();
+  double y1 = world.robots[kept.front()].position_m.y();
   x0_ = x1;
   y0_ = y1;
-  for (const RobotSnapshot& r : world.robots) {
-    x0_ = std::min(x0_, r.position_m.x());
-    y0_ = std::min(y0_, r.position_m.y());
-    x1 = std::max(x1, r.position_m.x());
-    y1 = std::max(y1, r.position_m.y());
+  for (std::size_t i : kept) {
+    const Eigen::Vector2d& p = world.robots[i].position_m;
+    x0_ = std::min(x0_, p.x());
+    y0_ = std::min(y0_, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
   }
   const double extent_m = std::max(x1 - x0_, y1 - y0_);
   // A margin far above rounding: two points within reach are never two cells apart.
@@ -33,17 +40,20 @@ NeighbourGrid::NeighbourGrid(const WorldSnapshot& world, double reach_m)
   nx_ = cell_of(x1, x0_) + 1;
   ny_ = cell_of(y1, y0_) + 1;
   const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
-  std::vector<std::size_t> cell_of_robot(world.robots.size());
+  std::vector<std::size_t> cell_of_robot(kept.size());
   cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < world.robots.size(); ++i) {
-    const Eigen::Vector2d& p = world.robots[i].position_m;
-    cell_of_robot[i] = static_cast<std::size_t>(cell_of(p.y(), y0_) * nx_ + cell_of(p.x(), x0_));
-    ++cell_start_[cell_of_robot[i] + 1];
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const Eigen::Vector2d& p = world.robots[kept[k]].position_m;
+    cell_of_robot[k] = static_cast<std::size_t>(cell_of(p.y(), y0_) * nx_ + cell_of(p.x(), x0_));
+    ++cell_start_[cell_of_robot[k] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  order_.resize(world.robots.size());
+  order_.resize(kept.size());
   std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < world.robots.size(); ++i) order_[fill[cell_of_robot[i]]++] = i;
+  for (std::size_t k = 0; k < kept.size(); ++k) order_[fill[cell_of_robot[k]]++] = kept[k];
+  order_position_m_.resize(order_.size());
+  for (std::size_t k = 0; k < order_.size(); ++k)
+    order_position_m_[k] = world.robots[order_[k]].position_m;
 }
 
 long NeighbourGrid::cell_of(double v, double origin) const {
@@ -64,8 +74,7 @@ void NeighbourGrid::candidates(const Eigen::Vector2d& p, std::vector<std::size_t
       const std::size_t c = static_cast<std::size_t>(y * nx_ + x);
       for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
         // The test perception makes, on the same difference: only those it could accept.
-        const std::size_t i = order_[k];
-        if ((world_.robots[i].position_m - p).norm() <= reach_m_) out->push_back(i);
+        if ((order_position_m_[k] - p).norm() <= reach_m_) out->push_back(order_[k]);
       }
     }
   }

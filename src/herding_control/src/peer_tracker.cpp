@@ -110,6 +110,8 @@ std::string PeerTracker::heard_range(std::uint32_t sender) const {
 
 void PeerTracker::forget_after(std::uint64_t tick) {
   for (auto& [sender, history] : peers_) {
+    // Asked every tick, and nearly always nothing is newer: the newest entry says so.
+    if (history.empty() || history.rbegin()->first.first <= tick) continue;
     history.erase(history.lower_bound(Key{tick + 1, 0}), history.end());
   }
 }

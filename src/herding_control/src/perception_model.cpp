@@ -80,6 +80,7 @@ std::vector<Detection> PerceptionModel::perceive(const NeighbourGrid& grid,
   if (self == nullptr) return out;
   const bool noisy = is_noisy(config);
   grid.candidates(self->position_m, scratch);
+  out.reserve(scratch->size());  // at most every candidate: one allocation
   Detection det;
   for (std::size_t i : *scratch) {
     const RobotSnapshot& r = world.robots[i];

@@ -1,5 +1,6 @@
 #include "herding_control/sheep_brain.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "immune_core/registry.hpp"
@@ -14,6 +15,8 @@ SheepBrain::SheepBrain(std::vector<std::uint32_t> robot_ids, const ModelFactory&
       controller_(config.control),
       default_dt_s_(config.control.default_dt_s) {
   for (std::uint32_t id : ids_) models_[id] = make_model(id);
+  sheep_perceive_sheep_ = std::any_of(models_.begin(), models_.end(),
+                                      [](const auto& m) { return m.second->perceives_sheep(); });
 }
 
 std::unique_ptr<SheepBrain> SheepBrain::make(std::vector<std::uint32_t> robot_ids,
@@ -72,8 +75,11 @@ std::vector<RobotCommand> SheepBrain::decide(const WorldSnapshot& world, const A
   }
   last_time_s_ = world.time_s;
   // Every sheep looks a short way: the robots round each are found on one grid of the tick
-  // (each sheep against every robot was a third of a 10 + 1000 episode's CPU).
-  const NeighbourGrid grid(world, faults_.perception_at(world.time_s).detection_range_m);
+  // (each sheep against every robot was a third of a 10 + 1000 episode's CPU). Sheep that
+  // react to dogs alone look for dogs alone (the neighbour search of a dense flock was an
+  // eighth of a 10 + 1000 episode's CPU, for detections the paper's sheep never read).
+  const NeighbourGrid grid(world, faults_.perception_at(world.time_s).detection_range_m,
+                           !sheep_perceive_sheep_);
   std::vector<RobotCommand> out;
   out.reserve(ids_.size());
   for (std::uint32_t id : ids_) {

@@ -2,6 +2,7 @@
 // with and without noise, for reaches tiny and huge against the world, and for points off it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -105,4 +106,42 @@ TEST(NeighbourGrid, ShortGridFallsBackAndEmptyWorldIsEmpty) {
   const NeighbourGrid none(empty, 0.5);
   none.candidates({0.0, 0.0}, &scratch);
   EXPECT_TRUE(scratch.empty());
+}
+
+// Tests that a grid of dogs only holds exactly the dogs in reach, in ascending order, and that
+// perceiving through it gives the plain perception's dogs (the paper's sheep read no others).
+TEST(NeighbourGrid, DogsOnlyGridHoldsTheDogsInReach) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> anywhere(-3.0, 3.0);
+  const PerceptionModel model(7);
+  std::vector<std::size_t> found;
+  for (int trial = 0; trial < 20; ++trial) {
+    const WorldSnapshot world = random_world(&rng, 150, 4.0, 3.0);
+    const double reach_m = 0.1 + 0.1 * trial;
+    const NeighbourGrid grid(world, reach_m, /*dogs_only=*/true);
+    for (int k = 0; k < 30; ++k) {
+      const Eigen::Vector2d p(anywhere(rng), anywhere(rng));
+      grid.candidates(p, &found);
+      EXPECT_TRUE(std::is_sorted(found.begin(), found.end()));
+      for (std::size_t i = 0; i < world.robots.size(); ++i) {
+        const bool wanted = world.robots[i].role == Role::kDog &&
+                            (world.robots[i].position_m - p).norm() <= reach_m;
+        EXPECT_EQ(std::binary_search(found.begin(), found.end(), i), wanted)
+            << "trial " << trial << " robot " << i;
+      }
+    }
+    PerceptionConfig c;
+    c.detection_range_m = reach_m;
+    c.bearing_noise_std_rad = 0.05;
+    for (const RobotSnapshot& r : world.robots) {
+      std::vector<Detection> dogs;
+      for (const Detection& d : model.perceive(world, r.id, c)) {
+        if (d.role == Role::kDog) dogs.push_back(d);
+      }
+      EXPECT_TRUE(same(model.perceive(grid, r.id, c, &found), dogs)) << "observer " << r.id;
+    }
+  }
+  const NeighbourGrid no_dogs(WorldSnapshot{}, 0.5, true);
+  no_dogs.candidates({0.0, 0.0}, &found);
+  EXPECT_TRUE(found.empty());
 }

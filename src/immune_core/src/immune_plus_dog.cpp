@@ -92,21 +92,23 @@ void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  const auto x_of = [&](std::size_t a) { return obs.sheep[out[a]].position_m.x(); };
-  std::vector<std::size_t>& by_x = work->by_x;
+  // Sorted as (x, index) pairs over a copy of the positions: comparisons and the sweep read
+  // contiguous memory instead of reaching into the observation through two indices.
+  std::vector<Eigen::Vector2d>& pos = work->position_m;
+  pos.resize(out.size());
+  for (std::size_t a = 0; a < out.size(); ++a) pos[a] = obs.sheep[out[a]].position_m;
+  std::vector<std::pair<double, std::size_t>>& by_x = work->by_x;
   by_x.resize(out.size());
-  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
-  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
-    return x_of(a) < x_of(b) || (x_of(a) == x_of(b) && a < b);
-  });
+  for (std::size_t a = 0; a < out.size(); ++a) by_x[a] = {pos[a].x(), a};
+  std::sort(by_x.begin(), by_x.end());
   // A margin far above rounding: a pair the norm below links is never skipped.
   const double reach_m = link_m + 1e-9;
   for (std::size_t i = 0; i < by_x.size(); ++i) {
-    const std::size_t a = by_x[i];
-    const Eigen::Vector2d& pa = obs.sheep[out[a]].position_m;
+    const std::size_t a = by_x[i].second;
+    const Eigen::Vector2d& pa = pos[a];
     for (std::size_t j = i + 1; j < by_x.size(); ++j) {
-      const std::size_t b = by_x[j];
-      const Eigen::Vector2d& pb = obs.sheep[out[b]].position_m;
+      const std::size_t b = by_x[j].second;
+      const Eigen::Vector2d& pb = pos[b];
       if (pb.x() - pa.x() > reach_m) break;
       if (std::abs(pb.y() - pa.y()) > reach_m) continue;
       const double d = (pa - pb).norm();

@@ -16,7 +16,9 @@ class NeighbourGrid {
  public:
   // Cells at least reach_m wide (wider when the world is large against the reach, so the grid
   // stays small); `world` must outlive the grid.
-  NeighbourGrid(const WorldSnapshot& world, double reach_m);
+  // `dogs_only`: only the dogs are kept (for observers that react to dogs alone, such as the
+  // paper's sheep: a dense flock's neighbour search is then skipped).
+  NeighbourGrid(const WorldSnapshot& world, double reach_m, bool dogs_only = false);
 
   // Indices into world.robots, ascending (so in id order), of the robots within reach_m of
   // `p` (|position - p| <= reach_m, as perception computes it). Replaces *out.
@@ -35,6 +37,7 @@ class NeighbourGrid {
   long nx_ = 1, ny_ = 1;
   std::vector<std::size_t> cell_start_;  // robots of cell c: order_[cell_start_[c] .. [c + 1])
   std::vector<std::size_t> order_;       // robot indices by cell, ascending within a cell
+  std::vector<Eigen::Vector2d> order_position_m_;  // their positions, contiguous for the scan
 };
 
 }  // namespace herding_control

@@ -48,6 +48,7 @@ class SheepBrain : public RobotController {
 
   std::vector<std::uint32_t> ids_;
   std::map<std::uint32_t, std::unique_ptr<immune_core::SheepModel>> models_;
+  bool sheep_perceive_sheep_ = true;  // false: no model reads other sheep; only dogs are sought
   PerceptionModel perception_;
   FaultSchedule faults_;
   HeadingController controller_;

@@ -127,7 +127,9 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m);
 
 /// The work space of group_sheep, kept from tick to tick so that grouping allocates nothing.
 struct SheepGrouping {
-  std::vector<std::size_t> outside, parent, by_x, group_of_root;
+  std::vector<std::size_t> outside, parent, group_of_root;
+  std::vector<Eigen::Vector2d> position_m;           ///< of each outside sheep
+  std::vector<std::pair<double, std::size_t>> by_x;  ///< (x, outside index), sorted
 };
 
 /// group_sheep into *groups, reusing its members' storage and *work.

@@ -38,6 +38,8 @@ class PaperSheep : public SheepModel {
   std::string name() const override { return "paper"; }
   /// It flees a dog within flee_radius_m, which it must perceive.
   SensingNeed sensing_need() const override { return {params_.flee_radius_m, "flee_radius_m"}; }
+  /// It reacts to dogs alone (Section 4.1).
+  bool perceives_sheep() const override { return false; }
 
  private:
   PaperSheepParams params_;

@@ -44,6 +44,9 @@ class SheepModel {
     std::string parameter;  ///< e.g. "flee_radius_m"
   };
   virtual SensingNeed sensing_need() const { return {}; }
+  /// Whether desired_velocity reads the other sheep (SheepObservation::sheep). A model that
+  /// does not is given only the dogs it sees, which spares a dense flock's neighbour search.
+  virtual bool perceives_sheep() const { return true; }
 };
 
 }  // namespace immune_core
