@@ -74,32 +74,26 @@ std::vector<SheepGroup> group_sheep(const Observation& obs, double link_m) {
   return groups;
 }
 
-void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
-                 std::vector<SheepGroup>* groups) {
-  std::vector<std::size_t>& out = work->outside;
-  out.clear();
-  for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
-    if (!obs.arena.safety_zone.contains(obs.sheep[i].position_m.x(), obs.sheep[i].position_m.y()))
-      out.push_back(i);
-  }
-  // Union-find over the outside sheep. The pairs within link_m are found by a sweep along x
-  // (every pair was a tenth of a 10/100 episode's CPU, and grows with the square of the
-  // flock); the groups do not depend on the order of the unions.
+namespace {
+std::size_t find_root(std::vector<std::size_t>* parent, std::size_t i) {
+  std::vector<std::size_t>& p = *parent;
+  while (p[i] != i) i = p[i] = p[p[i]];
+  return i;
+}
+
+// Union-find over work->position_m: work->parent joins every two within link_m. The pairs are
+// found by a sweep along x (every pair was a tenth of a 10/100 episode's CPU, and grows with
+// the square of the flock); the groups do not depend on the order of the unions. Sorted as
+// (x, index) pairs over a copy of the positions, the comparisons and the sweep read
+// contiguous memory instead of reaching into the observation through two indices.
+void link_within(double link_m, SheepGrouping* work) {
+  const std::vector<Eigen::Vector2d>& pos = work->position_m;
   std::vector<std::size_t>& parent = work->parent;
-  parent.resize(out.size());
+  parent.resize(pos.size());
   std::iota(parent.begin(), parent.end(), std::size_t{0});
-  const auto root = [&parent](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  // Sorted as (x, index) pairs over a copy of the positions: comparisons and the sweep read
-  // contiguous memory instead of reaching into the observation through two indices.
-  std::vector<Eigen::Vector2d>& pos = work->position_m;
-  pos.resize(out.size());
-  for (std::size_t a = 0; a < out.size(); ++a) pos[a] = obs.sheep[out[a]].position_m;
   std::vector<std::pair<double, std::size_t>>& by_x = work->by_x;
-  by_x.resize(out.size());
-  for (std::size_t a = 0; a < out.size(); ++a) by_x[a] = {pos[a].x(), a};
+  by_x.resize(pos.size());
+  for (std::size_t a = 0; a < pos.size(); ++a) by_x[a] = {pos[a].x(), a};
   std::sort(by_x.begin(), by_x.end());
   // A margin far above rounding: a pair the norm below links is never skipped.
   const double reach_m = link_m + 1e-9;
@@ -111,16 +105,44 @@ void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
       const Eigen::Vector2d& pb = pos[b];
       if (pb.x() - pa.x() > reach_m) break;
       if (std::abs(pb.y() - pa.y()) > reach_m) continue;
-      const double d = (pa - pb).norm();
-      if (d <= link_m) parent[root(a)] = root(b);
+      if ((pa - pb).norm() <= link_m) parent[find_root(&parent, a)] = find_root(&parent, b);
     }
   }
+}
+
+// A group's centre and its rear member (furthest from the zone centre, ties to the lower id).
+void rear_and_centre(const Observation& obs, SheepGroup* g) {
+  double rear_m = -1.0;
+  for (std::size_t i : g->members) {
+    const SeenAgent& s = obs.sheep[i];
+    g->centre_m += s.position_m;
+    const double d = (s.position_m - centre_of(obs.arena.safety_zone)).norm();
+    if (d > rear_m + 1e-12 || (std::abs(d - rear_m) <= 1e-12 && s.id < g->rear_id)) {
+      rear_m = d;
+      g->rear_id = s.id;
+    }
+  }
+  g->centre_m /= static_cast<double>(g->members.size());
+}
+}  // namespace
+
+void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
+                 std::vector<SheepGroup>* groups) {
+  std::vector<std::size_t>& out = work->outside;
+  out.clear();
+  for (std::size_t i = 0; i < obs.sheep.size(); ++i) {
+    if (!obs.arena.safety_zone.contains(obs.sheep[i].position_m.x(), obs.sheep[i].position_m.y()))
+      out.push_back(i);
+  }
+  work->position_m.resize(out.size());
+  for (std::size_t a = 0; a < out.size(); ++a) work->position_m[a] = obs.sheep[out[a]].position_m;
+  link_within(link_m, work);
   // The groups' vectors are kept (resize, not clear) so their members' storage is reused.
   std::size_t count = 0;
   std::vector<std::size_t>& group_of_root = work->group_of_root;
   group_of_root.assign(out.size(), out.size());
   for (std::size_t a = 0; a < out.size(); ++a) {
-    std::size_t& g = group_of_root[root(a)];
+    std::size_t& g = group_of_root[find_root(&work->parent, a)];
     if (g == out.size()) {
       g = count++;
       if (groups->size() < count) groups->emplace_back();
@@ -132,19 +154,7 @@ void group_sheep(const Observation& obs, double link_m, SheepGrouping* work,
     (*groups)[g].members.push_back(out[a]);
   }
   groups->resize(count);
-  for (SheepGroup& g : *groups) {
-    double rear_m = -1.0;
-    for (std::size_t i : g.members) {
-      const SeenAgent& s = obs.sheep[i];
-      g.centre_m += s.position_m;
-      const double d = (s.position_m - centre_of(obs.arena.safety_zone)).norm();
-      if (d > rear_m + 1e-12 || (std::abs(d - rear_m) <= 1e-12 && s.id < g.rear_id)) {
-        rear_m = d;
-        g.rear_id = s.id;
-      }
-    }
-    g.centre_m /= static_cast<double>(g.members.size());
-  }
+  for (SheepGroup& g : *groups) rear_and_centre(obs, &g);
   std::sort(groups->begin(), groups->end(),
             [](const SheepGroup& a, const SheepGroup& b) { return a.rear_id < b.rear_id; });
 }
@@ -223,6 +233,10 @@ void ImmunePlusDog::collect_fresh_peers(const Observation& obs,
 }
 
 void ImmunePlusDog::affinities(const Observation& obs, Antibodies* ab) const {
+  // ab is decide()'s scratch from the last tick: what the others do not overwrite starts empty.
+  ab->ids.clear();
+  ab->g.clear();
+  ab->memory_K.clear();
   group_sheep(obs, params_.group_link_m, &grouping_, &ab->groups);
   for (const SheepGroup& grp : ab->groups) {
     ab->ids.push_back(static_cast<std::int32_t>(grp.rear_id));
@@ -694,9 +708,6 @@ Decision ImmunePlusDog::decide(const Observation& obs, const std::vector<PeerSig
   if (remembers) response_memory_.observe(obs);
   collect_fresh_peers(obs, peers);
   Antibodies& ab = ab_;
-  ab.ids.clear();
-  ab.g.clear();
-  ab.memory_K.clear();
   affinities(obs, &ab);
   Decision d;
   d.target_m = obs.position_m;
