@@ -67,7 +67,10 @@ struct ImmunePlusParams {
   double max_speed_mps = 0.5;
   double lookahead_s = 0.1;
   int peer_timeout_ticks = 25;
-  double group_link_m = 0.2;
+  /// Sheep this near each other (transitively) are one antigen. 0.2 cut a packed flock into
+  /// many small groups whose rear members changed every second (MiroSot 6/50: 54 % in at the
+  /// limit, against 70 % at 0.3 over 50 paired seeds; docs/immune_model.md 11.10).
+  double group_link_m = 0.3;
   int sheep_per_dog = 4;
   double switch_cost = 0.5;
   double scare_radius_m = 0.4;
