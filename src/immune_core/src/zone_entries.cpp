@@ -52,7 +52,6 @@ void ZoneEntries::clear() {
   pool_.clear();
   spare_.clear();
   index_.clear();
-  live_ = 0;
   for (auto& s : stage_ways_) s = StageWays{};
 }
 
@@ -64,11 +63,10 @@ void ZoneEntries::reindex(bool forget) {
       if (w.used && w.generation + kForgetAfterTicks < generation_) {
         w.used = false;
         spare_.push_back(static_cast<std::uint32_t>(i));
-        --live_;
       }
     }
   }
-  while (capacity < 2 * (live_ + 1)) capacity *= 2;
+  while (capacity < 2 * (remembered() + 1)) capacity *= 2;
   index_.assign(capacity, IndexEntry{});
   const std::size_t mask = capacity - 1;
   for (std::size_t i = 0; i < pool_.size(); ++i) {
@@ -111,7 +109,7 @@ void ZoneEntries::observe(const Observation& obs) {
     }
     clear();
   }
-  if (generation_ % kSweepTicks == 0 && live_ > 0) reindex(true);
+  if (generation_ % kSweepTicks == 0 && remembered() > 0) reindex(true);
 }
 
 int ZoneEntries::blocker(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
@@ -180,7 +178,7 @@ ZoneEntries::SheepWays& ZoneEntries::ways_of(const Eigen::Vector2d& sheep_m) {
   const double x = sheep_m.x(), y = sheep_m.y();
   std::memcpy(&key.x, &x, sizeof x);
   std::memcpy(&key.y, &y, sizeof y);
-  if (index_.size() < 2 * (live_ + 1)) reindex(false);
+  if (index_.size() < 2 * (remembered() + 1)) reindex(false);
   const std::size_t mask = index_.size() - 1;
   std::size_t h = position_hash(key.x, key.y) & mask;
   for (; index_[h].slot != 0; h = (h + 1) & mask) {
@@ -199,7 +197,6 @@ ZoneEntries::SheepWays& ZoneEntries::ways_of(const Eigen::Vector2d& sheep_m) {
     pool_.emplace_back();
   }
   index_[h] = {key, slot + 1};
-  ++live_;
   SheepWays& w = pool_[slot];
   w.key = key;
   w.used = true;

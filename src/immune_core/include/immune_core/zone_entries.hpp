@@ -49,7 +49,7 @@ class ZoneEntries {
   void clear();
 
   /// Sheep positions whose ways are remembered: those asked for in the last few ticks only.
-  std::size_t remembered() const { return live_; }
+  std::size_t remembered() const { return pool_.size() - spare_.size(); }
 
  private:
   /// A penned sheep that blocked a way: its index in obs.sheep and where it stood.
@@ -113,7 +113,6 @@ class ZoneEntries {
   std::vector<SheepWays> pool_;
   std::vector<std::uint32_t> spare_;  ///< pool slots free for reuse
   std::vector<IndexEntry> index_;
-  std::size_t live_ = 0;  ///< pool slots in use
   std::uint64_t generation_ = 0;
 };
 
