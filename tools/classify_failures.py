@@ -27,11 +27,17 @@ and, as a property of the start rather than of the end, under
   no_room     some sheep had less than its flight range (0.35 m) between it and the wall
               behind it (on the far side from the zone): no dog gets behind it unseen
 Prints a count per mode and the episodes of each mode.
+
+    tools/classify_failures.py BATCH_OUT --zone-wall 0.42
+
+splits every episode (successes too; summary.json is enough) by its zone centre's distance to
+the nearest wall, nearer than the given metres or not, and prints success in each part.
 """
 import argparse
 import collections
 import csv
 import glob
+import json
 import math
 import os
 import sys
@@ -52,7 +58,6 @@ def load(path):
 
 def load_episode(folder):
     """A batch episode folder: (zone, arena, frames) sampled every 0.25 s, or None if a success."""
-    import json
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     if summary.get("success") or not os.path.exists(os.path.join(folder, "trajectories.csv")):
@@ -173,7 +178,6 @@ def exit_causes(folder):
     it), bringing_in (a dog whose own target is within the zone radius + 0.4 m of the centre),
     passing (a dog with a target further out), waiting (a dog with none), each with
     "_from_zone" when that dog stood in the zone; no_dog_near (none within 0.35 m)."""
-    import json
     causes = collections.Counter()
     if not os.path.exists(os.path.join(folder, "trajectories.csv")):
         return causes
@@ -216,12 +220,31 @@ def exit_causes(folder):
     return causes
 
 
+def zone_wall_split(named, within_m):
+    """Per strategy: [episodes, successes] with the zone centre nearer a wall than within_m, and not."""
+    split = collections.defaultdict(lambda: {True: [0, 0], False: [0, 0]})
+    for name, f in named:
+        if not os.path.isdir(f):
+            continue
+        with open(os.path.join(f, "summary.json")) as fh:
+            summary = json.load(fh)
+        z, a = summary["zone"], summary["arena"]
+        wall_m = min(a["x_max_m"] - z["x_m"], z["x_m"] - a["x_min_m"], a["y_max_m"] - z["y_m"],
+                     z["y_m"] - a["y_min_m"])
+        part = split[name.rsplit("_", 1)[0]][wall_m < within_m]
+        part[0] += 1
+        part[1] += bool(summary.get("success"))
+    return split
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--exits", action="store_true",
                     help="also attribute every exit of a sheep from the zone (batch episodes)")
     ap.add_argument("--arena", default="-1.1,1.1,-0.9,0.9")
+    ap.add_argument("--zone-wall", type=float, metavar="M",
+                    help="split all episodes by the zone centre's distance to a wall (< M or not)")
     a = ap.parse_args()
     arena = tuple(float(v) for v in a.arena.split(","))
     if os.path.isdir(os.path.join(a.dir, "episodes")):
@@ -236,6 +259,14 @@ def main():
         named.append((f"{strategy}_{os.path.basename(folder)[5:]}", folder))
     if not named:
         sys.exit(f"classify_failures: no *.csv and no <strategy>/seed_<n>/summary.json in {a.dir}")
+    if a.zone_wall is not None:
+        for group, part in sorted(zone_wall_split(named, a.zone_wall).items()):
+            for near, label in ((True, f"zone centre < {a.zone_wall} m from a wall"),
+                                (False, f"zone centre >= {a.zone_wall} m from every wall")):
+                n, ok = part[near]
+                rate = f"{100.0 * ok / n:.0f}%" if n else "-"
+                print(f"{group}: {label}: {n} episodes, {ok} herded ({rate})")
+        return
     by_group = collections.defaultdict(lambda: collections.defaultdict(list))
     totals = collections.Counter()
     for name, f in named:
