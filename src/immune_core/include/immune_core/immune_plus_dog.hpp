@@ -68,9 +68,10 @@ struct ImmunePlusParams {
   double lookahead_s = 0.1;
   int peer_timeout_ticks = 25;
   /// Sheep this near each other (transitively) are one antigen. 0.2 cut a packed flock into
-  /// many small groups whose rear members changed every second (MiroSot 6/50: 54 % in at the
-  /// limit, against 70 % at 0.3 over 50 paired seeds; docs/immune_model.md 11.10).
-  double group_link_m = 0.3;
+  /// many small groups whose rear members changed every second (MiroSot 6/50, 50 paired seeds:
+  /// a median 54 % in at the limit at 0.2, 70 % at 0.3, 81 % at 0.4; docs/immune_model.md
+  /// 11.10 and 11.12).
+  double group_link_m = 0.4;
   int sheep_per_dog = 4;
   double switch_cost = 0.5;
   double scare_radius_m = 0.4;
