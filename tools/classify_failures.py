@@ -221,20 +221,29 @@ def exit_causes(folder):
 
 
 def zone_wall_split(named, within_m):
-    """Per strategy: [episodes, successes] with the zone centre nearer a wall than within_m, and not."""
+    """Per strategy: [episodes, successes] with the zone centre nearer a wall than within_m, and
+    not; and the episode folders not counted: no zone or arena in summary.json, or an episode
+    that did not finish (outcome interrupted or error)."""
     split = collections.defaultdict(lambda: {True: [0, 0], False: [0, 0]})
+    unreadable = []
     for name, f in named:
         if not os.path.isdir(f):
             continue
         with open(os.path.join(f, "summary.json")) as fh:
             summary = json.load(fh)
-        z, a = summary["zone"], summary["arena"]
+        z, a = summary.get("zone"), summary.get("arena")
+        if not isinstance(z, dict) or not isinstance(a, dict):
+            unreadable.append((f, "no zone or arena"))
+            continue
+        if summary.get("outcome") in ("interrupted", "error"):
+            unreadable.append((f, f"outcome {summary['outcome']}"))
+            continue
         wall_m = min(a["x_max_m"] - z["x_m"], z["x_m"] - a["x_min_m"], a["y_max_m"] - z["y_m"],
                      z["y_m"] - a["y_min_m"])
         part = split[name.rsplit("_", 1)[0]][wall_m < within_m]
         part[0] += 1
         part[1] += bool(summary.get("success"))
-    return split
+    return split, unreadable
 
 
 def main():
@@ -246,6 +255,8 @@ def main():
     ap.add_argument("--zone-wall", type=float, metavar="M",
                     help="split all episodes by the zone centre's distance to a wall (< M or not)")
     a = ap.parse_args()
+    if a.zone_wall is not None and not a.zone_wall > 0:
+        ap.error(f"--zone-wall: expected a distance in metres > 0, got {a.zone_wall}")
     arena = tuple(float(v) for v in a.arena.split(","))
     if os.path.isdir(os.path.join(a.dir, "episodes")):
         a.dir = os.path.join(a.dir, "episodes")  # a batch's output folder
@@ -260,7 +271,10 @@ def main():
     if not named:
         sys.exit(f"classify_failures: no *.csv and no <strategy>/seed_<n>/summary.json in {a.dir}")
     if a.zone_wall is not None:
-        for group, part in sorted(zone_wall_split(named, a.zone_wall).items()):
+        split, unreadable = zone_wall_split(named, a.zone_wall)
+        for f, why in unreadable:
+            print(f"classify_failures: {f}/summary.json: {why}, not counted")
+        for group, part in sorted(split.items()):
             for near, label in ((True, f"zone centre < {a.zone_wall} m from a wall"),
                                 (False, f"zone centre >= {a.zone_wall} m from every wall")):
                 n, ok = part[near]
