@@ -56,6 +56,12 @@ def load(path):
     return zone, frames
 
 
+def wall_distance_m(x, y, arena):
+    """Distance from (x, y) to the nearest wall of arena (x_min, x_max, y_min, y_max)."""
+    x0, x1, y0, y1 = arena
+    return min(x - x0, x1 - x, y - y0, y1 - y)
+
+
 def load_episode(folder):
     """A batch episode folder: (zone, arena, frames) sampled every 0.25 s, or None if a success."""
     with open(os.path.join(folder, "summary.json")) as f:
@@ -103,8 +109,7 @@ def classify(path, arena):
     out = [i for i in sheep if not inside(end[i][1], end[i][2])]
     modes = set()
     first = frames[last[0]]
-    def wall_m(x, y):
-        return min(x - x0, x1 - x, y - y0, y1 - y)
+    wall_m = lambda x, y: wall_distance_m(x, y, arena)
 
     for d in dogs:
         if out and math.hypot(end[d][1] - first[d][1], end[d][2] - first[d][2]) < 0.05:
@@ -238,9 +243,9 @@ def zone_wall_split(named, within_m):
         if summary.get("outcome") in ("interrupted", "error"):
             unreadable.append((f, f"outcome {summary['outcome']}"))
             continue
-        wall_m = min(a["x_max_m"] - z["x_m"], z["x_m"] - a["x_min_m"], a["y_max_m"] - z["y_m"],
-                     z["y_m"] - a["y_min_m"])
-        part = split[name.rsplit("_", 1)[0]][wall_m < within_m]
+        bounds = (a["x_min_m"], a["x_max_m"], a["y_min_m"], a["y_max_m"])
+        near = wall_distance_m(z["x_m"], z["y_m"], bounds) < within_m
+        part = split[name.rsplit("_", 1)[0]][near]
         part[0] += 1
         part[1] += bool(summary.get("success"))
     return split, unreadable
