@@ -38,6 +38,7 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("stall_window_s", &p->stall_window_s, 1e-3, 1e6)
       .bind("stall_progress_m", &p->stall_progress_m, 0.0, 100.0)
       .bind("engage_radius_m", &p->engage_radius_m, 0.0, 1e6)
+      .bind("reach_window_s", &p->reach_window_s, 0.0, 1e6)
       .bind("exhaustion_s", &p->exhaustion_s, 0.0, 1e6)
       .bind("standstill_s", &p->standstill_s, 1e-3, 1e6)
       .bind("standstill_m", &p->standstill_m, 0.0, 100.0)
@@ -397,7 +398,18 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
   // The no-progress clock runs only while the dog is within reach of its sheep: a dog still on
   // its way to a far sheep has not failed on it yet. Counting the journey exhausted the antigen
   // of a lone dog before it arrived, and it ran between two sheep for the rest of the episode.
-  const bool engaged = (obs.position_m - s->position_m).norm() <= params_.engage_radius_m;
+  const double reach_m = (obs.position_m - s->position_m).norm();
+  const bool engaged = reach_m <= params_.engage_radius_m;
+  // On the way there the dog's own approach is the progress: a dog that comes no nearer its
+  // sheep for reach_window_s is held on its way (a detour round the zone against a way round
+  // the sheep, each undoing the other at a wall: gen 3/5 seed 213 circled 110 s 0.47 m off
+  // its sheep while two peers waited for it).
+  if (target != progress_target_ || engaged || reach_m < reach_best_m_ - params_.stall_progress_m) {
+    reach_best_m_ = reach_m;
+    reach_time_s_ = obs.time_s;
+  }
+  const bool held_on_way = params_.reach_window_s > 0.0 && !engaged &&
+                           obs.time_s - reach_time_s_ >= params_.reach_window_s;
   if (target != progress_target_ || !engaged ||
       d < progress_distance_m_ - params_.stall_progress_m) {
     const bool same = target == progress_target_;
@@ -411,8 +423,9 @@ void ImmunePlusDog::track_progress(const Observation& obs, std::uint32_t target)
   // there, near or far) and the sheep not answering for standstill_s: a jammed square sheep, a
   // balance.
   const bool standing = obs.time_s - still_since_s_ >= params_.standstill_s;
-  if (obs.time_s - progress_time_s_ >= params_.stall_window_s || standing) {
+  if (obs.time_s - progress_time_s_ >= params_.stall_window_s || standing || held_on_way) {
     still_since_s_ = obs.time_s;
+    reach_time_s_ = obs.time_s;
     // No progress on this antigen: its antibody dies off for a while (K_i raised).
     exhausted_until_s_[target] = obs.time_s + params_.exhaustion_s;
     ++failed_responses_[target];

@@ -349,6 +349,41 @@ TEST(ImmunePlusDog, NoProgressCountsOnlyOnceTheDogIsNearItsSheep) {
   EXPECT_EQ(from_start.back(), 12u);
 }
 
+// The dog's targets over 10 s in which it swings to and fro on an arc 0.6 m from sheep 11
+// (outside engage_radius_m, never nearer: held on its way there), no sheep moving.
+std::vector<std::uint32_t> targets_held_off_a_sheep(ImmunePlusDog* d) {
+  Observation o = scene(1, {0.6, -0.3});
+  o.sheep = {{11, {0.0, -0.3}}, {12, {-0.9, 0.7}}};
+  std::vector<std::uint32_t> targets;
+  for (int k = 0; k < 500; ++k) {
+    o.tick = static_cast<std::uint64_t>(k);
+    o.time_s = 0.02 * k;
+    const double a_rad = 0.5 * std::sin(M_PI * o.time_s);  // 2 s to and fro, 0.3 m/s at most
+    o.position_m = o.sheep[0].position_m + 0.6 * Eigen::Vector2d(std::cos(a_rad), std::sin(a_rad));
+    targets.push_back(d->decide(o, {}).target_sheep_id);
+  }
+  return targets;
+}
+
+// Tests that a dog that comes no nearer its sheep for reach_window_s on its way there has
+// failed on that way: its antigen dies off and it turns to the other sheep. Off, it kept the
+// first for good (gen 3/5 seed 213: a dog circled 0.47 m off its sheep for 110 s, its way
+// round the sheep and its way round the zone undoing each other, while two peers waited).
+TEST(ImmunePlusDog, DogHeldOnItsWayGivesTheAntigenUp) {
+  ImmunePlusDog d;
+  const auto held = targets_held_off_a_sheep(&d);
+  ASSERT_EQ(held.front(), 11u);
+  const double window_s = ImmunePlusParams{}.reach_window_s;
+  const std::size_t last_kept = static_cast<std::size_t>(window_s / 0.02) - 1;
+  for (std::size_t k = 0; k <= last_kept; ++k) ASSERT_EQ(held[k], 11u) << "tick " << k;
+  EXPECT_EQ(held.back(), 12u);
+  ImmunePlusParams p;
+  p.reach_window_s = 0.0;
+  ImmunePlusDog off(p);
+  const auto kept = targets_held_off_a_sheep(&off);
+  for (std::size_t k = 0; k < kept.size(); ++k) ASSERT_EQ(kept[k], 11u) << "tick " << k;
+}
+
 // Tests that an obstacle (a failed dog among them, issue 27 item 6) repels the driving dog as
 // the paper's field has it: beside one, the dog's velocity turns away from it; before, the dog
 // ignored a failed peer, drove into its body and stood there.

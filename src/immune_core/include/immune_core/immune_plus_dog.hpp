@@ -80,6 +80,11 @@ struct ImmunePlusParams {
   /// stall_window_s counts only while the dog is this near its driven sheep (on its way there
   /// it has not failed yet); the sheep's flight range, 0.35 m, and a margin.
   double engage_radius_m = 0.4;
+  /// A dog outside engage_radius_m that comes no nearer its driven sheep (by stall_progress_m)
+  /// for this long has failed on its way there: the antigen is exhausted as after
+  /// stall_window_s (0: off). Twice stall_window_s: a dog on its way round the zone may keep
+  /// its distance for a few seconds (at 4 s, 3 of 96 near-wall gen 3/5 seeds were lost).
+  double reach_window_s = 8.0;
   double exhaustion_s = 3.0;
   /// Dog and driven sheep both within standstill_m of where they stood standstill_s ago: the
   /// response failed (its antigen is exhausted as after stall_window_s without progress).
@@ -218,6 +223,8 @@ class ImmunePlusDog : public DogStrategy {
   std::uint32_t progress_target_ = kNoSheep;
   double progress_distance_m_ = 0.0;
   double progress_time_s_ = 0.0;
+  double reach_best_m_ = 0.0;  ///< nearest the dog came to its sheep since reach_time_s_
+  double reach_time_s_ = 0.0;
   double still_since_s_ = 0.0;  ///< since when dog and target stood where they are (standstill_m)
   Eigen::Vector2d still_dog_m_ = Eigen::Vector2d::Zero(), still_sheep_m_ = Eigen::Vector2d::Zero();
   std::map<std::uint32_t, double> exhausted_until_s_;
