@@ -50,7 +50,7 @@ experiment_runner_library(start_gate SOURCES src/start_gate.cpp
 # The two episode engines (DDS processes, in process) and what they share: the process files,
 # the secured bus, the parity check; a DDS episode's live view (--live).
 experiment_runner_library(engines
-  SOURCES src/process_configs.cpp src/dds_episode.cpp src/episode_security.cpp
+  SOURCES src/process_configs.cpp src/dds_episode.cpp src/dds_heartbeat.cpp src/episode_security.cpp
           src/bus_guard.cpp src/inproc_world.cpp src/inproc_episode.cpp src/engine_parity.cpp
   USES experiment_runner_judging experiment_runner_start_gate ode_world::ode_world
        herding_recording::herding_recording herding_live::herding_live)
@@ -100,6 +100,8 @@ if(BUILD_TESTING)
   herding_add_gtest(test_job_domains SOURCES test/test_job_domains.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
   herding_add_gtest(test_duration_text SOURCES test/test_duration_text.cpp
+    LIBRARIES experiment_runner TIMEOUT 60)
+  herding_add_gtest(test_dds_heartbeat SOURCES test/test_dds_heartbeat.cpp
     LIBRARIES experiment_runner TIMEOUT 60)
   # The DDS batch test runs 2 jobs: domains 72 and 73 (73 is taken by no other test).
   herding_add_gtest(test_batch SOURCES test/test_batch.cpp

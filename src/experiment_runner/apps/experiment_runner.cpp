@@ -13,6 +13,7 @@
 
 #include "batch.hpp"
 #include "dds_episode.hpp"
+#include "dds_heartbeat.hpp"
 #include "duration_text.hpp"
 #include "engine_parity.hpp"
 #include "episode_security.hpp"
@@ -464,6 +465,14 @@ int worker_command(const RunArgs& a, const er::Scenario& s, const std::string& o
   }
 }
 
+// A dense flock's bus heartbeats every 100 ms (dds_heartbeat.hpp), said unless quiet.
+void note_dds_heartbeat(const er::Scenario& s, bool quiet) {
+  const int ms = er::choose_dds_heartbeat(s.robots.size());
+  if (quiet || ms != er::kDenseFlockHeartbeatMs) return;
+  std::cerr << "experiment_runner: " << s.robots.size() << " robots: the bus heartbeats every "
+            << ms << " ms (" << herding_dds::kHeartbeatEnv << " sets it)\n";
+}
+
 int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
   const er::Scenario s = er::load_scenario(a.scenario_path);  // throws before anything starts
   const std::string out_dir = a.out_dir.empty() ? "results/" + s.name : a.out_dir;
@@ -502,6 +511,7 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
     };
     r = er::run_inproc_episode(plan, o);
   } else {
+    note_dds_heartbeat(s, a.quiet);
     er::DdsEpisodeOptions o;
     o.out_dir = out_dir;
     o.interrupted = interrupted;
@@ -661,6 +671,7 @@ int batch_command(const BatchArgs& a, const std::function<bool()>& interrupted) 
   o.reuse_processes = !a.fresh_processes;
   // Made once here, not by each parallel episode.
   if (a.dds) o.security_dir = er::prepare_security(a.security, s);
+  if (a.dds) note_dds_heartbeat(s, false);  // before the workers start: they inherit it
   o.engine = a.engine;
   o.start_jitter_m = a.jitter_m;
   o.self_exe = self_exe();

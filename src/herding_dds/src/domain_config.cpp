@@ -7,7 +7,13 @@
 
 namespace herding_dds {
 
-std::string localhost_config_xml() {
+std::string localhost_config_xml(int heartbeat_ms) {
+  if (heartbeat_ms < kMinHeartbeatMs || heartbeat_ms > kMaxHeartbeatMs) {
+    throw std::invalid_argument("heartbeat interval " + std::to_string(heartbeat_ms) +
+                                " ms: expected an integer in [" + std::to_string(kMinHeartbeatMs) +
+                                ", " + std::to_string(kMaxHeartbeatMs) + "]");
+  }
+  const std::string heartbeat = std::to_string(heartbeat_ms) + "ms";
   // Unicast discovery among the participant indices of 127.0.0.1; with AllowMulticast false
   // Cyclone needs both the peer and automatic indices to find anyone.
   return "<CycloneDDS><Domain Id=\"any\">"
@@ -18,17 +24,34 @@ std::string localhost_config_xml() {
          std::to_string(kMaxAutoParticipantIndex) +
          "</MaxAutoParticipantIndex>"
          "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
-         // Heartbeats every 5 ms instead of 100 ms while a reliable writer has unacknowledged
-         // data: dds_wait_for_acks before exit (the world's last state, the agents' last
-         // commands) then returns in ms rather than up to 160 ms, and endpoint discovery
-         // settles sooner. Measured: no change of the lockstep round (docs/performance.md).
-         // A reader asks for what a heartbeat shows it missed after 1 ms, not 100 ms, and a
-         // new reader acknowledges after 1 ms, not 10: late joiners (an agent whose reader
-         // matched after the first WorldState) get the data sooner. Measured over 12
+         // Heartbeats every 5 ms (by default) instead of Cyclone's 100 ms while a reliable
+         // writer has unacknowledged data: dds_wait_for_acks before exit (the world's last state,
+         // the agents' last commands) then returns in ms rather than up to 160 ms, and endpoint
+         // discovery settles sooner. Measured: no change of the lockstep round
+         // (docs/performance.md). A reader asks for what a heartbeat shows it missed after 1 ms,
+         // not 100 ms, and a new reader acknowledges after 1 ms, not 10: late joiners (an agent
+         // whose reader matched after the first WorldState) get the data sooner. Measured over 12
          // alternating episodes: start-up median 96 -> 91 ms, worst 181 -> 139 ms.
-         "<Internal><HeartbeatInterval minsched=\"5ms\">5ms</HeartbeatInterval>"
+         "<Internal><HeartbeatInterval minsched=\"5ms\">" +
+         heartbeat +
+         "</HeartbeatInterval>"
          "<NackDelay>1ms</NackDelay><PreEmptiveAckDelay>1ms</PreEmptiveAckDelay></Internal>"
          "</Domain></CycloneDDS>";
+}
+
+int heartbeat_ms_from_environment() {
+  const char* text = std::getenv(kHeartbeatEnv);
+  if (text == nullptr || *text == '\0') return kDefaultHeartbeatMs;
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || value < kMinHeartbeatMs ||
+      value > kMaxHeartbeatMs) {
+    throw std::invalid_argument(std::string(kHeartbeatEnv) + "='" + text +
+                                "': expected an integer in [" + std::to_string(kMinHeartbeatMs) +
+                                ", " + std::to_string(kMaxHeartbeatMs) + "] (milliseconds)");
+  }
+  return static_cast<int>(value);
 }
 
 dds_domainid_t domain_id_from_environment() {

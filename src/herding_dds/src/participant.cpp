@@ -19,7 +19,7 @@ std::shared_ptr<Entity> acquire_domain(dds_domainid_t id) {
   static std::map<dds_domainid_t, std::weak_ptr<Entity>> domains;
   std::lock_guard<std::mutex> lock(mutex);
   if (auto existing = domains[id].lock()) return existing;
-  const std::string xml = localhost_config_xml();
+  const std::string xml = localhost_config_xml(heartbeat_ms_from_environment());
   const dds_entity_t domain = dds_create_domain(id, xml.c_str());
   if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
     return nullptr;  // created by someone else in this process (e.g. Cyclone's own default)

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 #include "herding_dds/domain_config.hpp"
@@ -78,4 +80,56 @@ TEST(DomainConfig, MalformedCycloneUriIsAClearError) {
     EXPECT_NE(what.find("dds_create_participant"), std::string::npos) << what;
   }
   unsetenv("CYCLONEDDS_URI");
+}
+
+// Tests that HERDING_DDS_HEARTBEAT_MS sets the built-in configuration's heartbeat interval,
+// 5 ms when unset, and that a bad value is an error naming the variable.
+TEST(DomainConfig, HeartbeatIntervalComesFromTheEnvironment) {
+  unsetenv(herding_dds::kHeartbeatEnv);
+  EXPECT_EQ(herding_dds::heartbeat_ms_from_environment(), 5);
+  EXPECT_NE(herding_dds::localhost_config_xml().find(">5ms</HeartbeatInterval>"),
+            std::string::npos);
+  setenv(herding_dds::kHeartbeatEnv, "100", 1);
+  EXPECT_EQ(herding_dds::heartbeat_ms_from_environment(), 100);
+  EXPECT_NE(herding_dds::localhost_config_xml(100).find(">100ms</HeartbeatInterval>"),
+            std::string::npos);
+  for (const char* bad : {"abc", "0", "4", "1001", "100ms", "-5"}) {
+    setenv(herding_dds::kHeartbeatEnv, bad, 1);
+    try {
+      herding_dds::heartbeat_ms_from_environment();
+      ADD_FAILURE() << "accepted " << herding_dds::kHeartbeatEnv << "=" << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(herding_dds::kHeartbeatEnv), std::string::npos);
+    }
+  }
+  EXPECT_THROW(herding_dds::localhost_config_xml(4), std::invalid_argument);
+  unsetenv(herding_dds::kHeartbeatEnv);
+}
+
+// Tests that Cyclone accepts the built-in configuration with a dense flock's 100 ms heartbeat:
+// a sample written on it arrives.
+TEST(DomainConfig, SlowHeartbeatConfigurationCarriesSamples) {
+  setenv(herding_dds::kHeartbeatEnv, "100", 1);
+  {
+    const dds_domainid_t id = herding_dds::domain_id_from_environment() + 100;
+    herding_dds::Participant a(id);
+    herding_dds::Participant b(id);
+    herding_dds::Writer<Sample> writer(a, "rt/test/heartbeat", herding_dds::QosProfile::kState);
+    herding_dds::Reader<Sample> reader(b, "rt/test/heartbeat", herding_dds::QosProfile::kState);
+    ASSERT_TRUE(writer.wait_for_readers(1, 10.0)) << "the reader never matched";
+    Sample s{};
+    s.id = 1;
+    s.seq = 7;
+    s.text = const_cast<char*>("heartbeat");
+    writer.write(s);
+    std::uint64_t seq = 0;
+    ASSERT_TRUE(herding_testing::poll_until(
+        [&] {
+          reader.take_valid([&](const Sample& x) { seq = x.seq; });
+          return seq != 0;
+        },
+        10.0));
+    EXPECT_EQ(seq, 7u);
+  }
+  unsetenv(herding_dds::kHeartbeatEnv);
 }
