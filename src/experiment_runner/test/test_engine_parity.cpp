@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dds_heartbeat.hpp"
 #include "engine_parity.hpp"
+#include "herding_dds/domain_config.hpp"
 #include "herding_scenario/episode_plan.hpp"
 #include "inproc_episode.hpp"
 
@@ -111,6 +114,22 @@ TEST(EngineParity, PlanarRobots) {
     text << in.rdbuf();
     EXPECT_NE(text.str().find("robot_dynamics: planar"), std::string::npos) << engine;
   }
+}
+
+// Tests that a dense flock (210 robots) gives the same episode over DDS with the bus's
+// heartbeat at 100 ms, as experiment_runner chooses for it: no WorldState lost on the way
+// (the runner once missed ticks of a 510-robot flock so, and judged a degraded episode).
+TEST(EngineParity, DenseFlockWithTheSlowHeartbeat) {
+  const er::Scenario s = parity_scenario("dense_flock.yaml");
+  unsetenv("CYCLONEDDS_URI");
+  unsetenv(herding_dds::kHeartbeatEnv);
+  ASSERT_EQ(er::choose_dds_heartbeat(s.robots.size()), er::kDenseFlockHeartbeatMs);
+  const er::ParityResult r =
+      er::check_engine_parity(plan(s, 1, "immune_plus"), out_dir(s.name), dds_options());
+  unsetenv(herding_dds::kHeartbeatEnv);
+  std::string why;
+  for (const auto& d : r.differences) why += "\n  " + d;
+  EXPECT_TRUE(r.agree()) << why;
 }
 
 // Tests that greedy dogs' allocation switches come from what they decided, identically in

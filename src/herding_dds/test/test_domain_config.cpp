@@ -23,6 +23,8 @@ TEST(DomainConfig, BuiltInConfigurationIsLoopbackOnly) {
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
+  // A request, not a demand: a kernel with a smaller net.core.rmem_max still starts.
+  EXPECT_NE(xml.find("<SocketReceiveBufferSize max=\"4MB\"/>"), std::string::npos);
   EXPECT_GE(herding_dds::kMaxAutoParticipantIndex, 60);
 }
 
