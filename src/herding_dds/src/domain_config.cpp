@@ -37,7 +37,7 @@ std::string localhost_config_xml(int heartbeat_ms) {
          "</HeartbeatInterval>"
          // Up to 4 MB of socket receive buffer (the kernel may grant less; no minimum is
          // demanded): a process starved of CPU on a loaded 2-core machine overflowed
-         // Cyclone's 1 MB and lost WorldStates of a 510-robot flock, repaired only at the
+         // Cyclone's default and lost WorldStates of a 510-robot flock, repaired only at the
          // writer's next heartbeat (issue 32: 5 and 15 ticks missing with 100 ms, none with
          // the larger buffer).
          "<SocketReceiveBufferSize max=\"4MB\"/>"
