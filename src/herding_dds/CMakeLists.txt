@@ -37,8 +37,10 @@ install(TARGETS herding_dds_config RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(PROGRAMS scripts/make-security DESTINATION lib/${PROJECT_NAME})
 # The same configuration as a file, for Cyclone's own tools (ddsperf):
 #   CYCLONEDDS_URI=file://<prefix>/share/herding_dds/cyclonedds_localhost.xml
+# The built-in defaults, whatever HERDING_DDS_HEARTBEAT_MS the building shell has.
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml
-  COMMAND herding_dds_config > ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml
+  COMMAND ${CMAKE_COMMAND} -E env --unset=HERDING_DDS_HEARTBEAT_MS $<TARGET_FILE:herding_dds_config>
+          > ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml
   DEPENDS herding_dds_config)
 add_custom_target(herding_dds_config_xml ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds_localhost.xml DESTINATION share/${PROJECT_NAME})
