@@ -319,17 +319,25 @@ TEST(ImmunePlusDog, StandingDogAndSheepExhaustTheAntigenEarly) {
 
 // The dog's targets over 5 s in which it walks towards sheep 11 (from 1.0 m to 0.5 m away,
 // never within engage_radius_m) and no sheep moves; sheep 12 is farther.
-std::vector<std::uint32_t> targets_walking_to_a_far_sheep(ImmunePlusDog* d) {
-  Observation o = scene(1, {1.0, -0.5});
-  o.sheep = {{11, {0.0, -0.5}}, {12, {-0.6, 0.6}}};
+// The dog's target each tick of `ticks` (50 Hz) in the scene `o`, standing where dog_at(t_s)
+// says; no sheep moves.
+template <typename Path>
+std::vector<std::uint32_t> targets_along(ImmunePlusDog* d, Observation o, int ticks, Path dog_at) {
   std::vector<std::uint32_t> targets;
-  for (int k = 0; k < 250; ++k) {
+  for (int k = 0; k < ticks; ++k) {
     o.tick = static_cast<std::uint64_t>(k);
     o.time_s = 0.02 * k;
-    o.position_m = {1.0 - 0.002 * k, -0.5};
+    o.position_m = dog_at(o.time_s);
     targets.push_back(d->decide(o, {}).target_sheep_id);
   }
   return targets;
+}
+
+std::vector<std::uint32_t> targets_walking_to_a_far_sheep(ImmunePlusDog* d) {
+  Observation o = scene(1, {1.0, -0.5});
+  o.sheep = {{11, {0.0, -0.5}}, {12, {-0.6, 0.6}}};
+  return targets_along(d, o, 250,
+                       [](double t_s) { return Eigen::Vector2d(1.0 - 0.1 * t_s, -0.5); });
 }
 
 // Tests that the no-progress window counts only once the dog is within engage_radius_m of its
@@ -354,15 +362,11 @@ TEST(ImmunePlusDog, NoProgressCountsOnlyOnceTheDogIsNearItsSheep) {
 std::vector<std::uint32_t> targets_held_off_a_sheep(ImmunePlusDog* d) {
   Observation o = scene(1, {0.6, -0.3});
   o.sheep = {{11, {0.0, -0.3}}, {12, {-0.9, 0.7}}};
-  std::vector<std::uint32_t> targets;
-  for (int k = 0; k < 500; ++k) {
-    o.tick = static_cast<std::uint64_t>(k);
-    o.time_s = 0.02 * k;
-    const double a_rad = 0.5 * std::sin(M_PI * o.time_s);  // 2 s to and fro, 0.3 m/s at most
-    o.position_m = o.sheep[0].position_m + 0.6 * Eigen::Vector2d(std::cos(a_rad), std::sin(a_rad));
-    targets.push_back(d->decide(o, {}).target_sheep_id);
-  }
-  return targets;
+  const Eigen::Vector2d sheep_m = o.sheep[0].position_m;
+  return targets_along(d, o, 500, [sheep_m](double t_s) {
+    const double a_rad = 0.5 * std::sin(M_PI * t_s);  // 2 s to and fro, 0.3 m/s at most
+    return Eigen::Vector2d(sheep_m + 0.6 * Eigen::Vector2d(std::cos(a_rad), std::sin(a_rad)));
+  });
 }
 
 // Tests that a dog that comes no nearer its sheep for reach_window_s on its way there has
