@@ -45,33 +45,32 @@ std::string localhost_config_xml(int heartbeat_ms) {
          "</Domain></CycloneDDS>";
 }
 
-int heartbeat_ms_from_environment() {
-  const char* text = std::getenv(kHeartbeatEnv);
-  if (text == nullptr || *text == '\0') return kDefaultHeartbeatMs;
+namespace {
+// The integer in environment variable `name`, `fallback` when unset or empty; anything but an
+// integer in [low, high] is an error naming the variable (`unit`, if any, said after the range).
+long integer_from_environment(const char* name, long fallback, long low, long high,
+                              const char* unit) {
+  const char* text = std::getenv(name);
+  if (text == nullptr || *text == '\0') return fallback;
   char* end = nullptr;
   errno = 0;
   const long value = std::strtol(text, &end, 10);
-  if (errno != 0 || end == text || *end != '\0' || value < kMinHeartbeatMs ||
-      value > kMaxHeartbeatMs) {
-    throw std::invalid_argument(std::string(kHeartbeatEnv) + "='" + text +
-                                "': expected an integer in [" + std::to_string(kMinHeartbeatMs) +
-                                ", " + std::to_string(kMaxHeartbeatMs) + "] (milliseconds)");
+  if (errno != 0 || end == text || *end != '\0' || value < low || value > high) {
+    throw std::invalid_argument(std::string(name) + "='" + text + "': expected an integer in [" +
+                                std::to_string(low) + ", " + std::to_string(high) + "]" + unit);
   }
-  return static_cast<int>(value);
+  return value;
+}
+}  // namespace
+
+int heartbeat_ms_from_environment() {
+  return static_cast<int>(integer_from_environment(
+      kHeartbeatEnv, kDefaultHeartbeatMs, kMinHeartbeatMs, kMaxHeartbeatMs, " (milliseconds)"));
 }
 
 dds_domainid_t domain_id_from_environment() {
-  const char* text = std::getenv("ROS_DOMAIN_ID");
-  if (text == nullptr || *text == '\0') return 0;
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(text, &end, 10);
-  if (errno != 0 || end == text || *end != '\0' || value < 0 || value > kMaxDomainId) {
-    throw std::invalid_argument("ROS_DOMAIN_ID='" + std::string(text) +
-                                "': expected an integer in [0, " + std::to_string(kMaxDomainId) +
-                                "]");
-  }
-  return static_cast<dds_domainid_t>(value);
+  return static_cast<dds_domainid_t>(
+      integer_from_environment("ROS_DOMAIN_ID", 0, 0, kMaxDomainId, ""));
 }
 
 bool user_config_present() {
