@@ -111,7 +111,8 @@ struct RunArgs {
   std::string scenario_path, out_dir, strategy, engine;
   std::uint64_t seed = 0;
   bool seed_given = false;
-  bool realtime = false, inproc = false, quiet = false, no_figures = false, no_traj = false;
+  bool realtime = false, inproc = false, quiet = false, no_figures = false, no_traj = false,
+       traj_on_failure = false;
   double jitter_m = -1.0;
   std::string memory_in, memory_out;
   er::SecurityChoice security;
@@ -229,7 +230,12 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
       ->default_str("episode.start_jitter_m");
   run->add_flag("--quiet", a.quiet, "no summary on stdout (batch children)");
   run->add_flag("--no-figures", a.no_figures, "skip plot_episode.py");
-  run->add_flag("--no-trajectories", a.no_traj, "in-process: write summary.json only");
+  CLI::Option* no_traj =
+      run->add_flag("--no-trajectories", a.no_traj, "in-process: write summary.json only");
+  run->add_flag("--trajectories-on-failure", a.traj_on_failure,
+                "in-process: trajectories.csv and events.jsonl only if the episode does not "
+                "succeed (what batch --keep failed keeps; a success is never formatted)")
+      ->excludes(no_traj);
   run->add_option("--memory-in", a.memory_in,
                   "load the dogs' immune memory base from DIR/dog_<id>.memory (overrides "
                   "dogs.memory.load)")
@@ -497,6 +503,7 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
     er::InprocEpisodeOptions o;
     o.out_dir = out_dir;
     o.write_trajectories = !a.no_traj;
+    o.trajectories_on_failure_only = a.traj_on_failure;
     // The episode polls this once per tick, the first time as its loop begins: that is
     // announced (as the DDS run announces its started children), so whoever watches the
     // log (a user, test_run_cli's Ctrl-C test) knows the episode is running. The flag is

@@ -293,6 +293,7 @@ std::vector<std::string> episode_argv(const BatchOptions& o, const BatchItem& it
   if (o.inproc) {
     argv.push_back("--inproc");
     if (o.keep == "none") argv.push_back("--no-trajectories");
+    if (o.keep == "failed") argv.push_back("--trajectories-on-failure");
     if (!o.engine.empty()) {
       argv.push_back("--engine");
       argv.push_back(o.engine);

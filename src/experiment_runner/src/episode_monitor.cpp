@@ -1,6 +1,7 @@
 #include "episode_monitor.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -10,6 +11,31 @@
 #include "episode_report.hpp"
 
 namespace experiment_runner {
+
+namespace {
+template <typename Integer>
+void append_integer(std::string* out, Integer value) {
+  char buf[24];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  out->append(buf, ec == std::errc() ? end : buf);  // 24 digits hold any 64-bit integer
+}
+
+// printf's "%.<precision>f" of value.
+void append_fixed(std::string* out, double value, int precision) {
+  char buf[48];
+  const auto [end, ec] =
+      std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, precision);
+  if (ec == std::errc()) {
+    out->append(buf, end);
+    return;
+  }
+  // Too long for buf (|value| above about 1e40, a robot far outside any arena): printf itself.
+  const int n = std::snprintf(nullptr, 0, "%.*f", precision, value);
+  std::string wide(static_cast<std::size_t>(n) + 1, '\0');
+  std::snprintf(wide.data(), wide.size(), "%.*f", precision, value);
+  out->append(wide.data(), static_cast<std::size_t>(n));
+}
+}  // namespace
 
 const char* to_string(Outcome o) {
   switch (o) {
@@ -54,7 +80,6 @@ EpisodeMonitor::EpisodeMonitor(const EpisodePlan& plan, std::string mode,
       strategy_(plan.strategy.name),
       mode_(std::move(mode)),
       signal_lag_ticks_(signal_lag_ticks) {
-  csv_ = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
   // The first robot of an id is the one Scenario::find returns.
   for (const RobotSpec& r : scenario_.robots) names_by_id_.emplace_back(r.id, r.name);
   std::stable_sort(names_by_id_.begin(), names_by_id_.end(),
@@ -324,14 +349,8 @@ void EpisodeMonitor::observe_robot(const WorldObs& w, const RobotObs& r, TickCou
   t.last_x = r.x_m;
   t.last_y = r.y_m;
   if (!keep_trajectories_) return;
-  std::string target;
-  if (r.role == Role::kDog && t.target != kNone) target = name_of(t.target);
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s\n",
-                static_cast<unsigned long long>(w.tick), w.time_s, r.id, name_of(r.id).c_str(),
-                to_string(r.role), r.x_m, r.y_m, r.yaw_rad, r.alive ? 1 : 0, z ? 1 : 0,
-                target.c_str());
-  csv_ += buf;
+  rows_.push_back({w.tick, w.time_s, r.x_m, r.y_m, r.yaw_rad, r.id,
+                   r.role == Role::kDog ? t.target : kNone, r.role, r.alive, z});
 }
 
 // Phases: T2 (cooperation) when dogs act on the motion level, or - for strategies without
@@ -528,7 +547,43 @@ nlohmann::json EpisodeMonitor::summary() const {
   return s;
 }
 
-std::string EpisodeMonitor::trajectories_csv() const { return csv_; }
+std::string EpisodeMonitor::trajectories_csv() const {
+  std::string csv = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
+  csv.reserve(csv.size() + 64 * rows_.size());
+  const auto append_name = [&](std::uint32_t id) {
+    if (const std::string* name = scenario_name(id)) {
+      csv += *name;
+    } else {
+      csv += 'R';
+      append_integer(&csv, id);
+    }
+  };
+  // The rows printf's "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s\n" gave, built in place:
+  // std::to_chars prints a double as printf does at the same precision, byte for byte, at a
+  // fraction of its cost (printf was 5 % of a 10/100 episode's CPU).
+  for (const TrajectoryRow& r : rows_) {
+    append_integer(&csv, r.tick);
+    csv += ',';
+    append_fixed(&csv, r.time_s, 4);
+    csv += ',';
+    append_integer(&csv, r.id);
+    csv += ',';
+    append_name(r.id);
+    csv += ',';
+    csv += to_string(r.role);
+    csv += ',';
+    append_fixed(&csv, r.x_m, 5);
+    csv += ',';
+    append_fixed(&csv, r.y_m, 5);
+    csv += ',';
+    append_fixed(&csv, r.yaw_rad, 4);
+    csv += r.alive ? ",1," : ",0,";
+    csv += r.in_zone ? "1," : "0,";
+    if (r.target != kNone) append_name(r.target);
+    csv += '\n';
+  }
+  return csv;
+}
 
 std::string EpisodeMonitor::events_jsonl() const {
   std::string out;

@@ -229,7 +229,16 @@ class EpisodeMonitor {
   std::vector<nlohmann::json> events_;
   std::map<std::string, std::uint64_t> faults_;     // kind -> count
   std::map<std::string, std::size_t> fault_notes_;  // kind -> notes listed in events_
-  std::string csv_;
+  // One trajectories.csv row per robot and tick, as observed; formatted only when asked for
+  // (a batch that keeps failed episodes only never formats a successful one's rows).
+  struct TrajectoryRow {
+    std::uint64_t tick;
+    double time_s, x_m, y_m, yaw_rad;
+    std::uint32_t id, target;  // target: a dog's allocation target, kNone for none
+    Role role;
+    bool alive, in_zone;
+  };
+  std::vector<TrajectoryRow> rows_;
   bool keep_trajectories_ = true;
   // The scenario's robots' names by id, in id order (name_of is asked for every row).
   std::vector<std::pair<std::uint32_t, std::string>> names_by_id_;

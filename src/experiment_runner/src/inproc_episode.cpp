@@ -266,7 +266,9 @@ class InprocEpisode {
     // The immune memory's size and hit rate (in-process only: DDS dogs keep theirs in their
     // processes, and save it, but do not report it).
     if (!memory.is_null() && !memory.empty()) extra["memory"] = memory;
-    if (o_.write_trajectories) {
+    const bool skip_success =
+        o_.trajectories_on_failure_only && monitor_.outcome() == Outcome::kSuccess;
+    if (o_.write_trajectories && !skip_success) {
       results_.write_episode(monitor_, extra);
     } else {
       auto sum = monitor_.summary();

@@ -18,6 +18,9 @@ namespace experiment_runner {
 struct InprocEpisodeOptions {
   std::string out_dir;
   bool write_trajectories = true;  // false: summary.json only (batch)
+  // true: trajectories.csv and events.jsonl only when the episode does not succeed (a batch
+  // keeping failed episodes deletes a success's; not formatting them saves 5-10 % of its CPU).
+  bool trajectories_on_failure_only = false;
   // A tick (decisions and physics) taking longer than this wall time ends the episode as an
   // error, as a DDS episode's world stall does (a physics rate of 1e6 Hz ran on for ever).
   double stall_timeout_s = 10.0;

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
+#include <vector>
 
 namespace er = experiment_runner;
 
@@ -101,6 +104,45 @@ TEST(EpisodeMonitor, PathBorderAndAllocationSwitches) {
   EXPECT_EQ(j["dogs"]["D1"]["allocation_switches"], 2);
   EXPECT_NE(m.events_jsonl().find("\"allocation\""), std::string::npos);
   EXPECT_NE(m.trajectories_csv().find("3,0.3000,1,D1,dog"), std::string::npos);
+}
+
+// Tests that trajectory rows carry what printf's "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s"
+// printed before they were formatted by std::to_chars: rounding, negative zero, large and
+// tiny values, and a dog's target name.
+TEST(EpisodeMonitor, TrajectoryRowsAreFormattedAsPrintfFormatsThem) {
+  const auto s = scenario();
+  er::EpisodeMonitor m(plan(s, 1), "test");
+  m.observe(at(0, 0.0, 0.0));
+  m.note_decision(1, 0.1, 12, false);
+  er::WorldObs w = at(1, 0.0, 0.0);
+  const std::vector<std::array<double, 3>> poses = {{-0.000004, 1234.567895, -3.14159265},
+                                                    {2.5e-5, -0.999995, 0.00005},
+                                                    {0.123455, 1e-300, 6.28318},
+                                                    {-1e7, 0.5, -0.00004}};
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    w.robots[i].x_m = poses[i][0];
+    w.robots[i].y_m = poses[i][1];
+    w.robots[i].yaw_rad = poses[i][2];
+  }
+  m.observe(w);
+  std::string expected;
+  for (const er::RobotObs& r : w.robots) {
+    const bool dog1 = r.id == 1;
+    char line[256];
+    std::snprintf(line, sizeof line, "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s\n", 1ull, 0.1,
+                  r.id,
+                  r.id == 1    ? "D1"
+                  : r.id == 2  ? "D2"
+                  : r.id == 11 ? "S1"
+                               : "S2",
+                  r.role == er::Role::kDog ? "dog" : "sheep", r.x_m, r.y_m, r.yaw_rad, 1, 0,
+                  dog1 ? "S2" : "");
+    expected += line;
+  }
+  const std::string csv = m.trajectories_csv();
+  const std::size_t tick1 = csv.find("\n1,");
+  ASSERT_NE(tick1, std::string::npos) << csv;
+  EXPECT_EQ(csv.substr(tick1 + 1), expected);
 }
 
 // Tests that the end-of-episode screen stays one screen for a large flock: with 50 sheep and

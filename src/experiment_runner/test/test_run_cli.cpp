@@ -134,6 +134,40 @@ TEST(RunCli, CtrlCInProcessKeepsPartialResults) {
   EXPECT_GT(slurp(out + "/trajectories.csv").size(), 1000u);
 }
 
+// Tests that --trajectories-on-failure (what batch --keep failed passes) writes no
+// trajectories.csv or events.jsonl for a success, and for an episode that ends at its time
+// limit the same files, byte for byte, as a run without the flag.
+TEST(RunCli, TrajectoriesOnFailureKeepsOnlyTheFailedEpisodesRows) {
+  const std::string dir = tmp("traj_on_failure");
+  fs::create_directories(dir);
+  const std::string herded = std::string(SCENARIO_DIR) + "/paper_1dog_1sheep.yaml";
+  // The same episode cut off after 2 s: the dog has not herded the sheep yet.
+  std::string yaml = slurp(herded);
+  const std::string limit = "time_limit_s: 60";
+  ASSERT_NE(yaml.find(limit), std::string::npos);
+  yaml.replace(yaml.find(limit), limit.size(), "time_limit_s: 2");
+  const std::string cut = dir + "/cut.yaml";
+  std::ofstream(cut) << yaml;
+  const auto episode = [&](const std::string& scenario, const std::string& out, bool flag) {
+    std::vector<std::string> argv = {
+        EXPERIMENT_RUNNER_EXE, "run",     scenario, "--inproc",     "--engine", "point",
+        "--no-figures",        "--quiet", "--out",  dir + "/" + out};
+    if (flag) argv.push_back("--trajectories-on-failure");
+    std::string text;
+    run(argv, 60, &text);
+    return read_json(dir + "/" + out + "/summary.json")["outcome"].get<std::string>();
+  };
+  ASSERT_EQ(episode(herded, "success", true), "success");
+  EXPECT_FALSE(fs::exists(dir + "/success/trajectories.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/success/events.jsonl"));
+  ASSERT_EQ(episode(cut, "failed", true), "time_limit");
+  ASSERT_EQ(episode(cut, "plain", false), "time_limit");
+  const std::string rows = slurp(dir + "/failed/trajectories.csv");
+  EXPECT_GT(rows.size(), 1000u);
+  EXPECT_EQ(rows, slurp(dir + "/plain/trajectories.csv"));
+  EXPECT_EQ(slurp(dir + "/failed/events.jsonl"), slurp(dir + "/plain/events.jsonl"));
+}
+
 // Tests that the paper's 2 dogs / 2 sheep scenario runs over DDS with the real ode_world and
 // agents and the dogs herd both sheep, with a bus recording that decodes, the wall time split
 // into phases that add up, and the CPU of every process (each child and the runner).
