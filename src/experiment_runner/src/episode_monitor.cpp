@@ -349,6 +349,15 @@ void EpisodeMonitor::observe_robot(const WorldObs& w, const RobotObs& r, TickCou
   t.last_x = r.x_m;
   t.last_y = r.y_m;
   if (!keep_trajectories_) return;
+  if (rows_.capacity() == 0) {
+    // The whole episode's rows at once: a vector grown by doubling copied each row about once
+    // more and touched twice the pages (2-3 % of a 10/100 episode). Only the pages used are
+    // ever touched; the bound keeps a scenario of hours from asking for more than 2 GB.
+    const double ticks = scenario_.time_limit_s * scenario_.control_rate_hz + 2.0;
+    const double rows = ticks * static_cast<double>(scenario_.robots.size());
+    constexpr double kMaxReservedRows = 2e9 / sizeof(TrajectoryRow);
+    rows_.reserve(static_cast<std::size_t>(std::clamp(rows, 1.0, kMaxReservedRows)));
+  }
   rows_.push_back({w.tick, w.time_s, r.x_m, r.y_m, r.yaw_rad, r.id,
                    r.role == Role::kDog ? t.target : kNone, r.role, r.alive, z});
 }
