@@ -139,11 +139,18 @@ int ZoneEntries::blocker(const Eigen::Vector2d& from, const Eigen::Vector2d& to)
 
 bool ZoneEntries::blocked(const Observation& obs, Witness* w, const Eigen::Vector2d& from,
                           const Eigen::Vector2d& to) const {
-  // The witness still stands where it blocked the way (so it is still penned: the zone is the
-  // same, else everything was forgotten): the way is still blocked.
-  if (w->index >= 0 && static_cast<std::size_t>(w->index) < obs.sheep.size() &&
-      obs.sheep[static_cast<std::size_t>(w->index)].position_m == w->position_m) {
-    return true;
+  if (w->index >= 0 && static_cast<std::size_t>(w->index) < obs.sheep.size()) {
+    const Eigen::Vector2d& p = obs.sheep[static_cast<std::size_t>(w->index)].position_m;
+    // The witness still stands where it blocked the way (so it is still penned: the zone is
+    // the same, else everything was forgotten): the way is still blocked.
+    if (p == w->position_m) return true;
+    // It moved (penned sheep jostle every tick), but it is still penned and still nearer than
+    // clear_m to the way: blocked all the same. Only whether a way is blocked is ever asked,
+    // not by which sheep, so the answer is the one a fresh measurement gives.
+    if (obs.arena.safety_zone.contains(p.x(), p.y()) && segment_distance(from, to, p) < clear_m_) {
+      w->position_m = p;
+      return true;
+    }
   }
   w->index = blocker(from, to);
   if (w->index < 0) return false;

@@ -7,8 +7,9 @@
 // sheep per antigen: at 10 dogs / 100 sheep about 9,000 ways a tick and a quarter of an
 // episode's CPU, nearly all of them blocked. A blocked way stays blocked while the sheep that
 // blocked it stands where it stood, so each way remembers its blocker (a witness) and only ways
-// whose witness moved, and the free way found last, are measured again. The answers are those
-// of measuring every way afresh, bit for bit: a witness is re-read from the observation itself.
+// whose witness moved off the way or out of the zone, and the free way found last, are
+// measured again. The answers are those of measuring every way afresh, bit for bit: a witness
+// is re-read from the observation itself.
 #pragma once
 
 #include <array>
