@@ -374,7 +374,7 @@ CLI::App* add_parity_command(CLI::App& app, ParityArgs& a) {
 
 // The summary `run` prints: the monitor's report, where the wall time and the CPU went.
 void print_run_summary(const er::EpisodeResult& r, const RunArgs& a, const std::string& out_dir,
-                       bool figures) {
+                       bool figures, bool wrote_rows) {
   std::cout << r.report;
   char buf[240];
   if (a.inproc) {
@@ -399,7 +399,8 @@ void print_run_summary(const er::EpisodeResult& r, const RunArgs& a, const std::
     std::snprintf(buf, sizeof(buf), " total %.3f s\n", total_s);
     std::cout << line << buf;
   }
-  std::cout << "results: " << out_dir << "/ (summary.json, trajectories.csv, events.jsonl"
+  std::cout << "results: " << out_dir << "/ (summary.json"
+            << (wrote_rows ? ", trajectories.csv, events.jsonl" : "")
             << (a.inproc ? "" : ", bus.mcap") << (figures ? ", figures/" : "") << ")\n";
 }
 
@@ -529,10 +530,13 @@ int run_command(const RunArgs& a, const std::function<bool()>& interrupted) {
     r = er::run_dds_episode(plan, o);
   }
   bool figures = false;  // named in the summary only once they exist
-  if (!a.no_figures && r.outcome != er::Outcome::kError && !a.no_traj) {
+  // Figures are drawn from trajectories.csv: none without it (a DDS run always writes it).
+  const bool wrote_rows =
+      !a.inproc || (!a.no_traj && !(a.traj_on_failure && r.outcome == er::Outcome::kSuccess));
+  if (!a.no_figures && r.outcome != er::Outcome::kError && !a.no_traj && wrote_rows) {
     figures = er::ResultWriter(out_dir).plot(er::find_plot_script("plot_episode.py"));
   }
-  if (!a.quiet) print_run_summary(r, a, out_dir, figures);
+  if (!a.quiet) print_run_summary(r, a, out_dir, figures, wrote_rows);
   return exit_code(r.outcome);
 }
 
