@@ -21,6 +21,8 @@ Over the last 10 s of the episode an episode is counted under every mode that ap
   switching   the dogs changed target more than once per second on average (whole episode)
   slow        sheep still entered the zone in the last 20 % of the episode (more time helps)
   near_zone   an outside sheep ended within 0.1 m of the zone's edge
+  gap         ... and within 8 cm of a wall whose distance from the zone's edge is less than
+              0.15 m (two dog widths): no dog gets between it and the wall to push it in
   left_zone   a sheep was in the zone and left it again (whole episode; penned sheep flee a
               dog that comes within their flight range, one bringing another sheep in too)
 and, as a property of the start rather than of the end, under
@@ -136,6 +138,12 @@ def classify(path, arena):
         d_edge = math.hypot(end[s][1] - zone[0], end[s][2] - zone[1]) - zone[2]
         if d_edge < 0.1:
             modes.add("near_zone")
+            # The zone's edge to each wall the sheep stands against (within 8 cm).
+            x, y = end[s][1], end[s][2]
+            gaps = [(x - x0, zone[0] - zone[2] - x0), (x1 - x, x1 - zone[0] - zone[2]),
+                    (y - y0, zone[1] - zone[2] - y0), (y1 - y, y1 - zone[1] - zone[2])]
+            if any(to_wall < 0.08 and edge_to_wall < 0.15 for to_wall, edge_to_wall in gaps):
+                modes.add("gap")
     targeted = collections.Counter()
     for t in last:
         for d in dogs:

@@ -56,7 +56,8 @@ ParameterBinder ImmunePlusParams::binder(ImmunePlusParams* p, const std::string&
       .bind("pen_step_rad", &p->pen_step_rad, 1e-3, 3.14159)
       .bind_bool("mutate_failed_responses", &p->mutate_failed_responses)
       .bind("detour_hysteresis_rad", &p->detour_hysteresis_rad, 0.0, 3.14159)
-      .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen);
+      .bind_bool("wait_clear_of_pen", &p->wait_clear_of_pen)
+      .bind("gap_open_m", &p->gap_open_m, 0.0, 100.0);
   ResponseMemoryParams::bind(b, &p->response_memory);
   return b;
 }
@@ -445,7 +446,46 @@ Eigen::Vector2d ImmunePlusDog::aim_point(const Observation& obs,
   // the way (a dog pushing a sheep into a penned one is a force balance nothing resolves);
   // ZoneEntries has the rest.
   penned_sheep(obs);
+  if (const auto exit = gap_exit(obs, sheep_m)) return *exit;
   return zone_entries_.aim_point(obs, sheep_m);
+}
+
+std::optional<Eigen::Vector2d> ImmunePlusDog::gap_exit(const Observation& obs,
+                                                       const Eigen::Vector2d& sheep_m) const {
+  // A sheep at a wall flees along it; beside the zone, where the zone's edge is nearer the
+  // wall than a dog can pass, no dog gets behind it to push it in, and pushes along the wall
+  // from either end only move it to and fro (docs/immune_model.md 11.14). Its way in starts
+  // where the gap has opened: along the wall, past the zone's edge.
+  if (!(params_.gap_open_m > 0)) return std::nullopt;
+  const auto& zone = obs.arena.safety_zone;
+  const auto& b = obs.arena.bounds;
+  const double r = zone.radius_m;
+  const Eigen::Vector2d c(zone.x_m, zone.y_m);
+  // Each wall: the inward normal, and its distance along it from the wall to a point.
+  struct Wall {
+    Eigen::Vector2d inward;
+    double at;  // the wall's coordinate along inward
+  };
+  const Wall walls[4] = {{{1, 0}, b.x_min_m}, {{-1, 0}, -b.x_max_m}, {{0, 1}, b.y_min_m},
+                         {{0, -1}, -b.y_max_m}};
+  for (const Wall& w : walls) {
+    const double sheep_to_wall = sheep_m.dot(w.inward) - w.at;
+    const double centre_to_wall = c.dot(w.inward) - w.at;
+    if (sheep_to_wall >= params_.sheep_wall_slide_m || centre_to_wall - r >= params_.gap_open_m) {
+      continue;
+    }
+    // Along the wall, the zone's edge is gap_open_m from it beyond |t| = half.
+    const double inner = std::max(0.0, centre_to_wall - params_.gap_open_m);
+    const double half = std::sqrt(std::max(0.0, r * r - inner * inner));
+    const Eigen::Vector2d along(-w.inward.y(), w.inward.x());
+    const double t = (sheep_m - c).dot(along);
+    if (std::abs(t) >= half) continue;  // out of the gap already
+    const double side = t >= 0 ? 1.0 : -1.0;
+    const double exit_t = side * (half + params_.sheep_wall_slide_m);
+    // On the sheep's line along the wall, past the gap's end.
+    return Eigen::Vector2d(sheep_m + (exit_t - t) * along);
+  }
+  return std::nullopt;
 }
 
 Eigen::Vector2d ImmunePlusDog::driving_point(const Observation& obs,

@@ -388,6 +388,33 @@ TEST(ImmunePlusDog, DogHeldOnItsWayGivesTheAntigenUp) {
   for (std::size_t k = 0; k < kept.size(); ++k) ASSERT_EQ(kept[k], 11u) << "tick " << k;
 }
 
+// Tests that a sheep at the wall beside the zone, where the zone's edge is 5 cm from the wall
+// and no dog fits between them, is driven along the wall to the gap's nearer end (the dog
+// stands on the other side of it along the wall), and that one beyond the gap's end is
+// driven as before (gap_open_m 0). Before, dogs pushed such sheep to and fro along the wall
+// (docs/immune_model.md 11.14).
+TEST(ImmunePlusDog, SheepInTheGapBesideTheZoneIsDrivenOutAlongTheWall) {
+  Observation o = scene(1, {0.0, 0.0});
+  o.arena.bounds = {-1.1, 1.1, -0.9, 0.9};
+  o.arena.safety_zone.x_m = 0.8;  // the east edge at 1.05 m, the wall at 1.1 m
+  o.arena.safety_zone.y_m = 0.0;
+  ImmunePlusParams off_params;
+  off_params.gap_open_m = 0.0;
+  const ImmunePlusDog dog, off(off_params);
+  for (const double y : {0.05, -0.05}) {
+    const Eigen::Vector2d sheep(1.06, y);
+    o.sheep = {{11, sheep}};
+    const Eigen::Vector2d p = dog.driving_point(o, sheep);
+    // Behind the sheep along the wall, so its flight (into the wall, then along it) runs away
+    // from the zone's nearest point to the wall, at y = 0.
+    EXPECT_LT((p.y() - y) * y, 0.0) << "sheep at y " << y << ", dog at " << p.transpose()
+                                     << ", before " << off.driving_point(o, sheep).transpose();
+  }
+  const Eigen::Vector2d beyond(1.06, 0.35);  // past the gap's end (0.23 m from the centre)
+  o.sheep = {{11, beyond}};
+  EXPECT_EQ(dog.driving_point(o, beyond), off.driving_point(o, beyond));
+}
+
 // Tests that an obstacle (a failed dog among them, issue 27 item 6) repels the driving dog as
 // the paper's field has it: beside one, the dog's velocity turns away from it; before, the dog
 // ignored a failed peer, drove into its body and stood there.

@@ -49,6 +49,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <optional>
 #include <vector>
 
 #include "immune_core/immune_network.hpp"
@@ -99,6 +100,10 @@ struct ImmunePlusParams {
   double approach_step_rad = 1.047;  ///< how far round the sheep the next waypoint lies
   double wall_escape_m = 0.04;       ///< nearer a wall than this the dog first gets off it
   double sheep_wall_slide_m = 0.1;   ///< the dog's model: nearer a wall a sheep slides along it
+  /// A sheep at a wall beside the zone, where the zone's edge is nearer that wall than this, is
+  /// first sent along the wall to where the gap is this wide (no dog fits between it and the
+  /// wall to push it in where it stands); 0: never.
+  double gap_open_m = 0.2;
   double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
   /// A dog whose straight way to a goal outside the zone crosses the zone and this margin round
   /// it goes round instead, wherever it starts, and its way round a sheep keeps out of it
@@ -190,6 +195,9 @@ class ImmunePlusDog : public DogStrategy {
                              std::int32_t group_id) const;
   void track_progress(const Observation& obs, std::uint32_t target);
   Eigen::Vector2d aim_point(const Observation& obs, const Eigen::Vector2d& sheep_m) const;
+  /// Where along the wall a sheep in a narrow gap beside the zone leaves it, if it is in one.
+  std::optional<Eigen::Vector2d> gap_exit(const Observation& obs,
+                                          const Eigen::Vector2d& sheep_m) const;
   const std::vector<Eigen::Vector2d>& penned_sheep(const Observation& obs) const;
   /// Where to head for `goal` behind the sheep at `sheep_m`: the goal itself when the dog is
   /// behind enough, else a point on the way round the sheep (the side chosen is kept).
