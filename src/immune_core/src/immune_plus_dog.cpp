@@ -466,8 +466,8 @@ std::optional<Eigen::Vector2d> ImmunePlusDog::gap_exit(const Observation& obs,
     Eigen::Vector2d inward;
     double at;  // the wall's coordinate along inward
   };
-  const Wall walls[4] = {{{1, 0}, b.x_min_m}, {{-1, 0}, -b.x_max_m}, {{0, 1}, b.y_min_m},
-                         {{0, -1}, -b.y_max_m}};
+  const Wall walls[4] = {
+      {{1, 0}, b.x_min_m}, {{-1, 0}, -b.x_max_m}, {{0, 1}, b.y_min_m}, {{0, -1}, -b.y_max_m}};
   for (const Wall& w : walls) {
     const double sheep_to_wall = sheep_m.dot(w.inward) - w.at;
     const double centre_to_wall = c.dot(w.inward) - w.at;

@@ -408,7 +408,7 @@ TEST(ImmunePlusDog, SheepInTheGapBesideTheZoneIsDrivenOutAlongTheWall) {
     // Behind the sheep along the wall, so its flight (into the wall, then along it) runs away
     // from the zone's nearest point to the wall, at y = 0.
     EXPECT_LT((p.y() - y) * y, 0.0) << "sheep at y " << y << ", dog at " << p.transpose()
-                                     << ", before " << off.driving_point(o, sheep).transpose();
+                                    << ", before " << off.driving_point(o, sheep).transpose();
   }
   const Eigen::Vector2d beyond(1.06, 0.35);  // past the gap's end (0.23 m from the centre)
   o.sheep = {{11, beyond}};

@@ -47,9 +47,9 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
-#include <optional>
 #include <vector>
 
 #include "immune_core/immune_network.hpp"
@@ -104,7 +104,7 @@ struct ImmunePlusParams {
   /// first sent along the wall to where the gap is this wide (no dog fits between it and the
   /// wall to push it in where it stands); 0: never.
   double gap_open_m = 0.2;
-  double pen_clearance_m = 0.15;     ///< a dog passing the zone keeps this far outside it (0: off)
+  double pen_clearance_m = 0.15;  ///< a dog passing the zone keeps this far outside it (0: off)
   /// A dog whose straight way to a goal outside the zone crosses the zone and this margin round
   /// it goes round instead, wherever it starts, and its way round a sheep keeps out of it
   /// (pen_clearance_m covers only dogs and goals outside the wider pen; 0: off). A dog running
