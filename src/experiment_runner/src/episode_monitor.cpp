@@ -559,14 +559,6 @@ nlohmann::json EpisodeMonitor::summary() const {
 std::string EpisodeMonitor::trajectories_csv() const {
   std::string csv = "tick,time_s,id,name,role,x_m,y_m,yaw_rad,alive,in_zone,target\n";
   csv.reserve(csv.size() + 64 * rows_.size());
-  const auto append_name = [&](std::uint32_t id) {
-    if (const std::string* name = scenario_name(id)) {
-      csv += *name;
-    } else {
-      csv += 'R';
-      append_integer(&csv, id);
-    }
-  };
   // The rows printf's "%llu,%.4f,%u,%s,%s,%.5f,%.5f,%.4f,%d,%d,%s\n" gave, built in place:
   // std::to_chars prints a double as printf does at the same precision, byte for byte, at a
   // fraction of its cost (printf was 5 % of a 10/100 episode's CPU).
@@ -577,7 +569,7 @@ std::string EpisodeMonitor::trajectories_csv() const {
     csv += ',';
     append_integer(&csv, r.id);
     csv += ',';
-    append_name(r.id);
+    csv += name_of(r.id);
     csv += ',';
     csv += to_string(r.role);
     csv += ',';
@@ -588,7 +580,7 @@ std::string EpisodeMonitor::trajectories_csv() const {
     append_fixed(&csv, r.yaw_rad, 4);
     csv += r.alive ? ",1," : ",0,";
     csv += r.in_zone ? "1," : "0,";
-    if (r.target != kNone) append_name(r.target);
+    if (r.target != kNone) csv += name_of(r.target);
     csv += '\n';
   }
   return csv;
